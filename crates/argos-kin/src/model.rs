@@ -322,6 +322,15 @@ impl RobotModel {
     pub fn from_urdf_str(text: &str) -> Result<RobotModel> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| KinError::UrdfParse(e.to_string()))?;
         let idx = UrdfIndex::new(&robot)?;
+        // A missing leg joint is reported as such before it shows up as a second root link.
+        for leg in LegId::ALL {
+            for joint in ["abad", "hip", "knee", "foot"] {
+                let name = format!("{leg}_{joint}_joint");
+                if !idx.joints.contains_key(name.as_str()) {
+                    return Err(KinError::UrdfMissingLeg { leg, what: format!("joint `{name}`") });
+                }
+            }
+        }
         let root = idx.root(&robot)?;
         let legs_vec = LegId::ALL
             .iter()

@@ -1,0 +1,196 @@
+//! The `argos` command line.
+
+use std::path::PathBuf;
+
+use argos_kin::{KinError, LegId, RobotModel, check_finite, same_on_all_legs, solve_statics, statics};
+use clap::{Parser, Subcommand, ValueEnum};
+use nalgebra::Vector3;
+use serde_json::json;
+
+use crate::output::{statics_json, statics_table};
+
+/// argos: motion planning and control of the Argos quadruped.
+#[derive(Debug, Parser)]
+#[command(name = "argos", version, about)]
+pub struct Cli {
+    /// Robot description (default: the built-in assets/argos.urdf).
+    #[arg(long, global = true, value_name = "PATH")]
+    pub urdf: Option<PathBuf>,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Frame a foot position is given in.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Frame {
+    /// Trunk frame (origin at the trunk CoM, x forward, y left, z up).
+    Body,
+    /// The leg's hip frame (origin at its abduction joint, axes parallel to the trunk).
+    Hip,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Static foot forces and joint torques of the robot standing still (thesis 2.4, Table 2-7).
+    Statics {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Hip angle of every leg [deg] (default: the thesis stance, −45°).
+        #[arg(long, allow_negative_numbers = true)]
+        hip: Option<f64>,
+        /// Knee angle of every leg [deg] (default: the thesis stance, 90°).
+        #[arg(long, allow_negative_numbers = true)]
+        knee: Option<f64>,
+        /// Abduction angle of every leg [deg] (default: the thesis stance, 0°).
+        #[arg(long, allow_negative_numbers = true)]
+        abad: Option<f64>,
+    },
+    /// Joint angles that put a foot centre at a target (thesis 2.2.2).
+    Ik {
+        /// Leg: FL, FR, RL or RR.
+        #[arg(long)]
+        leg: LegId,
+        /// Target foot centre X Y Z [m].
+        #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
+        foot: Vec<f64>,
+        /// Frame of the target.
+        #[arg(long, value_enum, default_value = "body")]
+        frame: Frame,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Foot position of a leg for given joint angles (thesis (2-6)–(2-9)).
+    Fk {
+        /// Leg: FL, FR, RL or RR.
+        #[arg(long)]
+        leg: LegId,
+        /// Joint angles ABAD HIP KNEE [deg].
+        #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["ABAD", "HIP", "KNEE"])]
+        q: Vec<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Summary of the robot model: masses, lengths, limits.
+    Model {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// An error of the CLI: what the user asked for cannot be done.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// From the kinematics and model.
+    #[error(transparent)]
+    Kin(#[from] KinError),
+    /// Output could not be written.
+    #[error("cannot write JSON: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+fn load(urdf: &Option<PathBuf>) -> Result<RobotModel, KinError> {
+    match urdf {
+        Some(p) => RobotModel::from_urdf_file(p),
+        None => RobotModel::argos(),
+    }
+}
+
+/// Runs a parsed command and returns what it prints on standard output.
+pub fn run(cli: &Cli) -> Result<String, CliError> {
+    let model = load(&cli.urdf)?;
+    match &cli.command {
+        Command::Statics { json, hip, knee, abad } => {
+            let deg = |v: Option<f64>, d: f64| v.map(f64::to_radians).unwrap_or(d);
+            let (a, h, k) = (
+                deg(*abad, statics::THESIS_STANCE_ABAD),
+                deg(*hip, statics::THESIS_STANCE_HIP),
+                deg(*knee, statics::THESIS_STANCE_KNEE),
+            );
+            check_finite("stance angles", &[a, h, k])?;
+            let s = solve_statics(&model, &same_on_all_legs(a, h, k), [true; 4])?;
+            if *json {
+                Ok(serde_json::to_string_pretty(&statics_json(&s))? + "\n")
+            } else {
+                Ok(statics_table(&s))
+            }
+        }
+        Command::Ik { leg, foot, frame, json } => {
+            check_finite("foot target", foot)?;
+            let target = Vector3::new(foot[0], foot[1], foot[2]);
+            let l = model.leg(*leg);
+            let q = match frame {
+                Frame::Body => l.inverse_kinematics_body(&target)?,
+                Frame::Hip => l.inverse_kinematics(&target)?,
+            };
+            if *json {
+                let v = json!({
+                    "leg": leg.name(),
+                    "q_rad": {"abad": q[0], "hip": q[1], "knee": q[2]},
+                    "q_deg": {"abad": q[0].to_degrees(), "hip": q[1].to_degrees(), "knee": q[2].to_degrees()},
+                });
+                Ok(serde_json::to_string_pretty(&v)? + "\n")
+            } else {
+                Ok(format!(
+                    "{leg}: abad {:.4} rad ({:.2}°), hip {:.4} rad ({:.2}°), knee {:.4} rad ({:.2}°)\n",
+                    q[0],
+                    q[0].to_degrees(),
+                    q[1],
+                    q[1].to_degrees(),
+                    q[2],
+                    q[2].to_degrees()
+                ))
+            }
+        }
+        Command::Fk { leg, q, json } => {
+            check_finite("joint angles", q)?;
+            let q = Vector3::new(q[0].to_radians(), q[1].to_radians(), q[2].to_radians());
+            let l = model.leg(*leg);
+            l.check_limits(&q)?;
+            let (ph, pb) = (l.foot_position(&q), l.foot_position_body(&q));
+            if *json {
+                let v = json!({"leg": leg.name(), "foot_hip_m": [ph.x, ph.y, ph.z], "foot_body_m": [pb.x, pb.y, pb.z]});
+                Ok(serde_json::to_string_pretty(&v)? + "\n")
+            } else {
+                Ok(format!(
+                    "{leg} foot centre: hip frame ({:.5}, {:.5}, {:.5}) m, body frame ({:.5}, {:.5}, {:.5}) m\n",
+                    ph.x, ph.y, ph.z, pb.x, pb.y, pb.z
+                ))
+            }
+        }
+        Command::Model { json } => {
+            if *json {
+                Ok(serde_json::to_string_pretty(&model)? + "\n")
+            } else {
+                let mut s = format!(
+                    "{}: total mass {:.3} kg (trunk {:.3} kg)\n",
+                    model.name,
+                    model.total_mass(),
+                    model.trunk.mass
+                );
+                for l in &model.legs {
+                    s.push_str(&format!(
+                        "{}: hip at ({:.3}, {:.3}, {:.3}) m, l1 {:.5} m, l2 {:.5} m, l3 {:.3} m, knee offset {:.4} rad ({:.3}°), foot r {:.3} m, leg mass {:.3} kg\n",
+                        l.id,
+                        l.hip_position.x,
+                        l.hip_position.y,
+                        l.hip_position.z,
+                        l.l1,
+                        l.l2,
+                        l.l3,
+                        l.knee_offset,
+                        l.knee_offset.to_degrees(),
+                        l.foot_radius,
+                        l.mass()
+                    ));
+                }
+                Ok(s)
+            }
+        }
+    }
+}
