@@ -3,16 +3,21 @@
 //!
 //! `cargo bench --bench kinematics`
 
-use argos::kin::{LegId, RobotModel, statics::thesis_stance, leg_joints};
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use argos::kin::{LegId, RobotModel, leg_joints, statics::thesis_stance};
+use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
+use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let model = RobotModel::argos().unwrap();
     let q12 = thesis_stance();
     let qs: Vec<Vector3<f64>> = LegId::ALL.iter().map(|&l| leg_joints(&q12, l)).collect();
-    let targets: Vec<Vector3<f64>> =
-        model.legs.iter().zip(&qs).map(|(l, q)| l.foot_position(q) + Vector3::new(0.01, 0.0, 0.02)).collect();
+    let targets: Vec<Vector3<f64>> = model
+        .legs
+        .iter()
+        .zip(&qs)
+        .map(|(l, q)| l.foot_position(q) + Vector3::new(0.01, 0.0, 0.02))
+        .collect();
     let qd = Vector3::new(0.3, -1.0, 2.0);
 
     let mut g = c.benchmark_group("four_legs");

@@ -25,22 +25,38 @@ fn main() -> Result<(), argos::kin::KinError> {
     );
     for leg in LegId::ALL {
         let p = model.leg(leg).foot_position_body(&leg_joints(&q, leg));
-        println!("  {leg} foot centre in trunk frame: ({:+.4}, {:+.4}, {:+.4}) m", p.x, p.y, p.z);
+        println!(
+            "  {leg} foot centre in trunk frame: ({:+.4}, {:+.4}, {:+.4}) m",
+            p.x, p.y, p.z
+        );
     }
     let srbd = Srbd::from_robot(&model, &q)?;
-    println!("SRBD at the Table 4-3 stance: m = {:.2} kg, I [kg m²] =\n{:.4}", srbd.mass, srbd.inertia);
+    println!(
+        "SRBD at the Table 4-3 stance: m = {:.2} kg, I [kg m²] =\n{:.4}",
+        srbd.mass, srbd.inertia
+    );
 
     // Feet in the world for a pitched, yawed trunk.
-    let pose = BasePose::new(Vector3::new(1.0, 0.5, walk.trunk_height), Vector3::new(0.0, 0.05, 0.3));
+    let pose = BasePose::new(
+        Vector3::new(1.0, 0.5, walk.trunk_height),
+        Vector3::new(0.0, 0.05, 0.3),
+    );
     for (leg, p) in LegId::ALL.iter().zip(model.foot_positions_world(&pose, &q)) {
-        println!("  {leg} foot in world: ({:+.4}, {:+.4}, {:+.4}) m", p.x, p.y, p.z);
+        println!(
+            "  {leg} foot in world: ({:+.4}, {:+.4}, {:+.4}) m",
+            p.x, p.y, p.z
+        );
     }
 
     // IK round trip and a typed error.
     let fl = model.leg(LegId::FL);
     let target = Vector3::new(0.45, 0.25, -0.85);
     let qik = fl.inverse_kinematics_body(&target)?;
-    println!("IK FL -> {:.4?} rad, FK error {:.2e} m", qik.as_slice(), (fl.foot_position_body(&qik) - target).norm());
+    println!(
+        "IK FL -> {:.4?} rad, FK error {:.2e} m",
+        qik.as_slice(),
+        (fl.foot_position_body(&qik) - target).norm()
+    );
     match fl.inverse_kinematics_body(&Vector3::new(0.45, 0.25, -1.6)) {
         Err(e) => println!("unreachable target: {e}"),
         Ok(q) => println!("unexpected solution {q:?}"),

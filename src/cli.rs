@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use argos_kin::{KinError, LegId, RobotModel, check_finite, same_on_all_legs, solve_statics, statics};
+use argos_kin::{
+    KinError, LegId, RobotModel, check_finite, same_on_all_legs, solve_statics, statics,
+};
 use clap::{Parser, Subcommand, ValueEnum};
 use nalgebra::Vector3;
 use serde_json::json;
@@ -38,13 +40,13 @@ pub enum Command {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
-        /// Hip angle of every leg [deg] (default: the thesis stance, −45°).
+        /// Hip angle of every leg \[deg\] (default: the thesis stance, −45°).
         #[arg(long, allow_negative_numbers = true)]
         hip: Option<f64>,
-        /// Knee angle of every leg [deg] (default: the thesis stance, 90°).
+        /// Knee angle of every leg \[deg\] (default: the thesis stance, 90°).
         #[arg(long, allow_negative_numbers = true)]
         knee: Option<f64>,
-        /// Abduction angle of every leg [deg] (default: the thesis stance, 0°).
+        /// Abduction angle of every leg \[deg\] (default: the thesis stance, 0°).
         #[arg(long, allow_negative_numbers = true)]
         abad: Option<f64>,
     },
@@ -53,7 +55,7 @@ pub enum Command {
         /// Leg: FL, FR, RL or RR.
         #[arg(long)]
         leg: LegId,
-        /// Target foot centre X Y Z [m].
+        /// Target foot centre X Y Z \[m\].
         #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
         foot: Vec<f64>,
         /// Frame of the target.
@@ -68,7 +70,7 @@ pub enum Command {
         /// Leg: FL, FR, RL or RR.
         #[arg(long)]
         leg: LegId,
-        /// Joint angles ABAD HIP KNEE [deg].
+        /// Joint angles ABAD HIP KNEE \[deg\].
         #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["ABAD", "HIP", "KNEE"])]
         q: Vec<f64>,
         /// Print JSON.
@@ -105,7 +107,12 @@ fn load(urdf: &Option<PathBuf>) -> Result<RobotModel, KinError> {
 pub fn run(cli: &Cli) -> Result<String, CliError> {
     let model = load(&cli.urdf)?;
     match &cli.command {
-        Command::Statics { json, hip, knee, abad } => {
+        Command::Statics {
+            json,
+            hip,
+            knee,
+            abad,
+        } => {
             let deg = |v: Option<f64>, d: f64| v.map(f64::to_radians).unwrap_or(d);
             let (a, h, k) = (
                 deg(*abad, statics::THESIS_STANCE_ABAD),
@@ -120,7 +127,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 Ok(statics_table(&s))
             }
         }
-        Command::Ik { leg, foot, frame, json } => {
+        Command::Ik {
+            leg,
+            foot,
+            frame,
+            json,
+        } => {
             check_finite("foot target", foot)?;
             let target = Vector3::new(foot[0], foot[1], foot[2]);
             let l = model.leg(*leg);

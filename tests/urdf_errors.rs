@@ -12,8 +12,14 @@ fn without_element(text: &str, start: &str, end: &str) -> String {
 #[test]
 fn malformed_urdf_is_a_parse_error() {
     let broken = &ARGOS_URDF[..ARGOS_URDF.len() / 2];
-    assert!(matches!(RobotModel::from_urdf_str(broken), Err(KinError::UrdfParse(_))));
-    assert!(matches!(RobotModel::from_urdf_str("not xml at all"), Err(KinError::UrdfParse(_))));
+    assert!(matches!(
+        RobotModel::from_urdf_str(broken),
+        Err(KinError::UrdfParse(_))
+    ));
+    assert!(matches!(
+        RobotModel::from_urdf_str("not xml at all"),
+        Err(KinError::UrdfParse(_))
+    ));
     assert!(matches!(
         RobotModel::from_urdf_file("/nonexistent/argos.urdf"),
         Err(KinError::UrdfIo { .. })
@@ -41,13 +47,26 @@ fn wrong_geometry_and_values_are_rejected() {
         1,
     );
     assert_ne!(text, ARGOS_URDF);
-    assert!(matches!(RobotModel::from_urdf_str(&text), Err(KinError::UrdfGeometry { .. })));
+    assert!(matches!(
+        RobotModel::from_urdf_str(&text),
+        Err(KinError::UrdfGeometry { .. })
+    ));
     // A negative mass.
     let text = ARGOS_URDF.replacen("<mass value=\"2.91\"/>", "<mass value=\"-2.91\"/>", 1);
-    assert!(matches!(RobotModel::from_urdf_str(&text), Err(KinError::UrdfValue { .. })));
+    assert!(matches!(
+        RobotModel::from_urdf_str(&text),
+        Err(KinError::UrdfValue { .. })
+    ));
     // Inverted joint limits.
-    let text = ARGOS_URDF.replacen("lower=\"0.25\" upper=\"2.6\"", "lower=\"2.6\" upper=\"0.25\"", 1);
-    assert!(matches!(RobotModel::from_urdf_str(&text), Err(KinError::UrdfValue { .. })));
+    let text = ARGOS_URDF.replacen(
+        "lower=\"0.25\" upper=\"2.6\"",
+        "lower=\"2.6\" upper=\"0.25\"",
+        1,
+    );
+    assert!(matches!(
+        RobotModel::from_urdf_str(&text),
+        Err(KinError::UrdfValue { .. })
+    ));
 }
 
 #[test]
@@ -71,7 +90,9 @@ fn cli_reports_bad_urdf_and_unreachable_targets() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("unreachable"));
 
     let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args(["ik", "--leg", "RR", "--foot", "-0.44", "-0.23", "-0.9", "--json"])
+        .args([
+            "ik", "--leg", "RR", "--foot", "-0.44", "-0.23", "-0.9", "--json",
+        ])
         .output()
         .unwrap();
     assert!(out.status.success());

@@ -98,7 +98,9 @@ pub enum KinError {
         expected: &'static str,
     },
     /// The Euler-rate map (2-29) is singular at pitch = ±90°.
-    #[error("Euler ZYX rate map is singular at pitch {pitch:.6} rad (|cos(pitch)| < {tolerance:e})")]
+    #[error(
+        "Euler ZYX rate map is singular at pitch {pitch:.6} rad (|cos(pitch)| < {tolerance:e})"
+    )]
     EulerSingularity {
         /// Pitch angle.
         pitch: f64,
@@ -121,6 +123,8 @@ pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(KinError::NonFinite { what: what.to_string() })
+        Err(KinError::NonFinite {
+            what: what.to_string(),
+        })
     }
 }

@@ -30,10 +30,23 @@ pub fn euler_rate_map(euler: &Vector3<f64>) -> Result<Matrix3<f64>> {
     let (sp, cp) = euler[1].sin_cos();
     let (sy, cy) = euler[2].sin_cos();
     if cp.abs() < EULER_SINGULARITY_TOL {
-        return Err(KinError::EulerSingularity { pitch: euler[1], tolerance: EULER_SINGULARITY_TOL });
+        return Err(KinError::EulerSingularity {
+            pitch: euler[1],
+            tolerance: EULER_SINGULARITY_TOL,
+        });
     }
     let tp = sp / cp;
-    Ok(Matrix3::new(cy / cp, sy / cp, 0.0, -sy, cy, 0.0, cy * tp, sy * tp, 1.0))
+    Ok(Matrix3::new(
+        cy / cp,
+        sy / cp,
+        0.0,
+        -sy,
+        cy,
+        0.0,
+        cy * tp,
+        sy * tp,
+        1.0,
+    ))
 }
 
 /// Derivatives ∂E/∂pitch and ∂E/∂yaw of the Euler-rate map (E does not depend on roll).
@@ -41,17 +54,43 @@ pub fn euler_rate_map_derivatives(euler: &Vector3<f64>) -> Result<[Matrix3<f64>;
     let (sp, cp) = euler[1].sin_cos();
     let (sy, cy) = euler[2].sin_cos();
     if cp.abs() < EULER_SINGULARITY_TOL {
-        return Err(KinError::EulerSingularity { pitch: euler[1], tolerance: EULER_SINGULARITY_TOL });
+        return Err(KinError::EulerSingularity {
+            pitch: euler[1],
+            tolerance: EULER_SINGULARITY_TOL,
+        });
     }
     let c2 = cp * cp;
     let tp = sp / cp;
-    let d_pitch = Matrix3::new(cy * sp / c2, sy * sp / c2, 0.0, 0.0, 0.0, 0.0, cy / c2, sy / c2, 0.0);
-    let d_yaw = Matrix3::new(-sy / cp, cy / cp, 0.0, -cy, -sy, 0.0, -sy * tp, cy * tp, 0.0);
+    let d_pitch = Matrix3::new(
+        cy * sp / c2,
+        sy * sp / c2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        cy / c2,
+        sy / c2,
+        0.0,
+    );
+    let d_yaw = Matrix3::new(
+        -sy / cp,
+        cy / cp,
+        0.0,
+        -cy,
+        -sy,
+        0.0,
+        -sy * tp,
+        cy * tp,
+        0.0,
+    );
     Ok([d_pitch, d_yaw])
 }
 
 /// Inverse of (2-29): the world angular velocity of Euler rates, ω = E(θ)⁻¹ θ̇ (never singular).
-pub fn angular_velocity_from_euler_rates(euler: &Vector3<f64>, rates: &Vector3<f64>) -> Vector3<f64> {
+pub fn angular_velocity_from_euler_rates(
+    euler: &Vector3<f64>,
+    rates: &Vector3<f64>,
+) -> Vector3<f64> {
     let (sp, cp) = euler[1].sin_cos();
     let (sy, cy) = euler[2].sin_cos();
     // ω = ψ̇ e_z + θ̇ Rz(ψ) e_y + φ̇ Rz(ψ) Ry(θ) e_x.
@@ -65,9 +104,9 @@ pub fn angular_velocity_from_euler_rates(euler: &Vector3<f64>, rates: &Vector3<f
 /// Pose of the trunk frame in the world: position and Euler ZYX angles.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BasePose {
-    /// Trunk-frame origin in the world [m].
+    /// Trunk-frame origin in the world \[m\].
     pub position: Vector3<f64>,
-    /// `[roll, pitch, yaw]` [rad].
+    /// `[roll, pitch, yaw]` \[rad\].
     pub euler: Vector3<f64>,
 }
 
@@ -125,7 +164,8 @@ mod tests {
         assert!((m * w - rates).norm() < 1e-12);
         // ω from the rotation's derivative: [ω]× = Ṙ Rᵀ.
         let h = 1e-6;
-        let rd = (rotation_from_euler(&(e + rates * h)) - rotation_from_euler(&(e - rates * h))) / (2.0 * h);
+        let rd = (rotation_from_euler(&(e + rates * h)) - rotation_from_euler(&(e - rates * h)))
+            / (2.0 * h);
         let wx = rd * rotation_from_euler(&e).transpose();
         let w_fd = Vector3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
         assert!((w - w_fd).norm() < 1e-8);
@@ -133,7 +173,8 @@ mod tests {
         for (k, d) in [(1usize, dp), (2, dy)] {
             let mut de = Vector3::zeros();
             de[k] = h;
-            let fd = (euler_rate_map(&(e + de)).unwrap() - euler_rate_map(&(e - de)).unwrap()) / (2.0 * h);
+            let fd = (euler_rate_map(&(e + de)).unwrap() - euler_rate_map(&(e - de)).unwrap())
+                / (2.0 * h);
             assert!((fd - d).norm() < 1e-6);
         }
     }
@@ -141,7 +182,10 @@ mod tests {
     #[test]
     fn pitch_singularity_is_an_error() {
         let e = Vector3::new(0.0, std::f64::consts::FRAC_PI_2, 0.0);
-        assert!(matches!(euler_rate_map(&e), Err(KinError::EulerSingularity { .. })));
+        assert!(matches!(
+            euler_rate_map(&e),
+            Err(KinError::EulerSingularity { .. })
+        ));
         assert!(euler_rate_map_derivatives(&e).is_err());
     }
 }

@@ -172,7 +172,11 @@ mod tests {
         }
         assert!(JointId::from_index(NUM_JOINTS).is_none());
         assert_eq!(
-            JointId { leg: LegId::RL, joint: LegJoint::Knee }.urdf_name(),
+            JointId {
+                leg: LegId::RL,
+                joint: LegJoint::Knee
+            }
+            .urdf_name(),
             "RL_knee_joint"
         );
     }
@@ -182,7 +186,10 @@ mod tests {
         for leg in LegId::ALL {
             assert_eq!(leg.name().parse::<LegId>().unwrap(), leg);
         }
-        assert!(matches!("XX".parse::<LegId>(), Err(KinError::UnknownName { .. })));
+        assert!(matches!(
+            "XX".parse::<LegId>(),
+            Err(KinError::UnknownName { .. })
+        ));
         assert_eq!(LegId::FR.side_sign(), -1.0);
         assert!(LegId::RL.is_left() && !LegId::RL.is_front());
     }

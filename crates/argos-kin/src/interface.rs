@@ -11,27 +11,35 @@ use crate::ids::{JointId, NUM_JOINTS, NUM_LEGS};
 /// Target of one joint's motor driver: τ = sat(kp (q_des − q) + kd (q̇_des − q̇) + τ_ff).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct JointTarget {
-    /// Desired angle [rad].
+    /// Desired angle \[rad\].
     pub q_des: f64,
-    /// Desired speed [rad/s].
+    /// Desired speed \[rad/s\].
     pub qd_des: f64,
-    /// Position gain [N m/rad], ≥ 0.
+    /// Position gain \[N m/rad\], ≥ 0.
     pub kp: f64,
-    /// Velocity gain [N m s/rad], ≥ 0.
+    /// Velocity gain \[N m s/rad\], ≥ 0.
     pub kd: f64,
-    /// Feed-forward torque [N m].
+    /// Feed-forward torque \[N m\].
     pub tau_ff: f64,
 }
 
 impl JointTarget {
     /// A pure torque command.
     pub fn torque(tau: f64) -> Self {
-        JointTarget { tau_ff: tau, ..Default::default() }
+        JointTarget {
+            tau_ff: tau,
+            ..Default::default()
+        }
     }
 
     /// A PD command holding `q_des` at rest.
     pub fn hold(q_des: f64, kp: f64, kd: f64) -> Self {
-        JointTarget { q_des, kp, kd, ..Default::default() }
+        JointTarget {
+            q_des,
+            kp,
+            kd,
+            ..Default::default()
+        }
     }
 
     /// The driver's torque before saturation at state (q, q̇).
@@ -86,23 +94,23 @@ impl JointCommand {
 /// foot pressure sensors).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Observation {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Joint angles [rad], index `3 * leg + joint`.
+    /// Joint angles \[rad\], index `3 * leg + joint`.
     pub q: [f64; NUM_JOINTS],
-    /// Joint speeds [rad/s].
+    /// Joint speeds \[rad/s\].
     pub qd: [f64; NUM_JOINTS],
-    /// Measured joint torques [N m] (what the drivers applied).
+    /// Measured joint torques \[N m\] (what the drivers applied).
     pub tau: [f64; NUM_JOINTS],
-    /// Trunk-frame origin in the world [m].
+    /// Trunk-frame origin in the world \[m\].
     pub base_position: Vector3<f64>,
     /// Trunk orientation, body → world.
     pub base_orientation: UnitQuaternion<f64>,
-    /// Trunk linear velocity, world frame [m/s].
+    /// Trunk linear velocity, world frame \[m/s\].
     pub base_linear_velocity: Vector3<f64>,
-    /// Trunk angular velocity, world frame [rad/s].
+    /// Trunk angular velocity, world frame \[rad/s\].
     pub base_angular_velocity: Vector3<f64>,
-    /// Ground reaction force on each foot, world frame [N] (the foot force sensors).
+    /// Ground reaction force on each foot, world frame \[N\] (the foot force sensors).
     pub foot_forces: [Vector3<f64>; NUM_LEGS],
     /// Whether each foot touches the ground.
     pub contact: [bool; NUM_LEGS],
@@ -132,7 +140,8 @@ impl Observation {
 
     /// Trunk angular velocity in the trunk frame (what a body-mounted gyro measures).
     pub fn base_angular_velocity_body(&self) -> Vector3<f64> {
-        self.base_orientation.inverse_transform_vector(&self.base_angular_velocity)
+        self.base_orientation
+            .inverse_transform_vector(&self.base_angular_velocity)
     }
 
     /// Rejects observations with NaN or infinite entries (a faulty estimator or sensor).
@@ -141,9 +150,18 @@ impl Observation {
         check_finite("observation joint speeds", &self.qd)?;
         check_finite("observation joint torques", &self.tau)?;
         check_finite("observation base position", self.base_position.as_slice())?;
-        check_finite("observation base orientation", self.base_orientation.coords.as_slice())?;
-        check_finite("observation base velocity", self.base_linear_velocity.as_slice())?;
-        check_finite("observation base angular velocity", self.base_angular_velocity.as_slice())?;
+        check_finite(
+            "observation base orientation",
+            self.base_orientation.coords.as_slice(),
+        )?;
+        check_finite(
+            "observation base velocity",
+            self.base_linear_velocity.as_slice(),
+        )?;
+        check_finite(
+            "observation base angular velocity",
+            self.base_angular_velocity.as_slice(),
+        )?;
         for f in &self.foot_forces {
             check_finite("observation foot forces", f.as_slice())?;
         }
@@ -160,20 +178,31 @@ mod tests {
     fn command_validation_names_the_joint() {
         let mut cmd = JointCommand::zero();
         assert!(cmd.validate().is_ok());
-        cmd.joint_mut(JointId { leg: LegId::RL, joint: LegJoint::Hip }).q_des = f64::NAN;
+        cmd.joint_mut(JointId {
+            leg: LegId::RL,
+            joint: LegJoint::Hip,
+        })
+        .q_des = f64::NAN;
         let err = cmd.validate().unwrap_err();
         assert!(err.to_string().contains("RL_hip"), "{err}");
         let mut cmd = JointCommand::zero();
         cmd.joints[0].kd = -1.0;
         assert!(matches!(cmd.validate(), Err(KinError::InvalidParameter(_))));
-        let t = JointTarget { q_des: 1.0, qd_des: 0.5, kp: 10.0, kd: 2.0, tau_ff: 3.0 };
+        let t = JointTarget {
+            q_des: 1.0,
+            qd_des: 0.5,
+            kp: 10.0,
+            kd: 2.0,
+            tau_ff: 3.0,
+        };
         assert_eq!(t.raw_torque(0.5, 0.0), 10.0 * 0.5 + 2.0 * 0.5 + 3.0);
     }
 
     #[test]
     fn observation_frames_and_validation() {
         let mut obs = Observation::at_rest();
-        obs.base_orientation = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        obs.base_orientation =
+            UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
         obs.base_angular_velocity = Vector3::new(1.0, 0.0, 0.0);
         let wb = obs.base_angular_velocity_body();
         assert!((wb - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-12);

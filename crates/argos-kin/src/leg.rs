@@ -48,7 +48,11 @@ fn rot_y(a: f64) -> Matrix3<f64> {
 fn wrap_angle(a: f64) -> f64 {
     let two_pi = 2.0 * std::f64::consts::PI;
     let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI { w + two_pi } else { w }
+    if w <= -std::f64::consts::PI {
+        w + two_pi
+    } else {
+        w
+    }
 }
 
 impl LegModel {
@@ -117,7 +121,8 @@ impl LegModel {
         let e_d = -self.l1 * s1 * w1 - self.l2 * sa * wa;
         let x_dd = -self.l1 * s1 * w1 * w1 - self.l2 * sa * wa * wa;
         let e_dd = -self.l1 * c1 * w1 * w1 - self.l2 * ca * wa * wa;
-        let y_dd = s * (-self.l3 * c3 * w3 * w3 + e_dd * s3 + 2.0 * e_d * c3 * w3 - e * s3 * w3 * w3);
+        let y_dd =
+            s * (-self.l3 * c3 * w3 * w3 + e_dd * s3 + 2.0 * e_d * c3 * w3 - e * s3 * w3 * w3);
         let z_dd = -self.l3 * s3 * w3 * w3 - e_dd * c3 + 2.0 * e_d * s3 * w3 + e * c3 * w3 * w3;
         Vector3::new(x_dd, y_dd, z_dd)
     }
@@ -220,7 +225,11 @@ impl LegModel {
         let rotations = [r_abad, r_thigh, r_calf];
         LegFrames {
             joint_origins: origins,
-            joint_axes: [Vector3::new(s, 0.0, 0.0), r_abad * minus_y, r_thigh * minus_y],
+            joint_axes: [
+                Vector3::new(s, 0.0, 0.0),
+                r_abad * minus_y,
+                r_thigh * minus_y,
+            ],
             link_rotations: rotations,
             link_coms: std::array::from_fn(|k| origins[k] + rotations[k] * self.links[k].com),
             foot,
@@ -228,7 +237,7 @@ impl LegModel {
     }
 
     /// Gravity torques G(q) = ∂U/∂q (4-45)–(4-48) of the leg's own links, for gravity
-    /// `gravity_hip` [m/s²] expressed in the hip (trunk) frame, e.g. (0, 0, −9.81) for a level
+    /// `gravity_hip` \[m/s²\] expressed in the hip (trunk) frame, e.g. (0, 0, −9.81) for a level
     /// trunk. Valid for any link CoM, not only CoMs on the link axes as (4-47) assumes.
     pub fn gravity_torques(&self, q: &Vector3<f64>, gravity_hip: &Vector3<f64>) -> Vector3<f64> {
         let f = self.frames(q);
@@ -243,7 +252,7 @@ impl LegModel {
     }
 
     /// Stance joint torques (4-44): τ = G(q) − Jᵀ F, with F the ground reaction force on the
-    /// foot [N], in the hip (trunk) frame.
+    /// foot \[N\], in the hip (trunk) frame.
     pub fn stance_torques(
         &self,
         q: &Vector3<f64>,
@@ -253,7 +262,7 @@ impl LegModel {
         self.gravity_torques(q, gravity_hip) - self.jacobian(q).transpose() * foot_force
     }
 
-    /// Mass of the leg [kg].
+    /// Mass of the leg \[kg\].
     pub fn mass(&self) -> f64 {
         self.links.iter().map(|l| l.mass).sum()
     }
@@ -299,14 +308,16 @@ mod tests {
                 for k in 0..3 {
                     let mut dq = Vector3::zeros();
                     dq[k] = h;
-                    let col = (leg.foot_position(&(q + dq)) - leg.foot_position(&(q - dq))) / (2.0 * h);
+                    let col =
+                        (leg.foot_position(&(q + dq)) - leg.foot_position(&(q - dq))) / (2.0 * h);
                     j_fd.set_column(k, &col);
                 }
                 let rel = (j - j_fd).norm() / j.norm();
                 assert!(rel < 1e-6, "{}: J rel err {rel}", leg.id);
                 // J̇q̇ = d/dt (J q̇) along q(t) = q + t q̇.
                 let ht = 1e-6;
-                let jd_fd = (leg.jacobian(&(q + qd * ht)) * qd - leg.jacobian(&(q - qd * ht)) * qd) / (2.0 * ht);
+                let jd_fd = (leg.jacobian(&(q + qd * ht)) * qd - leg.jacobian(&(q - qd * ht)) * qd)
+                    / (2.0 * ht);
                 let jd = leg.jdot_qdot(&q, &qd);
                 let rel = (jd - jd_fd).norm() / jd.norm().max(1e-9);
                 assert!(rel < 1e-6, "{}: Jdot qdot rel err {rel}", leg.id);
@@ -338,7 +349,9 @@ mod tests {
             for _ in 0..2000 {
                 let q = random_q(leg, &mut rng);
                 let p = leg.foot_position(&q);
-                let q_ik = leg.inverse_kinematics(&p).unwrap_or_else(|e| panic!("{e} for q = {q:?}"));
+                let q_ik = leg
+                    .inverse_kinematics(&p)
+                    .unwrap_or_else(|e| panic!("{e} for q = {q:?}"));
                 worst = worst.max((leg.foot_position(&q_ik) - p).norm());
                 leg.check_limits(&q_ik).unwrap();
             }
@@ -349,7 +362,11 @@ mod tests {
     #[test]
     fn ik_recovers_the_thesis_stance_and_mirrors_sides() {
         let model = RobotModel::argos().unwrap();
-        let q = Vector3::new(0.1, -std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2);
+        let q = Vector3::new(
+            0.1,
+            -std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_2,
+        );
         for leg in &model.legs {
             let q_ik = leg.inverse_kinematics(&leg.foot_position(&q)).unwrap();
             assert!((q_ik - q).norm() < 1e-10, "{}: {q_ik:?}", leg.id);
@@ -357,12 +374,18 @@ mod tests {
         // Left and right feet are mirror images in y; positive abad moves both feet outward.
         let pl = model.leg(LegId::FL).foot_position(&q);
         let pr = model.leg(LegId::FR).foot_position(&q);
-        assert!((pl.x - pr.x).abs() < 1e-12 && (pl.y + pr.y).abs() < 1e-12 && (pl.z - pr.z).abs() < 1e-12);
+        assert!(
+            (pl.x - pr.x).abs() < 1e-12
+                && (pl.y + pr.y).abs() < 1e-12
+                && (pl.z - pr.z).abs() < 1e-12
+        );
         let q0 = Vector3::new(0.0, q[1], q[2]);
         assert!(pl.y > model.leg(LegId::FL).foot_position(&q0).y);
         // Positive hip moves the foot forward, thesis (2-6).
         let qf = Vector3::new(0.0, q[1] + 0.1, q[2]);
-        assert!(model.leg(LegId::FL).foot_position(&qf).x > model.leg(LegId::FL).foot_position(&q0).x);
+        assert!(
+            model.leg(LegId::FL).foot_position(&qf).x > model.leg(LegId::FL).foot_position(&q0).x
+        );
     }
 
     #[test]
@@ -370,16 +393,31 @@ mod tests {
         let model = RobotModel::argos().unwrap();
         let leg = model.leg(LegId::RR);
         let far = Vector3::new(0.0, -leg.l3, -(leg.l1 + leg.l2) - 0.01);
-        assert!(matches!(leg.inverse_kinematics(&far), Err(KinError::Unreachable { .. })));
+        assert!(matches!(
+            leg.inverse_kinematics(&far),
+            Err(KinError::Unreachable { .. })
+        ));
         let inside = Vector3::new(0.0, -0.05, 0.0);
-        assert!(matches!(leg.inverse_kinematics(&inside), Err(KinError::Unreachable { .. })));
+        assert!(matches!(
+            leg.inverse_kinematics(&inside),
+            Err(KinError::Unreachable { .. })
+        ));
         let folded = Vector3::new(0.0, -leg.l3, -0.1);
-        assert!(matches!(leg.inverse_kinematics(&folded), Err(KinError::Unreachable { .. })));
+        assert!(matches!(
+            leg.inverse_kinematics(&folded),
+            Err(KinError::Unreachable { .. })
+        ));
         let nan = Vector3::new(f64::NAN, 0.0, -0.8);
-        assert!(matches!(leg.inverse_kinematics(&nan), Err(KinError::NonFinite { .. })));
+        assert!(matches!(
+            leg.inverse_kinematics(&nan),
+            Err(KinError::NonFinite { .. })
+        ));
         // Reachable in space but only with the abduction far outside its ±35° range.
         let sideways = Vector3::new(0.0, -leg.l3 - 0.8, -0.2);
-        assert!(matches!(leg.inverse_kinematics(&sideways), Err(KinError::JointLimit { .. })));
+        assert!(matches!(
+            leg.inverse_kinematics(&sideways),
+            Err(KinError::JointLimit { .. })
+        ));
     }
 
     #[test]
@@ -391,7 +429,9 @@ mod tests {
             let q = random_q(leg, &mut rng);
             let energy = |q: &Vector3<f64>| -> f64 {
                 let f = leg.frames(q);
-                (0..3).map(|k| -leg.links[k].mass * g.dot(&f.link_coms[k])).sum()
+                (0..3)
+                    .map(|k| -leg.links[k].mass * g.dot(&f.link_coms[k]))
+                    .sum()
             };
             let h = 1e-6;
             let tau = leg.gravity_torques(&q, &g);
@@ -399,7 +439,12 @@ mod tests {
                 let mut dq = Vector3::zeros();
                 dq[k] = h;
                 let fd = (energy(&(q + dq)) - energy(&(q - dq))) / (2.0 * h);
-                assert!((tau[k] - fd).abs() < 1e-6, "{} joint {k}: {} vs {fd}", leg.id, tau[k]);
+                assert!(
+                    (tau[k] - fd).abs() < 1e-6,
+                    "{} joint {k}: {} vs {fd}",
+                    leg.id,
+                    tau[k]
+                );
             }
         }
     }
@@ -420,13 +465,21 @@ mod tests {
             for _ in 0..50 {
                 let q = random_q(leg, &mut rng);
                 let (q3, q1, q2) = (q[0], q[1], leg.knee_equivalent(q[2]));
-                let g1 = (m1 * g * l1c * q1.sin() + m2 * g * (l1 * q1.sin() + l2c * (q1 + q2).sin())) * q3.cos();
+                let g1 = (m1 * g * l1c * q1.sin()
+                    + m2 * g * (l1 * q1.sin() + l2c * (q1 + q2).sin()))
+                    * q3.cos();
                 let g2 = m2 * g * l2c * (q1 + q2).sin() * q3.cos();
-                let g3 = (m1 * g * l1c * q1.cos() + m2 * g * (l1 * q1.cos() + l2c * (q1 + q2).cos())) * q3.sin()
+                let g3 = (m1 * g * l1c * q1.cos()
+                    + m2 * g * (l1 * q1.cos() + l2c * (q1 + q2).cos()))
+                    * q3.sin()
                     + g * ((m1 + m2) * l3 + m3 * l3c) * q3.cos();
                 let tau = leg.gravity_torques(&q, &Vector3::new(0.0, 0.0, -g));
                 let thesis = Vector3::new(g3, g1, g2);
-                assert!((tau - thesis).norm() < 1e-10, "{}: {tau:?} vs {thesis:?}", leg.id);
+                assert!(
+                    (tau - thesis).norm() < 1e-10,
+                    "{}: {tau:?} vs {thesis:?}",
+                    leg.id
+                );
             }
         }
     }

@@ -10,9 +10,9 @@ use crate::robot::GRAVITY;
 /// A linear inverted pendulum of CoM height `height`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Lipm {
-    /// CoM height above the ground h [m].
+    /// CoM height above the ground h \[m\].
     pub height: f64,
-    /// Gravity g [m/s²].
+    /// Gravity g \[m/s²\].
     pub gravity: f64,
 }
 
@@ -20,12 +20,17 @@ impl Lipm {
     /// A pendulum of height `height` > 0 under standard gravity.
     pub fn new(height: f64) -> Result<Lipm> {
         if !(height.is_finite() && height > 0.0) {
-            return Err(KinError::InvalidParameter(format!("LIPM height must be positive, got {height}")));
+            return Err(KinError::InvalidParameter(format!(
+                "LIPM height must be positive, got {height}"
+            )));
         }
-        Ok(Lipm { height, gravity: GRAVITY })
+        Ok(Lipm {
+            height,
+            gravity: GRAVITY,
+        })
     }
 
-    /// Natural frequency ω₀ = √(g/h) [1/s].
+    /// Natural frequency ω₀ = √(g/h) \[1/s\].
     pub fn omega(&self) -> f64 {
         (self.gravity / self.height).sqrt()
     }
@@ -53,15 +58,23 @@ impl Lipm {
     /// Centre of pressure of vertical forces `fz` at contact points `points` (x, y used).
     pub fn center_of_pressure(points: &[Vector3<f64>], fz: &[f64]) -> Result<Vector2<f64>> {
         if points.len() != fz.len() {
-            return Err(KinError::WrongLength { what: "vertical forces".into(), expected: points.len(), got: fz.len() });
+            return Err(KinError::WrongLength {
+                what: "vertical forces".into(),
+                expected: points.len(),
+                got: fz.len(),
+            });
         }
         check_finite("vertical forces", fz)?;
         if fz.iter().any(|&f| f < 0.0) {
-            return Err(KinError::InvalidParameter("vertical foot forces must be non-negative".into()));
+            return Err(KinError::InvalidParameter(
+                "vertical foot forces must be non-negative".into(),
+            ));
         }
         let total: f64 = fz.iter().sum();
         if total <= 0.0 {
-            return Err(KinError::InvalidParameter("no vertical force: the centre of pressure is undefined".into()));
+            return Err(KinError::InvalidParameter(
+                "no vertical force: the centre of pressure is undefined".into(),
+            ));
         }
         let mut c = Vector2::zeros();
         for (p, &f) in points.iter().zip(fz) {
@@ -78,7 +91,11 @@ mod tests {
     #[test]
     fn closed_form_solves_the_ode() {
         let lipm = Lipm::new(0.9).unwrap();
-        let (r0, v0, p) = (Vector2::new(0.05, -0.02), Vector2::new(0.4, 0.1), Vector2::new(0.1, 0.0));
+        let (r0, v0, p) = (
+            Vector2::new(0.05, -0.02),
+            Vector2::new(0.4, 0.1),
+            Vector2::new(0.1, 0.0),
+        );
         // RK4 integration of (2-30) against the closed form.
         let (mut r, mut v) = (r0, v0);
         let dt = 1e-3;
@@ -94,7 +111,9 @@ mod tests {
         let (rc, vc) = lipm.propagate(&r0, &v0, &p, 0.5);
         assert!((r - rc).norm() < 1e-10 && (v - vc).norm() < 1e-10);
         // Orbital energy v²/2 − ω²(r−p)²/2 is conserved.
-        let e = |r: Vector2<f64>, v: Vector2<f64>| v.x * v.x / 2.0 - lipm.omega().powi(2) * (r.x - p.x).powi(2) / 2.0;
+        let e = |r: Vector2<f64>, v: Vector2<f64>| {
+            v.x * v.x / 2.0 - lipm.omega().powi(2) * (r.x - p.x).powi(2) / 2.0
+        };
         assert!((e(r0, v0) - e(rc, vc)).abs() < 1e-10);
     }
 

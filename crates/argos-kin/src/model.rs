@@ -29,18 +29,22 @@ const STRUCTURE_TOL: f64 = 1e-9;
 /// Mass properties of one rigid body, in its link frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Inertial {
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Centre of mass in the link frame [m].
+    /// Centre of mass in the link frame \[m\].
     pub com: Vector3<f64>,
-    /// Inertia tensor about the centre of mass, link-frame axes [kg m²].
+    /// Inertia tensor about the centre of mass, link-frame axes \[kg m²\].
     pub inertia: Matrix3<f64>,
 }
 
 impl Inertial {
     /// A body with no mass.
     pub fn zero() -> Self {
-        Inertial { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+        Inertial {
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        }
     }
 
     /// This body seen from a frame in which the link frame has rotation `rot` and origin `origin`.
@@ -65,20 +69,24 @@ impl Inertial {
             return Inertial::zero();
         }
         let com = (self.com * self.mass + other.com * other.mass) / mass;
-        Inertial { mass, com, inertia: self.inertia_about(&com) + other.inertia_about(&com) }
+        Inertial {
+            mass,
+            com,
+            inertia: self.inertia_about(&com) + other.inertia_about(&com),
+        }
     }
 }
 
 /// Limits of one revolute joint, from the URDF `<limit>` element.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JointLimits {
-    /// Lower position limit [rad].
+    /// Lower position limit \[rad\].
     pub lower: f64,
-    /// Upper position limit [rad].
+    /// Upper position limit \[rad\].
     pub upper: f64,
-    /// Torque limit [N m] (symmetric, ±effort).
+    /// Torque limit \[N m\] (symmetric, ±effort).
     pub effort: f64,
-    /// Speed limit [rad/s].
+    /// Speed limit \[rad/s\].
     pub velocity: f64,
 }
 
@@ -97,17 +105,17 @@ impl JointLimits {
 pub struct LegModel {
     /// Which leg.
     pub id: LegId,
-    /// Abduction-joint origin (the hip frame's origin) in the trunk frame [m].
+    /// Abduction-joint origin (the hip frame's origin) in the trunk frame \[m\].
     pub hip_position: Vector3<f64>,
-    /// Upper segment (thigh) length l₁, hip joint to knee joint [m].
+    /// Upper segment (thigh) length l₁, hip joint to knee joint \[m\].
     pub l1: f64,
-    /// Lower segment (calf) length l₂, knee joint to foot centre [m].
+    /// Lower segment (calf) length l₂, knee joint to foot centre \[m\].
     pub l2: f64,
-    /// Roll segment length l₃, abduction axis to the hip joint, lateral [m].
+    /// Roll segment length l₃, abduction axis to the hip joint, lateral \[m\].
     pub l3: f64,
-    /// Knee offset θ: th2eq = th2 − θ (Appendix D's `theta`) [rad].
+    /// Knee offset θ: th2eq = th2 − θ (Appendix D's `theta`) \[rad\].
     pub knee_offset: f64,
-    /// Foot sphere radius [m].
+    /// Foot sphere radius \[m\].
     pub foot_radius: f64,
     /// Joint limits in chain order (abad, hip, knee).
     pub limits: [JointLimits; JOINTS_PER_LEG],
@@ -142,11 +150,17 @@ fn all_finite(vals: &[f64]) -> bool {
 }
 
 fn geometry_err(element: &str, reason: impl Into<String>) -> KinError {
-    KinError::UrdfGeometry { element: element.to_string(), reason: reason.into() }
+    KinError::UrdfGeometry {
+        element: element.to_string(),
+        reason: reason.into(),
+    }
 }
 
 fn value_err(element: &str, reason: impl Into<String>) -> KinError {
-    KinError::UrdfValue { element: element.to_string(), reason: reason.into() }
+    KinError::UrdfValue {
+        element: element.to_string(),
+        reason: reason.into(),
+    }
 }
 
 fn inertial_of(link: &urdf_rs::Link) -> Result<Inertial> {
@@ -170,10 +184,15 @@ fn inertial_of(link: &urdf_rs::Link) -> Result<Inertial> {
         return Err(value_err(&link.name, "inertial contains NaN or infinity"));
     }
     if i.mass.value < 0.0 {
-        return Err(value_err(&link.name, format!("negative mass {}", i.mass.value)));
+        return Err(value_err(
+            &link.name,
+            format!("negative mass {}", i.mass.value),
+        ));
     }
     let t = &i.inertia;
-    let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
+    let local = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
     if i.mass.value > 0.0 {
         let eig = local.symmetric_eigenvalues();
         if eig.iter().any(|&e| e <= 0.0) {
@@ -221,12 +240,22 @@ impl<'a> UrdfIndex<'a> {
             }
             for end in [&j.parent.link, &j.child.link] {
                 if !links.contains_key(end.as_str()) {
-                    return Err(geometry_err(&j.name, format!("refers to unknown link `{end}`")));
+                    return Err(geometry_err(
+                        &j.name,
+                        format!("refers to unknown link `{end}`"),
+                    ));
                 }
             }
-            children_of.entry(j.parent.link.as_str()).or_default().push(j);
+            children_of
+                .entry(j.parent.link.as_str())
+                .or_default()
+                .push(j);
         }
-        Ok(UrdfIndex { links, joints, children_of })
+        Ok(UrdfIndex {
+            links,
+            joints,
+            children_of,
+        })
     }
 
     fn root(&self, robot: &'a urdf_rs::Robot) -> Result<&'a str> {
@@ -239,7 +268,9 @@ impl<'a> UrdfIndex<'a> {
             .collect();
         match roots.as_slice() {
             [one] => Ok(one),
-            [] => Err(KinError::UrdfParse("the URDF has no root link (a cycle?)".into())),
+            [] => Err(KinError::UrdfParse(
+                "the URDF has no root link (a cycle?)".into(),
+            )),
             many => Err(KinError::UrdfParse(format!(
                 "the URDF has {} root links ({}); expected one trunk",
                 many.len(),
@@ -275,18 +306,32 @@ fn expect_revolute(joint: &urdf_rs::Joint) -> Result<JointLimits> {
     }
     let l = &joint.limit;
     if l.lower.is_nan() || l.upper.is_nan() || !l.effort.is_finite() || l.velocity.is_nan() {
-        return Err(value_err(&joint.name, "limit contains NaN or infinite effort"));
+        return Err(value_err(
+            &joint.name,
+            "limit contains NaN or infinite effort",
+        ));
     }
     if l.lower >= l.upper {
         return Err(value_err(
             &joint.name,
-            format!("lower limit {} is not below upper limit {}", l.lower, l.upper),
+            format!(
+                "lower limit {} is not below upper limit {}",
+                l.lower, l.upper
+            ),
         ));
     }
     if l.effort <= 0.0 || l.velocity <= 0.0 {
-        return Err(value_err(&joint.name, "effort and velocity limits must be positive"));
+        return Err(value_err(
+            &joint.name,
+            "effort and velocity limits must be positive",
+        ));
     }
-    Ok(JointLimits { lower: l.lower, upper: l.upper, effort: l.effort, velocity: l.velocity })
+    Ok(JointLimits {
+        lower: l.lower,
+        upper: l.upper,
+        effort: l.effort,
+        velocity: l.velocity,
+    })
 }
 
 fn origin_parts(joint: &urdf_rs::Joint) -> Result<(Vector3<f64>, Vector3<f64>)> {
@@ -320,14 +365,18 @@ impl RobotModel {
 
     /// Loads a robot from URDF text, checking that it has the leg structure of the module docs.
     pub fn from_urdf_str(text: &str) -> Result<RobotModel> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| KinError::UrdfParse(e.to_string()))?;
+        let robot =
+            urdf_rs::read_from_string(text).map_err(|e| KinError::UrdfParse(e.to_string()))?;
         let idx = UrdfIndex::new(&robot)?;
         // A missing leg joint is reported as such before it shows up as a second root link.
         for leg in LegId::ALL {
             for joint in ["abad", "hip", "knee", "foot"] {
                 let name = format!("{leg}_{joint}_joint");
                 if !idx.joints.contains_key(name.as_str()) {
-                    return Err(KinError::UrdfMissingLeg { leg, what: format!("joint `{name}`") });
+                    return Err(KinError::UrdfMissingLeg {
+                        leg,
+                        what: format!("joint `{name}`"),
+                    });
                 }
             }
         }
@@ -336,8 +385,7 @@ impl RobotModel {
             .iter()
             .map(|&leg| Self::leg_from_urdf(&idx, root, leg))
             .collect::<Result<Vec<_>>>()?;
-        let legs: [LegModel; NUM_LEGS] =
-            legs_vec.try_into().expect("exactly four legs were built");
+        let legs: [LegModel; NUM_LEGS] = legs_vec.try_into().expect("exactly four legs were built");
 
         // Trunk: the root link plus any rigidly (fixed-joint) attached sub-tree that is not a leg.
         let mut trunk = inertial_of(idx.links[root])?;
@@ -348,7 +396,12 @@ impl RobotModel {
         let mut stack: Vec<(&str, Matrix3<f64>, Vector3<f64>)> =
             vec![(root, Matrix3::identity(), Vector3::zeros())];
         while let Some((link, rot, pos)) = stack.pop() {
-            for j in idx.children_of.get(link).map(|v| v.as_slice()).unwrap_or(&[]) {
+            for j in idx
+                .children_of
+                .get(link)
+                .map(|v| v.as_slice())
+                .unwrap_or(&[])
+            {
                 if link == root && leg_joints.iter().any(|n| n == &j.name) {
                     continue;
                 }
@@ -369,16 +422,24 @@ impl RobotModel {
         if trunk.mass <= 0.0 {
             return Err(value_err(root, "the trunk must have a positive mass"));
         }
-        Ok(RobotModel { name: robot.name.clone(), trunk_link: root.to_string(), trunk, legs })
+        Ok(RobotModel {
+            name: robot.name.clone(),
+            trunk_link: root.to_string(),
+            trunk,
+            legs,
+        })
     }
 
     fn leg_from_urdf(idx: &UrdfIndex<'_>, root: &str, leg: LegId) -> Result<LegModel> {
         let s = leg.side_sign();
         let find = |name: String| -> Result<&urdf_rs::Joint> {
-            idx.joints.get(name.as_str()).copied().ok_or(KinError::UrdfMissingLeg {
-                leg,
-                what: format!("joint `{name}`"),
-            })
+            idx.joints
+                .get(name.as_str())
+                .copied()
+                .ok_or(KinError::UrdfMissingLeg {
+                    leg,
+                    what: format!("joint `{name}`"),
+                })
         };
         let abad = find(format!("{leg}_abad_joint"))?;
         let hip = find(format!("{leg}_hip_joint"))?;
@@ -389,14 +450,20 @@ impl RobotModel {
         if abad.parent.link != root {
             return Err(geometry_err(
                 &abad.name,
-                format!("parent must be the trunk `{root}`, found `{}`", abad.parent.link),
+                format!(
+                    "parent must be the trunk `{root}`, found `{}`",
+                    abad.parent.link
+                ),
             ));
         }
         for (prev, next) in [(abad, hip), (hip, knee), (knee, foot)] {
             if next.parent.link != prev.child.link {
                 return Err(geometry_err(
                     &next.name,
-                    format!("parent must be `{}` (child of {}), found `{}`", prev.child.link, prev.name, next.parent.link),
+                    format!(
+                        "parent must be `{}` (child of {}), found `{}`",
+                        prev.child.link, prev.name, next.parent.link
+                    ),
                 ));
             }
         }
@@ -405,7 +472,10 @@ impl RobotModel {
         let lim_abad = expect_revolute(abad)?;
         let (hip_pos, rpy) = origin_parts(abad)?;
         if rpy.iter().any(|v| !small(*v)) {
-            return Err(geometry_err(&abad.name, "origin must have rpy = 0 (hip frame parallel to the trunk)"));
+            return Err(geometry_err(
+                &abad.name,
+                "origin must have rpy = 0 (hip frame parallel to the trunk)",
+            ));
         }
         if (hip_pos.x > 0.0) != leg.is_front() || small(hip_pos.x) {
             return Err(geometry_err(
@@ -418,7 +488,11 @@ impl RobotModel {
                 ),
             ));
         }
-        expect_axis(abad, Vector3::new(s, 0.0, 0.0), "+x for left legs, −x for right legs")?;
+        expect_axis(
+            abad,
+            Vector3::new(s, 0.0, 0.0),
+            "+x for left legs, −x for right legs",
+        )?;
 
         // Hip: origin (0, s·l3, 0), axis −y.
         let lim_hip = expect_revolute(hip)?;
@@ -427,7 +501,10 @@ impl RobotModel {
         if !small(xyz.x) || !small(xyz.z) || rpy.iter().any(|v| !small(*v)) || l3 <= 0.0 {
             return Err(geometry_err(
                 &hip.name,
-                format!("origin must be (0, {}l3, 0) with l3 > 0 and rpy = 0", if s > 0.0 { "+" } else { "−" }),
+                format!(
+                    "origin must be (0, {}l3, 0) with l3 > 0 and rpy = 0",
+                    if s > 0.0 { "+" } else { "−" }
+                ),
             ));
         }
         expect_axis(hip, Vector3::new(0.0, -1.0, 0.0), "−y")?;
@@ -437,7 +514,10 @@ impl RobotModel {
         let (xyz, rpy) = origin_parts(knee)?;
         let l1 = -xyz.z;
         if !small(xyz.x) || !small(xyz.y) || !small(rpy.x) || !small(rpy.z) || l1 <= 0.0 {
-            return Err(geometry_err(&knee.name, "origin must be (0, 0, −l1) with l1 > 0 and rpy = (0, θ, 0)"));
+            return Err(geometry_err(
+                &knee.name,
+                "origin must be (0, 0, −l1) with l1 > 0 and rpy = (0, θ, 0)",
+            ));
         }
         let knee_offset = rpy.y;
         expect_axis(knee, Vector3::new(0.0, -1.0, 0.0), "−y")?;
@@ -449,7 +529,10 @@ impl RobotModel {
         let (xyz, rpy) = origin_parts(foot)?;
         let l2 = -xyz.z;
         if !small(xyz.x) || !small(xyz.y) || rpy.iter().any(|v| !small(*v)) || l2 <= 0.0 {
-            return Err(geometry_err(&foot.name, "origin must be (0, 0, −l2) with l2 > 0 and rpy = 0"));
+            return Err(geometry_err(
+                &foot.name,
+                "origin must be (0, 0, −l2) with l2 > 0 and rpy = 0",
+            ));
         }
         let foot_link = idx.links[foot.child.link.as_str()];
         let foot_radius = foot_link
@@ -463,7 +546,12 @@ impl RobotModel {
                 }
                 _ => None,
             })
-            .ok_or_else(|| geometry_err(&foot_link.name, "needs a collision sphere centred at the link origin"))?;
+            .ok_or_else(|| {
+                geometry_err(
+                    &foot_link.name,
+                    "needs a collision sphere centred at the link origin",
+                )
+            })?;
         if !(foot_radius.is_finite() && foot_radius > 0.0) {
             return Err(value_err(&foot_link.name, "foot radius must be positive"));
         }
@@ -472,22 +560,39 @@ impl RobotModel {
         let thigh = inertial_of(idx.links[hip.child.link.as_str()])?;
         let calf = inertial_of(idx.links[knee.child.link.as_str()])?;
         let foot_inertial = inertial_of(foot_link)?;
-        let calf = calf.combined(&foot_inertial.transformed(&Matrix3::identity(), &Vector3::new(0.0, 0.0, -l2)));
+        let calf = calf.combined(
+            &foot_inertial.transformed(&Matrix3::identity(), &Vector3::new(0.0, 0.0, -l2)),
+        );
         if idx.children_of.contains_key(foot_link.name.as_str()) {
-            return Err(geometry_err(&foot_link.name, "the foot link must be the end of the leg"));
+            return Err(geometry_err(
+                &foot_link.name,
+                "the foot link must be the end of the leg",
+            ));
         }
-        for (link, j) in [(abad.child.link.as_str(), hip), (hip.child.link.as_str(), knee), (knee.child.link.as_str(), foot)] {
+        for (link, j) in [
+            (abad.child.link.as_str(), hip),
+            (hip.child.link.as_str(), knee),
+            (knee.child.link.as_str(), foot),
+        ] {
             if idx.children_of.get(link).map(|c| c.len()).unwrap_or(0) != 1 {
-                return Err(geometry_err(link, format!("must have exactly one child joint (`{}`)", j.name)));
+                return Err(geometry_err(
+                    link,
+                    format!("must have exactly one child joint (`{}`)", j.name),
+                ));
             }
         }
         for l in [&lim_abad, &lim_hip, &lim_knee] {
             if !(l.lower.is_finite() && l.upper.is_finite()) {
-                return Err(value_err(&leg.to_string(), "leg joints need finite position limits"));
+                return Err(value_err(
+                    &leg.to_string(),
+                    "leg joints need finite position limits",
+                ));
             }
         }
         // The valid IK branch has th2eq = knee − θ in (0, π): the knee bends backward.
-        if lim_knee.lower < knee_offset - STRUCTURE_TOL || lim_knee.upper > knee_offset + std::f64::consts::PI {
+        if lim_knee.lower < knee_offset - STRUCTURE_TOL
+            || lim_knee.upper > knee_offset + std::f64::consts::PI
+        {
             return Err(value_err(
                 &knee.name,
                 format!(
@@ -518,9 +623,15 @@ impl RobotModel {
         &self.legs[leg.index()]
     }
 
-    /// Total mass [kg] (thesis Table 2-1: 52.96 kg).
+    /// Total mass \[kg\] (thesis Table 2-1: 52.96 kg).
     pub fn total_mass(&self) -> f64 {
-        self.trunk.mass + self.legs.iter().flat_map(|l| l.links.iter()).map(|i| i.mass).sum::<f64>()
+        self.trunk.mass
+            + self
+                .legs
+                .iter()
+                .flat_map(|l| l.links.iter())
+                .map(|i| i.mass)
+                .sum::<f64>()
     }
 
     /// Joint limits of all 12 joints, index `3 * leg + joint`.

@@ -7,7 +7,7 @@ use crate::frames::BasePose;
 use crate::ids::{JOINTS_PER_LEG, LegId, NUM_JOINTS, NUM_LEGS};
 use crate::model::{Inertial, RobotModel};
 
-/// Standard gravity [m/s²] used throughout argos (thesis (2-26): g = 9.81).
+/// Standard gravity \[m/s²\] used throughout argos (thesis (2-26): g = 9.81).
 pub const GRAVITY: f64 = 9.81;
 
 /// Gravity vector in the world frame (z up).
@@ -38,7 +38,11 @@ impl RobotModel {
     }
 
     /// Foot centres in the world frame for a trunk pose.
-    pub fn foot_positions_world(&self, pose: &BasePose, q: &[f64; NUM_JOINTS]) -> [Vector3<f64>; NUM_LEGS] {
+    pub fn foot_positions_world(
+        &self,
+        pose: &BasePose,
+        q: &[f64; NUM_JOINTS],
+    ) -> [Vector3<f64>; NUM_LEGS] {
         let r = pose.rotation();
         let body = self.foot_positions_body(q);
         std::array::from_fn(|i| pose.position + r * body[i])
@@ -73,7 +77,11 @@ impl RobotModel {
     }
 
     /// Gravity torques G(q) of all 12 joints for a trunk orientation (rotation body → world).
-    pub fn gravity_torques(&self, q: &[f64; NUM_JOINTS], rotation: &Matrix3<f64>) -> [f64; NUM_JOINTS] {
+    pub fn gravity_torques(
+        &self,
+        q: &[f64; NUM_JOINTS],
+        rotation: &Matrix3<f64>,
+    ) -> [f64; NUM_JOINTS] {
         let g_body = rotation.transpose() * gravity_world();
         let mut tau = [0.0; NUM_JOINTS];
         for leg in &self.legs {

@@ -45,13 +45,13 @@ pub struct SrbdJacobians {
 /// The single-rigid-body model: mass, constant inertia and gravity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Srbd {
-    /// Total mass m [kg].
+    /// Total mass m \[kg\].
     pub mass: f64,
-    /// Inertia about the CoM, world-parallel axes [kg m²].
+    /// Inertia about the CoM, world-parallel axes \[kg m²\].
     pub inertia: Matrix3<f64>,
     /// Its inverse.
     pub inertia_inv: Matrix3<f64>,
-    /// Gravity [m/s²], (2-26) in argos axes: (0, 0, −9.81).
+    /// Gravity \[m/s²\], (2-26) in argos axes: (0, 0, −9.81).
     pub gravity: Vector3<f64>,
 }
 
@@ -63,7 +63,9 @@ impl Srbd {
     /// A model with mass `mass` and inertia `inertia`; both must be positive (definite).
     pub fn new(mass: f64, inertia: Matrix3<f64>) -> Result<Srbd> {
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(KinError::InvalidParameter(format!("SRBD mass must be positive, got {mass}")));
+            return Err(KinError::InvalidParameter(format!(
+                "SRBD mass must be positive, got {mass}"
+            )));
         }
         if !inertia.iter().all(|v| v.is_finite())
             || (inertia - inertia.transpose()).norm() > 1e-9 * inertia.norm()
@@ -73,10 +75,15 @@ impl Srbd {
                 "SRBD inertia must be symmetric positive definite".into(),
             ));
         }
-        let inertia_inv = inertia.try_inverse().ok_or_else(|| {
-            KinError::InvalidParameter("SRBD inertia is not invertible".into())
-        })?;
-        Ok(Srbd { mass, inertia, inertia_inv, gravity: gravity_world() })
+        let inertia_inv = inertia
+            .try_inverse()
+            .ok_or_else(|| KinError::InvalidParameter("SRBD inertia is not invertible".into()))?;
+        Ok(Srbd {
+            mass,
+            inertia,
+            inertia_inv,
+            gravity: gravity_world(),
+        })
     }
 
     /// The robot as one rigid body at the joint configuration `q_nominal`: total mass and
@@ -128,7 +135,8 @@ impl Srbd {
         let mut dp = Mat12::zeros();
         let mut df = Mat12::zeros();
         // ṙ
-        dx.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+        dx.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&Matrix3::identity());
         // θ̇ = E(θ) ω
         dx.fixed_view_mut::<3, 1>(6, 7).copy_from(&(de_pitch * w));
         dx.fixed_view_mut::<3, 1>(6, 8).copy_from(&(de_yaw * w));
@@ -139,9 +147,12 @@ impl Srbd {
             let pi = p.fixed_rows::<3>(3 * i).into_owned();
             let fi = f.fixed_rows::<3>(3 * i).into_owned();
             dtau_dr += skew(&fi);
-            dp.fixed_view_mut::<3, 3>(9, 3 * i).copy_from(&(-ii * skew(&fi)));
-            df.fixed_view_mut::<3, 3>(9, 3 * i).copy_from(&(ii * skew(&(pi - r))));
-            df.fixed_view_mut::<3, 3>(3, 3 * i).copy_from(&(Matrix3::identity() / self.mass));
+            dp.fixed_view_mut::<3, 3>(9, 3 * i)
+                .copy_from(&(-ii * skew(&fi)));
+            df.fixed_view_mut::<3, 3>(9, 3 * i)
+                .copy_from(&(ii * skew(&(pi - r))));
+            df.fixed_view_mut::<3, 3>(3, 3 * i)
+                .copy_from(&(Matrix3::identity() / self.mass));
         }
         dx.fixed_view_mut::<3, 3>(9, 0).copy_from(&(ii * dtau_dr));
         let gyro = skew(&w) * self.inertia - skew(&(self.inertia * w));
@@ -181,11 +192,21 @@ mod tests {
                     let (mut xp, mut pp, mut fp) = (x, p, f);
                     let (mut xm, mut pm, mut fm) = (x, p, f);
                     match which {
-                        0 => { xp[k] += h; xm[k] -= h; }
-                        1 => { pp[k] += h; pm[k] -= h; }
-                        _ => { fp[k] += h; fm[k] -= h; }
+                        0 => {
+                            xp[k] += h;
+                            xm[k] -= h;
+                        }
+                        1 => {
+                            pp[k] += h;
+                            pm[k] -= h;
+                        }
+                        _ => {
+                            fp[k] += h;
+                            fm[k] -= h;
+                        }
                     }
-                    let col = (srbd.rhs(&xp, &pp, &fp).unwrap() - srbd.rhs(&xm, &pm, &fm).unwrap()) / (2.0 * h);
+                    let col = (srbd.rhs(&xp, &pp, &fp).unwrap() - srbd.rhs(&xm, &pm, &fm).unwrap())
+                        / (2.0 * h);
                     fd.set_column(k, &col);
                 }
                 let rel = (analytic - fd).norm() / analytic.norm().max(1e-12);
@@ -217,7 +238,10 @@ mod tests {
         let mut x = SrbdState::zeros();
         x[7] = std::f64::consts::FRAC_PI_2;
         let z = FootStack::zeros();
-        assert!(matches!(srbd.rhs(&x, &z, &z), Err(KinError::EulerSingularity { .. })));
+        assert!(matches!(
+            srbd.rhs(&x, &z, &z),
+            Err(KinError::EulerSingularity { .. })
+        ));
         assert!(srbd.jacobians(&x, &z, &z).is_err());
     }
 }

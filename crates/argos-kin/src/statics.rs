@@ -15,14 +15,14 @@ use crate::ids::{LegId, NUM_JOINTS, NUM_LEGS};
 use crate::model::RobotModel;
 use crate::robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 
-/// Hip angle of the thesis statics stance (2-44) [rad].
+/// Hip angle of the thesis statics stance (2-44) \[rad\].
 pub const THESIS_STANCE_HIP: f64 = -std::f64::consts::FRAC_PI_4;
-/// Knee angle of the thesis statics stance (2-45) [rad].
+/// Knee angle of the thesis statics stance (2-45) \[rad\].
 pub const THESIS_STANCE_KNEE: f64 = std::f64::consts::FRAC_PI_2;
-/// Abduction angle of the thesis statics stance (2-46) [rad].
+/// Abduction angle of the thesis statics stance (2-46) \[rad\].
 pub const THESIS_STANCE_ABAD: f64 = 0.0;
 
-/// Stance feet may differ in height by at most this much [m] for the ground to be one level plane.
+/// Stance feet may differ in height by at most this much \[m\] for the ground to be one level plane.
 pub const LEVEL_TOLERANCE: f64 = 1e-3;
 
 /// The joint configuration of the thesis statics, (2-44)–(2-46), on all four legs.
@@ -37,11 +37,11 @@ pub struct LegStatics {
     pub leg: LegId,
     /// Whether the foot carries load.
     pub in_stance: bool,
-    /// Contact point (bottom of the foot sphere) in the trunk frame [m].
+    /// Contact point (bottom of the foot sphere) in the trunk frame \[m\].
     pub contact_point: Vector3<f64>,
-    /// Ground reaction force on the foot [N] (trunk = world axes, the trunk is level).
+    /// Ground reaction force on the foot \[N\] (trunk = world axes, the trunk is level).
     pub force: Vector3<f64>,
-    /// Joint torques (abad, hip, knee) that hold the pose [N m], (4-44).
+    /// Joint torques (abad, hip, knee) that hold the pose \[N m\], (4-44).
     pub torques: Vector3<f64>,
 }
 
@@ -50,13 +50,13 @@ pub struct LegStatics {
 pub struct StaticsSolution {
     /// Per leg, in order FL, FR, RL, RR.
     pub legs: [LegStatics; NUM_LEGS],
-    /// Total weight [N].
+    /// Total weight \[N\].
     pub weight: f64,
-    /// Whole-robot CoM in the trunk frame [m].
+    /// Whole-robot CoM in the trunk frame \[m\].
     pub com: Vector3<f64>,
-    /// Height of the trunk-frame origin above the ground [m].
+    /// Height of the trunk-frame origin above the ground \[m\].
     pub trunk_height: f64,
-    /// Height of the whole-robot CoM above the ground [m].
+    /// Height of the whole-robot CoM above the ground \[m\].
     pub com_height: f64,
 }
 
@@ -80,18 +80,24 @@ pub fn solve_statics(
         )));
     }
     let feet = model.foot_positions_body(q);
-    let contacts: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
-        feet[i] - Vector3::new(0.0, 0.0, model.legs[i].foot_radius)
-    });
-    let z_min = stance_legs.iter().map(|&i| contacts[i].z).fold(f64::INFINITY, f64::min);
-    let z_max = stance_legs.iter().map(|&i| contacts[i].z).fold(f64::NEG_INFINITY, f64::max);
+    let contacts: [Vector3<f64>; NUM_LEGS] =
+        std::array::from_fn(|i| feet[i] - Vector3::new(0.0, 0.0, model.legs[i].foot_radius));
+    let z_min = stance_legs
+        .iter()
+        .map(|&i| contacts[i].z)
+        .fold(f64::INFINITY, f64::min);
+    let z_max = stance_legs
+        .iter()
+        .map(|&i| contacts[i].z)
+        .fold(f64::NEG_INFINITY, f64::max);
     if z_max - z_min > LEVEL_TOLERANCE {
         return Err(KinError::NoEquilibrium(format!(
             "stance feet differ in height by {:.4} m (> {LEVEL_TOLERANCE} m): not on one level ground",
             z_max - z_min
         )));
     }
-    let ground_z = stance_legs.iter().map(|&i| contacts[i].z).sum::<f64>() / stance_legs.len() as f64;
+    let ground_z =
+        stance_legs.iter().map(|&i| contacts[i].z).sum::<f64>() / stance_legs.len() as f64;
     let whole = model.composite_inertial(q);
     let weight = whole.mass * GRAVITY;
     let c = whole.com;
@@ -164,8 +170,16 @@ mod tests {
         let s = solve_statics(&model, &thesis_stance(), [true; 4]).unwrap();
         let total: f64 = s.legs.iter().map(|l| l.force.z).sum();
         assert!((total - s.weight).abs() < 1e-9);
-        let mx: f64 = s.legs.iter().map(|l| l.force.z * (l.contact_point.y - s.com.y)).sum();
-        let my: f64 = s.legs.iter().map(|l| l.force.z * (l.contact_point.x - s.com.x)).sum();
+        let mx: f64 = s
+            .legs
+            .iter()
+            .map(|l| l.force.z * (l.contact_point.y - s.com.y))
+            .sum();
+        let my: f64 = s
+            .legs
+            .iter()
+            .map(|l| l.force.z * (l.contact_point.x - s.com.x))
+            .sum();
         assert!(mx.abs() < 1e-9 && my.abs() < 1e-9);
         // Symmetric left/right.
         assert!((s.legs[0].force.z - s.legs[1].force.z).abs() < 1e-9);
@@ -190,12 +204,21 @@ mod tests {
             solve_statics(&model, &q, [true, true, false, false]),
             Err(KinError::NoEquilibrium(_))
         ));
-        assert!(matches!(solve_statics(&model, &q, [true, false, false, false]), Err(KinError::NoEquilibrium(_))));
+        assert!(matches!(
+            solve_statics(&model, &q, [true, false, false, false]),
+            Err(KinError::NoEquilibrium(_))
+        ));
         let mut bad = q;
         bad[4] = f64::NAN;
-        assert!(matches!(solve_statics(&model, &bad, [true; 4]), Err(KinError::NonFinite { .. })));
+        assert!(matches!(
+            solve_statics(&model, &bad, [true; 4]),
+            Err(KinError::NonFinite { .. })
+        ));
         let mut uneven = q;
         uneven[5] += 0.3;
-        assert!(matches!(solve_statics(&model, &uneven, [true; 4]), Err(KinError::NoEquilibrium(_))));
+        assert!(matches!(
+            solve_statics(&model, &uneven, [true; 4]),
+            Err(KinError::NoEquilibrium(_))
+        ));
     }
 }
