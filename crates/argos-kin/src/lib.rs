@@ -45,5 +45,5 @@ pub use leg::LegFrames;
 pub use lipm::Lipm;
 pub use model::{ARGOS_URDF, Inertial, JointLimits, LegModel, RobotModel};
 pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
-pub use srbd::{Srbd, SrbdJacobians, SrbdState};
+pub use srbd::{FootStack, Srbd, SrbdJacobians, SrbdState};
 pub use statics::{LegStatics, StaticsSolution, solve_statics, thesis_stance};

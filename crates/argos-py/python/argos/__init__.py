@@ -1,0 +1,62 @@
+"""argos: the Argos quadruped's robot model and kinematics, from Rust (argos-kin).
+
+Conventions (all SI, radians):
+
+- Trunk/world frames: x forward, y left, z up; gravity (0, 0, -9.81) m/s^2.
+- Legs in the order FL, FR, RL, RR (``LEGS``); joints per leg abad, hip, knee (``JOINTS``),
+  with the thesis's zeros and signs. 12-vectors are indexed ``3 * leg + joint``.
+- A leg's *hip frame* has its origin at the abduction joint and axes parallel to the trunk.
+- Euler angles are ZYX ``[roll, pitch, yaw]`` with R = Rz(yaw) Ry(pitch) Rx(roll), body -> world.
+
+Every error is an :class:`ArgosError`; inputs of the wrong length or with NaN/inf raise
+:class:`InvalidInputError` before any computation.
+
+>>> import argos
+>>> model = argos.RobotModel.argos()
+>>> fl = model.leg("FL")
+>>> q = fl.inverse_kinematics([0.0, 0.23, -0.9])
+"""
+
+from ._argos import (
+    GRAVITY,
+    JOINTS,
+    LEGS,
+    ArgosError,
+    InvalidInputError,
+    JointLimitError,
+    Leg,
+    Lipm,
+    RobotModel,
+    SingularityError,
+    Srbd,
+    StaticsError,
+    UnreachableError,
+    UrdfError,
+    __version__,
+    euler_from_rotation,
+    euler_rate_map,
+    rotation_from_euler,
+    thesis_stance,
+)
+
+__all__ = [
+    "GRAVITY",
+    "JOINTS",
+    "LEGS",
+    "ArgosError",
+    "InvalidInputError",
+    "JointLimitError",
+    "Leg",
+    "Lipm",
+    "RobotModel",
+    "SingularityError",
+    "Srbd",
+    "StaticsError",
+    "UnreachableError",
+    "UrdfError",
+    "__version__",
+    "euler_from_rotation",
+    "euler_rate_map",
+    "rotation_from_euler",
+    "thesis_stance",
+]
