@@ -54,6 +54,10 @@ def main() -> None:
             leg.foot_position(q)
             leg.jacobian(q)
 
+    def argos_fk_jac_batched():
+        model.foot_positions_body(q12)
+        model.foot_jacobians(q12)
+
     def argos_fk_jac_ik():
         for leg, q, p in zip(legs, qs, targets):
             leg.foot_position(q)
@@ -68,12 +72,15 @@ def main() -> None:
             pin.computeFrameJacobian(pm, pd, qp, f, pin.LOCAL_WORLD_ALIGNED)
 
     t_a = best_of(argos_fk_jac)
+    t_ab = best_of(argos_fk_jac_batched)
     t_ai = best_of(argos_fk_jac_ik)
     t_p = best_of(pin_fk_jac)
     print(f"argos     FK+J, 4 legs:    {t_a * 1e6:8.2f} us")
+    print(f"argos     FK+J, 4 legs, 2 batched calls: {t_ab * 1e6:8.2f} us")
     print(f"argos     FK+J+IK, 4 legs: {t_ai * 1e6:8.2f} us (Pinocchio has no analytic leg IK)")
     print(f"Pinocchio FK+J, 4 legs:    {t_p * 1e6:8.2f} us")
-    print(f"ratio Pinocchio / argos (FK+J): {t_p / t_a:.2f}")
+    print(f"ratio Pinocchio / argos (FK+J, per-leg calls): {t_p / t_a:.2f}")
+    print(f"ratio Pinocchio / argos (FK+J, batched calls): {t_p / t_ab:.2f}")
 
 
 if __name__ == "__main__":

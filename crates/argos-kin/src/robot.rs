@@ -32,6 +32,11 @@ impl RobotModel {
         std::array::from_fn(|i| self.legs[i].foot_position_body(&leg_joints(q, LegId::ALL[i])))
     }
 
+    /// Foot Jacobians ∂p/∂q of every leg (columns abad, hip, knee), trunk-frame axes.
+    pub fn foot_jacobians(&self, q: &[f64; NUM_JOINTS]) -> [Matrix3<f64>; NUM_LEGS] {
+        std::array::from_fn(|i| self.legs[i].jacobian(&leg_joints(q, LegId::ALL[i])))
+    }
+
     /// Foot centres in the hip frames of their legs.
     pub fn foot_positions_hip(&self, q: &[f64; NUM_JOINTS]) -> [Vector3<f64>; NUM_LEGS] {
         std::array::from_fn(|i| self.legs[i].foot_position(&leg_joints(q, LegId::ALL[i])))

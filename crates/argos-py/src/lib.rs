@@ -549,6 +549,21 @@ impl PyRobotModel {
         Ok(rows_to_arr2(py, &self.inner.foot_positions_body(&q)))
     }
 
+    /// Foot Jacobians ∂p/∂q of all legs, shape (4, 3, 3): ``[leg, xyz, joint]`` with joints
+    /// (abad, hip, knee) of that leg, trunk-frame axes [m/rad], at joint angles ``q12`` [rad].
+    fn foot_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        q12: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+        let q = joints12(q12)?;
+        let j = self.inner.foot_jacobians(&q);
+        Ok(
+            numpy::ndarray::Array3::from_shape_fn((NUM_LEGS, 3, 3), |(i, r, c)| j[i][(r, c)])
+                .into_pyarray(py),
+        )
+    }
+
     /// Foot centres in their legs' hip frames [m], shape (4, 3), for joint angles ``q12`` [rad].
     fn foot_positions_hip<'py>(
         &self,

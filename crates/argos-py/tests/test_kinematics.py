@@ -130,6 +130,22 @@ def test_jacobian_matches_finite_differences(model, name):
         np.testing.assert_allclose(leg.foot_velocity(q, qd), j @ qd, atol=1e-12)
 
 
+def test_robot_foot_jacobians_match_finite_differences(model):
+    rng = np.random.default_rng(12)
+    for _ in range(20):
+        q12 = random_q12(model, rng)
+        jac = model.foot_jacobians(q12)
+        assert jac.shape == (4, 3, 3)
+        h = 1e-6
+        for k in range(12):
+            dq = np.zeros(12)
+            dq[k] = h
+            col = (model.foot_positions_body(q12 + dq) - model.foot_positions_body(q12 - dq)) / (2 * h)
+            for i in range(4):
+                expected = col[i] if k // 3 == i else np.zeros(3)
+                np.testing.assert_allclose(jac[i][:, k % 3] if k // 3 == i else np.zeros(3), expected, atol=1e-8)
+
+
 @pytest.mark.parametrize("name", argos.LEGS)
 def test_jdot_qdot_matches_finite_differences(model, name):
     leg = model.leg(name)

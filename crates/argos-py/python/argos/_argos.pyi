@@ -216,6 +216,10 @@ class RobotModel:
         """Foot centres in the trunk frame [m], shape (4, 3), rows FL, FR, RL, RR, for the joint
         angles ``q12`` [rad].
         """
+    def foot_jacobians(self, q12: ArrayLike) -> _Array:
+        """Foot Jacobians ∂p/∂q of all legs, shape (4, 3, 3): ``[leg, xyz, joint]`` with joints
+        (abad, hip, knee) of that leg, trunk-frame axes [m/rad], at joint angles ``q12`` [rad].
+        """
     def foot_positions_hip(self, q12: ArrayLike) -> _Array:
         """Foot centres in their legs' hip frames [m], shape (4, 3), for joint angles ``q12`` [rad]."""
     def foot_positions_world(self, position: ArrayLike, euler: ArrayLike, q12: ArrayLike) -> _Array:
