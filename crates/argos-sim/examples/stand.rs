@@ -22,6 +22,17 @@ fn main() {
     let mut obs = sim.observe();
     for k in 0..5000 {
         obs = sim.step(&cmd).unwrap();
+        if k % 500 == 499 {
+            let p = sim.foot_positions();
+            println!(
+                "  t={:.2} foot0 slip {:.3e} {:.3e} base x {:.6} pitch {:.6}",
+                obs.t,
+                p[0].x - p0[0].x,
+                p[0].y - p0[0].y,
+                obs.base_position.x,
+                obs.base_euler().y
+            );
+        }
         if k % 1000 == 999 || k < 3 {
             println!(
                 "t={:.3} z={:.5} tau FR {:.3?} RR {:.3?} Fz {:.2} {:.2}",

@@ -27,11 +27,13 @@ pub enum FrictionModel {
 
 impl Default for FrictionModel {
     fn default() -> Self {
-        // k_t = 1e4 N/m matches the normal stiffness; b_t = 500 N s/m matches the normal damping
-        // (2.5.2). Measured stable at 1 ms on the prototype (shared notes).
+        // k_t = 1e4 N/m matches the normal stiffness of 2.5.2. The tangential damping is explicit:
+        // after a 5 cm drop at one 1 ms substep, b_t = 500 N s/m made the sliding feet chatter and
+        // the robot creep forward at 0.2 m/s, b_t ≤ 200 N s/m settled (measured,
+        // docs/simulator.md); 500 needs 2 substeps.
         FrictionModel::StickSlipSpring {
             stiffness: 1e4,
-            damping: 5e2,
+            damping: 2e2,
         }
     }
 }

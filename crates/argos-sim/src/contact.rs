@@ -157,7 +157,11 @@ mod tests {
         }
         assert!(!s.sliding);
         assert!((s.deflection.x - 1e-5).abs() < 1e-12);
-        assert!((f.force.x - (-1e4 * 1e-5 - 5e2 * 1e-3)).abs() < 1e-9);
+        assert!(
+            (f.force.x - (-1e4 * 1e-5 - 2e2 * 1e-3)).abs() < 1e-9,
+            "{}",
+            f.force.x
+        );
         // Fast slip: friction capped at μk F_N, opposing the motion.
         let f = foot_force(&cfg, geom(0.02), &Vector3::new(1.0, 0.0, 0.0), &mut s, dt);
         assert!(s.sliding);
