@@ -10,6 +10,9 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use crate::output::{statics_json, statics_table};
+use crate::scenario::{self, Flow, RunSummary};
+use argos_ctrl::JointPdStand;
+use argos_sim::{ContactConfig, RobotState, Sim, SimConfig};
 
 /// argos: motion planning and control of the Argos quadruped.
 #[derive(Debug, Parser)]
@@ -30,6 +33,15 @@ pub enum Frame {
     Body,
     /// The leg's hip frame (origin at its abduction joint, axes parallel to the trunk).
     Hip,
+}
+
+/// Ground of the stand experiment.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Ground {
+    /// k = 1e5 N/m, b = 1e4 N s/m (the statics experiments of 2.6).
+    Stiff,
+    /// k = 1e4 N/m, b = 5e2 N s/m (the walking simulations, 2.5.2).
+    Default,
 }
 
 /// Subcommands.
@@ -77,6 +89,56 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Section 2.6: the robot standing in a stance under a joint PD (default: the thesis stance,
+    /// Table 2-6 gains K_P = 1e6, K_D = 1e4, the stiff ground k = 1e5, b = 1e4) in the simulator.
+    Stand {
+        /// Simulated time [s].
+        #[arg(long, default_value_t = 5.0)]
+        duration: f64,
+        /// Ground: `stiff` (2.6 statics experiment) or `default` (walking ground of 2.5.2).
+        #[arg(long, value_enum, default_value = "stiff")]
+        ground: Ground,
+        /// PD gain K_P [N m/rad].
+        #[arg(long, default_value_t = 1e6)]
+        kp: f64,
+        /// PD gain K_D [N m s/rad].
+        #[arg(long, default_value_t = 1e4)]
+        kd: f64,
+        /// Hip angle of every leg [deg] (default −45°).
+        #[arg(long, allow_negative_numbers = true)]
+        hip: Option<f64>,
+        /// Knee angle of every leg [deg] (default 90°).
+        #[arg(long, allow_negative_numbers = true)]
+        knee: Option<f64>,
+        /// Simulator configuration (TOML); replaces the `--ground` choice.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Passive drop test: the robot, holding the thesis stance with the given PD, released
+    /// above the default ground.
+    Drop {
+        /// Drop height of the feet above the ground [m].
+        #[arg(long, default_value_t = 0.05)]
+        height: f64,
+        /// Simulated time [s].
+        #[arg(long, default_value_t = 3.0)]
+        duration: f64,
+        /// PD gain K_P [N m/rad] (0 with --kd 0: a limp robot).
+        #[arg(long, default_value_t = 1e6)]
+        kp: f64,
+        /// PD gain K_D [N m s/rad].
+        #[arg(long, default_value_t = 1e4)]
+        kd: f64,
+        /// Simulator configuration (TOML).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Summary of the robot model: masses, lengths, limits.
     Model {
         /// Print JSON.
@@ -94,6 +156,69 @@ pub enum CliError {
     /// Output could not be written.
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// From the simulator.
+    #[error(transparent)]
+    Sim(#[from] argos_sim::SimError),
+    /// From a controller.
+    #[error(transparent)]
+    Ctrl(#[from] argos_ctrl::CtrlError),
+    /// A file could not be read.
+    #[error("cannot read `{path}`: {message}")]
+    Io {
+        /// Path.
+        path: String,
+        /// OS message.
+        message: String,
+    },
+}
+
+fn sim_config(path: &Option<PathBuf>, default: SimConfig) -> Result<SimConfig, CliError> {
+    match path {
+        None => Ok(default),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| CliError::Io {
+                path: p.display().to_string(),
+                message: e.to_string(),
+            })?;
+            Ok(SimConfig::from_toml_str(&text)?)
+        }
+    }
+}
+
+fn run_summary(summary: &RunSummary, json: bool, title: &str) -> Result<String, CliError> {
+    if json {
+        return Ok(serde_json::to_string_pretty(summary)? + "\n");
+    }
+    let mut s = format!(
+        "{title}: {:.3} s simulated in {:.2} s ({:.1}x real time), stop: {:?}\n",
+        summary.simulated_time, summary.wall_time, summary.real_time_factor, summary.stop
+    );
+    s.push_str(&format!(
+        "final trunk height {:.4} m, drift {:.2e} m, max foot slip {:.2e} m, controller faults {}\n",
+        summary.final_base_position[2], summary.base_drift, summary.max_foot_slip, summary.controller_faults
+    ));
+    s.push_str("leg   F_n [N]   abad [N m]   hip [N m]   knee [N m]\n");
+    for leg in LegId::ALL {
+        let i = leg.index();
+        let t = &summary.final_torques[3 * i..3 * i + 3];
+        s.push_str(&format!(
+            "{:<4} {:>8.2} {:>12.2} {:>11.2} {:>12.2}\n",
+            leg.name(),
+            summary.final_foot_forces[i],
+            t[0],
+            t[1],
+            t[2]
+        ));
+    }
+    Ok(s)
+}
+
+fn positive_duration(d: f64) -> Result<(), CliError> {
+    if d.is_finite() && d >= 0.0 {
+        Ok(())
+    } else {
+        Err(KinError::InvalidParameter(format!("duration must be finite and ≥ 0, got {d}")).into())
+    }
 }
 
 fn load(urdf: &Option<PathBuf>) -> Result<RobotModel, KinError> {
@@ -174,6 +299,67 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                     ph.x, ph.y, ph.z, pb.x, pb.y, pb.z
                 ))
             }
+        }
+        Command::Stand {
+            duration,
+            ground,
+            kp,
+            kd,
+            hip,
+            knee,
+            config,
+            json,
+        } => {
+            positive_duration(*duration)?;
+            let contact = match ground {
+                Ground::Stiff => ContactConfig::statics_experiment(),
+                Ground::Default => ContactConfig::default(),
+            };
+            let cfg = sim_config(
+                config,
+                SimConfig {
+                    contact,
+                    ..Default::default()
+                },
+            )?;
+            let deg = |v: Option<f64>, d: f64| v.map(f64::to_radians).unwrap_or(d);
+            let q = same_on_all_legs(
+                statics::THESIS_STANCE_ABAD,
+                deg(*hip, statics::THESIS_STANCE_HIP),
+                deg(*knee, statics::THESIS_STANCE_KNEE),
+            );
+            check_finite("stance angles", &q)?;
+            let ground_z = cfg.terrain.height(0.0, 0.0);
+            let mut sim = Sim::new(model.clone(), cfg)?;
+            sim.reset(&RobotState::standing(&model, q, ground_z, 0.0))?;
+            let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
+            let summary = scenario::run(&mut sim, &mut ctrl, *duration, |_, _, _| Flow::Continue);
+            run_summary(&summary, *json, "stand")
+        }
+        Command::Drop {
+            height,
+            duration,
+            kp,
+            kd,
+            config,
+            json,
+        } => {
+            positive_duration(*duration)?;
+            check_finite("drop height", &[*height])?;
+            if *height < 0.0 {
+                return Err(KinError::InvalidParameter(format!(
+                    "drop height must be ≥ 0, got {height}"
+                ))
+                .into());
+            }
+            let cfg = sim_config(config, SimConfig::default())?;
+            let q = statics::thesis_stance();
+            let ground_z = cfg.terrain.height(0.0, 0.0);
+            let mut sim = Sim::new(model.clone(), cfg)?;
+            sim.reset(&RobotState::standing(&model, q, ground_z, *height))?;
+            let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
+            let summary = scenario::run(&mut sim, &mut ctrl, *duration, |_, _, _| Flow::Continue);
+            run_summary(&summary, *json, "drop")
         }
         Command::Model { json } => {
             if *json {

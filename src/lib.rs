@@ -4,13 +4,18 @@
 //! facade over the workspace crates and holds the command-line interface (`argos` binary).
 //!
 //! - [`kin`] (`argos-kin`): the robot model from `assets/argos.urdf`, leg kinematics, frames,
-//!   SRBD/LIPM models, statics, the robot interface types.
+//!   SRBD/LIPM models, statics, the robot interface types;
+//! - [`sim`] (`argos-sim`): the Rapier simulator with compliant contact;
+//! - [`ctrl`] (`argos-ctrl`): the `Controller` trait and controllers;
+//! - [`scenario`]: the closed loop of simulator and controller.
 //!
-//! The simulator (`argos-sim`), the controllers (`argos-ctrl`) and the trajectory optimisation
-//! (`argos-to`) follow in their own issues.
+//! The walking controllers and the trajectory optimisation (`argos-to`) follow in their issues.
 #![warn(missing_docs)]
 
+pub use argos_ctrl as ctrl;
 pub use argos_kin as kin;
+pub use argos_sim as sim;
 
 pub mod cli;
 pub mod output;
+pub mod scenario;

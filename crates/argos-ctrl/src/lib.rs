@@ -1,4 +1,43 @@
 //! # argos-ctrl
 //!
-//! The walking controllers of thesis 4.2 and 4.3 and plan trackers. **Not implemented yet**:
-//! this crate is intentionally empty until its issue lands.
+//! Controllers of Argos behind one [`Controller`] trait. They read an
+//! [`argos_kin::Observation`] and return an [`argos_kin::JointCommand`], so the same controller
+//! drives the simulator and the real robot; this crate never depends on the simulator.
+//!
+//! Today: [`JointPdStand`], the joint PD of thesis section 2.6 (Table 2-6) holding a stance. The
+//! walking frameworks of thesis 4.2 and 4.3 follow in their issue.
+#![warn(missing_docs)]
+// Numeric loops over joints and legs index several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
+pub mod stand;
+
+pub use stand::JointPdStand;
+
+use argos_kin::{JointCommand, Observation};
+use thiserror::Error;
+
+/// What a controller can report instead of a command.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CtrlError {
+    /// The observation cannot be used (NaN from a faulty sensor or estimator, …).
+    #[error("bad observation: {0}")]
+    Observation(String),
+    /// A controller parameter outside its domain.
+    #[error("invalid controller parameter: {0}")]
+    Parameter(String),
+}
+
+/// A controller: one call per control period.
+pub trait Controller {
+    /// A short name for logs and recordings.
+    fn name(&self) -> &str;
+
+    /// Prepares for a run starting at `obs` (called once before the first [`Controller::update`]).
+    fn reset(&mut self, _obs: &Observation) -> Result<(), CtrlError> {
+        Ok(())
+    }
+
+    /// The joint command for time `t` given the observation `obs`.
+    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError>;
+}

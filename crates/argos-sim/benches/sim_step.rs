@@ -9,7 +9,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn hold(q: &[f64; 12]) -> JointCommand {
-    JointCommand { joints: std::array::from_fn(|j| JointTarget::hold(q[j], 1e6, 1e4)) }
+    JointCommand {
+        joints: std::array::from_fn(|j| JointTarget::hold(q[j], 1e6, 1e4)),
+    }
 }
 
 fn bench(c: &mut Criterion) {

@@ -17,6 +17,8 @@
 //! # Ok::<(), argos_sim::SimError>(())
 //! ```
 #![warn(missing_docs)]
+// Numeric loops over joints and legs index several arrays at once.
+#![allow(clippy::needless_range_loop)]
 
 pub mod config;
 pub mod contact;

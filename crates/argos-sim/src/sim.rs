@@ -175,9 +175,11 @@ impl Sim {
     /// elsewhere).
     pub fn new(model: RobotModel, config: SimConfig) -> Result<Sim> {
         config.validate()?;
-        let mut params = IntegrationParameters::default();
-        params.dt = config.physics_dt();
-        params.num_solver_iterations = 1;
+        let params = IntegrationParameters {
+            dt: config.physics_dt(),
+            num_solver_iterations: 1,
+            ..Default::default()
+        };
         let mut world = World {
             bodies: RigidBodySet::new(),
             colliders: ColliderSet::new(),

@@ -127,7 +127,7 @@ impl Terrain {
                 cell,
                 heights,
             } => {
-                if !(cell.is_finite() && *cell > 0.0) || !origin.iter().all(|v| v.is_finite()) {
+                if !(cell.is_finite() && *cell > 0.0 && origin.iter().all(|v| v.is_finite())) {
                     return Err(bad("heightfield cell must be positive and origin finite"));
                 }
                 let nx = heights.first().map(|r| r.len()).unwrap_or(0);

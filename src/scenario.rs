@@ -1,0 +1,165 @@
+//! Closed loop: a simulator, a controller and an observer stepped together.
+
+use std::time::Instant;
+
+use argos_ctrl::Controller;
+use argos_kin::{JointCommand, NUM_JOINTS, NUM_LEGS, Observation};
+use argos_sim::Sim;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// After this many consecutive controller errors the run stops.
+pub const MAX_CONSECUTIVE_CONTROLLER_FAULTS: usize = 50;
+
+/// Why a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", content = "message", rename_all = "snake_case")]
+pub enum StopReason {
+    /// The requested duration was simulated.
+    Completed,
+    /// The controller failed too many times in a row.
+    ControllerFailed(String),
+    /// The simulator rejected a command or diverged.
+    SimulatorFailed(String),
+    /// The observer asked to stop (e.g. Ctrl-C, a fall detector).
+    Stopped(String),
+}
+
+/// What a run did, for the CLI's summary and for tests.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Controller name.
+    pub controller: String,
+    /// Simulated time \[s\].
+    pub simulated_time: f64,
+    /// Control periods stepped.
+    pub steps: u64,
+    /// Why it ended.
+    pub stop: StopReason,
+    /// Controller errors survived by repeating the last good command.
+    pub controller_faults: u64,
+    /// Trunk-origin position at the end \[m\].
+    pub final_base_position: [f64; 3],
+    /// Trunk Euler angles (roll, pitch, yaw) at the end \[rad\].
+    pub final_base_euler: [f64; 3],
+    /// Largest horizontal slip of any foot while it was in contact, since its touch-down \[m\].
+    pub max_foot_slip: f64,
+    /// Horizontal trunk displacement from start to end \[m\].
+    pub base_drift: f64,
+    /// Joint torques at the end, index 3 × leg + joint \[N m\].
+    pub final_torques: [f64; NUM_JOINTS],
+    /// Normal foot forces at the end \[N\].
+    pub final_foot_forces: [f64; NUM_LEGS],
+    /// Mean trunk velocity, world frame \[m/s\].
+    pub mean_base_velocity: [f64; 3],
+    /// Wall-clock time \[s\].
+    pub wall_time: f64,
+    /// Simulated time per wall-clock time.
+    pub real_time_factor: f64,
+}
+
+/// Whether the observer wants the run to go on.
+pub enum Flow {
+    /// Go on.
+    Continue,
+    /// Stop now, with a reason.
+    Stop(String),
+}
+
+/// Runs `controller` on `sim` for `duration` seconds. `observer` sees every observation and
+/// command (recording, progress, fall detection) and may stop the run. A controller error is
+/// survived by repeating the last good command (or the zero command at the start), up to
+/// [`MAX_CONSECUTIVE_CONTROLLER_FAULTS`] in a row; a simulator error ends the run. The summary
+/// always describes what happened up to the end.
+pub fn run(
+    sim: &mut Sim,
+    controller: &mut dyn Controller,
+    duration: f64,
+    mut observer: impl FnMut(&Sim, &Observation, &JointCommand) -> Flow,
+) -> RunSummary {
+    let start = Instant::now();
+    let mut obs = sim.observe();
+    let p0 = obs.base_position;
+    let t0 = obs.t;
+    let steps_wanted = (duration / sim.config().control_period).round().max(0.0) as u64;
+    let mut last_cmd = JointCommand::zero();
+    let mut faults = 0u64;
+    let mut consecutive = 0usize;
+    let mut touchdown: [Option<Vector3<f64>>; NUM_LEGS] = [None; NUM_LEGS];
+    let mut max_slip: f64 = 0.0;
+    let mut steps = 0u64;
+    let mut stop = StopReason::Completed;
+    if let Err(e) = controller.reset(&obs) {
+        stop = StopReason::ControllerFailed(e.to_string());
+    } else {
+        while steps < steps_wanted {
+            let cmd = match controller.update(obs.t, &obs) {
+                Ok(c) => {
+                    consecutive = 0;
+                    c
+                }
+                Err(e) => {
+                    faults += 1;
+                    consecutive += 1;
+                    if consecutive >= MAX_CONSECUTIVE_CONTROLLER_FAULTS {
+                        stop = StopReason::ControllerFailed(format!(
+                            "{consecutive} errors in a row, last: {e}"
+                        ));
+                        break;
+                    }
+                    last_cmd
+                }
+            };
+            match sim.step(&cmd) {
+                Ok(o) => obs = o,
+                Err(e) => {
+                    stop = StopReason::SimulatorFailed(e.to_string());
+                    break;
+                }
+            }
+            last_cmd = cmd;
+            steps += 1;
+            let feet = sim.foot_positions();
+            for i in 0..NUM_LEGS {
+                if obs.contact[i] {
+                    let td = *touchdown[i].get_or_insert(feet[i]);
+                    max_slip = max_slip.max((feet[i] - td).xy().norm());
+                } else {
+                    touchdown[i] = None;
+                }
+            }
+            if let Flow::Stop(why) = observer(sim, &obs, &cmd) {
+                stop = StopReason::Stopped(why);
+                break;
+            }
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let simulated = obs.t - t0;
+    let e = obs.base_euler();
+    let v = if simulated > 0.0 {
+        (obs.base_position - p0) / simulated
+    } else {
+        Vector3::zeros()
+    };
+    RunSummary {
+        controller: controller.name().to_string(),
+        simulated_time: simulated,
+        steps,
+        stop,
+        controller_faults: faults,
+        final_base_position: obs.base_position.into(),
+        final_base_euler: e.into(),
+        max_foot_slip: max_slip,
+        base_drift: (obs.base_position - p0).xy().norm(),
+        final_torques: obs.tau,
+        final_foot_forces: std::array::from_fn(|i| obs.foot_forces[i].z),
+        mean_base_velocity: v.into(),
+        wall_time: wall,
+        real_time_factor: if wall > 0.0 {
+            simulated / wall
+        } else {
+            f64::INFINITY
+        },
+    }
+}
