@@ -9,8 +9,15 @@ use clap::{Parser, Subcommand, ValueEnum};
 use nalgebra::Vector3;
 use serde_json::json;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+
+use indicatif::{ProgressBar, ProgressStyle};
+
 use crate::output::{statics_json, statics_table};
+use crate::record::Recorder;
 use crate::scenario::{self, Flow, RunSummary};
+
 use argos_ctrl::JointPdStand;
 use argos_sim::{ContactConfig, RobotState, Sim, SimConfig};
 
@@ -113,6 +120,12 @@ pub enum Command {
         /// Simulator configuration (TOML); replaces the `--ground` choice.
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
+        /// Record the run to this MCAP file (open it in Foxglove).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Recording rate [Hz].
+        #[arg(long, default_value_t = 250.0)]
+        record_rate: f64,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -135,6 +148,12 @@ pub enum Command {
         /// Simulator configuration (TOML).
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
+        /// Record the run to this MCAP file (open it in Foxglove).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Recording rate [Hz].
+        #[arg(long, default_value_t = 250.0)]
+        record_rate: f64,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -162,6 +181,9 @@ pub enum CliError {
     /// From a controller.
     #[error(transparent)]
     Ctrl(#[from] argos_ctrl::CtrlError),
+    /// Recording failed.
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -183,6 +205,73 @@ fn sim_config(path: &Option<PathBuf>, default: SimConfig) -> Result<SimConfig, C
             Ok(SimConfig::from_toml_str(&text)?)
         }
     }
+}
+
+/// Set by Ctrl-C (SIGINT/SIGTERM): the running scenario stops and finishes its recording.
+fn interrupted() -> &'static Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let f = flag.clone();
+        // If a handler cannot be installed (already set by an embedding program), runs simply
+        // cannot be interrupted gracefully.
+        let _ = ctrlc::set_handler(move || f.store(true, Ordering::SeqCst));
+        flag
+    })
+}
+
+/// Runs a scenario with a progress bar, Ctrl-C handling and optional MCAP recording.
+fn run_scenario(
+    sim: &mut Sim,
+    ctrl: &mut dyn argos_ctrl::Controller,
+    duration: f64,
+    urdf_text: &str,
+    out: &Option<PathBuf>,
+    record_rate: f64,
+) -> Result<RunSummary, CliError> {
+    let flag = interrupted().clone();
+    let steps = (duration / sim.config().control_period).round() as u64;
+    let bar = ProgressBar::new(steps);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}")
+            .expect("valid template"),
+    );
+    let mut recorder = match out {
+        Some(path) => Some(Recorder::create(
+            path,
+            sim,
+            urdf_text,
+            ctrl.name(),
+            record_rate,
+        )?),
+        None => None,
+    };
+    let mut record_error = None;
+    let summary = scenario::run(sim, ctrl, duration, |sim, obs, cmd| {
+        if let Some(r) = recorder.as_mut()
+            && let Err(e) = r.record(sim, obs, cmd)
+        {
+            record_error = Some(e);
+            return Flow::Stop("recording failed".into());
+        }
+        if sim.time() > 0.0
+            && ((obs.t / sim.config().control_period).round() as u64).is_multiple_of(100)
+        {
+            bar.set_position((obs.t / sim.config().control_period).round() as u64);
+        }
+        if flag.load(Ordering::SeqCst) {
+            return Flow::Stop("interrupted".into());
+        }
+        Flow::Continue
+    });
+    bar.finish_and_clear();
+    if let Some(r) = recorder {
+        r.finish(&summary)?;
+    }
+    if let Some(e) = record_error {
+        return Err(e.into());
+    }
+    Ok(summary)
 }
 
 fn run_summary(summary: &RunSummary, json: bool, title: &str) -> Result<String, CliError> {
@@ -218,6 +307,16 @@ fn positive_duration(d: f64) -> Result<(), CliError> {
         Ok(())
     } else {
         Err(KinError::InvalidParameter(format!("duration must be finite and ≥ 0, got {d}")).into())
+    }
+}
+
+fn urdf_text(urdf: &Option<PathBuf>) -> Result<String, CliError> {
+    match urdf {
+        Some(p) => std::fs::read_to_string(p).map_err(|e| CliError::Io {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        }),
+        None => Ok(argos_kin::ARGOS_URDF.to_string()),
     }
 }
 
@@ -308,6 +407,8 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             hip,
             knee,
             config,
+            out,
+            record_rate,
             json,
         } => {
             positive_duration(*duration)?;
@@ -333,7 +434,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let mut sim = Sim::new(model.clone(), cfg)?;
             sim.reset(&RobotState::standing(&model, q, ground_z, 0.0))?;
             let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
-            let summary = scenario::run(&mut sim, &mut ctrl, *duration, |_, _, _| Flow::Continue);
+            let summary = run_scenario(
+                &mut sim,
+                &mut ctrl,
+                *duration,
+                &urdf_text(&cli.urdf)?,
+                out,
+                *record_rate,
+            )?;
             run_summary(&summary, *json, "stand")
         }
         Command::Drop {
@@ -342,6 +450,8 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             kp,
             kd,
             config,
+            out,
+            record_rate,
             json,
         } => {
             positive_duration(*duration)?;
@@ -358,7 +468,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let mut sim = Sim::new(model.clone(), cfg)?;
             sim.reset(&RobotState::standing(&model, q, ground_z, *height))?;
             let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
-            let summary = scenario::run(&mut sim, &mut ctrl, *duration, |_, _, _| Flow::Continue);
+            let summary = run_scenario(
+                &mut sim,
+                &mut ctrl,
+                *duration,
+                &urdf_text(&cli.urdf)?,
+                out,
+                *record_rate,
+            )?;
             run_summary(&summary, *json, "drop")
         }
         Command::Model { json } => {

@@ -18,4 +18,5 @@ pub use argos_sim as sim;
 
 pub mod cli;
 pub mod output;
+pub mod record;
 pub mod scenario;

@@ -43,7 +43,7 @@ pub use ids::{JOINTS_PER_LEG, JointId, LegId, LegJoint, NUM_JOINTS, NUM_LEGS};
 pub use interface::{JointCommand, JointTarget, Observation};
 pub use leg::LegFrames;
 pub use lipm::Lipm;
-pub use model::{ARGOS_URDF, Inertial, JointLimits, LegModel, RobotModel};
+pub use model::{ARGOS_URDF, Inertial, JointLimits, LegModel, LinkVisual, RobotModel, VisualShape};
 pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 pub use srbd::{FootStack, Srbd, SrbdJacobians, SrbdState};
 pub use statics::{LegStatics, StaticsSolution, solve_statics, thesis_stance};

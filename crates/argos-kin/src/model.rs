@@ -123,6 +123,41 @@ pub struct LegModel {
     pub links: [Inertial; JOINTS_PER_LEG],
 }
 
+/// A primitive shape of a link's URDF `<visual>` (meshes are skipped).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum VisualShape {
+    /// A box of the given edge lengths \[m\].
+    Box {
+        /// Edge lengths along the visual frame's x, y, z.
+        size: [f64; 3],
+    },
+    /// A cylinder along the visual frame's z.
+    Cylinder {
+        /// Radius \[m\].
+        radius: f64,
+        /// Length \[m\].
+        length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius \[m\].
+        radius: f64,
+    },
+}
+
+/// One primitive visual of a link, for drawing the robot (e.g. in a Foxglove 3D panel).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinkVisual {
+    /// URDF link name (the frame it is drawn in).
+    pub link: String,
+    /// Origin of the shape in the link frame \[m\].
+    pub xyz: [f64; 3],
+    /// Orientation of the shape in the link frame, URDF roll-pitch-yaw \[rad\].
+    pub rpy: [f64; 3],
+    /// The shape.
+    pub shape: VisualShape,
+}
+
 /// The whole robot.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotModel {
@@ -134,6 +169,8 @@ pub struct RobotModel {
     pub trunk: Inertial,
     /// The legs in order FL, FR, RL, RR.
     pub legs: [LegModel; NUM_LEGS],
+    /// Primitive visuals of all links (for drawing only).
+    pub visuals: Vec<LinkVisual>,
 }
 
 fn vec3(v: &urdf_rs::Vec3) -> Vector3<f64> {
@@ -422,11 +459,36 @@ impl RobotModel {
         if trunk.mass <= 0.0 {
             return Err(value_err(root, "the trunk must have a positive mass"));
         }
+        let visuals = robot
+            .links
+            .iter()
+            .flat_map(|l| l.visual.iter().map(move |v| (l, v)))
+            .filter_map(|(l, v)| {
+                let shape = match &v.geometry {
+                    urdf_rs::Geometry::Box { size } => VisualShape::Box {
+                        size: [size[0], size[1], size[2]],
+                    },
+                    urdf_rs::Geometry::Cylinder { radius, length } => VisualShape::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    urdf_rs::Geometry::Sphere { radius } => VisualShape::Sphere { radius: *radius },
+                    _ => return None,
+                };
+                Some(LinkVisual {
+                    link: l.name.clone(),
+                    xyz: [v.origin.xyz[0], v.origin.xyz[1], v.origin.xyz[2]],
+                    rpy: [v.origin.rpy[0], v.origin.rpy[1], v.origin.rpy[2]],
+                    shape,
+                })
+            })
+            .collect();
         Ok(RobotModel {
             name: robot.name.clone(),
             trunk_link: root.to_string(),
             trunk,
             legs,
+            visuals,
         })
     }
 

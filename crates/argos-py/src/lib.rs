@@ -1,19 +1,24 @@
-//! `argos._argos`: the Python bindings of argos-kin.
+//! `argos._argos`: the Python bindings of argos-kin and argos-sim.
 //!
 //! This file only converts: Python sequences / NumPy arrays in, NumPy arrays and dicts out,
-//! [`KinError`] to the `argos.ArgosError` hierarchy. Every number is computed by argos-kin.
+//! [`KinError`] and [`argos_sim::SimError`] to the `argos.ArgosError` hierarchy. Every number is
+//! computed by argos-kin or argos-sim.
 //! Every array that enters is checked for its length ([`KinError::WrongLength`]) and for NaN and
 //! infinity ([`argos_kin::check_finite`]) before it reaches the kinematics, so a NaN input raises
-//! `argos.InvalidInputError` and never comes back as a NaN output.
+//! `argos.InvalidInputError` and never comes back as a NaN output. Two exceptions, both
+//! `argos.SimError`: the values of a `SimConfig` are checked by `SimConfig::validate` (as for a
+//! TOML file), and the values of a joint command by `Sim::step` (which rejects a NaN command and
+//! keeps its state); their lengths are still checked here.
 
 use std::path::PathBuf;
 
 use argos_kin::frames;
 use argos_kin::{
-    GRAVITY, JOINTS_PER_LEG, KinError, LegId, LegJoint, LegModel, Lipm, NUM_JOINTS, NUM_LEGS,
-    RobotModel, Srbd, SrbdState, check_finite,
+    GRAVITY, JOINTS_PER_LEG, JointCommand, JointTarget, KinError, LegId, LegJoint, LegModel, Lipm,
+    NUM_JOINTS, NUM_LEGS, Observation, RobotModel, Srbd, SrbdState, check_finite,
 };
-use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
+use argos_sim::{ContactConfig, NoiseConfig, Push, RobotState, Sim, SimConfig, Terrain};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector2, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::create_exception;
@@ -67,6 +72,12 @@ create_exception!(
     ArgosError,
     "No static equilibrium with non-negative normal foot forces exists."
 );
+create_exception!(
+    argos,
+    SimError,
+    ArgosError,
+    "The simulator rejected a configuration value (or TOML that does not parse), a joint command (NaN, infinity, a negative gain) or an initial state, or a step diverged. The simulator keeps its last valid state."
+);
 
 /// The one mapping from argos-kin errors to Python exceptions; the message is the Rust
 /// error's `Display` string.
@@ -96,6 +107,25 @@ trait IntoPyResult<T> {
 impl<T> IntoPyResult<T> for argos_kin::Result<T> {
     fn py(self) -> PyResult<T> {
         self.map_err(to_py_err)
+    }
+}
+
+/// argos-sim errors: model errors through [`to_py_err`], the rest as `argos.SimError` with the
+/// Rust error's `Display` string.
+fn sim_to_py_err(e: argos_sim::SimError) -> PyErr {
+    match e {
+        argos_sim::SimError::Kin(k) => to_py_err(k),
+        e @ (argos_sim::SimError::Config { .. }
+        | argos_sim::SimError::ConfigParse(_)
+        | argos_sim::SimError::Command(_)
+        | argos_sim::SimError::State(_)
+        | argos_sim::SimError::Diverged { .. }) => SimError::new_err(e.to_string()),
+    }
+}
+
+impl<T> IntoPyResult<T> for argos_sim::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(sim_to_py_err)
     }
 }
 
@@ -894,6 +924,655 @@ impl PyLipm {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Simulator (argos-sim)
+// ---------------------------------------------------------------------------------------------
+
+/// Exactly `N` floats, length checked here; their values are left to argos-sim's own checks
+/// (`SimConfig::validate`, `JointCommand::validate`), which raise `argos.SimError`.
+fn floats_n<const N: usize>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; N]> {
+    let v = floats(obj, what)?;
+    check_len(what, N, v.len())?;
+    let mut out = [0.0; N];
+    out.copy_from_slice(&v);
+    Ok(out)
+}
+
+/// One per-joint field of a joint command: 12 floats, a scalar broadcast to all joints (if
+/// `broadcast`), or zeros for None.
+fn command_field(
+    obj: Option<&Bound<'_, PyAny>>,
+    what: &str,
+    broadcast: bool,
+) -> PyResult<[f64; NUM_JOINTS]> {
+    match obj {
+        None => Ok([0.0; NUM_JOINTS]),
+        // A sized object is a sequence; a Python or NumPy scalar (including a 0-d array) is not.
+        Some(o) if broadcast && o.len().is_err() => {
+            let v: f64 = o.extract().map_err(|e| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "{what} must be a number or a sequence of 12 numbers: {e}"
+                ))
+            })?;
+            Ok([v; NUM_JOINTS])
+        }
+        Some(o) => floats_n::<NUM_JOINTS>(o, what),
+    }
+}
+
+fn quat_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+fn quat_from_euler(e: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        frames::rotation_from_euler(e),
+    ))
+}
+
+fn euler_of(q: &UnitQuaternion<f64>) -> Vector3<f64> {
+    frames::euler_from_rotation(q.to_rotation_matrix().matrix())
+}
+
+fn observation_dict<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", o.t)?;
+    d.set_item("q", arr1(py, &o.q))?;
+    d.set_item("qd", arr1(py, &o.qd))?;
+    d.set_item("tau", arr1(py, &o.tau))?;
+    d.set_item("base_position", arr1(py, o.base_position.as_slice()))?;
+    d.set_item(
+        "base_orientation",
+        arr1(py, &quat_wxyz(&o.base_orientation)),
+    )?;
+    d.set_item("base_euler", arr1(py, o.base_euler().as_slice()))?;
+    d.set_item(
+        "base_linear_velocity",
+        arr1(py, o.base_linear_velocity.as_slice()),
+    )?;
+    d.set_item(
+        "base_angular_velocity",
+        arr1(py, o.base_angular_velocity.as_slice()),
+    )?;
+    d.set_item("foot_forces", rows_to_arr2(py, &o.foot_forces))?;
+    d.set_item("contact", PyArray1::<bool>::from_slice(py, &o.contact))?;
+    Ok(d)
+}
+
+/// Simulator parameters (argos-sim ``SimConfig``); ``SimConfig()`` is the thesis defaults:
+/// 1 ms control period, one physics substep, gravity (0, 0, -9.81), the walking ground of
+/// section 2.5.2 (k = 1e4 N/m, b = 5e2 N s/m, mu_s = 0.9, mu_k = 0.88), flat terrain at height 0,
+/// the URDF torque limits, no pushes, no noise, momentum correction on.
+///
+/// Every field that has no property here is reachable through TOML (``from_toml`` /
+/// ``to_toml``). Every setter validates the whole configuration and raises SimError (leaving it
+/// unchanged) for a value outside its domain, NaN and infinity included; an input of the wrong
+/// length raises InvalidInputError. A ``Sim`` copies its configuration when it is built.
+#[pyclass(module = "argos", name = "SimConfig", eq)]
+#[derive(Clone, PartialEq)]
+struct PySimConfig {
+    inner: SimConfig,
+}
+
+impl PySimConfig {
+    /// Applies `change` to a copy, validates it, and keeps it only if valid.
+    fn update(&mut self, change: impl FnOnce(&mut SimConfig)) -> PyResult<()> {
+        let mut c = self.inner.clone();
+        change(&mut c);
+        c.validate().py()?;
+        self.inner = c;
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PySimConfig {
+    #[new]
+    fn new() -> Self {
+        PySimConfig {
+            inner: SimConfig::default(),
+        }
+    }
+
+    /// Parses a TOML configuration (the format of argos-sim's config files); missing fields
+    /// take their defaults. Raises SimError if it does not parse or a value is invalid.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        Ok(PySimConfig {
+            inner: SimConfig::from_toml_str(text).py()?,
+        })
+    }
+
+    /// The defaults with the stiff ground of the statics experiments of section 2.6
+    /// (contact stiffness 1e5 N/m, damping 1e4 N s/m).
+    #[staticmethod]
+    fn statics_experiment() -> Self {
+        PySimConfig {
+            inner: SimConfig {
+                contact: ContactConfig::statics_experiment(),
+                ..Default::default()
+            },
+        }
+    }
+
+    /// The configuration as TOML text (every field); ``SimConfig.from_toml`` reads it back.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml_string()
+    }
+
+    /// Control period: the time one ``Sim.step`` advances [s] (default 1e-3).
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.inner.control_period
+    }
+
+    #[setter]
+    fn set_control_period(&mut self, value: f64) -> PyResult<()> {
+        self.update(|c| c.control_period = value)
+    }
+
+    /// Physics substeps per control period, 1..=10000 (default 1); the motor drivers and the
+    /// contact are evaluated at every substep.
+    #[getter]
+    fn substeps(&self) -> usize {
+        self.inner.substeps
+    }
+
+    #[setter]
+    fn set_substeps(&mut self, value: i64) -> PyResult<()> {
+        // A negative count gets the message of validate() instead of an OverflowError.
+        let n = usize::try_from(value).map_err(|_| {
+            sim_to_py_err(argos_sim::SimError::Config {
+                field: "substeps".into(),
+                reason: format!("must be in 1..=10000, got {value}"),
+            })
+        })?;
+        self.update(|c| c.substeps = n)
+    }
+
+    /// Gravity in the world frame [m/s^2], shape (3,) (default (0, 0, -9.81)).
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.gravity)
+    }
+
+    #[setter]
+    fn set_gravity(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let g = floats_n::<3>(value, "gravity")?;
+        self.update(|c| c.gravity = g)
+    }
+
+    /// Normal contact stiffness k of (2-40) [N/m], > 0 (default 1e4; 1e5 for the statics of 2.6).
+    #[getter]
+    fn contact_stiffness(&self) -> f64 {
+        self.inner.contact.stiffness
+    }
+
+    #[setter]
+    fn set_contact_stiffness(&mut self, value: f64) -> PyResult<()> {
+        self.update(|c| c.contact.stiffness = value)
+    }
+
+    /// Normal contact damping b of (2-40) [N s/m], >= 0 (default 5e2; 1e4 for the statics of
+    /// 2.6).
+    #[getter]
+    fn contact_damping(&self) -> f64 {
+        self.inner.contact.damping
+    }
+
+    #[setter]
+    fn set_contact_damping(&mut self, value: f64) -> PyResult<()> {
+        self.update(|c| c.contact.damping = value)
+    }
+
+    /// Static friction coefficient mu_s, >= mu_kinetic (default 0.9).
+    #[getter]
+    fn mu_static(&self) -> f64 {
+        self.inner.contact.mu_static
+    }
+
+    #[setter]
+    fn set_mu_static(&mut self, value: f64) -> PyResult<()> {
+        self.update(|c| c.contact.mu_static = value)
+    }
+
+    /// Kinetic friction coefficient mu_k, in [0, mu_static] (default 0.88).
+    #[getter]
+    fn mu_kinetic(&self) -> f64 {
+        self.inner.contact.mu_kinetic
+    }
+
+    #[setter]
+    fn set_mu_kinetic(&mut self, value: f64) -> PyResult<()> {
+        self.update(|c| c.contact.mu_kinetic = value)
+    }
+
+    /// Torque limit of every joint [N m], > 0, or None for the URDF efforts (the default).
+    #[getter]
+    fn torque_limit(&self) -> Option<f64> {
+        self.inner.torque_limit
+    }
+
+    #[setter]
+    fn set_torque_limit(&mut self, value: Option<f64>) -> PyResult<()> {
+        self.update(|c| c.torque_limit = value)
+    }
+
+    /// Correct the trunk twist after every substep so that the total momentum changes by exactly
+    /// the impulse of the external forces (default True).
+    #[getter]
+    fn momentum_correction(&self) -> bool {
+        self.inner.momentum_correction
+    }
+
+    #[setter]
+    fn set_momentum_correction(&mut self, value: bool) -> PyResult<()> {
+        self.update(|c| c.momentum_correction = value)
+    }
+
+    /// Flat ground z = ``height`` [m] (the default terrain, at height 0).
+    fn set_terrain_flat(&mut self, height: f64) -> PyResult<()> {
+        self.update(|c| c.terrain = Terrain::Flat { height })
+    }
+
+    /// An inclined plane through (0, 0, ``height``) [m] rising at ``slope`` [rad]
+    /// (|slope| < 1.5) towards ``heading`` [rad] (in the x-y plane, from +x towards +y).
+    fn set_terrain_plane(&mut self, height: f64, slope: f64, heading: f64) -> PyResult<()> {
+        self.update(|c| {
+            c.terrain = Terrain::Plane {
+                height,
+                slope,
+                heading,
+            }
+        })
+    }
+
+    /// Steps along ``heading`` [rad]: with s the distance along the heading, the ground height
+    /// is ``heights[i]`` [m] for ``edges[i-1] <= s < edges[i]``. ``edges`` [m] increase and there
+    /// is one more height than edges.
+    fn set_terrain_steps(
+        &mut self,
+        heading: f64,
+        edges: &Bound<'_, PyAny>,
+        heights: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        let edges = floats(edges, "step edges")?;
+        let heights = floats(heights, "step heights")?;
+        self.update(|c| {
+            c.terrain = Terrain::Steps {
+                heading,
+                edges,
+                heights,
+            }
+        })
+    }
+
+    /// A heightfield: ``heights[iy][ix]`` [m] (a 2-D array, at least 2 x 2) sampled on a grid of
+    /// spacing ``cell`` [m] > 0 whose sample (0, 0) is at world ``origin_xy`` = (x, y) [m];
+    /// bilinear between samples, the edge value outside.
+    fn set_terrain_heightfield(
+        &mut self,
+        origin_xy: &Bound<'_, PyAny>,
+        cell: f64,
+        heights: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        let origin = floats_n::<2>(origin_xy, "heightfield origin")?;
+        let rows: Vec<Bound<'_, PyAny>> = heights.extract().map_err(|e| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "heightfield heights must be a 2-D array or a sequence of rows: {e}"
+            ))
+        })?;
+        let heights = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| floats(r, &format!("heightfield heights row {i}")))
+            .collect::<PyResult<Vec<_>>>()?;
+        self.update(|c| {
+            c.terrain = Terrain::Heightfield {
+                origin,
+                cell,
+                heights,
+            }
+        })
+    }
+
+    /// Adds a push: an external ``force`` [N] and ``torque`` [N m] (world frame) on the trunk,
+    /// applied at ``point`` [m] (trunk frame, default the trunk origin) while
+    /// ``start <= t < start + duration`` [s].
+    #[pyo3(signature = (start, duration, force, torque = None, point = None))]
+    fn add_push(
+        &mut self,
+        start: f64,
+        duration: f64,
+        force: &Bound<'_, PyAny>,
+        torque: Option<&Bound<'_, PyAny>>,
+        point: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let force = floats_n::<3>(force, "push force")?;
+        let torque = torque.map_or(Ok([0.0; 3]), |t| floats_n::<3>(t, "push torque"))?;
+        let point = point.map_or(Ok([0.0; 3]), |p| floats_n::<3>(p, "push point"))?;
+        self.update(|c| {
+            c.pushes.push(Push {
+                start,
+                duration,
+                force,
+                torque,
+                point,
+            })
+        })
+    }
+
+    /// Removes every push.
+    fn clear_pushes(&mut self) {
+        self.inner.pushes.clear();
+    }
+
+    /// Gaussian sensor noise: standard deviations (>= 0; 0 = noiseless) of the joint angles
+    /// [rad], joint speeds [rad/s], base position [m], base orientation (a rotation vector)
+    /// [rad], base linear [m/s] and angular [rad/s] velocity and foot forces [N], drawn from a
+    /// generator seeded with ``seed`` (reseeded at every ``Sim.reset``).
+    #[pyo3(signature = (
+        seed,
+        joint_position = 0.0,
+        joint_velocity = 0.0,
+        base_position = 0.0,
+        base_orientation = 0.0,
+        base_linear_velocity = 0.0,
+        base_angular_velocity = 0.0,
+        foot_force = 0.0
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn set_noise(
+        &mut self,
+        seed: u64,
+        joint_position: f64,
+        joint_velocity: f64,
+        base_position: f64,
+        base_orientation: f64,
+        base_linear_velocity: f64,
+        base_angular_velocity: f64,
+        foot_force: f64,
+    ) -> PyResult<()> {
+        self.update(|c| {
+            c.noise = NoiseConfig {
+                seed,
+                joint_position,
+                joint_velocity,
+                base_position,
+                base_orientation,
+                base_linear_velocity,
+                base_angular_velocity,
+                foot_force,
+            }
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.inner;
+        format!(
+            "SimConfig(control_period={}, substeps={}, contact_stiffness={}, contact_damping={}, \
+             terrain={}, pushes={})",
+            c.control_period,
+            c.substeps,
+            c.contact.stiffness,
+            c.contact.damping,
+            match c.terrain {
+                Terrain::Flat { .. } => "flat",
+                Terrain::Plane { .. } => "plane",
+                Terrain::Steps { .. } => "steps",
+                Terrain::Heightfield { .. } => "heightfield",
+            },
+            c.pushes.len()
+        )
+    }
+}
+
+/// The Argos simulator (argos-sim): the robot as a Rapier floating-base multibody with
+/// motor-driver actuators, compliant foot contact (2-40) with stick-slip friction, terrain,
+/// sensor noise and pushes.
+///
+/// ``Sim(model=None, config=None)``: ``model`` defaults to ``RobotModel.argos()``, ``config``
+/// to ``SimConfig()`` (copied). The robot starts at rest in the thesis stance with its feet
+/// touching the ground below the world origin. ``step`` advances one control period.
+///
+/// Observations (``step``, ``observe``) are dicts of: ``t`` [s] (float), ``q`` [rad], ``qd``
+/// [rad/s], ``tau`` [N m] (the torques the drivers applied), each shape (12,);
+/// ``base_position`` [m] (3,), the trunk-frame origin in the world; ``base_orientation`` (4,),
+/// the unit quaternion body -> world in the order **(w, x, y, z)**; ``base_euler`` [rad] (3,),
+/// Euler ZYX [roll, pitch, yaw]; ``base_linear_velocity`` [m/s] and ``base_angular_velocity``
+/// [rad/s] (3,), world frame; ``foot_forces`` [N] (4, 3), the ground reaction on each foot,
+/// world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool. Sensor noise, if configured,
+/// applies to observations only, not to ``state()`` and the other queries.
+#[pyclass(module = "argos", name = "Sim")]
+struct PySim {
+    inner: Sim,
+}
+
+#[pymethods]
+impl PySim {
+    #[new]
+    #[pyo3(signature = (model = None, config = None))]
+    fn new(
+        model: Option<PyRef<'_, PyRobotModel>>,
+        config: Option<PyRef<'_, PySimConfig>>,
+    ) -> PyResult<Self> {
+        let model = match model {
+            Some(m) => m.inner.clone(),
+            None => RobotModel::argos().py()?,
+        };
+        let config = config.map_or_else(SimConfig::default, |c| c.inner.clone());
+        Ok(PySim {
+            inner: Sim::new(model, config).py()?,
+        })
+    }
+
+    /// Advances one control period under the joint command
+    /// tau = sat(kp (q_des - q) + kd (qd_des - qd) + tau_ff, +-torque limit) on every joint and
+    /// returns the observation at its end (see the class docstring).
+    ///
+    /// ``q_des`` [rad], ``qd_des`` [rad/s] and ``tau_ff`` [N m] are 12-vectors, ``kp``
+    /// [N m/rad] and ``kd`` [N m s/rad] 12-vectors or scalars for all joints; None is zeros.
+    /// A wrong length raises InvalidInputError; a NaN or infinite value or a negative gain
+    /// raises SimError, as does a step that diverges: the simulator then keeps its state.
+    #[pyo3(signature = (q_des, qd_des = None, kp = None, kd = None, tau_ff = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        q_des: &Bound<'py, PyAny>,
+        qd_des: Option<&Bound<'py, PyAny>>,
+        kp: Option<&Bound<'py, PyAny>>,
+        kd: Option<&Bound<'py, PyAny>>,
+        tau_ff: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let q_des = command_field(Some(q_des), "joint command q_des", false)?;
+        let qd_des = command_field(qd_des, "joint command qd_des", false)?;
+        let kp = command_field(kp, "joint command kp", true)?;
+        let kd = command_field(kd, "joint command kd", true)?;
+        let tau_ff = command_field(tau_ff, "joint command tau_ff", false)?;
+        let cmd = JointCommand {
+            joints: std::array::from_fn(|j| JointTarget {
+                q_des: q_des[j],
+                qd_des: qd_des[j],
+                kp: kp[j],
+                kd: kd[j],
+                tau_ff: tau_ff[j],
+            }),
+        };
+        let obs = self.inner.step(&cmd).py()?;
+        observation_dict(py, &obs)
+    }
+
+    /// The observation of the current state without stepping (same dict as ``step``; with
+    /// sensor noise each call draws new noise).
+    fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let obs = self.inner.observe();
+        observation_dict(py, &obs)
+    }
+
+    /// Puts the robot in a state at time 0, clearing contact memory and applied torques, and
+    /// reseeds the sensor noise. Defaults: ``q`` the thesis stance [rad], ``qd`` zeros [rad/s],
+    /// ``base_euler`` [roll, pitch, yaw] zeros [rad], ``base_position`` [m] the standing height
+    /// for ``q`` (feet just touching level ground at the terrain height under the world origin,
+    /// as ``reset_standing``), velocities (world frame) zeros [m/s, rad/s].
+    ///
+    /// ``state()`` returns these arguments, so ``sim.reset(**sim.state())`` restores a state.
+    /// A wrong length, NaN or infinity raises InvalidInputError; joint angles outside the
+    /// limits raise SimError.
+    #[pyo3(signature = (
+        base_position = None,
+        base_euler = None,
+        q = None,
+        qd = None,
+        base_linear_velocity = None,
+        base_angular_velocity = None
+    ))]
+    fn reset(
+        &mut self,
+        base_position: Option<&Bound<'_, PyAny>>,
+        base_euler: Option<&Bound<'_, PyAny>>,
+        q: Option<&Bound<'_, PyAny>>,
+        qd: Option<&Bound<'_, PyAny>>,
+        base_linear_velocity: Option<&Bound<'_, PyAny>>,
+        base_angular_velocity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let q = opt_q12(q)?;
+        let qd = qd.map_or(Ok([0.0; NUM_JOINTS]), |o| {
+            array_n::<NUM_JOINTS>(o, "joint velocities qd")
+        })?;
+        let standing = self.standing(q, 0.0);
+        let state = RobotState {
+            base_position: opt_vec3(base_position, "base position", standing.base_position)?,
+            base_orientation: quat_from_euler(&opt_vec3(
+                base_euler,
+                "base euler angles",
+                Vector3::zeros(),
+            )?),
+            base_linear_velocity: opt_vec3(
+                base_linear_velocity,
+                "base linear velocity",
+                Vector3::zeros(),
+            )?,
+            base_angular_velocity: opt_vec3(
+                base_angular_velocity,
+                "base angular velocity",
+                Vector3::zeros(),
+            )?,
+            q,
+            qd,
+        };
+        self.inner.reset(&state).py()
+    }
+
+    /// Resets to rest at joint angles ``q`` [rad] (default the thesis stance) with the trunk
+    /// level above the world origin and the lowest foot ``clearance`` [m] above level ground at
+    /// the terrain height under the origin (RobotState::standing).
+    #[pyo3(signature = (q = None, clearance = 0.0))]
+    fn reset_standing(&mut self, q: Option<&Bound<'_, PyAny>>, clearance: f64) -> PyResult<()> {
+        let q = opt_q12(q)?;
+        check_finite("clearance", &[clearance]).py()?;
+        let state = self.standing(q, clearance);
+        self.inner.reset(&state).py()
+    }
+
+    /// Simulated time [s] since the last reset.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// Total mass of the simulated robot [kg].
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.inner.total_mass()
+    }
+
+    /// A copy of the simulator's configuration (changing it does not change the simulator).
+    #[getter]
+    fn config(&self) -> PySimConfig {
+        PySimConfig {
+            inner: self.inner.config().clone(),
+        }
+    }
+
+    /// A copy of the simulated robot model.
+    #[getter]
+    fn model(&self) -> PyRobotModel {
+        PyRobotModel {
+            inner: self.inner.model().clone(),
+        }
+    }
+
+    /// Foot-sphere centres in the world [m], shape (4, 3), rows FL, FR, RL, RR (exact).
+    fn foot_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows_to_arr2(py, &self.inner.foot_positions())
+    }
+
+    /// ``(p, L)``: linear momentum [kg m/s] and angular momentum about the world origin
+    /// [kg m^2/s] of the whole robot, each shape (3,).
+    fn momentum<'py>(&self, py: Python<'py>) -> (Arr1<'py>, Arr1<'py>) {
+        let (p, l) = self.inner.momentum();
+        (arr1(py, p.as_slice()), arr1(py, l.as_slice()))
+    }
+
+    /// Whole-robot centre of mass in the world [m], shape (3,).
+    fn center_of_mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, self.inner.center_of_mass().as_slice())
+    }
+
+    /// World poses of the trunk frame and of every leg link frame (abad, thigh, calf per leg,
+    /// legs FL, FR, RL, RR), for visualisation: a list of ``(name, position [m] shape (3,),
+    /// quaternion body -> world (w, x, y, z) shape (4,))`` with the URDF link names.
+    fn link_poses<'py>(&self, py: Python<'py>) -> Vec<(String, Arr1<'py>, Arr1<'py>)> {
+        self.inner
+            .link_poses()
+            .into_iter()
+            .map(|(name, p, r)| (name, arr1(py, p.as_slice()), arr1(py, &quat_wxyz(&r))))
+            .collect()
+    }
+
+    /// The exact (noiseless) state as a dict of the arguments of ``reset``: ``base_position``
+    /// [m], ``base_euler`` [roll, pitch, yaw] [rad], ``base_linear_velocity`` [m/s],
+    /// ``base_angular_velocity`` [rad/s] (world frame), each shape (3,), and ``q`` [rad], ``qd``
+    /// [rad/s], shape (12,).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.inner.state();
+        let d = PyDict::new(py);
+        d.set_item("base_position", arr1(py, s.base_position.as_slice()))?;
+        d.set_item(
+            "base_euler",
+            arr1(py, euler_of(&s.base_orientation).as_slice()),
+        )?;
+        d.set_item("q", arr1(py, &s.q))?;
+        d.set_item("qd", arr1(py, &s.qd))?;
+        d.set_item(
+            "base_linear_velocity",
+            arr1(py, s.base_linear_velocity.as_slice()),
+        )?;
+        d.set_item(
+            "base_angular_velocity",
+            arr1(py, s.base_angular_velocity.as_slice()),
+        )?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Sim('{}', t={:.4} s, control_period={} s)",
+            self.inner.model().name,
+            self.inner.time(),
+            self.inner.config().control_period
+        )
+    }
+}
+
+impl PySim {
+    /// RobotState::standing on the terrain height under the world origin (what Sim::new uses).
+    fn standing(&self, q: [f64; NUM_JOINTS], clearance: f64) -> RobotState {
+        let ground = self.inner.config().terrain.height(0.0, 0.0);
+        RobotState::standing(self.inner.model(), q, ground, clearance)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Module functions
 // ---------------------------------------------------------------------------------------------
 
@@ -938,7 +1617,7 @@ fn euler_rate_map<'py>(
     Ok(arr2(py, &frames::euler_rate_map(&e).py()?))
 }
 
-/// Python bindings of argos-kin (import them from ``argos``).
+/// Python bindings of argos-kin and argos-sim (import them from ``argos``).
 #[pymodule]
 fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -959,10 +1638,13 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InvalidInputError", py.get_type::<InvalidInputError>())?;
     m.add("SingularityError", py.get_type::<SingularityError>())?;
     m.add("StaticsError", py.get_type::<StaticsError>())?;
+    m.add("SimError", py.get_type::<SimError>())?;
     m.add_class::<PyRobotModel>()?;
     m.add_class::<PyLeg>()?;
     m.add_class::<PySrbd>()?;
     m.add_class::<PyLipm>()?;
+    m.add_class::<PySimConfig>()?;
+    m.add_class::<PySim>()?;
     m.add_function(wrap_pyfunction!(thesis_stance, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(euler_from_rotation, m)?)?;

@@ -21,6 +21,11 @@ def test_version_and_exports():
     assert Path(argos.__file__).with_name("py.typed").is_file()
 
 
+def _is_setter(node: ast.FunctionDef) -> bool:
+    """``@name.setter``: the property's docstring is on its getter."""
+    return any(isinstance(d, ast.Attribute) and d.attr == "setter" for d in node.decorator_list)
+
+
 def _stub_items():
     tree = ast.parse(STUB.read_text())
     for node in tree.body:
@@ -28,7 +33,11 @@ def _stub_items():
             yield node.name, node, None
             if isinstance(node, ast.ClassDef):
                 for sub in node.body:
-                    if isinstance(sub, ast.FunctionDef) and not sub.name.startswith("__"):
+                    if (
+                        isinstance(sub, ast.FunctionDef)
+                        and not sub.name.startswith("__")
+                        and not _is_setter(sub)
+                    ):
                         yield f"{node.name}.{sub.name}", sub, node.name
 
 

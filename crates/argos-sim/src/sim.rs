@@ -479,9 +479,12 @@ impl Sim {
             .all(|v| v.is_finite());
         if !finite {
             let t = self.t;
+            // Restore the state, its contact memory and the noise generator's position.
+            let rng = self.rng.clone();
             self.reset(&before)
                 .expect("the state before the step was valid");
             (self.contact, self.foot_forces, self.tau, self.t, self.steps) = saved;
+            self.rng = rng;
             return Err(SimError::Diverged {
                 t,
                 what: "non-finite robot state".into(),

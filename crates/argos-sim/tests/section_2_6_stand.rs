@@ -31,7 +31,10 @@ fn steady_torques_match_table_2_7_simulation_column() {
         let want = TABLE_2_7_SIM[if leg.is_front() { 0 } else { 1 }];
         for (k, w) in want.iter().enumerate() {
             let got = obs.tau[leg.index() * 3 + k];
-            assert!((got - w).abs() < 0.5, "{leg} joint {k}: {got:.3} N m vs Table 2-7 {w}");
+            assert!(
+                (got - w).abs() < 0.5,
+                "{leg} joint {k}: {got:.3} N m vs Table 2-7 {w}"
+            );
         }
     }
     // The feet carry the weight: ΣF_z = m g at rest.

@@ -1,4 +1,5 @@
-"""argos: the Argos quadruped's robot model and kinematics, from Rust (argos-kin).
+"""argos: the Argos quadruped's robot model, kinematics and simulator, from Rust (argos-kin,
+argos-sim).
 
 Conventions (all SI, radians):
 
@@ -9,12 +10,16 @@ Conventions (all SI, radians):
 - Euler angles are ZYX ``[roll, pitch, yaw]`` with R = Rz(yaw) Ry(pitch) Rx(roll), body -> world.
 
 Every error is an :class:`ArgosError`; inputs of the wrong length or with NaN/inf raise
-:class:`InvalidInputError` before any computation.
+:class:`InvalidInputError` before any computation. The simulator (:class:`Sim`,
+:class:`SimConfig`) raises :class:`SimError` for invalid configuration values and rejected
+joint commands (NaN included), keeping its state.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
 >>> fl = model.leg("FL")
 >>> q = fl.inverse_kinematics([0.0, 0.23, -0.9])
+>>> sim = argos.Sim(model, argos.SimConfig.statics_experiment())
+>>> obs = sim.step(argos.thesis_stance(), kp=1e6, kd=1e4)
 """
 
 from ._argos import (
@@ -27,6 +32,9 @@ from ._argos import (
     Leg,
     Lipm,
     RobotModel,
+    Sim,
+    SimConfig,
+    SimError,
     SingularityError,
     Srbd,
     StaticsError,
@@ -49,6 +57,9 @@ __all__ = [
     "Leg",
     "Lipm",
     "RobotModel",
+    "Sim",
+    "SimConfig",
+    "SimError",
     "SingularityError",
     "Srbd",
     "StaticsError",

@@ -1,12 +1,13 @@
-"""Python bindings of argos-kin (import them from ``argos``)."""
+"""Python bindings of argos-kin and argos-sim (import them from ``argos``)."""
 
 import os
-from typing import Final, Literal, Sequence, TypedDict, final
+from typing import ClassVar, Final, Literal, Sequence, TypedDict, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 _Array = NDArray[np.float64]
+_BoolArray = NDArray[np.bool_]
 
 __all__ = [
     "GRAVITY",
@@ -18,6 +19,9 @@ __all__ = [
     "Leg",
     "Lipm",
     "RobotModel",
+    "Sim",
+    "SimConfig",
+    "SimError",
     "SingularityError",
     "Srbd",
     "StaticsError",
@@ -58,6 +62,9 @@ class SingularityError(ArgosError):
 
 class StaticsError(ArgosError):
     """No static equilibrium with non-negative normal foot forces exists."""
+
+class SimError(ArgosError):
+    """The simulator rejected a configuration value (or TOML that does not parse), a joint command (NaN, infinity, a negative gain) or an initial state, or a step diverged. The simulator keeps its last valid state."""
 
 class _JointTorques(TypedDict):
     abad: float
@@ -320,6 +327,251 @@ class Lipm:
     def center_of_pressure(points: ArrayLike, fz: ArrayLike) -> _Array:
         """Centre of pressure [m], shape (2,), of the vertical forces ``fz`` [N] (>= 0, not all zero)
         at the contact points ``points`` [m], shape (n, 3) (x and y used).
+        """
+
+class _Observation(TypedDict):
+    t: float
+    q: _Array
+    qd: _Array
+    tau: _Array
+    base_position: _Array
+    base_orientation: _Array
+    base_euler: _Array
+    base_linear_velocity: _Array
+    base_angular_velocity: _Array
+    foot_forces: _Array
+    contact: _BoolArray
+
+class _SimState(TypedDict):
+    base_position: _Array
+    base_euler: _Array
+    q: _Array
+    qd: _Array
+    base_linear_velocity: _Array
+    base_angular_velocity: _Array
+
+@final
+class SimConfig:
+    """Simulator parameters (argos-sim ``SimConfig``); ``SimConfig()`` is the thesis defaults:
+    1 ms control period, one physics substep, gravity (0, 0, -9.81), the walking ground of
+    section 2.5.2 (k = 1e4 N/m, b = 5e2 N s/m, mu_s = 0.9, mu_k = 0.88), flat terrain at height 0,
+    the URDF torque limits, no pushes, no noise, momentum correction on.
+
+    Every field that has no property here is reachable through TOML (``from_toml`` /
+    ``to_toml``). Every setter validates the whole configuration and raises SimError (leaving it
+    unchanged) for a value outside its domain, NaN and infinity included; an input of the wrong
+    length raises InvalidInputError. A ``Sim`` copies its configuration when it is built.
+    """
+
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+    def __new__(cls) -> SimConfig: ...
+    def __eq__(self, other: object, /) -> bool: ...
+    @staticmethod
+    def from_toml(text: str) -> SimConfig:
+        """Parses a TOML configuration (the format of argos-sim's config files); missing fields
+        take their defaults. Raises SimError if it does not parse or a value is invalid.
+        """
+    @staticmethod
+    def statics_experiment() -> SimConfig:
+        """The defaults with the stiff ground of the statics experiments of section 2.6
+        (contact stiffness 1e5 N/m, damping 1e4 N s/m).
+        """
+    def to_toml(self) -> str:
+        """The configuration as TOML text (every field); ``SimConfig.from_toml`` reads it back."""
+    @property
+    def control_period(self) -> float:
+        """Control period: the time one ``Sim.step`` advances [s] (default 1e-3)."""
+    @control_period.setter
+    def control_period(self, value: float) -> None: ...
+    @property
+    def substeps(self) -> int:
+        """Physics substeps per control period, 1..=10000 (default 1); the motor drivers and the
+        contact are evaluated at every substep.
+        """
+    @substeps.setter
+    def substeps(self, value: int) -> None: ...
+    @property
+    def gravity(self) -> _Array:
+        """Gravity in the world frame [m/s^2], shape (3,) (default (0, 0, -9.81))."""
+    @gravity.setter
+    def gravity(self, value: ArrayLike) -> None: ...
+    @property
+    def contact_stiffness(self) -> float:
+        """Normal contact stiffness k of (2-40) [N/m], > 0 (default 1e4; 1e5 for the statics of 2.6)."""
+    @contact_stiffness.setter
+    def contact_stiffness(self, value: float) -> None: ...
+    @property
+    def contact_damping(self) -> float:
+        """Normal contact damping b of (2-40) [N s/m], >= 0 (default 5e2; 1e4 for the statics of
+        2.6).
+        """
+    @contact_damping.setter
+    def contact_damping(self, value: float) -> None: ...
+    @property
+    def mu_static(self) -> float:
+        """Static friction coefficient mu_s, >= mu_kinetic (default 0.9)."""
+    @mu_static.setter
+    def mu_static(self, value: float) -> None: ...
+    @property
+    def mu_kinetic(self) -> float:
+        """Kinetic friction coefficient mu_k, in [0, mu_static] (default 0.88)."""
+    @mu_kinetic.setter
+    def mu_kinetic(self, value: float) -> None: ...
+    @property
+    def torque_limit(self) -> float | None:
+        """Torque limit of every joint [N m], > 0, or None for the URDF efforts (the default)."""
+    @torque_limit.setter
+    def torque_limit(self, value: float | None) -> None: ...
+    @property
+    def momentum_correction(self) -> bool:
+        """Correct the trunk twist after every substep so that the total momentum changes by exactly
+        the impulse of the external forces (default True).
+        """
+    @momentum_correction.setter
+    def momentum_correction(self, value: bool) -> None: ...
+    def set_terrain_flat(self, height: float) -> None:
+        """Flat ground z = ``height`` [m] (the default terrain, at height 0)."""
+    def set_terrain_plane(self, height: float, slope: float, heading: float) -> None:
+        """An inclined plane through (0, 0, ``height``) [m] rising at ``slope`` [rad]
+        (|slope| < 1.5) towards ``heading`` [rad] (in the x-y plane, from +x towards +y).
+        """
+    def set_terrain_steps(self, heading: float, edges: ArrayLike, heights: ArrayLike) -> None:
+        """Steps along ``heading`` [rad]: with s the distance along the heading, the ground height
+        is ``heights[i]`` [m] for ``edges[i-1] <= s < edges[i]``. ``edges`` [m] increase and there
+        is one more height than edges.
+        """
+    def set_terrain_heightfield(self, origin_xy: ArrayLike, cell: float, heights: ArrayLike) -> None:
+        """A heightfield: ``heights[iy][ix]`` [m] (a 2-D array, at least 2 x 2) sampled on a grid of
+        spacing ``cell`` [m] > 0 whose sample (0, 0) is at world ``origin_xy`` = (x, y) [m];
+        bilinear between samples, the edge value outside.
+        """
+    def add_push(
+        self,
+        start: float,
+        duration: float,
+        force: ArrayLike,
+        torque: ArrayLike | None = None,
+        point: ArrayLike | None = None,
+    ) -> None:
+        """Adds a push: an external ``force`` [N] and ``torque`` [N m] (world frame) on the trunk,
+        applied at ``point`` [m] (trunk frame, default the trunk origin) while
+        ``start <= t < start + duration`` [s].
+        """
+    def clear_pushes(self) -> None:
+        """Removes every push."""
+    def set_noise(
+        self,
+        seed: int,
+        joint_position: float = 0.0,
+        joint_velocity: float = 0.0,
+        base_position: float = 0.0,
+        base_orientation: float = 0.0,
+        base_linear_velocity: float = 0.0,
+        base_angular_velocity: float = 0.0,
+        foot_force: float = 0.0,
+    ) -> None:
+        """Gaussian sensor noise: standard deviations (>= 0; 0 = noiseless) of the joint angles
+        [rad], joint speeds [rad/s], base position [m], base orientation (a rotation vector)
+        [rad], base linear [m/s] and angular [rad/s] velocity and foot forces [N], drawn from a
+        generator seeded with ``seed`` (reseeded at every ``Sim.reset``).
+        """
+
+@final
+class Sim:
+    """The Argos simulator (argos-sim): the robot as a Rapier floating-base multibody with
+    motor-driver actuators, compliant foot contact (2-40) with stick-slip friction, terrain,
+    sensor noise and pushes.
+
+    ``Sim(model=None, config=None)``: ``model`` defaults to ``RobotModel.argos()``, ``config``
+    to ``SimConfig()`` (copied). The robot starts at rest in the thesis stance with its feet
+    touching the ground below the world origin. ``step`` advances one control period.
+
+    Observations (``step``, ``observe``) are dicts of: ``t`` [s] (float), ``q`` [rad], ``qd``
+    [rad/s], ``tau`` [N m] (the torques the drivers applied), each shape (12,);
+    ``base_position`` [m] (3,), the trunk-frame origin in the world; ``base_orientation`` (4,),
+    the unit quaternion body -> world in the order **(w, x, y, z)**; ``base_euler`` [rad] (3,),
+    Euler ZYX [roll, pitch, yaw]; ``base_linear_velocity`` [m/s] and ``base_angular_velocity``
+    [rad/s] (3,), world frame; ``foot_forces`` [N] (4, 3), the ground reaction on each foot,
+    world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool. Sensor noise, if configured,
+    applies to observations only, not to ``state()`` and the other queries.
+    """
+
+    def __new__(cls, model: RobotModel | None = None, config: SimConfig | None = None) -> Sim: ...
+    def step(
+        self,
+        q_des: ArrayLike,
+        qd_des: ArrayLike | None = None,
+        kp: ArrayLike | float | None = None,
+        kd: ArrayLike | float | None = None,
+        tau_ff: ArrayLike | None = None,
+    ) -> _Observation:
+        """Advances one control period under the joint command
+        tau = sat(kp (q_des - q) + kd (qd_des - qd) + tau_ff, +-torque limit) on every joint and
+        returns the observation at its end (see the class docstring).
+
+        ``q_des`` [rad], ``qd_des`` [rad/s] and ``tau_ff`` [N m] are 12-vectors, ``kp``
+        [N m/rad] and ``kd`` [N m s/rad] 12-vectors or scalars for all joints; None is zeros.
+        A wrong length raises InvalidInputError; a NaN or infinite value or a negative gain
+        raises SimError, as does a step that diverges: the simulator then keeps its state.
+        """
+    def observe(self) -> _Observation:
+        """The observation of the current state without stepping (same dict as ``step``; with
+        sensor noise each call draws new noise).
+        """
+    def reset(
+        self,
+        base_position: ArrayLike | None = None,
+        base_euler: ArrayLike | None = None,
+        q: ArrayLike | None = None,
+        qd: ArrayLike | None = None,
+        base_linear_velocity: ArrayLike | None = None,
+        base_angular_velocity: ArrayLike | None = None,
+    ) -> None:
+        """Puts the robot in a state at time 0, clearing contact memory and applied torques, and
+        reseeds the sensor noise. Defaults: ``q`` the thesis stance [rad], ``qd`` zeros [rad/s],
+        ``base_euler`` [roll, pitch, yaw] zeros [rad], ``base_position`` [m] the standing height
+        for ``q`` (feet just touching level ground at the terrain height under the world origin,
+        as ``reset_standing``), velocities (world frame) zeros [m/s, rad/s].
+
+        ``state()`` returns these arguments, so ``sim.reset(**sim.state())`` restores a state.
+        A wrong length, NaN or infinity raises InvalidInputError; joint angles outside the
+        limits raise SimError.
+        """
+    def reset_standing(self, q: ArrayLike | None = None, clearance: float = 0.0) -> None:
+        """Resets to rest at joint angles ``q`` [rad] (default the thesis stance) with the trunk
+        level above the world origin and the lowest foot ``clearance`` [m] above level ground at
+        the terrain height under the origin (RobotState::standing).
+        """
+    @property
+    def time(self) -> float:
+        """Simulated time [s] since the last reset."""
+    @property
+    def total_mass(self) -> float:
+        """Total mass of the simulated robot [kg]."""
+    @property
+    def config(self) -> SimConfig:
+        """A copy of the simulator's configuration (changing it does not change the simulator)."""
+    @property
+    def model(self) -> RobotModel:
+        """A copy of the simulated robot model."""
+    def foot_positions(self) -> _Array:
+        """Foot-sphere centres in the world [m], shape (4, 3), rows FL, FR, RL, RR (exact)."""
+    def momentum(self) -> tuple[_Array, _Array]:
+        """``(p, L)``: linear momentum [kg m/s] and angular momentum about the world origin
+        [kg m^2/s] of the whole robot, each shape (3,).
+        """
+    def center_of_mass(self) -> _Array:
+        """Whole-robot centre of mass in the world [m], shape (3,)."""
+    def link_poses(self) -> list[tuple[str, _Array, _Array]]:
+        """World poses of the trunk frame and of every leg link frame (abad, thigh, calf per leg,
+        legs FL, FR, RL, RR), for visualisation: a list of ``(name, position [m] shape (3,),
+        quaternion body -> world (w, x, y, z) shape (4,))`` with the URDF link names.
+        """
+    def state(self) -> _SimState:
+        """The exact (noiseless) state as a dict of the arguments of ``reset``: ``base_position``
+        [m], ``base_euler`` [roll, pitch, yaw] [rad], ``base_linear_velocity`` [m/s],
+        ``base_angular_velocity`` [rad/s] (world frame), each shape (3,), and ``q`` [rad], ``qd``
+        [rad/s], shape (12,).
         """
 
 def thesis_stance() -> _Array:
