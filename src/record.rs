@@ -30,8 +30,6 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde_json::{Value, json};
 use thiserror::Error;
 
-use crate::scenario::RunSummary;
-
 /// Newtons per metre of drawn contact-force arrow.
 pub const FORCE_ARROW_SCALE: f64 = 500.0;
 
@@ -401,8 +399,9 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Writes the summary and closes the file.
-    pub fn finish(mut self, summary: &RunSummary) -> Result<(), RecordError> {
+    /// Writes the summary (a [`crate::scenario::RunSummary`] or any JSON-serialisable value with at least a
+    /// `stop` field) and closes the file.
+    pub fn finish(mut self, summary: &impl serde::Serialize) -> Result<(), RecordError> {
         let mut meta = BTreeMap::new();
         meta.insert(
             "summary_json".to_string(),

@@ -79,6 +79,17 @@ create_exception!(
     "The simulator rejected a configuration value (or TOML that does not parse), a joint command (NaN, infinity, a negative gain) or an initial state, or a step diverged. The simulator keeps its last valid state."
 );
 
+create_exception!(
+    argos,
+    RecordError,
+    ArgosError,
+    "An MCAP run file cannot be written or read, or is not an argos run."
+);
+
+fn record_to_py_err(e: argos::record::RecordError) -> PyErr {
+    RecordError::new_err(e.to_string())
+}
+
 /// The one mapping from argos-kin errors to Python exceptions; the message is the Rust
 /// error's `Display` string.
 fn to_py_err(e: KinError) -> PyErr {
@@ -1345,6 +1356,16 @@ impl PySimConfig {
 #[pyclass(module = "argos", name = "Sim")]
 struct PySim {
     inner: Sim,
+    recorder: Option<argos::record::Recorder<std::io::BufWriter<std::fs::File>>>,
+    recorded_steps: u64,
+    recording_start: f64,
+}
+
+impl Drop for PySim {
+    fn drop(&mut self) {
+        // A simulator dropped while recording still leaves a complete file.
+        let _ = self.stop_recording("simulator dropped while recording");
+    }
 }
 
 #[pymethods]
@@ -1362,6 +1383,9 @@ impl PySim {
         let config = config.map_or_else(SimConfig::default, |c| c.inner.clone());
         Ok(PySim {
             inner: Sim::new(model, config).py()?,
+            recorder: None,
+            recorded_steps: 0,
+            recording_start: 0.0,
         })
     }
 
@@ -1398,7 +1422,56 @@ impl PySim {
             }),
         };
         let obs = self.inner.step(&cmd).py()?;
+        if let Some(r) = self.recorder.as_mut() {
+            r.record(&self.inner, &obs, &cmd)
+                .map_err(record_to_py_err)?;
+            self.recorded_steps += 1;
+        }
         observation_dict(py, &obs)
+    }
+
+    /// Starts recording every following ``step`` to the MCAP file ``path`` (Foxglove schemas:
+    /// see the Rust docs of ``argos::record``) at ``rate_hz`` [Hz]; ``controller`` names the
+    /// controller in the file's metadata. Raises RecordError if the file cannot be created, or
+    /// if a recording is already running.
+    #[pyo3(signature = (path, rate_hz = 250.0, controller = "python"))]
+    fn start_recording(&mut self, path: PathBuf, rate_hz: f64, controller: &str) -> PyResult<()> {
+        if self.recorder.is_some() {
+            return Err(RecordError::new_err(
+                "a recording is already running; call stop_recording() first",
+            ));
+        }
+        check_finite("recording rate", &[rate_hz]).py()?;
+        if rate_hz <= 0.0 {
+            return Err(InvalidInputError::new_err(format!(
+                "recording rate must be positive, got {rate_hz}"
+            )));
+        }
+        let urdf = argos_kin::ARGOS_URDF;
+        self.recorder = Some(
+            argos::record::Recorder::create(&path, &self.inner, urdf, controller, rate_hz)
+                .map_err(record_to_py_err)?,
+        );
+        self.recorded_steps = 0;
+        self.recording_start = self.inner.time();
+        Ok(())
+    }
+
+    /// Finishes the recording: writes the summary (``stop`` says why the run ended, e.g.
+    /// "completed" or "interrupted") and closes the file. Without a running recording this
+    /// does nothing.
+    #[pyo3(signature = (stop = "completed"))]
+    fn stop_recording(&mut self, stop: &str) -> PyResult<()> {
+        if let Some(r) = self.recorder.take() {
+            let summary = serde_json::json!({
+                "controller": "python",
+                "simulated_time": self.inner.time() - self.recording_start,
+                "steps": self.recorded_steps,
+                "stop": {"kind": if stop == "completed" { "completed" } else { "stopped" }, "message": stop},
+            });
+            r.finish(&summary).map_err(record_to_py_err)?;
+        }
+        Ok(())
     }
 
     /// The observation of the current state without stepping (same dict as ``step``; with
@@ -1617,7 +1690,67 @@ fn euler_rate_map<'py>(
     Ok(arr2(py, &frames::euler_rate_map(&e).py()?))
 }
 
-/// Python bindings of argos-kin and argos-sim (import them from ``argos``).
+/// Reads an MCAP run written by argos (the CLI's ``--out`` or ``Sim.start_recording``) into
+/// NumPy arrays, one row per recorded control period: ``t`` (N,) [s]; ``q``, ``qd``, ``tau``,
+/// ``q_des``, ``qd_des``, ``kp``, ``kd``, ``tau_ff`` (N, 12); ``base_position``,
+/// ``base_euler``, ``base_linear_velocity``, ``base_angular_velocity`` (N, 3);
+/// ``base_orientation`` (N, 4) as (w, x, y, z); ``foot_forces`` and ``foot_positions``
+/// (N, 4, 3); ``contact`` (N, 4) bool; ``config_toml`` (str) and ``summary`` (dict, or None if
+/// the file was cut short). Raises RecordError for a missing or foreign file.
+#[pyfunction]
+fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let run = argos::record::read_run(&path).map_err(record_to_py_err)?;
+    let d = PyDict::new(py);
+    let n = run.t.len();
+    d.set_item("t", run.t.clone().into_pyarray(py))?;
+    let m12 =
+        |rows: &Vec<[f64; NUM_JOINTS]>| Array2::from_shape_fn((n, NUM_JOINTS), |(i, j)| rows[i][j]);
+    for (k, v) in [
+        ("q", &run.q),
+        ("qd", &run.qd),
+        ("tau", &run.tau),
+        ("q_des", &run.q_des),
+        ("qd_des", &run.qd_des),
+        ("kp", &run.kp),
+        ("kd", &run.kd),
+        ("tau_ff", &run.tau_ff),
+    ] {
+        d.set_item(k, m12(v).into_pyarray(py))?;
+    }
+    let m3 = |rows: &Vec<[f64; 3]>| Array2::from_shape_fn((n, 3), |(i, j)| rows[i][j]);
+    for (k, v) in [
+        ("base_position", &run.base_position),
+        ("base_euler", &run.base_euler),
+        ("base_linear_velocity", &run.base_linear_velocity),
+        ("base_angular_velocity", &run.base_angular_velocity),
+    ] {
+        d.set_item(k, m3(v).into_pyarray(py))?;
+    }
+    d.set_item(
+        "base_orientation",
+        Array2::from_shape_fn((n, 4), |(i, j)| run.base_orientation[i][j]).into_pyarray(py),
+    )?;
+    let m43 = |rows: &Vec<[[f64; 3]; NUM_LEGS]>| {
+        numpy::ndarray::Array3::from_shape_fn((n, NUM_LEGS, 3), |(i, l, j)| rows[i][l][j])
+    };
+    d.set_item("foot_forces", m43(&run.foot_forces).into_pyarray(py))?;
+    d.set_item("foot_positions", m43(&run.foot_positions).into_pyarray(py))?;
+    d.set_item(
+        "contact",
+        Array2::from_shape_fn((n, NUM_LEGS), |(i, l)| run.contact[i][l]).into_pyarray(py),
+    )?;
+    d.set_item("config_toml", run.config_toml.clone())?;
+    match &run.summary {
+        Some(v) => {
+            let json = py.import("json")?;
+            d.set_item("summary", json.call_method1("loads", (v.to_string(),))?)?;
+        }
+        None => d.set_item("summary", py.None())?,
+    }
+    Ok(d)
+}
+
+/// Python bindings of argos-kin, argos-sim and the argos recorder (import them from ``argos``).
 #[pymodule]
 fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -1639,6 +1772,8 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SingularityError", py.get_type::<SingularityError>())?;
     m.add("StaticsError", py.get_type::<StaticsError>())?;
     m.add("SimError", py.get_type::<SimError>())?;
+    m.add("RecordError", py.get_type::<RecordError>())?;
+    m.add_function(wrap_pyfunction!(read_run, m)?)?;
     m.add_class::<PyRobotModel>()?;
     m.add_class::<PyLeg>()?;
     m.add_class::<PySrbd>()?;

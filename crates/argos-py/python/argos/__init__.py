@@ -31,6 +31,7 @@ from ._argos import (
     JointLimitError,
     Leg,
     Lipm,
+    RecordError,
     RobotModel,
     Sim,
     SimConfig,
@@ -43,6 +44,7 @@ from ._argos import (
     __version__,
     euler_from_rotation,
     euler_rate_map,
+    read_run,
     rotation_from_euler,
     thesis_stance,
 )
@@ -56,6 +58,7 @@ __all__ = [
     "JointLimitError",
     "Leg",
     "Lipm",
+    "RecordError",
     "RobotModel",
     "Sim",
     "SimConfig",
@@ -68,6 +71,7 @@ __all__ = [
     "__version__",
     "euler_from_rotation",
     "euler_rate_map",
+    "read_run",
     "rotation_from_euler",
     "thesis_stance",
 ]

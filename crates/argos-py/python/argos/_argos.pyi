@@ -1,7 +1,7 @@
-"""Python bindings of argos-kin and argos-sim (import them from ``argos``)."""
+"""Python bindings of argos-kin, argos-sim and the argos recorder (import them from ``argos``)."""
 
 import os
-from typing import ClassVar, Final, Literal, Sequence, TypedDict, final
+from typing import Any, ClassVar, Final, Literal, Sequence, TypedDict, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +21,7 @@ __all__ = [
     "RobotModel",
     "Sim",
     "SimConfig",
+    "RecordError",
     "SimError",
     "SingularityError",
     "Srbd",
@@ -30,6 +31,7 @@ __all__ = [
     "__version__",
     "euler_from_rotation",
     "euler_rate_map",
+    "read_run",
     "rotation_from_euler",
     "thesis_stance",
 ]
@@ -62,6 +64,9 @@ class SingularityError(ArgosError):
 
 class StaticsError(ArgosError):
     """No static equilibrium with non-negative normal foot forces exists."""
+
+class RecordError(ArgosError):
+    """An MCAP run file cannot be written or read, or is not an argos run."""
 
 class SimError(ArgosError):
     """The simulator rejected a configuration value (or TOML that does not parse), a joint command (NaN, infinity, a negative gain) or an initial state, or a step diverged. The simulator keeps its last valid state."""
@@ -567,12 +572,33 @@ class Sim:
         legs FL, FR, RL, RR), for visualisation: a list of ``(name, position [m] shape (3,),
         quaternion body -> world (w, x, y, z) shape (4,))`` with the URDF link names.
         """
+    def start_recording(self, path: str | os.PathLike[str], rate_hz: float = 250.0, controller: str = "python") -> None:
+        """Starts recording every following ``step`` to the MCAP file ``path`` (Foxglove schemas:
+        see the Rust docs of ``argos::record``) at ``rate_hz`` [Hz]; ``controller`` names the
+        controller in the file's metadata. Raises RecordError if the file cannot be created, or
+        if a recording is already running.
+        """
+    def stop_recording(self, stop: str = "completed") -> None:
+        """Finishes the recording: writes the summary (``stop`` says why the run ended, e.g.
+        "completed" or "interrupted") and closes the file. Without a running recording this
+        does nothing.
+        """
     def state(self) -> _SimState:
         """The exact (noiseless) state as a dict of the arguments of ``reset``: ``base_position``
         [m], ``base_euler`` [roll, pitch, yaw] [rad], ``base_linear_velocity`` [m/s],
         ``base_angular_velocity`` [rad/s] (world frame), each shape (3,), and ``q`` [rad], ``qd``
         [rad/s], shape (12,).
         """
+
+def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Reads an MCAP run written by argos (the CLI's ``--out`` or ``Sim.start_recording``) into
+    NumPy arrays, one row per recorded control period: ``t`` (N,) [s]; ``q``, ``qd``, ``tau``,
+    ``q_des``, ``qd_des``, ``kp``, ``kd``, ``tau_ff`` (N, 12); ``base_position``,
+    ``base_euler``, ``base_linear_velocity``, ``base_angular_velocity`` (N, 3);
+    ``base_orientation`` (N, 4) as (w, x, y, z); ``foot_forces`` and ``foot_positions``
+    (N, 4, 3); ``contact`` (N, 4) bool; ``config_toml`` (str) and ``summary`` (dict, or None if
+    the file was cut short). Raises RecordError for a missing or foreign file.
+    """
 
 def thesis_stance() -> _Array:
     """The joint configuration of the thesis statics (2-44)-(2-46) on all four legs [rad],
