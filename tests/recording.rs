@@ -117,3 +117,34 @@ fn a_cut_file_is_read_up_to_its_last_complete_record() {
     );
     assert!(read_run(&tmp("missing.mcap")).is_err());
 }
+
+#[test]
+fn identical_runs_give_bit_identical_mcap_files() {
+    let record = |name: &str| {
+        let path = tmp(name);
+        let cfg = SimConfig {
+            noise: argos::sim::NoiseConfig {
+                seed: 3,
+                joint_velocity: 1e-2,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let mut sim = Sim::new(RobotModel::argos().unwrap(), cfg).unwrap();
+        let mut ctrl = JointPdStand::new(argos::kin::thesis_stance(), 3000.0, 60.0).unwrap();
+        let mut rec = Recorder::create(&path, &sim, ARGOS_URDF, "joint_pd_stand", 500.0).unwrap();
+        let summary = scenario::run(&mut sim, &mut ctrl, 0.3, |sim, obs, cmd| {
+            rec.record(sim, obs, cmd).unwrap();
+            Flow::Continue
+        });
+        // The wall-clock fields of the summary differ between runs; the recorded data must not.
+        let mut s = serde_json::to_value(&summary).unwrap();
+        s["wall_time"] = 0.into();
+        s["real_time_factor"] = 0.into();
+        rec.finish(&s).unwrap();
+        std::fs::read(path).unwrap()
+    };
+    let (a, b) = (record("det_a.mcap"), record("det_b.mcap"));
+    assert!(a.len() > 10_000);
+    assert!(a == b, "the two recordings differ");
+}

@@ -262,3 +262,52 @@ fn standing_on_a_flat_heightfield_equals_flat_ground() {
     let (a, b) = (run(Terrain::default()), run(hf));
     assert!((a.base_position - b.base_position).norm() < 1e-12);
 }
+
+#[test]
+fn standing_on_a_10_degree_slope_holds_by_friction() {
+    // μs = 0.9 > tan 10° = 0.18: the stick springs must hold the robot on the incline.
+    let model = RobotModel::argos().unwrap();
+    let slope = 10f64.to_radians();
+    let cfg = SimConfig {
+        terrain: Terrain::Plane {
+            height: 0.0,
+            slope,
+            heading: 0.0,
+        },
+        ..Default::default()
+    };
+    let mut sim = Sim::new(model.clone(), cfg).unwrap();
+    // Start aligned with the slope (nose up by 10°), the lowest foot just touching it.
+    let mut s = RobotState::standing(&model, thesis_stance(), 0.0, 0.0);
+    s.base_orientation = UnitQuaternion::from_euler_angles(0.0, -slope, 0.0);
+    let n = Vector3::new(-slope.sin(), 0.0, slope.cos());
+    let r = model.legs[0].foot_radius;
+    let lowest = model
+        .foot_positions_body(&thesis_stance())
+        .iter()
+        .map(|p| n.dot(&(s.base_position + s.base_orientation * p)))
+        .fold(f64::INFINITY, f64::min);
+    s.base_position.z += (r + 1e-3 - lowest) / n.z;
+    sim.reset(&s).unwrap();
+    let cmd = hold(1e6, 1e4);
+    for _ in 0..2000 {
+        sim.step(&cmd).unwrap();
+    }
+    let feet = sim.foot_positions();
+    let trunk = sim.state().base_position;
+    for _ in 0..3000 {
+        sim.step(&cmd).unwrap();
+    }
+    let slip = (0..4)
+        .map(|i| (sim.foot_positions()[i] - feet[i]).norm())
+        .fold(0.0, f64::max);
+    assert!(slip < 1e-3, "feet slid {slip:.2e} m down the slope");
+    assert!((sim.state().base_position - trunk).norm() < 1e-3);
+    // The ground's reaction balances gravity: it has a +x (uphill) component against sliding.
+    let f: Vector3<f64> = sim.foot_forces().iter().map(|f| f.force).sum();
+    assert!(
+        (f.z - 52.96 * 9.81).abs() < 2.0 && f.x.abs() < 2.0,
+        "total ground force {f:?}"
+    );
+    assert!(sim.foot_forces().iter().all(|f| f.normal_force > 0.0));
+}
