@@ -18,7 +18,7 @@ use crate::output::{statics_json, statics_table};
 use crate::record::Recorder;
 use crate::scenario::{self, Flow, RunSummary};
 
-use argos_ctrl::JointPdStand;
+use argos_ctrl::{JointPdStand, ToeTrajectoryController, ToeTrajectoryParams};
 use argos_sim::{ContactConfig, RobotState, Sim, SimConfig};
 
 /// argos: motion planning and control of the Argos quadruped.
@@ -49,6 +49,13 @@ pub enum Ground {
     Stiff,
     /// k = 1e4 N/m, b = 5e2 N s/m (the walking simulations, 2.5.2).
     Default,
+}
+
+/// Walking frameworks.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Framework {
+    /// Thesis 4.2: toe-level trajectory tracking with joint PD.
+    Toe,
 }
 
 /// Subcommands.
@@ -146,6 +153,31 @@ pub enum Command {
         #[arg(long, default_value_t = 1e4)]
         kd: f64,
         /// Simulator configuration (TOML).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Record the run to this MCAP file (open it in Foxglove).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Recording rate [Hz].
+        #[arg(long, default_value_t = 250.0)]
+        record_rate: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Walk Argos in the simulator with a thesis framework (today: `toe`, framework 1 of 4.2:
+    /// trot, swing polynomials, IK and the joint PD of Table 4-1, on the ground of 4.2.3).
+    Walk {
+        /// Controller framework.
+        #[arg(long, value_enum, default_value = "toe")]
+        framework: Framework,
+        /// Simulated time [s].
+        #[arg(long, default_value_t = 20.0)]
+        duration: f64,
+        /// Controller parameters (TOML of `ToeTrajectoryParams`; defaults: section 4.2.3).
+        #[arg(long, value_name = "FILE")]
+        params: Option<PathBuf>,
+        /// Simulator configuration (TOML; default: k = 1e4 N/m, b = 1e3 N s/m of 4.2.3).
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
         /// Record the run to this MCAP file (open it in Foxglove).
@@ -477,6 +509,73 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 *record_rate,
             )?;
             run_summary(&summary, *json, "drop")
+        }
+        Command::Walk {
+            framework,
+            duration,
+            params,
+            config,
+            out,
+            record_rate,
+            json,
+        } => {
+            positive_duration(*duration)?;
+            match framework {
+                Framework::Toe => {
+                    let p: ToeTrajectoryParams = match params {
+                        None => ToeTrajectoryParams::default(),
+                        Some(path) => {
+                            let text = std::fs::read_to_string(path).map_err(|e| CliError::Io {
+                                path: path.display().to_string(),
+                                message: e.to_string(),
+                            })?;
+                            toml::from_str(&text).map_err(|e| {
+                                argos_ctrl::CtrlError::Parameter(format!("{}: {e}", path.display()))
+                            })?
+                        }
+                    };
+                    // Section 4.2.3: ground k = 1e4 N/m, b = 1e3 N s/m.
+                    let default = SimConfig {
+                        contact: ContactConfig {
+                            damping: 1e3,
+                            ..Default::default()
+                        },
+                        ..Default::default()
+                    };
+                    let cfg = sim_config(config, default)?;
+                    let ground_z = cfg.terrain.height(0.0, 0.0);
+                    let mut ctrl = ToeTrajectoryController::new(model.clone(), p)?;
+                    let mut sim = Sim::new(model.clone(), cfg)?;
+                    sim.reset(&RobotState::standing(
+                        &model,
+                        ctrl.initial_joint_angles(),
+                        ground_z,
+                        0.0,
+                    ))?;
+                    let summary = run_scenario(
+                        &mut sim,
+                        &mut ctrl,
+                        *duration,
+                        &urdf_text(&cli.urdf)?,
+                        out,
+                        *record_rate,
+                    )?;
+                    if *json {
+                        return Ok(serde_json::to_string_pretty(&summary)? + "\n");
+                    }
+                    let mut s =
+                        run_summary(&summary, false, "walk (framework 1, toe trajectories)")?;
+                    s.push_str(&format!(
+                        "steady state (last 3/4): mean v_x {:.3} m/s, v_y {:.3} m/s, max |roll| {:.2}°, max |pitch| {:.2}°, lowest trunk {:.3} m\n",
+                        summary.steady_mean_base_velocity[0],
+                        summary.steady_mean_base_velocity[1],
+                        summary.steady_max_roll_pitch[0].to_degrees(),
+                        summary.steady_max_roll_pitch[1].to_degrees(),
+                        summary.min_base_height
+                    ));
+                    Ok(s)
+                }
+            }
         }
         Command::Model { json } => {
             if *json {

@@ -52,6 +52,13 @@ pub struct RunSummary {
     pub final_foot_forces: [f64; NUM_LEGS],
     /// Mean trunk velocity, world frame \[m/s\].
     pub mean_base_velocity: [f64; 3],
+    /// Mean trunk velocity over the last three quarters of the run (the steady state of a
+    /// gait that starts from standing), world frame \[m/s\].
+    pub steady_mean_base_velocity: [f64; 3],
+    /// Largest |roll| and |pitch| over the last three quarters of the run \[rad\].
+    pub steady_max_roll_pitch: [f64; 2],
+    /// Lowest trunk height over the run \[m\] (a fall shows here).
+    pub min_base_height: f64,
     /// Wall-clock time \[s\].
     pub wall_time: f64,
     /// Simulated time per wall-clock time.
@@ -89,6 +96,10 @@ pub fn run(
     let mut max_slip: f64 = 0.0;
     let mut steps = 0u64;
     let mut stop = StopReason::Completed;
+    let steady_from = t0 + 0.25 * duration;
+    let mut steady_start: Option<(f64, Vector3<f64>)> = None;
+    let mut max_rp = [0.0f64; 2];
+    let mut min_z = obs.base_position.z;
     if let Err(e) = controller.reset(&obs) {
         stop = StopReason::ControllerFailed(e.to_string());
     } else {
@@ -119,6 +130,12 @@ pub fn run(
             }
             last_cmd = cmd;
             steps += 1;
+            min_z = min_z.min(obs.base_position.z);
+            if obs.t >= steady_from {
+                steady_start.get_or_insert((obs.t, obs.base_position));
+                let e = obs.base_euler();
+                max_rp = [max_rp[0].max(e.x.abs()), max_rp[1].max(e.y.abs())];
+            }
             let feet = sim.foot_positions();
             for i in 0..NUM_LEGS {
                 if obs.contact[i] {
@@ -155,6 +172,12 @@ pub fn run(
         final_torques: obs.tau,
         final_foot_forces: std::array::from_fn(|i| obs.foot_forces[i].z),
         mean_base_velocity: v.into(),
+        steady_mean_base_velocity: match steady_start {
+            Some((ts, ps)) if obs.t > ts => ((obs.base_position - ps) / (obs.t - ts)).into(),
+            _ => [0.0; 3],
+        },
+        steady_max_roll_pitch: max_rp,
+        min_base_height: min_z,
         wall_time: wall,
         real_time_factor: if wall > 0.0 {
             simulated / wall

@@ -4,15 +4,24 @@
 //! [`argos_kin::Observation`] and return an [`argos_kin::JointCommand`], so the same controller
 //! drives the simulator and the real robot; this crate never depends on the simulator.
 //!
-//! Today: [`JointPdStand`], the joint PD of thesis section 2.6 (Table 2-6) holding a stance. The
-//! walking frameworks of thesis 4.2 and 4.3 follow in their issue.
+//! - [`JointPdStand`]: the joint PD of thesis section 2.6 (Table 2-6) holding a stance;
+//! - [`ToeTrajectoryController`]: framework 1 of thesis 4.2 (trot, swing polynomials, IK, joint
+//!   PD of Table 4-1), built from [`GaitSchedule`] and [`Sextic`].
+//!
+//! Framework 2 (4.3, optimal force distribution) follows in its issue.
 #![warn(missing_docs)]
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]
 
+pub mod gait;
 pub mod stand;
+pub mod swing;
+pub mod toe;
 
+pub use gait::{GaitSchedule, LegPhase};
 pub use stand::JointPdStand;
+pub use swing::Sextic;
+pub use toe::{ToeTrajectoryController, ToeTrajectoryParams};
 
 use argos_kin::{JointCommand, Observation};
 use thiserror::Error;

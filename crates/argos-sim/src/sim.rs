@@ -336,6 +336,20 @@ impl Sim {
     /// Puts the robot in `state` at time 0 and clears contact memory and applied torques.
     pub fn reset(&mut self, state: &RobotState) -> Result<()> {
         state.validate(&self.model)?;
+        self.set_multibody_state(state);
+        self.contact = [FootContactState::default(); NUM_LEGS];
+        self.foot_forces = [FootForce::default(); NUM_LEGS];
+        self.tau = [0.0; NUM_JOINTS];
+        self.t = 0.0;
+        self.steps = 0;
+        self.rng = StdRng::seed_from_u64(self.config.noise.seed);
+        // Contact forces of the new state, so that the first observation is consistent.
+        self.update_contacts(0.0);
+        Ok(())
+    }
+
+    /// Puts the multibody (trunk pose and twist, joint angles and speeds) in `state`.
+    fn set_multibody_state(&mut self, state: &RobotState) {
         let rot = state.base_orientation;
         let com_world = state.base_position + rot * self.trunk_com;
         self.world.bodies[self.trunk]
@@ -375,15 +389,6 @@ impl Sim {
             }
             mb.damping_mut().fill(0.0);
         }
-        self.contact = [FootContactState::default(); NUM_LEGS];
-        self.foot_forces = [FootForce::default(); NUM_LEGS];
-        self.tau = [0.0; NUM_JOINTS];
-        self.t = 0.0;
-        self.steps = 0;
-        self.rng = StdRng::seed_from_u64(self.config.noise.seed);
-        // Contact forces of the new state, so that the first observation is consistent.
-        self.update_contacts(0.0);
-        Ok(())
     }
 
     /// The current state (exact, noiseless).
@@ -494,13 +499,60 @@ impl Sim {
     }
 
     fn substep(&mut self, command: &JointCommand, h: f64) {
+        self.update_contacts(h);
+        let state = self.state();
+        // Drive mode per joint: saturated (with its sign) if the explicitly predicted torque is
+        // beyond the limit. If the implicit PD of a joint then applies more than the limit (an
+        // impact), the substep is redone with that joint saturated too.
+        let mut saturated: [Option<f64>; NUM_JOINTS] = std::array::from_fn(|j| {
+            let predicted = command.joints[j].raw_torque(state.q[j], state.qd[j]);
+            (predicted.abs() > self.torque_limits[j]).then(|| predicted.signum())
+        });
+        for attempt in 0..3 {
+            let explicit = self.apply_substep_inputs(command, &saturated);
+            let ext = self.external_wrench();
+            let before = self
+                .config
+                .momentum_correction
+                .then(|| self.momentum_and_com());
+            self.world.step(n2g(&self.config.gravity_vector()));
+            if let Some((p0, l0, c0)) = before {
+                self.correct_momentum(h, p0, l0, c0, ext.0, ext.1);
+            }
+            // The torque each driver applied over the substep.
+            let after = self.state();
+            let mut redo = false;
+            for j in 0..NUM_JOINTS {
+                let c = &command.joints[j];
+                self.tau[j] = match self.drive[j] {
+                    Drive::Implicit => c.raw_torque(after.q[j], after.qd[j]),
+                    Drive::Saturated => explicit[j],
+                };
+                if self.drive[j] == Drive::Implicit
+                    && self.tau[j].abs() > self.torque_limits[j] * (1.0 + 1e-9)
+                {
+                    saturated[j] = Some(self.tau[j].signum());
+                    redo = true;
+                }
+            }
+            if !redo || attempt == 2 {
+                break;
+            }
+            self.set_multibody_state(&state);
+        }
+    }
+
+    /// Sets the drivers (implicit PD or saturated torque), joint torque pairs, contact forces
+    /// and pushes for one substep; returns the explicit joint torques.
+    fn apply_substep_inputs(
+        &mut self,
+        command: &JointCommand,
+        saturated: &[Option<f64>; NUM_JOINTS],
+    ) -> [f64; NUM_JOINTS] {
         for (_, rb) in self.world.bodies.iter_mut() {
             rb.reset_forces(false);
             rb.reset_torques(false);
         }
-        self.update_contacts(h);
-        let state = self.state();
-        // Motor drivers.
         let mut explicit = [0.0; NUM_JOINTS];
         {
             let World { multibodies, .. } = &mut self.world;
@@ -510,17 +562,18 @@ impl Sim {
             for j in 0..NUM_JOINTS {
                 let c = &command.joints[j];
                 let (leg, k) = (j / 3, j % 3);
-                let predicted = c.raw_torque(state.q[j], state.qd[j]);
-                let limit = self.torque_limits[j];
                 let link = mb.link_mut(self.link_ids[leg][k]).expect("link");
-                if predicted.abs() <= limit {
-                    self.drive[j] = Drive::Implicit;
-                    link.joint.set_spring(3, c.kp, c.q_des);
-                    explicit[j] = c.kd * c.qd_des + c.tau_ff;
-                } else {
-                    self.drive[j] = Drive::Saturated;
-                    link.joint.set_spring(3, 0.0, 0.0);
-                    explicit[j] = predicted.signum() * limit;
+                match saturated[j] {
+                    None => {
+                        self.drive[j] = Drive::Implicit;
+                        link.joint.set_spring(3, c.kp, c.q_des);
+                        explicit[j] = c.kd * c.qd_des + c.tau_ff;
+                    }
+                    Some(sign) => {
+                        self.drive[j] = Drive::Saturated;
+                        link.joint.set_spring(3, 0.0, 0.0);
+                        explicit[j] = sign * self.torque_limits[j];
+                    }
                 }
             }
             let damping = mb.damping_mut();
@@ -545,20 +598,13 @@ impl Sim {
             self.world.bodies[child].add_torque(axis, false);
             self.world.bodies[parent].add_torque(-axis, false);
         }
-        // Contact forces; the external wrench about the world origin is kept for the momentum
-        // balance below.
-        let mut ext_force = Vector3::zeros();
-        let mut ext_torque = Vector3::zeros();
         for i in 0..NUM_LEGS {
             let f = self.foot_forces[i];
             if f.normal_force > 0.0 || f.force.norm() > 0.0 {
                 let calf = self.links[i][2];
                 self.world.bodies[calf].add_force_at_point(n2g(&f.force), n2g(&f.point), false);
-                ext_force += f.force;
-                ext_torque += f.point.cross(&f.force);
             }
         }
-        // Pushes.
         let (trunk_com, trunk_rot) = self.body_pose(self.trunk);
         for p in &self.config.pushes {
             if p.active(self.t) {
@@ -566,27 +612,28 @@ impl Sim {
                 let rb = &mut self.world.bodies[self.trunk];
                 rb.add_force_at_point(n2g(&Vector3::from(p.force)), n2g(&point), false);
                 rb.add_torque(n2g(&Vector3::from(p.torque)), false);
-                ext_force += Vector3::from(p.force);
-                ext_torque += point.cross(&Vector3::from(p.force)) + Vector3::from(p.torque);
             }
         }
-        let before = self
-            .config
-            .momentum_correction
-            .then(|| self.momentum_and_com());
-        self.world.step(n2g(&self.config.gravity_vector()));
-        if let Some((p0, l0, c0)) = before {
-            self.correct_momentum(h, p0, l0, c0, ext_force, ext_torque);
+        explicit
+    }
+
+    /// The external force and its torque about the world origin (contacts and pushes) of the
+    /// current substep, for the momentum balance.
+    fn external_wrench(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let (mut f_sum, mut t_sum) = (Vector3::zeros(), Vector3::zeros());
+        for f in &self.foot_forces {
+            f_sum += f.force;
+            t_sum += f.point.cross(&f.force);
         }
-        // The torque each driver applied over the substep.
-        let after = self.state();
-        for j in 0..NUM_JOINTS {
-            let c = &command.joints[j];
-            self.tau[j] = match self.drive[j] {
-                Drive::Implicit => c.raw_torque(after.q[j], after.qd[j]),
-                Drive::Saturated => explicit[j],
-            };
+        let (trunk_com, trunk_rot) = self.body_pose(self.trunk);
+        for p in &self.config.pushes {
+            if p.active(self.t) {
+                let point = trunk_com + trunk_rot * (Vector3::from(p.point) - self.trunk_com);
+                f_sum += Vector3::from(p.force);
+                t_sum += point.cross(&Vector3::from(p.force)) + Vector3::from(p.torque);
+            }
         }
+        (f_sum, t_sum)
     }
 
     /// The observation of the current state (with sensor noise if configured).
