@@ -13,11 +13,13 @@
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]
 
+pub mod force_qp;
 pub mod gait;
 pub mod stand;
 pub mod swing;
 pub mod toe;
 
+pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use gait::{GaitSchedule, LegPhase};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
