@@ -185,7 +185,10 @@ fn torques_are_saturated_at_the_urdf_limit() {
         let o = sim.step(&cmd).unwrap();
         worst = worst.max(o.tau.iter().fold(0.0, |a: f64, t| a.max(t.abs())));
     }
-    assert!(worst <= 120.0 * (1.0 + 1e-9), "applied torque reached {worst} N m");
+    assert!(
+        worst <= 120.0 * (1.0 + 1e-9),
+        "applied torque reached {worst} N m"
+    );
 }
 
 #[test]
