@@ -8,22 +8,32 @@
 //! - [`ToeTrajectoryController`]: framework 1 of thesis 4.2 (trot, swing polynomials, IK, joint
 //!   PD of Table 4-1), built from [`GaitSchedule`] and [`Sextic`].
 //!
-//! Framework 2 (4.3, optimal force distribution) follows in its issue.
+//! Building blocks of framework 2 (4.3, optimal force distribution), each tested on its own:
+//! [`footstep`] (4-13)–(4-17), [`EllipseSwing`] (4-18)–(4-33), [`pose`] (4-34)–(4-35),
+//! [`virtual_wrench`] (4-39), [`ForceDistribution`] (4-40)–(4-43) with Clarabel; stance
+//! torques (4-44) are `argos_kin::LegModel::stance_torques`. Their assembly into the framework-2
+//! controller follows in its issue.
 #![warn(missing_docs)]
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]
 
+pub mod ellipse;
+pub mod footstep;
 pub mod force_qp;
 pub mod gait;
+pub mod pose;
 pub mod stand;
 pub mod swing;
 pub mod toe;
+pub mod vmc;
 
+pub use ellipse::EllipseSwing;
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use gait::{GaitSchedule, LegPhase};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use toe::{ToeTrajectoryController, ToeTrajectoryParams};
+pub use vmc::{VmcGains, kff_x, virtual_wrench};
 
 use argos_kin::{JointCommand, Observation};
 use thiserror::Error;
