@@ -1,17 +1,25 @@
-//! `argos._argos`: the Python bindings of argos-kin and argos-sim.
+//! `argos._argos`: the Python bindings of argos-kin, argos-sim, argos-ctrl and the argos
+//! scenario loop and recorder.
 //!
 //! This file only converts: Python sequences / NumPy arrays in, NumPy arrays and dicts out,
-//! [`KinError`] and [`argos_sim::SimError`] to the `argos.ArgosError` hierarchy. Every number is
-//! computed by argos-kin or argos-sim.
+//! [`KinError`], [`argos_sim::SimError`] and [`argos_ctrl::CtrlError`] to the `argos.ArgosError`
+//! hierarchy. Every number is computed by argos-kin, argos-sim, argos-ctrl or the root crate
+//! (`Sim.run` is `argos::scenario::run` with the recorder as its observer).
 //! Every array that enters is checked for its length ([`KinError::WrongLength`]) and for NaN and
 //! infinity ([`argos_kin::check_finite`]) before it reaches the kinematics, so a NaN input raises
 //! `argos.InvalidInputError` and never comes back as a NaN output. Two exceptions, both
 //! `argos.SimError`: the values of a `SimConfig` are checked by `SimConfig::validate` (as for a
 //! TOML file), and the values of a joint command by `Sim::step` (which rejects a NaN command and
-//! keeps its state); their lengths are still checked here.
+//! keeps its state); their lengths are still checked here. Controller parameters and
+//! observations handed to a controller are checked by argos-ctrl itself and raise
+//! `argos.ControllerError`.
 
 use std::path::PathBuf;
 
+use argos::scenario::{self, Flow, RunSummary, StopReason};
+use argos_ctrl::{
+    Controller, CtrlError, JointPdStand, ToeTrajectoryController, ToeTrajectoryParams,
+};
 use argos_kin::frames;
 use argos_kin::{
     GRAVITY, JOINTS_PER_LEG, JointCommand, JointTarget, KinError, LegId, LegJoint, LegModel, Lipm,
@@ -86,6 +94,13 @@ create_exception!(
     "An MCAP run file cannot be written or read, or is not an argos run."
 );
 
+create_exception!(
+    argos,
+    ControllerError,
+    ArgosError,
+    "A controller rejected a parameter or an observation (NaN, infinity), or failed during a run."
+);
+
 fn record_to_py_err(e: argos::record::RecordError) -> PyErr {
     RecordError::new_err(e.to_string())
 }
@@ -109,6 +124,11 @@ fn to_py_err(e: KinError) -> PyErr {
         KinError::EulerSingularity { .. } => SingularityError::new_err(msg),
         KinError::NoEquilibrium(_) => StaticsError::new_err(msg),
     }
+}
+
+/// argos-ctrl errors as `argos.ControllerError` with the Rust error's `Display` string.
+fn ctrl_to_py_err(e: CtrlError) -> PyErr {
+    ControllerError::new_err(e.to_string())
 }
 
 trait IntoPyResult<T> {
@@ -137,6 +157,12 @@ fn sim_to_py_err(e: argos_sim::SimError) -> PyErr {
 impl<T> IntoPyResult<T> for argos_sim::Result<T> {
     fn py(self) -> PyResult<T> {
         self.map_err(sim_to_py_err)
+    }
+}
+
+impl<T> IntoPyResult<T> for Result<T, CtrlError> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(ctrl_to_py_err)
     }
 }
 
@@ -1474,6 +1500,179 @@ impl PySim {
         Ok(())
     }
 
+    /// Runs the native controller ``controller`` (a ``ToeTrajectoryController`` or a
+    /// ``JointPdStand``) for ``duration`` [s] entirely in Rust (``argos::scenario::run``, no
+    /// Python per step, the GIL released) and returns the run summary as a dict.
+    ///
+    /// The loop is ``obs = sim.observe()``, ``controller.reset(obs)``, then every control
+    /// period ``cmd = controller.update(obs["t"], obs)`` and ``obs = sim.step(**cmd)``. A
+    /// controller error is survived by repeating the last good command (counted in
+    /// ``controller_faults``). The simulator and the controller keep their state afterwards, so
+    /// runs can be chained.
+    ///
+    /// ``record``: an MCAP file (str or os.PathLike) to record the run to at ``rate_hz`` [Hz]
+    /// (as ``start_recording``), finished with the summary; without it, a recording started
+    /// with ``start_recording`` records the run's steps too.
+    ///
+    /// Summary keys: ``controller``, ``simulated_time`` [s], ``steps``, ``stop`` (``{"kind":
+    /// "completed"}``), ``controller_faults``, ``final_base_position`` [m] (3),
+    /// ``final_base_euler`` [rad] (3), ``max_foot_slip`` [m], ``base_drift`` [m],
+    /// ``final_torques`` [N m] (12), ``final_foot_forces`` (normal, FL, FR, RL, RR) [N] (4),
+    /// ``mean_base_velocity`` [m/s] (3), ``steady_mean_base_velocity`` [m/s] (3, over the last
+    /// three quarters of the run), ``steady_max_roll_pitch`` [rad] (2, same span),
+    /// ``min_base_height`` [m], ``wall_time`` [s], ``real_time_factor``.
+    ///
+    /// Raises ControllerError if the controller fails 50 times in a row (or its ``reset``
+    /// fails), SimError if a step is rejected or diverges, RecordError if the file cannot be
+    /// written, KeyboardInterrupt on Ctrl-C; the run stops there, the recording is finished
+    /// with the summary, and the exception carries it as ``summary``. InvalidInputError for a
+    /// negative or non-finite ``duration`` or a non-positive ``rate_hz``, TypeError for another
+    /// controller (a Python controller runs in a loop over ``step``).
+    ///
+    /// >>> ctrl = argos.ToeTrajectoryController()
+    /// >>> sim.reset_standing(ctrl.initial_joint_angles())
+    /// >>> summary = sim.run(ctrl, 20.0)  # 20 s of trot in about 1.5 s
+    /// >>> summary["steady_mean_base_velocity"][0]  # m/s forward
+    /// >>> sim.run(ctrl, 5.0, record="walk.mcap")  # walks on, recorded
+    #[pyo3(signature = (controller, duration, record = None, rate_hz = 250.0))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        controller: &Bound<'py, PyAny>,
+        duration: f64,
+        record: Option<PathBuf>,
+        rate_hz: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        check_finite("run duration", &[duration]).py()?;
+        if duration < 0.0 {
+            return Err(InvalidInputError::new_err(format!(
+                "run duration must be >= 0, got {duration}"
+            )));
+        }
+        check_finite("recording rate", &[rate_hz]).py()?;
+        if rate_hz <= 0.0 {
+            return Err(InvalidInputError::new_err(format!(
+                "recording rate must be positive, got {rate_hz}"
+            )));
+        }
+        let (mut toe, mut stand);
+        let ctrl: &mut (dyn Controller + Send) =
+            if let Ok(c) = controller.cast::<PyToeTrajectoryController>() {
+                toe = c.try_borrow_mut()?;
+                &mut toe.inner
+            } else if let Ok(c) = controller.cast::<PyJointPdStand>() {
+                stand = c.try_borrow_mut()?;
+                &mut stand.inner
+            } else {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "Sim.run needs a native controller (ToeTrajectoryController or JointPdStand), \
+                     got {}; step a Python controller with Sim.step",
+                    controller.get_type().name()?
+                )));
+            };
+        if record.is_some() && self.recorder.is_some() {
+            return Err(RecordError::new_err(
+                "a recording is already running; call stop_recording() first or run without record",
+            ));
+        }
+        let mut own = match &record {
+            Some(path) => Some(
+                argos::record::Recorder::create(
+                    path,
+                    &self.inner,
+                    argos_kin::ARGOS_URDF,
+                    ctrl.name(),
+                    rate_hz,
+                )
+                .map_err(record_to_py_err)?,
+            ),
+            None => None,
+        };
+        let PySim {
+            inner,
+            recorder,
+            recorded_steps,
+            ..
+        } = self;
+        let mut rec = own.as_mut().or(recorder.as_mut());
+        let mut record_error = None;
+        let mut interrupt = None;
+        let mut n = 0u64;
+        let controller_name = ctrl.name().to_string();
+        let outcome = py.detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                scenario::run(inner, ctrl, duration, |sim, obs, cmd| {
+                    if let Some(r) = rec.as_mut()
+                        && let Err(e) = r.record(sim, obs, cmd)
+                    {
+                        record_error = Some(e);
+                        return Flow::Stop("recording failed".into());
+                    }
+                    n += 1;
+                    // Ctrl-C: Python's signal handlers run only with the GIL; checked every
+                    // 250 control periods (0.25 s simulated at 1 ms, a few ms of wall time).
+                    if n.is_multiple_of(250)
+                        && let Err(e) = Python::attach(|py| py.check_signals())
+                    {
+                        interrupt = Some(e);
+                        return Flow::Stop("interrupted".into());
+                    }
+                    Flow::Continue
+                })
+            }))
+        });
+        let summary: RunSummary = match outcome {
+            Ok(s) => s,
+            Err(panic) => {
+                // A bug below (a panic in the simulator or a controller): still leave a
+                // complete file saying so, then let PyO3 raise it as a PanicException.
+                if let Some(r) = own {
+                    let message = panic
+                        .downcast_ref::<String>()
+                        .map(String::as_str)
+                        .or_else(|| panic.downcast_ref::<&str>().copied())
+                        .unwrap_or("panic");
+                    let _ = r.finish(&serde_json::json!({
+                        "controller": controller_name,
+                        "steps": n,
+                        "stop": {"kind": "simulator_failed", "message": format!("panic: {message}")},
+                    }));
+                }
+                std::panic::resume_unwind(panic)
+            }
+        };
+        if own.is_none() && recorder.is_some() {
+            *recorded_steps += summary.steps;
+        }
+        let finished = own.map_or(Ok(()), |r| r.finish(&summary));
+        let summary_py = summary_to_py(py, &summary)?;
+        let err = if let Some(e) = interrupt {
+            Some(e)
+        } else if let Some(e) = record_error {
+            Some(record_to_py_err(e))
+        } else if let Err(e) = finished {
+            Some(record_to_py_err(e))
+        } else {
+            match &summary.stop {
+                StopReason::Completed => None,
+                StopReason::ControllerFailed(m) => Some(ControllerError::new_err(format!(
+                    "controller {} failed at t = {:.4} s: {m}",
+                    summary.controller,
+                    inner.time()
+                ))),
+                StopReason::SimulatorFailed(m) => Some(SimError::new_err(m.clone())),
+                StopReason::Stopped(m) => Some(SimError::new_err(format!("run stopped: {m}"))),
+            }
+        };
+        match err {
+            None => Ok(summary_py),
+            Some(e) => {
+                e.value(py).setattr("summary", summary_py)?;
+                Err(e)
+            }
+        }
+    }
+
     /// The observation of the current state without stepping (same dict as ``step``; with
     /// sensor noise each call draws new noise).
     fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -1538,6 +1737,10 @@ impl PySim {
     /// Resets to rest at joint angles ``q`` [rad] (default the thesis stance) with the trunk
     /// level above the world origin and the lowest foot ``clearance`` [m] above level ground at
     /// the terrain height under the origin (RobotState::standing).
+    ///
+    /// >>> ctrl = argos.ToeTrajectoryController()
+    /// >>> sim.reset_standing(ctrl.initial_joint_angles())  # feet where the trot begins
+    /// >>> summary = sim.run(ctrl, 20.0)
     #[pyo3(signature = (q = None, clearance = 0.0))]
     fn reset_standing(&mut self, q: Option<&Bound<'_, PyAny>>, clearance: f64) -> PyResult<()> {
         let q = opt_q12(q)?;
@@ -1646,6 +1849,395 @@ impl PySim {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Controllers (argos-ctrl)
+// ---------------------------------------------------------------------------------------------
+
+/// One entry of an observation dict; a missing key raises InvalidInputError.
+fn obs_item<'py>(obs: &Bound<'py, PyAny>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+    obs.get_item(key).map_err(|e| {
+        if e.is_instance_of::<pyo3::exceptions::PyKeyError>(obs.py()) {
+            InvalidInputError::new_err(format!(
+                "observation lacks `{key}` (pass the dict that Sim.step or Sim.observe returns)"
+            ))
+        } else {
+            e
+        }
+    })
+}
+
+/// An observation dict (as `Sim.step` returns) back as an [`Observation`]. Lengths are checked
+/// here (InvalidInputError); NaN and infinity are left to the controller (`Observation::validate`,
+/// ControllerError), as on the robot, where a faulty sensor is the controller's problem.
+/// ``base_euler`` is derived from ``base_orientation`` and ignored.
+fn observation_from_py(obs: &Bound<'_, PyAny>) -> PyResult<Observation> {
+    let t: f64 = obs_item(obs, "t")?.extract().map_err(|e| {
+        pyo3::exceptions::PyTypeError::new_err(format!("observation `t` must be a number: {e}"))
+    })?;
+    let v3 = |key: &str, what: &str| -> PyResult<Vector3<f64>> {
+        Ok(Vector3::from(floats_n::<3>(&obs_item(obs, key)?, what)?))
+    };
+    let [w, x, y, z] = floats_n::<4>(
+        &obs_item(obs, "base_orientation")?,
+        "observation base_orientation",
+    )?;
+    let quat = nalgebra::Quaternion::new(w, x, y, z);
+    if [w, x, y, z].iter().all(|c| c.is_finite()) && (quat.norm() - 1.0).abs() > 1e-6 {
+        return Err(InvalidInputError::new_err(format!(
+            "observation base_orientation must be a unit quaternion (w, x, y, z), got norm {}",
+            quat.norm()
+        )));
+    }
+    let forces: Vec<Bound<'_, PyAny>> = obs_item(obs, "foot_forces")?.extract().map_err(|e| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "observation foot_forces must be a (4, 3) array: {e}"
+        ))
+    })?;
+    check_len("observation foot_forces rows", NUM_LEGS, forces.len())?;
+    let mut foot_forces = [Vector3::zeros(); NUM_LEGS];
+    for (i, f) in forces.iter().enumerate() {
+        foot_forces[i] = Vector3::from(floats_n::<3>(f, "observation foot_forces row")?);
+    }
+    let contact: Vec<bool> = obs_item(obs, "contact")?.extract().map_err(|e| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "observation contact must be a sequence of 4 booleans: {e}"
+        ))
+    })?;
+    check_len("observation contact flags", NUM_LEGS, contact.len())?;
+    Ok(Observation {
+        t,
+        q: floats_n::<NUM_JOINTS>(&obs_item(obs, "q")?, "observation q")?,
+        qd: floats_n::<NUM_JOINTS>(&obs_item(obs, "qd")?, "observation qd")?,
+        tau: floats_n::<NUM_JOINTS>(&obs_item(obs, "tau")?, "observation tau")?,
+        base_position: v3("base_position", "observation base_position")?,
+        // Unchecked: the simulator's quaternion comes back bit for bit (a Python loop then
+        // reproduces `Sim.run` exactly); the norm was checked above.
+        base_orientation: UnitQuaternion::new_unchecked(quat),
+        base_linear_velocity: v3("base_linear_velocity", "observation base_linear_velocity")?,
+        base_angular_velocity: v3("base_angular_velocity", "observation base_angular_velocity")?,
+        foot_forces,
+        contact: std::array::from_fn(|i| contact[i]),
+    })
+}
+
+/// A joint command as the keyword arguments of `Sim.step`: 12-arrays ``q_des`` [rad],
+/// ``qd_des`` [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff`` [N m].
+fn command_dict<'py>(py: Python<'py>, cmd: &JointCommand) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let field = |f: fn(&JointTarget) -> f64| -> Vec<f64> { cmd.joints.iter().map(f).collect() };
+    d.set_item("q_des", arr1(py, &field(|j| j.q_des)))?;
+    d.set_item("qd_des", arr1(py, &field(|j| j.qd_des)))?;
+    d.set_item("kp", arr1(py, &field(|j| j.kp)))?;
+    d.set_item("kd", arr1(py, &field(|j| j.kd)))?;
+    d.set_item("tau_ff", arr1(py, &field(|j| j.tau_ff)))?;
+    Ok(d)
+}
+
+/// A run summary as Python objects (serde_json, then ``json.loads``).
+fn summary_to_py<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(s)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Per-joint-of-a-leg values (abad, hip, knee): a number for all three or 3 numbers; values are
+/// checked by the controller.
+fn per_leg_joint(
+    obj: Option<&Bound<'_, PyAny>>,
+    what: &str,
+    default: [f64; 3],
+) -> PyResult<[f64; 3]> {
+    match obj {
+        None => Ok(default),
+        Some(o) if o.len().is_err() => {
+            let v: f64 = o.extract().map_err(|e| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "{what} must be a number or a sequence of 3 numbers: {e}"
+                ))
+            })?;
+            Ok([v; 3])
+        }
+        Some(o) => floats_n::<3>(o, what),
+    }
+}
+
+/// Framework 1 of the thesis (section 4.2): toe-level trajectory tracking of a trot.
+///
+/// Every foot follows, in its hip frame, a sixth-order swing polynomial (4-1)-(4-4) and a
+/// linear stance segment (4-3) of a trot schedule (Fig. 4-1: diagonal pairs alternate, FL and
+/// RR lift off at t = 0, swing and stance T/2 each); inverse kinematics (2-15)-(2-18) gives the
+/// joint angles, the 2-D Jacobian (4-7)-(4-8) the joint speeds, and the motor drivers run the
+/// joint PD (4-9)-(4-11).
+///
+/// The defaults are the thesis's (``ToeTrajectoryParams::default()``): ``period`` T = 0.75 s,
+/// ``step_length`` 0.2 m and ``swing_height`` 0.07 m (section 4.2.3), gains ``kp`` =
+/// (2000, 1000, 2000) N m/rad and ``kd`` = (100, 300, 300) N m s/rad for (abad, hip, knee)
+/// (Table 4-1), nominal stance ``nominal_hip`` = -36 deg and ``nominal_knee`` = 72 deg in rad
+/// (Table 4-3). ``model`` defaults to ``RobotModel.argos()``. ``kp`` and ``kd`` are a number
+/// for all three joints or 3 numbers. Raises ControllerError for a NaN or infinite parameter, a
+/// negative gain or height, a non-positive period, or a foot trajectory that leaves the leg's
+/// workspace.
+///
+/// The controller keeps state (the last reachable joint angles, ``ik_faults``), changed by
+/// ``update`` and by ``Sim.run``, which runs it in Rust without Python per step:
+///
+/// >>> ctrl = argos.ToeTrajectoryController()
+/// >>> config = argos.SimConfig()
+/// >>> config.contact_damping = 1e3  # the walking ground of section 4.2.3
+/// >>> sim = argos.Sim(config=config)
+/// >>> sim.reset_standing(ctrl.initial_joint_angles())
+/// >>> summary = sim.run(ctrl, 20.0)
+/// >>> summary["steady_mean_base_velocity"][0]  # m/s forward
+#[pyclass(module = "argos", name = "ToeTrajectoryController")]
+struct PyToeTrajectoryController {
+    inner: ToeTrajectoryController,
+}
+
+#[pymethods]
+impl PyToeTrajectoryController {
+    #[new]
+    #[pyo3(
+        signature = (
+            model = None,
+            period = 0.75,
+            step_length = 0.2,
+            swing_height = 0.07,
+            kp = None,
+            kd = None,
+            nominal_hip = (-36f64).to_radians(),
+            nominal_knee = 72f64.to_radians()
+        ),
+        text_signature = "(model=None, period=0.75, step_length=0.2, swing_height=0.07, \
+                          kp=(2000.0, 1000.0, 2000.0), kd=(100.0, 300.0, 300.0), \
+                          nominal_hip=-0.6283185307179586, nominal_knee=1.2566370614359172)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        model: Option<PyRef<'_, PyRobotModel>>,
+        period: f64,
+        step_length: f64,
+        swing_height: f64,
+        kp: Option<&Bound<'_, PyAny>>,
+        kd: Option<&Bound<'_, PyAny>>,
+        nominal_hip: f64,
+        nominal_knee: f64,
+    ) -> PyResult<Self> {
+        let model = match model {
+            Some(m) => m.inner.clone(),
+            None => RobotModel::argos().py()?,
+        };
+        let defaults = ToeTrajectoryParams::default();
+        let params = ToeTrajectoryParams {
+            period,
+            step_length,
+            swing_height,
+            kp: per_leg_joint(kp, "kp", defaults.kp)?,
+            kd: per_leg_joint(kd, "kd", defaults.kd)?,
+            nominal_hip,
+            nominal_knee,
+        };
+        Ok(PyToeTrajectoryController {
+            inner: ToeTrajectoryController::new(model, params).py()?,
+        })
+    }
+
+    /// The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+    /// ``Sim.step`` / ``Sim.observe`` returns; ``base_euler`` is ignored): a dict of 12-arrays
+    /// ``q_des`` [rad], ``qd_des`` [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff``
+    /// [N m], so ``sim.step(**cmd)`` applies it.
+    ///
+    /// ``Sim.run`` calls ``update(obs["t"], obs)`` with the observation of the previous step,
+    /// starting from ``sim.observe()``; a Python loop doing the same reproduces it exactly. A
+    /// missing key or a wrong length raises InvalidInputError; NaN or infinity in ``obs`` or
+    /// ``t`` raises ControllerError.
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        obs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let obs = observation_from_py(obs)?;
+        let cmd = self.inner.update(t, &obs).py()?;
+        command_dict(py, &cmd)
+    }
+
+    /// Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+    /// the first ``update``; framework 1 keeps no per-run state, so this only checks ``obs``'s
+    /// layout).
+    fn reset(&mut self, obs: &Bound<'_, PyAny>) -> PyResult<()> {
+        let obs = observation_from_py(obs)?;
+        self.inner.reset(&obs).py()
+    }
+
+    /// The joint angles at t = 0 [rad], shape (12,): a robot started in them
+    /// (``sim.reset_standing(ctrl.initial_joint_angles())``) has its feet where the trot begins.
+    fn initial_joint_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.initial_joint_angles())
+    }
+
+    /// ``(position [m], velocity [m/s])``, each shape (3,): the desired foot centre of leg
+    /// ``leg`` ("FL", "FR", "RL", "RR") at time ``t`` [s], in the leg's hip frame. Raises
+    /// InvalidInputError for another name or a non-finite ``t``.
+    fn foot_reference<'py>(
+        &self,
+        py: Python<'py>,
+        leg: &str,
+        t: f64,
+    ) -> PyResult<(Arr1<'py>, Arr1<'py>)> {
+        let leg = leg_id(leg)?;
+        check_finite("time t", &[t]).py()?;
+        let (p, v) = self.inner.foot_reference(leg.index(), t);
+        Ok((arr1(py, p.as_slice()), arr1(py, v.as_slice())))
+    }
+
+    /// Times an IK target was unreachable and the leg kept its last good angles (since the
+    /// controller was built).
+    #[getter]
+    fn ik_faults(&self) -> u64 {
+        self.inner.ik_faults()
+    }
+
+    /// The parameters as a dict of the constructor's keyword arguments: ``period`` [s],
+    /// ``step_length`` [m], ``swing_height`` [m], ``kp`` [N m/rad] and ``kd`` [N m s/rad]
+    /// (shape (3,): abad, hip, knee), ``nominal_hip`` and ``nominal_knee`` [rad]; so
+    /// ``ToeTrajectoryController(**ctrl.params)`` builds the same controller for the Argos model.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.inner.params();
+        let d = PyDict::new(py);
+        d.set_item("period", p.period)?;
+        d.set_item("step_length", p.step_length)?;
+        d.set_item("swing_height", p.swing_height)?;
+        d.set_item("kp", arr1(py, &p.kp))?;
+        d.set_item("kd", arr1(py, &p.kd))?;
+        d.set_item("nominal_hip", p.nominal_hip)?;
+        d.set_item("nominal_knee", p.nominal_knee)?;
+        Ok(d)
+    }
+
+    /// The gait schedule as a dict: ``period`` T [s], ``swing_duration`` [s] and ``offsets``
+    /// (shape (4,), legs FL, FR, RL, RR), each leg's lift-off in the cycle as a fraction of T:
+    /// leg i swings while ``(t / T - offsets[i]) % 1 < swing_duration / T``.
+    #[getter]
+    fn gait<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = self.inner.gait();
+        let d = PyDict::new(py);
+        d.set_item("period", g.period)?;
+        d.set_item("swing_duration", g.swing_duration)?;
+        d.set_item("offsets", arr1(py, &g.offsets))?;
+        Ok(d)
+    }
+
+    /// The controller's name in recordings and run summaries: "toe_trajectory".
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "ToeTrajectoryController(period={} s, step_length={} m, swing_height={} m, ik_faults={})",
+            p.period,
+            p.step_length,
+            p.swing_height,
+            self.inner.ik_faults()
+        )
+    }
+}
+
+/// The joint PD of thesis section 2.6 holding a fixed stance: every joint's driver runs
+/// tau = kp (q_des - q) - kd qd (2-47).
+///
+/// ``q_des`` [rad], shape (12,), defaults to the thesis stance (``thesis_stance()``); ``kp``
+/// [N m/rad] and ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) and are a number for all
+/// joints or 3 numbers (abad, hip, knee) for every leg. A wrong length raises
+/// InvalidInputError; NaN, infinity or a negative gain raises ControllerError.
+#[pyclass(module = "argos", name = "JointPdStand")]
+struct PyJointPdStand {
+    inner: JointPdStand,
+}
+
+#[pymethods]
+impl PyJointPdStand {
+    #[new]
+    #[pyo3(
+        signature = (q_des = None, kp = None, kd = None),
+        text_signature = "(q_des=None, kp=1e6, kd=1e4)"
+    )]
+    fn new(
+        q_des: Option<&Bound<'_, PyAny>>,
+        kp: Option<&Bound<'_, PyAny>>,
+        kd: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let defaults = JointPdStand::default();
+        let inner = JointPdStand {
+            q_des: match q_des {
+                Some(q) => floats_n::<NUM_JOINTS>(q, "stand q_des")?,
+                None => defaults.q_des,
+            },
+            kp: per_leg_joint(kp, "kp", defaults.kp)?,
+            kd: per_leg_joint(kd, "kd", defaults.kd)?,
+        };
+        inner.validate().py()?;
+        Ok(PyJointPdStand { inner })
+    }
+
+    /// The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+    /// ``Sim.step`` / ``Sim.observe`` returns): a dict of 12-arrays ``q_des`` [rad], ``qd_des``
+    /// [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff`` [N m] for ``sim.step(**cmd)``.
+    /// A missing key or a wrong length raises InvalidInputError; NaN or infinity in ``obs``
+    /// raises ControllerError.
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        obs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let obs = observation_from_py(obs)?;
+        let cmd = self.inner.update(t, &obs).py()?;
+        command_dict(py, &cmd)
+    }
+
+    /// Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+    /// the first ``update``): checks the parameters.
+    fn reset(&mut self, obs: &Bound<'_, PyAny>) -> PyResult<()> {
+        let obs = observation_from_py(obs)?;
+        self.inner.reset(&obs).py()
+    }
+
+    /// Desired joint angles [rad], shape (12,).
+    #[getter]
+    fn q_des<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.q_des)
+    }
+
+    /// Position gains [N m/rad] of (abad, hip, knee), shape (3,), the same on every leg.
+    #[getter]
+    fn kp<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.kp)
+    }
+
+    /// Velocity gains [N m s/rad] of (abad, hip, knee), shape (3,), the same on every leg.
+    #[getter]
+    fn kd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.kd)
+    }
+
+    /// The controller's name in recordings and run summaries: "joint_pd_stand".
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "JointPdStand(kp={:?} N m/rad, kd={:?} N m s/rad)",
+            self.inner.kp, self.inner.kd
+        )
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Module functions
 // ---------------------------------------------------------------------------------------------
 
@@ -1750,7 +2342,8 @@ fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
-/// Python bindings of argos-kin, argos-sim and the argos recorder (import them from ``argos``).
+/// Python bindings of argos-kin, argos-sim, argos-ctrl and the argos recorder (import them from
+/// ``argos``).
 #[pymodule]
 fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -1773,6 +2366,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("StaticsError", py.get_type::<StaticsError>())?;
     m.add("SimError", py.get_type::<SimError>())?;
     m.add("RecordError", py.get_type::<RecordError>())?;
+    m.add("ControllerError", py.get_type::<ControllerError>())?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
     m.add_class::<PyRobotModel>()?;
     m.add_class::<PyLeg>()?;
@@ -1780,6 +2374,8 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyLipm>()?;
     m.add_class::<PySimConfig>()?;
     m.add_class::<PySim>()?;
+    m.add_class::<PyToeTrajectoryController>()?;
+    m.add_class::<PyJointPdStand>()?;
     m.add_function(wrap_pyfunction!(thesis_stance, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(euler_from_rotation, m)?)?;

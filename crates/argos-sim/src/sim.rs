@@ -348,6 +348,42 @@ impl Sim {
         Ok(())
     }
 
+    /// Joint speeds and trunk speeds beyond which a state is taken as a diverged integration
+    /// (no part of a 53 kg robot driven by 120 N m motors gets near them) \[rad/s, m/s\].
+    pub const DIVERGED_JOINT_SPEED: f64 = 1e3;
+    /// See [`Sim::DIVERGED_JOINT_SPEED`] \[m/s\].
+    pub const DIVERGED_BASE_SPEED: f64 = 1e2;
+
+    /// Why `state` cannot be the result of a sound integration step, if it cannot.
+    fn implausible(state: &RobotState) -> Option<String> {
+        let finite = state
+            .q
+            .iter()
+            .chain(&state.qd)
+            .chain(state.base_position.iter())
+            .chain(state.base_linear_velocity.iter())
+            .chain(state.base_angular_velocity.iter())
+            .all(|v| v.is_finite());
+        if !finite {
+            return Some("non-finite robot state".into());
+        }
+        if let Some(j) = state
+            .qd
+            .iter()
+            .position(|v| v.abs() > Self::DIVERGED_JOINT_SPEED)
+        {
+            return Some(format!("joint {j} at {:.3e} rad/s", state.qd[j]));
+        }
+        let v = state
+            .base_linear_velocity
+            .norm()
+            .max(state.base_angular_velocity.norm());
+        if v > Self::DIVERGED_BASE_SPEED {
+            return Some(format!("trunk speed {v:.3e}"));
+        }
+        None
+    }
+
     /// Puts the multibody (trunk pose and twist, joint angles and speeds) in `state`.
     fn set_multibody_state(&mut self, state: &RobotState) {
         let rot = state.base_orientation;
@@ -475,25 +511,14 @@ impl Sim {
         self.steps += 1;
         self.t = self.steps as f64 * self.config.control_period;
         let after = self.state();
-        let finite = after
-            .q
-            .iter()
-            .chain(&after.qd)
-            .chain(after.base_position.iter())
-            .chain(after.base_linear_velocity.iter())
-            .all(|v| v.is_finite());
-        if !finite {
+        if let Some(what) = Self::implausible(&after) {
             let t = self.t;
-            // Restore the state, its contact memory and the noise generator's position.
-            let rng = self.rng.clone();
-            self.reset(&before)
-                .expect("the state before the step was valid");
+            // Restore the state, its contact memory and the noise generator's position. The state
+            // before the step may lie outside the joint limits (there are no hard stops), so it
+            // is put back directly, not through `reset`'s validation.
+            self.set_multibody_state(&before);
             (self.contact, self.foot_forces, self.tau, self.t, self.steps) = saved;
-            self.rng = rng;
-            return Err(SimError::Diverged {
-                t,
-                what: "non-finite robot state".into(),
-            });
+            return Err(SimError::Diverged { t, what });
         }
         Ok(self.observe())
     }

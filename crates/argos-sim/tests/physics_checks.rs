@@ -314,3 +314,49 @@ fn standing_on_a_10_degree_slope_holds_by_friction() {
     );
     assert!(sim.foot_forces().iter().all(|f| f.normal_force > 0.0));
 }
+
+#[test]
+fn a_diverging_step_is_an_error_and_the_state_is_kept() {
+    // Explicit contact damping of 1e6 N s/m on a falling light leg cannot be integrated at 1 ms:
+    // b h / m ≫ 2. The step must fail with Diverged and leave the simulator as it was.
+    let model = RobotModel::argos().unwrap();
+    let cfg = SimConfig {
+        contact: argos_sim::ContactConfig {
+            stiffness: 1e7,
+            damping: 1e6,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut sim = Sim::new(model.clone(), cfg).unwrap();
+    sim.reset(&RobotState::standing(&model, thesis_stance(), 0.0, 0.02))
+        .unwrap();
+    let cmd = hold(100.0, 1.0);
+    let mut diverged = None;
+    for _ in 0..2000 {
+        let before = (sim.state(), sim.time());
+        match sim.step(&cmd) {
+            Ok(_) => {}
+            Err(e) => {
+                assert!(matches!(e, SimError::Diverged { .. }), "{e}");
+                // Restored up to the rounding of re-applying the joint angles.
+                let now = sim.state();
+                assert_eq!(sim.time(), before.1);
+                let dq = now
+                    .q
+                    .iter()
+                    .zip(&before.0.q)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(dq < 1e-12 && (now.base_position - before.0.base_position).norm() < 1e-12);
+                assert_eq!(now.qd, before.0.qd);
+                diverged = Some(e);
+                break;
+            }
+        }
+    }
+    assert!(
+        diverged.is_some(),
+        "expected the stiff explicit contact to diverge"
+    );
+}

@@ -1,5 +1,5 @@
-"""argos: the Argos quadruped's robot model, kinematics and simulator, from Rust (argos-kin,
-argos-sim).
+"""argos: the Argos quadruped's robot model, kinematics, simulator and controllers, from Rust
+(argos-kin, argos-sim, argos-ctrl).
 
 Conventions (all SI, radians):
 
@@ -12,7 +12,10 @@ Conventions (all SI, radians):
 Every error is an :class:`ArgosError`; inputs of the wrong length or with NaN/inf raise
 :class:`InvalidInputError` before any computation. The simulator (:class:`Sim`,
 :class:`SimConfig`) raises :class:`SimError` for invalid configuration values and rejected
-joint commands (NaN included), keeping its state.
+joint commands (NaN included), keeping its state. The native controllers
+(:class:`ToeTrajectoryController`, framework 1 of the thesis, and :class:`JointPdStand`) raise
+:class:`ControllerError` for invalid parameters and observations; ``Sim.run`` runs them in Rust,
+without Python per step.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -20,6 +23,9 @@ joint commands (NaN included), keeping its state.
 >>> q = fl.inverse_kinematics([0.0, 0.23, -0.9])
 >>> sim = argos.Sim(model, argos.SimConfig.statics_experiment())
 >>> obs = sim.step(argos.thesis_stance(), kp=1e6, kd=1e4)
+>>> ctrl = argos.ToeTrajectoryController()
+>>> sim.reset_standing(ctrl.initial_joint_angles())
+>>> summary = sim.run(ctrl, 20.0)  # the trot of thesis section 4.2
 """
 
 from ._argos import (
@@ -27,8 +33,10 @@ from ._argos import (
     JOINTS,
     LEGS,
     ArgosError,
+    ControllerError,
     InvalidInputError,
     JointLimitError,
+    JointPdStand,
     Leg,
     Lipm,
     RecordError,
@@ -39,6 +47,7 @@ from ._argos import (
     SingularityError,
     Srbd,
     StaticsError,
+    ToeTrajectoryController,
     UnreachableError,
     UrdfError,
     __version__,
@@ -54,8 +63,10 @@ __all__ = [
     "JOINTS",
     "LEGS",
     "ArgosError",
+    "ControllerError",
     "InvalidInputError",
     "JointLimitError",
+    "JointPdStand",
     "Leg",
     "Lipm",
     "RecordError",
@@ -66,6 +77,7 @@ __all__ = [
     "SingularityError",
     "Srbd",
     "StaticsError",
+    "ToeTrajectoryController",
     "UnreachableError",
     "UrdfError",
     "__version__",

@@ -1,7 +1,11 @@
-"""Python bindings of argos-kin, argos-sim and the argos recorder (import them from ``argos``)."""
+"""Python bindings of argos-kin, argos-sim, argos-ctrl and the argos recorder (import them from
+``argos``).
+"""
 
 import os
-from typing import Any, ClassVar, Final, Literal, Sequence, TypedDict, final
+from typing import Any, ClassVar, Final, Literal, Mapping, Sequence, TypedDict, final
+
+from typing_extensions import NotRequired
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -14,8 +18,10 @@ __all__ = [
     "JOINTS",
     "LEGS",
     "ArgosError",
+    "ControllerError",
     "InvalidInputError",
     "JointLimitError",
+    "JointPdStand",
     "Leg",
     "Lipm",
     "RobotModel",
@@ -26,6 +32,7 @@ __all__ = [
     "SingularityError",
     "Srbd",
     "StaticsError",
+    "ToeTrajectoryController",
     "UnreachableError",
     "UrdfError",
     "__version__",
@@ -70,6 +77,9 @@ class RecordError(ArgosError):
 
 class SimError(ArgosError):
     """The simulator rejected a configuration value (or TOML that does not parse), a joint command (NaN, infinity, a negative gain) or an initial state, or a step diverged. The simulator keeps its last valid state."""
+
+class ControllerError(ArgosError):
+    """A controller rejected a parameter or an observation (NaN, infinity), or failed during a run."""
 
 class _JointTorques(TypedDict):
     abad: float
@@ -546,6 +556,10 @@ class Sim:
         """Resets to rest at joint angles ``q`` [rad] (default the thesis stance) with the trunk
         level above the world origin and the lowest foot ``clearance`` [m] above level ground at
         the terrain height under the origin (RobotState::standing).
+
+        >>> ctrl = argos.ToeTrajectoryController()
+        >>> sim.reset_standing(ctrl.initial_joint_angles())  # feet where the trot begins
+        >>> summary = sim.run(ctrl, 20.0)
         """
     @property
     def time(self) -> float:
@@ -589,6 +603,222 @@ class Sim:
         ``base_angular_velocity`` [rad/s] (world frame), each shape (3,), and ``q`` [rad], ``qd``
         [rad/s], shape (12,).
         """
+    def run(
+        self,
+        controller: ToeTrajectoryController | JointPdStand,
+        duration: float,
+        record: str | os.PathLike[str] | None = None,
+        rate_hz: float = 250.0,
+    ) -> _RunSummary:
+        """Runs the native controller ``controller`` (a ``ToeTrajectoryController`` or a
+        ``JointPdStand``) for ``duration`` [s] entirely in Rust (``argos::scenario::run``, no
+        Python per step, the GIL released) and returns the run summary as a dict.
+
+        The loop is ``obs = sim.observe()``, ``controller.reset(obs)``, then every control
+        period ``cmd = controller.update(obs["t"], obs)`` and ``obs = sim.step(**cmd)``. A
+        controller error is survived by repeating the last good command (counted in
+        ``controller_faults``). The simulator and the controller keep their state afterwards, so
+        runs can be chained.
+
+        ``record``: an MCAP file (str or os.PathLike) to record the run to at ``rate_hz`` [Hz]
+        (as ``start_recording``), finished with the summary; without it, a recording started
+        with ``start_recording`` records the run's steps too.
+
+        Summary keys: ``controller``, ``simulated_time`` [s], ``steps``, ``stop`` (``{"kind":
+        "completed"}``), ``controller_faults``, ``final_base_position`` [m] (3),
+        ``final_base_euler`` [rad] (3), ``max_foot_slip`` [m], ``base_drift`` [m],
+        ``final_torques`` [N m] (12), ``final_foot_forces`` (normal, FL, FR, RL, RR) [N] (4),
+        ``mean_base_velocity`` [m/s] (3), ``steady_mean_base_velocity`` [m/s] (3, over the last
+        three quarters of the run), ``steady_max_roll_pitch`` [rad] (2, same span),
+        ``min_base_height`` [m], ``wall_time`` [s], ``real_time_factor``.
+
+        Raises ControllerError if the controller fails 50 times in a row (or its ``reset``
+        fails), SimError if a step is rejected or diverges, RecordError if the file cannot be
+        written, KeyboardInterrupt on Ctrl-C; the run stops there, the recording is finished
+        with the summary, and the exception carries it as ``summary``. InvalidInputError for a
+        negative or non-finite ``duration`` or a non-positive ``rate_hz``, TypeError for another
+        controller (a Python controller runs in a loop over ``step``).
+
+        >>> ctrl = argos.ToeTrajectoryController()
+        >>> sim.reset_standing(ctrl.initial_joint_angles())
+        >>> summary = sim.run(ctrl, 20.0)  # 20 s of trot in about 1.5 s
+        >>> summary["steady_mean_base_velocity"][0]  # m/s forward
+        >>> sim.run(ctrl, 5.0, record="walk.mcap")  # walks on, recorded
+        """
+
+class _JointCommand(TypedDict):
+    q_des: _Array
+    qd_des: _Array
+    kp: _Array
+    kd: _Array
+    tau_ff: _Array
+
+class _RunStop(TypedDict):
+    kind: Literal["completed", "controller_failed", "simulator_failed", "stopped"]
+    message: NotRequired[str]
+
+class _RunSummary(TypedDict):
+    controller: str
+    simulated_time: float
+    steps: int
+    stop: _RunStop
+    controller_faults: int
+    final_base_position: list[float]
+    final_base_euler: list[float]
+    max_foot_slip: float
+    base_drift: float
+    final_torques: list[float]
+    final_foot_forces: list[float]
+    mean_base_velocity: list[float]
+    steady_mean_base_velocity: list[float]
+    steady_max_roll_pitch: list[float]
+    min_base_height: float
+    wall_time: float
+    real_time_factor: float | None
+
+class _ToeTrajectoryParams(TypedDict):
+    period: float
+    step_length: float
+    swing_height: float
+    kp: _Array
+    kd: _Array
+    nominal_hip: float
+    nominal_knee: float
+
+class _GaitSchedule(TypedDict):
+    period: float
+    swing_duration: float
+    offsets: _Array
+
+@final
+class ToeTrajectoryController:
+    """Framework 1 of the thesis (section 4.2): toe-level trajectory tracking of a trot.
+
+    Every foot follows, in its hip frame, a sixth-order swing polynomial (4-1)-(4-4) and a
+    linear stance segment (4-3) of a trot schedule (Fig. 4-1: diagonal pairs alternate, FL and
+    RR lift off at t = 0, swing and stance T/2 each); inverse kinematics (2-15)-(2-18) gives the
+    joint angles, the 2-D Jacobian (4-7)-(4-8) the joint speeds, and the motor drivers run the
+    joint PD (4-9)-(4-11).
+
+    The defaults are the thesis's (``ToeTrajectoryParams::default()``): ``period`` T = 0.75 s,
+    ``step_length`` 0.2 m and ``swing_height`` 0.07 m (section 4.2.3), gains ``kp`` =
+    (2000, 1000, 2000) N m/rad and ``kd`` = (100, 300, 300) N m s/rad for (abad, hip, knee)
+    (Table 4-1), nominal stance ``nominal_hip`` = -36 deg and ``nominal_knee`` = 72 deg in rad
+    (Table 4-3). ``model`` defaults to ``RobotModel.argos()``. ``kp`` and ``kd`` are a number
+    for all three joints or 3 numbers. Raises ControllerError for a NaN or infinite parameter, a
+    negative gain or height, a non-positive period, or a foot trajectory that leaves the leg's
+    workspace.
+
+    The controller keeps state (the last reachable joint angles, ``ik_faults``), changed by
+    ``update`` and by ``Sim.run``, which runs it in Rust without Python per step:
+
+    >>> ctrl = argos.ToeTrajectoryController()
+    >>> config = argos.SimConfig()
+    >>> config.contact_damping = 1e3  # the walking ground of section 4.2.3
+    >>> sim = argos.Sim(config=config)
+    >>> sim.reset_standing(ctrl.initial_joint_angles())
+    >>> summary = sim.run(ctrl, 20.0)
+    >>> summary["steady_mean_base_velocity"][0]  # m/s forward
+    """
+
+    def __new__(
+        cls,
+        model: RobotModel | None = None,
+        period: float = 0.75,
+        step_length: float = 0.2,
+        swing_height: float = 0.07,
+        kp: ArrayLike | float = (2000.0, 1000.0, 2000.0),
+        kd: ArrayLike | float = (100.0, 300.0, 300.0),
+        nominal_hip: float = -0.6283185307179586,
+        nominal_knee: float = 1.2566370614359172,
+    ) -> ToeTrajectoryController: ...
+    def update(self, t: float, obs: Mapping[str, Any]) -> _JointCommand:
+        """The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+        ``Sim.step`` / ``Sim.observe`` returns; ``base_euler`` is ignored): a dict of 12-arrays
+        ``q_des`` [rad], ``qd_des`` [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff``
+        [N m], so ``sim.step(**cmd)`` applies it.
+
+        ``Sim.run`` calls ``update(obs["t"], obs)`` with the observation of the previous step,
+        starting from ``sim.observe()``; a Python loop doing the same reproduces it exactly. A
+        missing key or a wrong length raises InvalidInputError; NaN or infinity in ``obs`` or
+        ``t`` raises ControllerError.
+        """
+    def reset(self, obs: Mapping[str, Any]) -> None:
+        """Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+        the first ``update``; framework 1 keeps no per-run state, so this only checks ``obs``'s
+        layout).
+        """
+    def initial_joint_angles(self) -> _Array:
+        """The joint angles at t = 0 [rad], shape (12,): a robot started in them
+        (``sim.reset_standing(ctrl.initial_joint_angles())``) has its feet where the trot begins.
+        """
+    def foot_reference(self, leg: str, t: float) -> tuple[_Array, _Array]:
+        """``(position [m], velocity [m/s])``, each shape (3,): the desired foot centre of leg
+        ``leg`` ("FL", "FR", "RL", "RR") at time ``t`` [s], in the leg's hip frame. Raises
+        InvalidInputError for another name or a non-finite ``t``.
+        """
+    @property
+    def ik_faults(self) -> int:
+        """Times an IK target was unreachable and the leg kept its last good angles (since the
+        controller was built).
+        """
+    @property
+    def params(self) -> _ToeTrajectoryParams:
+        """The parameters as a dict of the constructor's keyword arguments: ``period`` [s],
+        ``step_length`` [m], ``swing_height`` [m], ``kp`` [N m/rad] and ``kd`` [N m s/rad]
+        (shape (3,): abad, hip, knee), ``nominal_hip`` and ``nominal_knee`` [rad]; so
+        ``ToeTrajectoryController(**ctrl.params)`` builds the same controller for the Argos model.
+        """
+    @property
+    def gait(self) -> _GaitSchedule:
+        """The gait schedule as a dict: ``period`` T [s], ``swing_duration`` [s] and ``offsets``
+        (shape (4,), legs FL, FR, RL, RR), each leg's lift-off in the cycle as a fraction of T:
+        leg i swings while ``(t / T - offsets[i]) % 1 < swing_duration / T``.
+        """
+    @property
+    def name(self) -> str:
+        """The controller's name in recordings and run summaries: "toe_trajectory"."""
+
+@final
+class JointPdStand:
+    """The joint PD of thesis section 2.6 holding a fixed stance: every joint's driver runs
+    tau = kp (q_des - q) - kd qd (2-47).
+
+    ``q_des`` [rad], shape (12,), defaults to the thesis stance (``thesis_stance()``); ``kp``
+    [N m/rad] and ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) and are a number for all
+    joints or 3 numbers (abad, hip, knee) for every leg. A wrong length raises
+    InvalidInputError; NaN, infinity or a negative gain raises ControllerError.
+    """
+
+    def __new__(
+        cls,
+        q_des: ArrayLike | None = None,
+        kp: ArrayLike | float = 1e6,
+        kd: ArrayLike | float = 1e4,
+    ) -> JointPdStand: ...
+    def update(self, t: float, obs: Mapping[str, Any]) -> _JointCommand:
+        """The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+        ``Sim.step`` / ``Sim.observe`` returns): a dict of 12-arrays ``q_des`` [rad], ``qd_des``
+        [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff`` [N m] for ``sim.step(**cmd)``.
+        A missing key or a wrong length raises InvalidInputError; NaN or infinity in ``obs``
+        raises ControllerError.
+        """
+    def reset(self, obs: Mapping[str, Any]) -> None:
+        """Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+        the first ``update``): checks the parameters.
+        """
+    @property
+    def q_des(self) -> _Array:
+        """Desired joint angles [rad], shape (12,)."""
+    @property
+    def kp(self) -> _Array:
+        """Position gains [N m/rad] of (abad, hip, knee), shape (3,), the same on every leg."""
+    @property
+    def kd(self) -> _Array:
+        """Velocity gains [N m s/rad] of (abad, hip, knee), shape (3,), the same on every leg."""
+    @property
+    def name(self) -> str:
+        """The controller's name in recordings and run summaries: "joint_pd_stand"."""
 
 def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Reads an MCAP run written by argos (the CLI's ``--out`` or ``Sim.start_recording``) into
