@@ -306,6 +306,37 @@ fn run_scenario(
     Ok(summary)
 }
 
+/// The robot released `clearance` above the ground in the stance `q`, held by a joint PD.
+struct StandRun {
+    q: [f64; argos_kin::NUM_JOINTS],
+    clearance: f64,
+    kp: f64,
+    kd: f64,
+    duration: f64,
+}
+
+impl StandRun {
+    fn run(
+        &self,
+        model: &RobotModel,
+        cfg: SimConfig,
+        urdf: &str,
+        out: &Option<PathBuf>,
+        record_rate: f64,
+    ) -> Result<RunSummary, CliError> {
+        let ground_z = cfg.terrain.height(0.0, 0.0);
+        let mut sim = Sim::new(model.clone(), cfg)?;
+        sim.reset(&RobotState::standing(
+            model,
+            self.q,
+            ground_z,
+            self.clearance,
+        ))?;
+        let mut ctrl = JointPdStand::new(self.q, self.kp, self.kd)?;
+        run_scenario(&mut sim, &mut ctrl, self.duration, urdf, out, record_rate)
+    }
+}
+
 fn run_summary(summary: &RunSummary, json: bool, title: &str) -> Result<String, CliError> {
     if json {
         return Ok(serde_json::to_string_pretty(summary)? + "\n");
@@ -462,18 +493,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 deg(*knee, statics::THESIS_STANCE_KNEE),
             );
             check_finite("stance angles", &q)?;
-            let ground_z = cfg.terrain.height(0.0, 0.0);
-            let mut sim = Sim::new(model.clone(), cfg)?;
-            sim.reset(&RobotState::standing(&model, q, ground_z, 0.0))?;
-            let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
-            let summary = run_scenario(
-                &mut sim,
-                &mut ctrl,
-                *duration,
-                &urdf_text(&cli.urdf)?,
-                out,
-                *record_rate,
-            )?;
+            let run = StandRun {
+                q,
+                clearance: 0.0,
+                kp: *kp,
+                kd: *kd,
+                duration: *duration,
+            };
+            let summary = run.run(&model, cfg, &urdf_text(&cli.urdf)?, out, *record_rate)?;
             run_summary(&summary, *json, "stand")
         }
         Command::Drop {
@@ -496,18 +523,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             }
             let cfg = sim_config(config, SimConfig::default())?;
             let q = statics::thesis_stance();
-            let ground_z = cfg.terrain.height(0.0, 0.0);
-            let mut sim = Sim::new(model.clone(), cfg)?;
-            sim.reset(&RobotState::standing(&model, q, ground_z, *height))?;
-            let mut ctrl = JointPdStand::new(q, *kp, *kd)?;
-            let summary = run_scenario(
-                &mut sim,
-                &mut ctrl,
-                *duration,
-                &urdf_text(&cli.urdf)?,
-                out,
-                *record_rate,
-            )?;
+            let run = StandRun {
+                q,
+                clearance: *height,
+                kp: *kp,
+                kd: *kd,
+                duration: *duration,
+            };
+            let summary = run.run(&model, cfg, &urdf_text(&cli.urdf)?, out, *record_rate)?;
             run_summary(&summary, *json, "drop")
         }
         Command::Walk {
