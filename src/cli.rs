@@ -168,9 +168,9 @@ pub enum Command {
     /// Walk Argos in the simulator with a thesis framework (today: `toe`, framework 1 of 4.2:
     /// trot, swing polynomials, IK and the joint PD of Table 4-1, on the ground of 4.2.3).
     Walk {
-        /// Controller framework.
+        /// Controller: `toe` (framework 1 of 4.2).
         #[arg(long, value_enum, default_value = "toe")]
-        framework: Framework,
+        controller: Framework,
         /// Simulated time [s].
         #[arg(long, default_value_t = 20.0)]
         duration: f64,
@@ -534,7 +534,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             run_summary(&summary, *json, "drop")
         }
         Command::Walk {
-            framework,
+            controller,
             duration,
             params,
             config,
@@ -543,7 +543,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             json,
         } => {
             positive_duration(*duration)?;
-            match framework {
+            match controller {
                 Framework::Toe => {
                     let p: ToeTrajectoryParams = match params {
                         None => ToeTrajectoryParams::default(),
