@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut x_at_5 = None;
     let mut max_roll: f64 = 0.0;
     let mut min_z = f64::INFINITY;
-    let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _| {
+    let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, _| {
         if obs.t >= 5.0 && x_at_5.is_none() {
             x_at_5 = Some(obs.base_position.x);
         }

@@ -279,7 +279,7 @@ fn run_scenario(
         None => None,
     };
     let mut record_error = None;
-    let summary = scenario::run(sim, ctrl, duration, |sim, obs, cmd| {
+    let summary = scenario::run(sim, ctrl, duration, |sim, obs, cmd, _| {
         if let Some(r) = recorder.as_mut()
             && let Err(e) = r.record(sim, obs, cmd)
         {

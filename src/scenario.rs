@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use argos_ctrl::Controller;
+use argos_ctrl::{Controller, Telemetry};
 use argos_kin::{JointCommand, NUM_JOINTS, NUM_LEGS, Observation};
 use argos_sim::Sim;
 use nalgebra::Vector3;
@@ -59,10 +59,49 @@ pub struct RunSummary {
     pub steady_max_roll_pitch: [f64; 2],
     /// Lowest trunk height over the run \[m\] (a fall shows here).
     pub min_base_height: f64,
+    /// Mean yaw rate over the last three quarters of the run \[rad/s\].
+    pub steady_mean_yaw_rate: f64,
+    /// The robot fell: the trunk sank below half its starting height above the ground or
+    /// tilted beyond 45° at some point.
+    pub fell: bool,
+    /// Force-distribution QP statistics, for controllers that solve one.
+    pub qp: Option<QpStats>,
     /// Wall-clock time \[s\].
     pub wall_time: f64,
     /// Simulated time per wall-clock time.
     pub real_time_factor: f64,
+}
+
+/// What the force-distribution QP did over a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QpStats {
+    /// Solves.
+    pub solves: u64,
+    /// Solves that did not report solved (the controller used fallback forces).
+    pub failures: u64,
+    /// Median solve time \[µs\].
+    pub median_us: f64,
+    /// 99th-percentile solve time \[µs\].
+    pub p99_us: f64,
+    /// Largest interior-point iteration count.
+    pub max_iterations: u32,
+}
+
+impl QpStats {
+    fn from_ticks(times: &mut [f64], failures: u64, max_iterations: u32) -> Option<QpStats> {
+        if times.is_empty() {
+            return None;
+        }
+        times.sort_by(f64::total_cmp);
+        let pick = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize] * 1e6;
+        Some(QpStats {
+            solves: times.len() as u64,
+            failures,
+            median_us: pick(0.5),
+            p99_us: pick(0.99),
+            max_iterations,
+        })
+    }
 }
 
 /// Whether the observer wants the run to go on.
@@ -73,8 +112,9 @@ pub enum Flow {
     Stop(String),
 }
 
-/// Runs `controller` on `sim` for `duration` seconds. `observer` sees every observation and
-/// command (recording, progress, fall detection) and may stop the run. A controller error is
+/// Runs `controller` on `sim` for `duration` seconds. `observer` sees every observation,
+/// command and the controller's telemetry (recording, progress, fall detection) and may stop
+/// the run. A controller error is
 /// survived by repeating the last good command (or the zero command at the start), up to
 /// [`MAX_CONSECUTIVE_CONTROLLER_FAULTS`] in a row; a simulator error ends the run. The summary
 /// always describes what happened up to the end.
@@ -82,7 +122,7 @@ pub fn run(
     sim: &mut Sim,
     controller: &mut dyn Controller,
     duration: f64,
-    mut observer: impl FnMut(&Sim, &Observation, &JointCommand) -> Flow,
+    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
 ) -> RunSummary {
     let start = Instant::now();
     let mut obs = sim.observe();
@@ -100,6 +140,13 @@ pub fn run(
     let mut steady_start: Option<(f64, Vector3<f64>)> = None;
     let mut max_rp = [0.0f64; 2];
     let mut min_z = obs.base_position.z;
+    let ground0 = sim.config().terrain.height(p0.x, p0.y);
+    let mut fell = false;
+    let mut yaw_prev = obs.base_euler().z;
+    let mut yaw_unwrapped = 0.0;
+    let mut steady_yaw0: Option<(f64, f64)> = None;
+    let mut qp_times: Vec<f64> = Vec::new();
+    let (mut qp_failures, mut qp_max_iter) = (0u64, 0u32);
     if let Err(e) = controller.reset(&obs) {
         stop = StopReason::ControllerFailed(e.to_string());
     } else {
@@ -131,10 +178,30 @@ pub fn run(
             last_cmd = cmd;
             steps += 1;
             min_z = min_z.min(obs.base_position.z);
+            let e = obs.base_euler();
+            let ground = sim
+                .config()
+                .terrain
+                .height(obs.base_position.x, obs.base_position.y);
+            if obs.base_position.z - ground < 0.5 * (p0.z - ground0)
+                || e.x.abs() > std::f64::consts::FRAC_PI_4
+                || e.y.abs() > std::f64::consts::FRAC_PI_4
+            {
+                fell = true;
+            }
+            let d = (e.z - yaw_prev + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+            yaw_unwrapped += d;
+            yaw_prev = e.z;
             if obs.t >= steady_from {
                 steady_start.get_or_insert((obs.t, obs.base_position));
-                let e = obs.base_euler();
+                steady_yaw0.get_or_insert((obs.t, yaw_unwrapped));
                 max_rp = [max_rp[0].max(e.x.abs()), max_rp[1].max(e.y.abs())];
+            }
+            if let Some(qp) = controller.telemetry().and_then(|t| t.qp) {
+                qp_times.push(qp.solve_time);
+                qp_failures += u64::from(!qp.solved);
+                qp_max_iter = qp_max_iter.max(qp.iterations);
             }
             let feet = sim.foot_positions();
             for i in 0..NUM_LEGS {
@@ -145,7 +212,7 @@ pub fn run(
                     touchdown[i] = None;
                 }
             }
-            if let Flow::Stop(why) = observer(sim, &obs, &cmd) {
+            if let Flow::Stop(why) = observer(sim, &obs, &cmd, controller.telemetry()) {
                 stop = StopReason::Stopped(why);
                 break;
             }
@@ -178,6 +245,12 @@ pub fn run(
         },
         steady_max_roll_pitch: max_rp,
         min_base_height: min_z,
+        steady_mean_yaw_rate: match steady_yaw0 {
+            Some((ts, y0)) if obs.t > ts => (yaw_unwrapped - y0) / (obs.t - ts),
+            _ => 0.0,
+        },
+        fell,
+        qp: QpStats::from_ticks(&mut qp_times, qp_failures, qp_max_iter),
         wall_time: wall,
         real_time_factor: if wall > 0.0 {
             simulated / wall

@@ -29,7 +29,7 @@ fn trots_at_about_0_4_m_s_for_20_s() {
     ))
     .unwrap();
     let mut max_tau: f64 = 0.0;
-    let s = scenario::run(&mut sim, &mut ctrl, 20.0, |_, obs, _| {
+    let s = scenario::run(&mut sim, &mut ctrl, 20.0, |_, obs, _, _| {
         max_tau = obs.tau.iter().fold(max_tau, |m, t| m.max(t.abs()));
         Flow::Continue
     });

@@ -23,7 +23,7 @@ fn a_recorded_run_reads_back_as_arrays() {
     let mut ctrl = JointPdStand::default();
     let mut rec = Recorder::create(&path, &sim, ARGOS_URDF, "joint_pd_stand", 100.0).unwrap();
     let mut last = None;
-    let summary = scenario::run(&mut sim, &mut ctrl, 0.5, |sim, obs, cmd| {
+    let summary = scenario::run(&mut sim, &mut ctrl, 0.5, |sim, obs, cmd, _| {
         rec.record(sim, obs, cmd).unwrap();
         last = Some((*obs, *cmd));
         Flow::Continue
@@ -100,7 +100,7 @@ fn a_cut_file_is_read_up_to_its_last_complete_record() {
     let mut sim = Sim::new(RobotModel::argos().unwrap(), SimConfig::default()).unwrap();
     let mut ctrl = JointPdStand::default();
     let mut rec = Recorder::create(&path, &sim, ARGOS_URDF, "joint_pd_stand", 1000.0).unwrap();
-    let summary = scenario::run(&mut sim, &mut ctrl, 1.0, |sim, obs, cmd| {
+    let summary = scenario::run(&mut sim, &mut ctrl, 1.0, |sim, obs, cmd, _| {
         rec.record(sim, obs, cmd).unwrap();
         Flow::Continue
     });
@@ -133,7 +133,7 @@ fn identical_runs_give_bit_identical_mcap_files() {
         let mut sim = Sim::new(RobotModel::argos().unwrap(), cfg).unwrap();
         let mut ctrl = JointPdStand::new(argos::kin::thesis_stance(), 3000.0, 60.0).unwrap();
         let mut rec = Recorder::create(&path, &sim, ARGOS_URDF, "joint_pd_stand", 500.0).unwrap();
-        let summary = scenario::run(&mut sim, &mut ctrl, 0.3, |sim, obs, cmd| {
+        let summary = scenario::run(&mut sim, &mut ctrl, 0.3, |sim, obs, cmd, _| {
             rec.record(sim, obs, cmd).unwrap();
             Flow::Continue
         });

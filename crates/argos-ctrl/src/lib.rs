@@ -11,8 +11,9 @@
 //! Building blocks of framework 2 (4.3, optimal force distribution), each tested on its own:
 //! [`footstep`] (4-13)–(4-17), [`EllipseSwing`] (4-18)–(4-33), [`pose`] (4-34)–(4-35),
 //! [`virtual_wrench`] (4-39), [`ForceDistribution`] (4-40)–(4-43) with Clarabel; stance
-//! torques (4-44) are `argos_kin::LegModel::stance_torques`. Their assembly into the framework-2
-//! controller follows in its issue.
+//! torques (4-44) are `argos_kin::LegModel::stance_torques`. [`ForceDistributionController`]
+//! assembles them into framework 2, commanded by a [`WalkCommand`] (v_x, v_y, ψ̇) and reporting
+//! its internals as [`Telemetry`].
 #![warn(missing_docs)]
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]
@@ -20,18 +21,22 @@
 pub mod ellipse;
 pub mod footstep;
 pub mod force_qp;
+pub mod framework2;
 pub mod gait;
 pub mod pose;
 pub mod stand;
 pub mod swing;
+pub mod telemetry;
 pub mod toe;
 pub mod vmc;
 
 pub use ellipse::EllipseSwing;
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
+pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkCommand};
 pub use gait::{GaitSchedule, LegPhase};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
+pub use telemetry::{LegMode, QpTick, Telemetry};
 pub use toe::{ToeTrajectoryController, ToeTrajectoryParams};
 pub use vmc::{VmcGains, kff_x, virtual_wrench};
 
@@ -61,4 +66,9 @@ pub trait Controller {
 
     /// The joint command for time `t` given the observation `obs`.
     fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError>;
+
+    /// The internals of the last tick, for controllers that have them.
+    fn telemetry(&self) -> Option<&Telemetry> {
+        None
+    }
 }

@@ -1,0 +1,718 @@
+//! Framework 2 of the thesis (section 4.3): motion planning and control by optimal force
+//! distribution. Every tick:
+//!
+//! 1. the gait scheduler (4.3.1) says which legs swing;
+//! 2. legs in stance by the schedule that sense force are force-controlled, those that sense
+//!    none move straight down until they do (4.3.4), swing legs are position-controlled (4.3.6);
+//! 3. the footstep planner (4-13)–(4-17) places every swing foot, the ellipse (4-18)–(4-33)
+//!    takes it there, IK and the joint PD of Table 4-2 track it (4-38);
+//! 4. the pose finder (4-34)–(4-37) sets the desired trunk pose, the virtual model (4-39) the
+//!    wrench that would restore it, the QP (4-40)–(4-43) distributes that wrench over the stance
+//!    feet, and (4-44) turns the forces into joint torques.
+//!
+//! Frames: the thesis's hip frames are aligned with the inertial frame. With a yaw-rate command
+//! the robot turns, so argos uses the *heading frame*: world axes rotated by the trunk yaw,
+//! origin at each hip. Gains act in the heading frame; the wrench is rotated back to the world
+//! for the QP. Swing targets are level in the heading frame and rotated into the trunk frame
+//! for IK, so a tilting trunk does not tilt the swing.
+
+use std::time::Instant;
+
+use argos_kin::{
+    GRAVITY, JOINTS_PER_LEG, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation,
+    RobotModel, gravity_world, leg_joints, same_on_all_legs,
+};
+use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::ellipse::EllipseSwing;
+use crate::footstep::{DEFAULT_ETA, foothold};
+use crate::force_qp::{ForceDistribution, ForceQpParams};
+use crate::gait::{GaitSchedule, LegPhase};
+use crate::pose::desired_trunk_position;
+use crate::telemetry::{LegMode, QpTick, Telemetry};
+use crate::vmc::{VmcGains, kff_x, virtual_wrench};
+use crate::{Controller, CtrlError};
+
+/// The high-level command of 4.3 ((4-17), (4-37)): heading-frame velocities and yaw rate.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WalkCommand {
+    /// Forward velocity v_x^d \[m/s\].
+    pub vx: f64,
+    /// Lateral velocity v_y^d (the thesis's v_z^d), positive to the left \[m/s\].
+    pub vy: f64,
+    /// Yaw rate ψ̇^d, positive counter-clockwise seen from above \[rad/s\].
+    pub yaw_rate: f64,
+}
+
+impl WalkCommand {
+    /// Forward walking at `vx`.
+    pub fn forward(vx: f64) -> Self {
+        WalkCommand {
+            vx,
+            ..Default::default()
+        }
+    }
+
+    /// Rejects non-finite values and speeds beyond what the gait can step (|v| ≤ 1.5 m/s,
+    /// |ψ̇| ≤ 1.5 rad/s; the thesis recommends ≤ 0.9 m/s).
+    pub fn validate(&self) -> Result<(), CtrlError> {
+        let ok = [self.vx, self.vy, self.yaw_rate]
+            .iter()
+            .all(|v| v.is_finite())
+            && self.vx.abs() <= 1.5
+            && self.vy.abs() <= 1.5
+            && self.yaw_rate.abs() <= 1.5;
+        if ok {
+            Ok(())
+        } else {
+            Err(CtrlError::Parameter(format!(
+                "walk command must be finite with |v_x|, |v_y| ≤ 1.5 m/s and |ψ̇| ≤ 1.5 rad/s, got {self:?}"
+            )))
+        }
+    }
+}
+
+/// Parameters of framework 2; defaults from section 4.3.10 and Tables 4-2, 4-3, 4-4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ForceDistributionParams {
+    /// The gait (4.3.10: T = 0.8 s, T_sw = 0.3 s, the trot with all-stance phases of Fig. 4-11).
+    pub gait: GaitSchedule,
+    /// η of the footstep planner (4-16) (4.3.2: 1.2).
+    pub eta: f64,
+    /// Semi-minor axis of the swing ellipse b_ellipse \[m\] (4.3.10: 0.08 m).
+    pub swing_height: f64,
+    /// Swing PD K_P of (abad, hip, knee) \[N m/rad\] (Table 4-2: 1000, 100, 80).
+    pub swing_kp: [f64; JOINTS_PER_LEG],
+    /// Swing PD K_D of (abad, hip, knee) \[N m s/rad\] (Table 4-2: 90, 10, 8).
+    pub swing_kd: [f64; JOINTS_PER_LEG],
+    /// Add the leg's gravity torques G(q) (4-48) to the swing PD as feed-forward. The thesis's
+    /// (4-38) has none; with its soft hip and knee gains (100, 80 N m/rad) a swing leg then
+    /// sags by about 0.1 rad, so argos compensates by default.
+    pub swing_gravity_compensation: bool,
+    /// Gains of the virtual model (4-39) (Table 4-4, in argos axes).
+    pub vmc: VmcGains,
+    /// The force-distribution QP (4-40) (Table 4-4 and 4.3.8).
+    pub qp: ForceQpParams,
+    /// Hip angle of the nominal stance \[rad\] (Table 4-3: −36°); sets the neutral foothold and
+    /// the desired trunk height ("the torso's height at the nominal position", 4.3.5).
+    pub nominal_hip: f64,
+    /// Knee angle of the nominal stance \[rad\] (Table 4-3: 72°).
+    pub nominal_knee: f64,
+    /// Speed of the straight-down motion of a foot that lost contact (4.3.4) \[m/s\]. The
+    /// thesis gives no value; 0.3 m/s finds a ground 3 cm low within 0.1 s without a hard
+    /// impact.
+    pub recovery_speed: f64,
+    /// Normal force above which a foot senses contact \[N\] (the QP's F_min is 2 N).
+    pub contact_threshold: f64,
+    /// Ticks without force before a stance foot counts as having lost contact (debounce of
+    /// touch-down bounces).
+    pub contact_loss_ticks: u32,
+    /// Time all legs stand before the gait clock starts \[s\].
+    pub settle_time: f64,
+    /// Fraction of the swing after which a foot that senses force is taken as landed early and
+    /// switched to force control for the rest of its swing (1 = never). Not in the thesis: its
+    /// swing PD otherwise keeps pressing a foot that touched down early into the ground, an
+    /// unplanned force that lifted the trunk by 10 cm in argos's first runs.
+    pub early_touchdown: f64,
+    /// Integral gain on the heading-frame velocity error (x, y) \[N/m\]: a force of
+    /// k_i ∫(v^d − v) dt added to the wrench. Not in the thesis (0 gives its controller): its
+    /// k_ffx (4-49) makes the forward feed-forward a constant 31.5 N, tuned to cancel Simscape's
+    /// gait losses; argos's losses are about a third of that at 0.4 m/s, so the thesis
+    /// controller alone overshoots the command by a third. The integral finds the force the
+    /// losses need at every speed.
+    pub velocity_ki: f64,
+    /// Bound on each component of the integral force \[N\] (anti-windup).
+    pub velocity_integral_limit: f64,
+}
+
+impl Default for ForceDistributionParams {
+    fn default() -> Self {
+        ForceDistributionParams {
+            gait: GaitSchedule {
+                period: 0.8,
+                swing_duration: 0.3,
+                offsets: [0.0, 0.5, 0.5, 0.0],
+            },
+            eta: DEFAULT_ETA,
+            swing_height: 0.08,
+            swing_kp: [1000.0, 100.0, 80.0],
+            swing_kd: [90.0, 10.0, 8.0],
+            swing_gravity_compensation: true,
+            vmc: VmcGains::default(),
+            qp: ForceQpParams::default(),
+            nominal_hip: (-36f64).to_radians(),
+            nominal_knee: 72f64.to_radians(),
+            recovery_speed: 0.3,
+            contact_threshold: 2.0,
+            contact_loss_ticks: 3,
+            settle_time: 0.2,
+            early_touchdown: 0.6,
+            velocity_ki: 300.0,
+            velocity_integral_limit: 150.0,
+        }
+    }
+}
+
+impl ForceDistributionParams {
+    /// Checks the numbers.
+    pub fn validate(&self) -> Result<(), CtrlError> {
+        self.gait.validate()?;
+        let finite = [
+            self.eta,
+            self.swing_height,
+            self.nominal_hip,
+            self.nominal_knee,
+            self.recovery_speed,
+            self.contact_threshold,
+            self.settle_time,
+            self.early_touchdown,
+            self.velocity_ki,
+            self.velocity_integral_limit,
+        ]
+        .iter()
+        .chain(&self.swing_kp)
+        .chain(&self.swing_kd)
+        .chain(&self.vmc.kp)
+        .chain(&self.vmc.kd)
+        .all(|v| v.is_finite());
+        let signs = self.swing_height >= 0.0
+            && self.recovery_speed > 0.0
+            && self.contact_threshold >= 0.0
+            && self.settle_time >= 0.0
+            && self.eta >= 0.0
+            && self.velocity_ki >= 0.0
+            && self.velocity_integral_limit >= 0.0
+            && self
+                .swing_kp
+                .iter()
+                .chain(&self.swing_kd)
+                .chain(&self.vmc.kp)
+                .chain(&self.vmc.kd)
+                .all(|g| *g >= 0.0);
+        if !(finite && signs) {
+            return Err(CtrlError::Parameter(
+                "framework-2 parameters must be finite; gains, heights, speeds and times ≥ 0"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The feed-forward force k_ffx v_x^d of (4-39) with k_ffx of (4-49). (4-49) makes the product
+/// 90 · 0.35 = 31.5 N for every v_x^d > 0 and is undefined at 0; argos ramps it linearly to 0
+/// below 0.05 m/s and mirrors it for backward commands, so standing still gets no push.
+pub fn forward_feed_forward(vx: f64) -> f64 {
+    const RAMP: f64 = 0.05;
+    let full = kff_x(RAMP.max(vx.abs())).expect("positive speed") * RAMP.max(vx.abs());
+    full * (vx / RAMP).clamp(-1.0, 1.0)
+}
+
+#[derive(Debug, Clone, Copy)]
+struct LegState {
+    mode: LegMode,
+    /// Foot at lift-off, relative to the hip in heading axes.
+    swing_start: Vector3<f64>,
+    /// Foot where the recovery began, relative to the hip in heading axes, and when.
+    recovery_start: Vector3<f64>,
+    recovery_t0: f64,
+    no_force_ticks: u32,
+    was_swing: bool,
+    last_q: Vector3<f64>,
+}
+
+/// The framework-2 controller of thesis 4.3.
+pub struct ForceDistributionController {
+    params: ForceDistributionParams,
+    model: RobotModel,
+    qp: ForceDistribution,
+    command: WalkCommand,
+    /// Nominal foot (x, y) relative to each hip; nominal CoM height above the contact points.
+    neutral: [Vector2<f64>; NUM_LEGS],
+    com_height: f64,
+    legs: [LegState; NUM_LEGS],
+    t0: Option<f64>,
+    last_t: f64,
+    yaw_des: f64,
+    ground_z: f64,
+    /// k_i ∫(v^d − v) dt in heading axes \[N\].
+    integral_force: Vector2<f64>,
+    telemetry: Telemetry,
+    ik_faults: u64,
+    recoveries: u64,
+    qp_solves: u64,
+    qp_failures: u64,
+}
+
+fn yaw_rotation(yaw: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Vector3::z_axis(), yaw).matrix()
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+}
+
+impl ForceDistributionController {
+    /// The controller for `model` with `params`, commanded `command`.
+    pub fn new(
+        model: RobotModel,
+        params: ForceDistributionParams,
+        command: WalkCommand,
+    ) -> Result<Self, CtrlError> {
+        params.validate()?;
+        command.validate()?;
+        let qp = ForceDistribution::new(&model, params.qp)?;
+        let q0 = same_on_all_legs(0.0, params.nominal_hip, params.nominal_knee);
+        let neutral = std::array::from_fn(|i| {
+            let p = model.legs[i].foot_position(&leg_joints(&q0, LegId::ALL[i]));
+            Vector2::new(p.x, p.y)
+        });
+        // Nominal CoM height above the ground: trunk level, the feet of the nominal stance on it.
+        let com = model.com_body(&q0);
+        let feet = model.foot_positions_body(&q0);
+        let contact_z = feet
+            .iter()
+            .zip(&model.legs)
+            .map(|(p, l)| p.z - l.foot_radius)
+            .sum::<f64>()
+            / NUM_LEGS as f64;
+        let com_height = com.z - contact_z;
+        let legs = std::array::from_fn(|i| LegState {
+            mode: LegMode::Stance,
+            swing_start: Vector3::zeros(),
+            recovery_start: Vector3::zeros(),
+            recovery_t0: 0.0,
+            no_force_ticks: 0,
+            was_swing: false,
+            last_q: leg_joints(&q0, LegId::ALL[i]),
+        });
+        Ok(ForceDistributionController {
+            params,
+            model,
+            qp,
+            command,
+            neutral,
+            com_height,
+            legs,
+            t0: None,
+            last_t: 0.0,
+            yaw_des: 0.0,
+            ground_z: 0.0,
+            integral_force: Vector2::zeros(),
+            telemetry: Telemetry::default(),
+            ik_faults: 0,
+            recoveries: 0,
+            qp_solves: 0,
+            qp_failures: 0,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ForceDistributionParams {
+        &self.params
+    }
+
+    /// The current command.
+    pub fn command(&self) -> WalkCommand {
+        self.command
+    }
+
+    /// Changes the command while walking (takes effect at the next tick).
+    pub fn set_command(&mut self, command: WalkCommand) -> Result<(), CtrlError> {
+        command.validate()?;
+        self.command = command;
+        Ok(())
+    }
+
+    /// The joint angles of the nominal stance (Table 4-3) for starting a run.
+    pub fn initial_joint_angles(&self) -> [f64; NUM_JOINTS] {
+        same_on_all_legs(0.0, self.params.nominal_hip, self.params.nominal_knee)
+    }
+
+    /// Desired CoM height above the ground \[m\].
+    pub fn com_height(&self) -> f64 {
+        self.com_height
+    }
+
+    /// Times a swing or recovery target was out of reach and the leg kept its last angles.
+    pub fn ik_faults(&self) -> u64 {
+        self.ik_faults
+    }
+
+    /// Times a foot in stance by the schedule sensed no force and started the recovery (4.3.4).
+    pub fn recoveries(&self) -> u64 {
+        self.recoveries
+    }
+
+    /// QP solves so far.
+    pub fn qp_solves(&self) -> u64 {
+        self.qp_solves
+    }
+
+    /// QP solves that did not report solved (fallback forces used).
+    pub fn qp_failures(&self) -> u64 {
+        self.qp_failures
+    }
+
+    /// The phase of `leg` at controller time `t` (the gait starts after the settle time).
+    fn leg_phase(&self, leg: usize, t_rel: f64) -> LegPhase {
+        let tg = t_rel - self.params.settle_time;
+        if tg < 0.0 {
+            LegPhase::Stance {
+                s: 0.0,
+                elapsed: t_rel,
+            }
+        } else {
+            self.params.gait.phase(leg, tg)
+        }
+    }
+
+    fn stride_phase(&self, leg: usize, t_rel: f64) -> f64 {
+        let tg = (t_rel - self.params.settle_time).max(0.0);
+        let g = &self.params.gait;
+        (tg / g.period - g.offsets[leg]).rem_euclid(1.0)
+    }
+
+    /// Joint target of a position-controlled leg whose foot should be at `p_h` moving at `v_h`
+    /// (relative to the hip, heading axes).
+    fn position_target(
+        &mut self,
+        leg: usize,
+        q: &Vector3<f64>,
+        p_h: &Vector3<f64>,
+        v_h: &Vector3<f64>,
+        to_trunk: &Matrix3<f64>,
+        g_body: &Vector3<f64>,
+    ) -> [JointTarget; JOINTS_PER_LEG] {
+        let lm = &self.model.legs[leg];
+        let target = to_trunk * p_h;
+        let qd_des = match lm.inverse_kinematics(&target) {
+            Ok(qt) => {
+                self.legs[leg].last_q = qt;
+                lm.jacobian(&qt)
+                    .try_inverse()
+                    .map(|ji| ji * (to_trunk * v_h))
+                    .unwrap_or_else(Vector3::zeros)
+            }
+            Err(_) => {
+                self.ik_faults += 1;
+                Vector3::zeros()
+            }
+        };
+        let q_des = self.legs[leg].last_q;
+        let g = if self.params.swing_gravity_compensation {
+            lm.gravity_torques(q, g_body)
+        } else {
+            Vector3::zeros()
+        };
+        std::array::from_fn(|j| JointTarget {
+            q_des: q_des[j],
+            qd_des: qd_des[j],
+            kp: self.params.swing_kp[j],
+            kd: self.params.swing_kd[j],
+            tau_ff: g[j],
+        })
+    }
+}
+
+impl Controller for ForceDistributionController {
+    fn name(&self) -> &str {
+        "force_distribution"
+    }
+
+    fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        self.t0 = Some(obs.t);
+        self.last_t = obs.t;
+        self.yaw_des = obs.base_euler().z;
+        let rot = *obs.base_orientation.to_rotation_matrix().matrix();
+        let mut z = 0.0;
+        for (i, lm) in self.model.legs.iter().enumerate() {
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            let p = obs.base_position + rot * lm.foot_position_body(&q);
+            z += p.z - lm.foot_radius;
+            self.legs[i].mode = LegMode::Stance;
+            self.legs[i].was_swing = false;
+            self.legs[i].no_force_ticks = 0;
+            self.legs[i].last_q = q;
+        }
+        self.ground_z = z / NUM_LEGS as f64;
+        self.integral_force = Vector2::zeros();
+        Ok(())
+    }
+
+    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
+        if !t.is_finite() {
+            return Err(CtrlError::Observation("time is not finite".into()));
+        }
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        if self.t0.is_none() {
+            self.reset(obs)?;
+        }
+        let t_rel = t - self.t0.expect("set above");
+        let dt = (t - self.last_t).max(0.0);
+        self.last_t = t;
+        let cmd = self.command;
+        let p = self.params.clone();
+
+        let rot = *obs.base_orientation.to_rotation_matrix().matrix();
+        let euler = obs.base_euler();
+        let r_yaw = yaw_rotation(euler.z);
+        let to_trunk = rot.transpose() * r_yaw;
+        let g_body = rot.transpose() * gravity_world();
+        let com = obs.base_position + rot * self.model.com_body(&obs.q);
+        let v = obs.base_linear_velocity;
+        let w = obs.base_angular_velocity;
+
+        // Feet, contact points, modes (4.3.1, 4.3.4, 4.3.6).
+        let mut feet_w = [Vector3::zeros(); NUM_LEGS];
+        let mut feet_h = [Vector3::zeros(); NUM_LEGS];
+        let mut phases = [LegPhase::Stance {
+            s: 0.0,
+            elapsed: 0.0,
+        }; NUM_LEGS];
+        for i in 0..NUM_LEGS {
+            let lm = &self.model.legs[i];
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            let rel = rot * lm.foot_position(&q);
+            feet_w[i] = obs.base_position + rot * lm.hip_position + rel;
+            feet_h[i] = r_yaw.transpose() * rel;
+            phases[i] = self.leg_phase(i, t_rel);
+            let st = &mut self.legs[i];
+            let force = obs.foot_forces[i].z;
+            if let LegPhase::Swing { s, .. } = phases[i] {
+                if !st.was_swing {
+                    st.swing_start = feet_h[i];
+                    st.mode = LegMode::Swing;
+                }
+                st.was_swing = true;
+                if st.mode == LegMode::Swing
+                    && s >= p.early_touchdown
+                    && force > p.contact_threshold
+                {
+                    st.mode = LegMode::Stance;
+                    st.no_force_ticks = 0;
+                }
+                if st.mode == LegMode::Swing {
+                    continue;
+                }
+            } else {
+                st.was_swing = false;
+            }
+            if force > p.contact_threshold {
+                st.mode = LegMode::Stance;
+                st.no_force_ticks = 0;
+            } else if st.mode == LegMode::Stance && st.no_force_ticks < p.contact_loss_ticks {
+                st.no_force_ticks += 1;
+            } else if st.mode != LegMode::Recovery {
+                st.mode = LegMode::Recovery;
+                st.recovery_start = feet_h[i];
+                st.recovery_t0 = t_rel;
+                self.recoveries += 1;
+            }
+        }
+        let stance: [bool; NUM_LEGS] =
+            std::array::from_fn(|i| self.legs[i].mode == LegMode::Stance);
+
+        // Ground height under the robot: the stance feet's contact points.
+        let n_st = stance.iter().filter(|s| **s).count();
+        if n_st > 0 {
+            self.ground_z = (0..NUM_LEGS)
+                .filter(|&i| stance[i])
+                .map(|i| feet_w[i].z - self.model.legs[i].foot_radius)
+                .sum::<f64>()
+                / n_st as f64;
+        }
+
+        // Pose finder (4-34)–(4-37).
+        self.yaw_des = wrap(self.yaw_des + cmd.yaw_rate * dt);
+        let xy: [Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet_w[i].xy());
+        let pd_xy = desired_trunk_position(&xy, &phases);
+        let com_des = Vector3::new(pd_xy.x, pd_xy.y, self.ground_z + self.com_height);
+        let v_des_h = Vector3::new(cmd.vx, cmd.vy, 0.0);
+        let v_des = r_yaw * v_des_h;
+        let w_des = Vector3::new(0.0, 0.0, cmd.yaw_rate);
+
+        // Virtual wrench (4-39) in heading axes, rotated to the world.
+        let pos_err = r_yaw.transpose() * (com_des - com);
+        let vel_err = r_yaw.transpose() * (v_des - v);
+        let euler_err = Vector3::new(-euler.x, -euler.y, wrap(self.yaw_des - euler.z));
+        let omega_err = r_yaw.transpose() * (w_des - w);
+        let weight = self.model.total_mass() * GRAVITY;
+        let fff = forward_feed_forward(cmd.vx);
+        let kffx = if cmd.vx != 0.0 { fff / cmd.vx } else { 0.0 };
+        let wh = virtual_wrench(
+            &p.vmc, kffx, &pos_err, &euler_err, &vel_err, &omega_err, &v_des_h, weight,
+        );
+        if t_rel >= p.settle_time {
+            let lim = p.velocity_integral_limit;
+            self.integral_force = (self.integral_force + vel_err.xy() * (p.velocity_ki * dt))
+                .map(|f| f.clamp(-lim, lim));
+        }
+        let f_h =
+            wh.fixed_rows::<3>(0) + Vector3::new(self.integral_force.x, self.integral_force.y, 0.0);
+        let f_w = r_yaw * f_h;
+        let t_w = r_yaw * wh.fixed_rows::<3>(3);
+        let wrench = [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z];
+
+        // Force distribution (4-40)–(4-43).
+        let r: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
+            feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius) - com
+        });
+        let (qp_forces, qp_tick) = if n_st > 0 {
+            let start = Instant::now();
+            let sol = self.qp.solve(stance, &r, &wrench);
+            let tick = QpTick {
+                solved: sol.solved,
+                iterations: sol.iterations,
+                solve_time: start.elapsed().as_secs_f64(),
+            };
+            self.qp_solves += 1;
+            if !sol.solved {
+                self.qp_failures += 1;
+            }
+            (sol.forces, Some(tick))
+        } else {
+            ([Vector3::zeros(); NUM_LEGS], None)
+        };
+
+        // Joint commands.
+        let mut out = JointCommand::zero();
+        let mut footholds = feet_w;
+        let mut desired_feet = feet_w;
+        let hip_h: [Vector3<f64>; NUM_LEGS] =
+            std::array::from_fn(|i| r_yaw.transpose() * rot * self.model.legs[i].hip_position);
+        for i in 0..NUM_LEGS {
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            let hip_w = obs.base_position + rot * self.model.legs[i].hip_position;
+            let targets = match self.legs[i].mode {
+                LegMode::Stance => {
+                    let f_body = rot.transpose() * qp_forces[i];
+                    let tau = self.model.legs[i].stance_torques(&q, &g_body, &f_body);
+                    std::array::from_fn(|j| JointTarget::torque(tau[j]))
+                }
+                LegMode::Swing => {
+                    let elapsed = match phases[i] {
+                        LegPhase::Swing { elapsed, .. } => elapsed,
+                        LegPhase::Stance { .. } => 0.0,
+                    };
+                    // Footstep planner with the hip's velocity (turning moves the hips).
+                    let v_hip =
+                        r_yaw.transpose() * (v + w.cross(&(rot * self.model.legs[i].hip_position)));
+                    let v_hip_des = v_des_h + w_des.cross(&hip_h[i]);
+                    let h_hip = (hip_w.z - self.ground_z).max(0.1);
+                    let rf = foothold(
+                        &v_hip_des.xy(),
+                        &v_hip.xy(),
+                        p.gait.stance_duration(),
+                        h_hip,
+                        p.eta,
+                        GRAVITY,
+                    )?;
+                    let target = Vector3::new(
+                        self.neutral[i].x + rf.x,
+                        self.neutral[i].y + rf.y,
+                        self.ground_z + self.model.legs[i].foot_radius - hip_w.z,
+                    );
+                    let swing = EllipseSwing::new(
+                        self.legs[i].swing_start,
+                        target,
+                        p.gait.swing_duration,
+                        p.swing_height,
+                    )?;
+                    let (ph, vh) = swing.sample(elapsed);
+                    footholds[i] = hip_w + r_yaw * target;
+                    desired_feet[i] = hip_w + r_yaw * ph;
+                    self.position_target(i, &q, &ph, &vh, &to_trunk, &g_body)
+                }
+                LegMode::Recovery => {
+                    let down = p.recovery_speed * (t_rel - self.legs[i].recovery_t0);
+                    let ph = self.legs[i].recovery_start - Vector3::new(0.0, 0.0, down);
+                    let vh = Vector3::new(0.0, 0.0, -p.recovery_speed);
+                    desired_feet[i] = hip_w + r_yaw * ph;
+                    self.position_target(i, &q, &ph, &vh, &to_trunk, &g_body)
+                }
+            };
+            out.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
+        }
+
+        self.telemetry = Telemetry {
+            t,
+            stride_phase: std::array::from_fn(|i| self.stride_phase(i, t_rel)),
+            leg_mode: std::array::from_fn(|i| self.legs[i].mode),
+            desired_com: com_des,
+            com,
+            desired_euler: Vector3::new(0.0, 0.0, self.yaw_des),
+            desired_velocity: v_des,
+            wrench,
+            qp_forces,
+            measured_forces: obs.foot_forces,
+            footholds,
+            desired_feet,
+            qp: qp_tick,
+        };
+        Ok(out)
+    }
+
+    fn telemetry(&self) -> Option<&Telemetry> {
+        Some(&self.telemetry)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn feed_forward_of_4_49_is_31_5_newton() {
+        for v in [0.2, 0.35, 0.5, 0.9] {
+            assert!((forward_feed_forward(v) - 31.5).abs() < 1e-9);
+        }
+        assert_eq!(forward_feed_forward(0.0), 0.0);
+        assert!((forward_feed_forward(-0.4) + 31.5).abs() < 1e-9);
+        assert!((forward_feed_forward(0.025) - 15.75).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_commands_and_parameters_are_typed_errors() {
+        let m = RobotModel::argos().unwrap();
+        let p = ForceDistributionParams::default();
+        assert!(
+            ForceDistributionController::new(m.clone(), p.clone(), WalkCommand::forward(f64::NAN))
+                .is_err()
+        );
+        let mut c =
+            ForceDistributionController::new(m.clone(), p.clone(), WalkCommand::forward(0.4))
+                .unwrap();
+        assert!(c.set_command(WalkCommand::forward(9.0)).is_err());
+        assert_eq!(c.command().vx, 0.4);
+        let bad = ForceDistributionParams {
+            recovery_speed: 0.0,
+            ..p
+        };
+        assert!(ForceDistributionController::new(m, bad, WalkCommand::default()).is_err());
+    }
+
+    #[test]
+    fn nominal_height_and_standing_wrench() {
+        let m = RobotModel::argos().unwrap();
+        let c = ForceDistributionController::new(
+            m.clone(),
+            ForceDistributionParams::default(),
+            WalkCommand::default(),
+        )
+        .unwrap();
+        // The hip 0.93 m above the foot centre in the Table 4-3 stance, minus the trunk CoM
+        // offset: about 0.96 m of CoM height above the contact points.
+        assert!(
+            (c.com_height() - 0.96).abs() < 0.03,
+            "CoM height {}",
+            c.com_height()
+        );
+    }
+}

@@ -1,0 +1,99 @@
+//! Framework 2 of the thesis (4.3): Argos trotting by optimal force distribution (virtual model,
+//! Clarabel QP, (4-44) torques), printing the trunk state once a second and the summary.
+//! `cargo run --release --example force_distribution_walk -- [VX] [SECONDS] [VY] [YAW_RATE]`
+
+use argos::ctrl::{ForceDistributionController, ForceDistributionParams, LegMode, WalkCommand};
+use argos::kin::RobotModel;
+use argos::scenario::{self, Flow};
+use argos::sim::{RobotState, Sim, SimConfig};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let arg = |i: usize, default: f64| -> Result<f64, std::num::ParseFloatError> {
+        std::env::args().nth(i).map_or(Ok(default), |s| s.parse())
+    };
+    let (vx, secs, vy, yaw_rate) = (arg(1, 0.4)?, arg(2, 10.0)?, arg(3, 0.0)?, arg(4, 0.0)?);
+    let model = RobotModel::argos()?;
+    let command = WalkCommand { vx, vy, yaw_rate };
+    let mut ctrl = ForceDistributionController::new(
+        model.clone(),
+        ForceDistributionParams::default(),
+        command,
+    )?;
+    let mut sim = Sim::new(model.clone(), SimConfig::default())?;
+    sim.reset(&RobotState::standing(
+        &model,
+        ctrl.initial_joint_angles(),
+        0.0,
+        0.0,
+    ))?;
+    let (mut fm, mut fq, mut fsw, mut n) = (0.0, 0.0, 0.0, 0.0);
+    let mut bins = [0.0f64; 11];
+    let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, tel| {
+        if let Some(t) = tel {
+            n += 1.0;
+            for i in 0..4 {
+                fq += t.qp_forces[i].z;
+                if t.leg_mode[i] == LegMode::Stance {
+                    fm += t.measured_forces[i].z;
+                } else {
+                    fsw += t.measured_forces[i].z;
+                    if t.leg_mode[i] == LegMode::Recovery {
+                        bins[10] += t.measured_forces[i].z;
+                    } else {
+                        let ph = (t.stride_phase[i] / 0.375 * 10.0).min(9.0) as usize;
+                        bins[ph] += t.measured_forces[i].z;
+                    }
+                }
+            }
+        }
+        if ((obs.t * 1000.0).round() as u64).is_multiple_of(500) {
+            let e = obs.base_euler();
+            let modes: String = tel
+                .map(|t| {
+                    t.leg_mode
+                        .iter()
+                        .map(|m| match m {
+                            LegMode::Swing => 'w',
+                            LegMode::Stance => 's',
+                            LegMode::Recovery => 'r',
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            println!(
+                "t {:5.2} x {:7.3} y {:6.3} z {:.3} v ({:6.3}, {:6.3}) roll {:6.2}° pitch {:6.2}° yaw {:7.2}° legs {modes} com_z {:.3}/{:.3} Fz {:.0} ground {:.3}",
+                obs.t,
+                obs.base_position.x,
+                obs.base_position.y,
+                obs.base_position.z,
+                obs.base_linear_velocity.x,
+                obs.base_linear_velocity.y,
+                e.x.to_degrees(),
+                e.y.to_degrees(),
+                e.z.to_degrees(),
+                tel.map_or(0.0, |t| t.com.z),
+                tel.map_or(0.0, |t| t.desired_com.z),
+                tel.map_or(0.0, |t| t.wrench[2]),
+                tel.map_or(0.0, |t| t.desired_com.z) - 0.0
+            );
+        }
+        Flow::Continue
+    });
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    println!(
+        "swing force by tenth of swing, then recovery: {:?}",
+        bins.map(|b| (b / n).round())
+    );
+    println!(
+        "mean Fz: qp {:.1}, measured stance {:.1}, measured non-stance {:.1}",
+        fq / n,
+        fm / n,
+        fsw / n
+    );
+    println!(
+        "IK faults {}, contact-loss recoveries {}",
+        ctrl.ik_faults(),
+        ctrl.recoveries()
+    );
+    Ok(())
+}
