@@ -1,6 +1,6 @@
 //! Framework 2 of the thesis (4.3): Argos trotting by optimal force distribution (virtual model,
 //! Clarabel QP, (4-44) torques), printing the trunk state once a second and the summary.
-//! `cargo run --release --example force_distribution_walk -- [VX] [SECONDS] [VY] [YAW_RATE]`
+//! `cargo run --release --example force_distribution_walk -- [VX] [SECONDS] [VY] [YAW_RATE] [PARAMS.toml]`
 
 use argos::ctrl::{ForceDistributionController, ForceDistributionParams, LegMode, WalkCommand};
 use argos::kin::RobotModel;
@@ -14,11 +14,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (vx, secs, vy, yaw_rate) = (arg(1, 0.4)?, arg(2, 10.0)?, arg(3, 0.0)?, arg(4, 0.0)?);
     let model = RobotModel::argos()?;
     let command = WalkCommand { vx, vy, yaw_rate };
-    let mut ctrl = ForceDistributionController::new(
-        model.clone(),
-        ForceDistributionParams::default(),
-        command,
-    )?;
+    let params: ForceDistributionParams = match std::env::args().nth(5) {
+        Some(path) => toml::from_str(&std::fs::read_to_string(path)?)?,
+        None => ForceDistributionParams::default(),
+    };
+    let mut ctrl = ForceDistributionController::new(model.clone(), params, command)?;
     let mut sim = Sim::new(model.clone(), SimConfig::default())?;
     sim.reset(&RobotState::standing(
         &model,
@@ -28,7 +28,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ))?;
     let (mut fm, mut fq, mut fsw, mut n) = (0.0, 0.0, 0.0, 0.0);
     let mut bins = [0.0f64; 11];
+    let mut prev: Option<argos::ctrl::Telemetry> = None;
+    let mut land_err = Vec::new();
     let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, tel| {
+        if let (Some(t), Some(p)) = (tel, prev.as_ref()) {
+            for i in 0..4 {
+                if p.leg_mode[i] == LegMode::Swing && t.leg_mode[i] != LegMode::Swing {
+                    land_err.push((t.footholds[i] - p.footholds[i]).xy());
+                }
+            }
+        }
+        prev = tel.copied();
         if let Some(t) = tel {
             n += 1.0;
             for i in 0..4 {
@@ -89,6 +99,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fq / n,
         fm / n,
         fsw / n
+    );
+    let k = land_err.len().max(1) as f64;
+    let mean: nalgebra::Vector2<f64> = land_err.iter().sum::<nalgebra::Vector2<f64>>() / k;
+    println!(
+        "touch-downs {}: mean landing error (measured − planned) x {:.3} y {:.3} m",
+        land_err.len(),
+        mean.x,
+        mean.y
     );
     println!(
         "IK faults {}, contact-loss recoveries {}",

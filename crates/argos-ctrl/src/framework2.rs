@@ -84,9 +84,13 @@ pub struct ForceDistributionParams {
     pub eta: f64,
     /// Semi-minor axis of the swing ellipse b_ellipse \[m\] (4.3.10: 0.08 m).
     pub swing_height: f64,
-    /// Swing PD K_P of (abad, hip, knee) \[N m/rad\] (Table 4-2: 1000, 100, 80).
+    /// Swing PD K_P of (abad, hip, knee) \[N m/rad\]. Default 1000, 1000, 800; Table 4-2 has
+    /// 1000, 100, 80 ([`ForceDistributionParams::table_4_2_swing_gains`]), which gives the 7 kg
+    /// leg a natural frequency of about 8 rad/s, too slow for a 0.3 s swing: measured, the
+    /// feet then land 8 cm (0.2 m/s) to 24 cm (0.9 m/s) behind the foothold and the robot falls
+    /// at 0.9 m/s. With the defaults the landing error is 1–3 cm.
     pub swing_kp: [f64; JOINTS_PER_LEG],
-    /// Swing PD K_D of (abad, hip, knee) \[N m s/rad\] (Table 4-2: 90, 10, 8).
+    /// Swing PD K_D of (abad, hip, knee) \[N m s/rad\]. Default 90, 40, 30 (Table 4-2: 90, 10, 8).
     pub swing_kd: [f64; JOINTS_PER_LEG],
     /// Add the leg's gravity torques G(q) (4-48) to the swing PD as feed-forward. The thesis's
     /// (4-38) has none; with its soft hip and knee gains (100, 80 N m/rad) a swing leg then
@@ -117,15 +121,19 @@ pub struct ForceDistributionParams {
     /// swing PD otherwise keeps pressing a foot that touched down early into the ground, an
     /// unplanned force that lifted the trunk by 10 cm in argos's first runs.
     pub early_touchdown: f64,
-    /// Integral gain on the heading-frame velocity error (x, y) \[N/m\]: a force of
-    /// k_i ∫(v^d − v) dt added to the wrench. Not in the thesis (0 gives its controller): its
-    /// k_ffx (4-49) makes the forward feed-forward a constant 31.5 N, tuned to cancel Simscape's
-    /// gait losses; argos's losses are about a third of that at 0.4 m/s, so the thesis
-    /// controller alone overshoots the command by a third. The integral finds the force the
-    /// losses need at every speed.
-    pub velocity_ki: f64,
-    /// Bound on each component of the integral force \[N\] (anti-windup).
-    pub velocity_integral_limit: f64,
+    /// Integral gains added to the virtual model (4-39), heading axes: on the velocity error
+    /// (x, y) \[N/m\], the height error (z) \[N/(m s)\] and the roll, pitch, yaw errors
+    /// \[N m/(rad s)\]. Not in the thesis (all 0 gives its controller). Two effects it does not
+    /// cancel in argos's simulator, measured:
+    /// - its k_ffx (4-49) makes the forward feed-forward a constant 31.5 N, tuned to Simscape's
+    ///   gait losses; argos's losses are about a third of that at 0.4 m/s, so the thesis
+    ///   controller alone overshoots the command by a third (0.54 m/s for 0.4);
+    /// - the landing impulses of the 7 kg legs push the trunk up: with proportional height
+    ///   control it settles 5 cm (0.4 m/s) to 9 cm (0.9 m/s) above the desired height (the thesis
+    ///   saw the same, 4.3.10), stretching the legs out of reach at high speed.
+    pub ki: [f64; 6],
+    /// Bound on each integral term \[N, N m\] (anti-windup).
+    pub integral_limit: [f64; 6],
 }
 
 impl Default for ForceDistributionParams {
@@ -138,8 +146,8 @@ impl Default for ForceDistributionParams {
             },
             eta: DEFAULT_ETA,
             swing_height: 0.08,
-            swing_kp: [1000.0, 100.0, 80.0],
-            swing_kd: [90.0, 10.0, 8.0],
+            swing_kp: [1000.0, 1000.0, 800.0],
+            swing_kd: [90.0, 40.0, 30.0],
             swing_gravity_compensation: true,
             vmc: VmcGains::default(),
             qp: ForceQpParams::default(),
@@ -150,13 +158,33 @@ impl Default for ForceDistributionParams {
             contact_loss_ticks: 3,
             settle_time: 0.2,
             early_touchdown: 0.6,
-            velocity_ki: 300.0,
-            velocity_integral_limit: 150.0,
+            ki: [300.0, 300.0, 600.0, 0.0, 200.0, 0.0],
+            integral_limit: [150.0, 150.0, 150.0, 50.0, 50.0, 50.0],
         }
     }
 }
 
 impl ForceDistributionParams {
+    /// These parameters with the swing gains of Table 4-2 (hip 100/10, knee 80/8, abad 1000/90).
+    pub fn table_4_2_swing_gains(self) -> Self {
+        ForceDistributionParams {
+            swing_kp: [1000.0, 100.0, 80.0],
+            swing_kd: [90.0, 10.0, 8.0],
+            ..self
+        }
+    }
+
+    /// The thesis's controller as written: Table 4-2 swing gains, no integral terms, no
+    /// gravity compensation in swing, no early touch-down.
+    pub fn thesis() -> Self {
+        ForceDistributionParams {
+            swing_gravity_compensation: false,
+            early_touchdown: 1.0,
+            ki: [0.0; 6],
+            ..Self::default().table_4_2_swing_gains()
+        }
+    }
+
     /// Checks the numbers.
     pub fn validate(&self) -> Result<(), CtrlError> {
         self.gait.validate()?;
@@ -169,22 +197,25 @@ impl ForceDistributionParams {
             self.contact_threshold,
             self.settle_time,
             self.early_touchdown,
-            self.velocity_ki,
-            self.velocity_integral_limit,
         ]
         .iter()
         .chain(&self.swing_kp)
         .chain(&self.swing_kd)
         .chain(&self.vmc.kp)
         .chain(&self.vmc.kd)
+        .chain(&self.ki)
+        .chain(&self.integral_limit)
         .all(|v| v.is_finite());
         let signs = self.swing_height >= 0.0
             && self.recovery_speed > 0.0
             && self.contact_threshold >= 0.0
             && self.settle_time >= 0.0
             && self.eta >= 0.0
-            && self.velocity_ki >= 0.0
-            && self.velocity_integral_limit >= 0.0
+            && self
+                .ki
+                .iter()
+                .chain(&self.integral_limit)
+                .all(|g| *g >= 0.0)
             && self
                 .swing_kp
                 .iter()
@@ -238,8 +269,8 @@ pub struct ForceDistributionController {
     last_t: f64,
     yaw_des: f64,
     ground_z: f64,
-    /// k_i ∫(v^d − v) dt in heading axes \[N\].
-    integral_force: Vector2<f64>,
+    /// The integral terms of the wrench, heading axes \[N, N m\].
+    integral: [f64; 6],
     telemetry: Telemetry,
     ik_faults: u64,
     recoveries: u64,
@@ -301,7 +332,7 @@ impl ForceDistributionController {
             last_t: 0.0,
             yaw_des: 0.0,
             ground_z: 0.0,
-            integral_force: Vector2::zeros(),
+            integral: [0.0; 6],
             telemetry: Telemetry::default(),
             ik_faults: 0,
             recoveries: 0,
@@ -397,7 +428,10 @@ impl ForceDistributionController {
                     .map(|ji| ji * (to_trunk * v_h))
                     .unwrap_or_else(Vector3::zeros)
             }
-            Err(_) => {
+            Err(e) => {
+                if std::env::var("ARGOS_DEBUG").is_ok() {
+                    eprintln!("leg {leg} target {:?} {e}", p_h);
+                }
                 self.ik_faults += 1;
                 Vector3::zeros()
             }
@@ -441,7 +475,7 @@ impl Controller for ForceDistributionController {
             self.legs[i].last_q = q;
         }
         self.ground_z = z / NUM_LEGS as f64;
-        self.integral_force = Vector2::zeros();
+        self.integral = [0.0; 6];
         Ok(())
     }
 
@@ -550,14 +584,25 @@ impl Controller for ForceDistributionController {
             &p.vmc, kffx, &pos_err, &euler_err, &vel_err, &omega_err, &v_des_h, weight,
         );
         if t_rel >= p.settle_time {
-            let lim = p.velocity_integral_limit;
-            self.integral_force = (self.integral_force + vel_err.xy() * (p.velocity_ki * dt))
-                .map(|f| f.clamp(-lim, lim));
+            let e = [
+                vel_err.x,
+                vel_err.y,
+                pos_err.z,
+                euler_err.x,
+                euler_err.y,
+                euler_err.z,
+            ];
+            for k in 0..6 {
+                let lim = p.integral_limit[k];
+                self.integral[k] = (self.integral[k] + p.ki[k] * e[k] * dt).clamp(-lim, lim);
+            }
         }
-        let f_h =
-            wh.fixed_rows::<3>(0) + Vector3::new(self.integral_force.x, self.integral_force.y, 0.0);
+        let f_h = wh.fixed_rows::<3>(0)
+            + Vector3::new(self.integral[0], self.integral[1], self.integral[2]);
+        let t_h = wh.fixed_rows::<3>(3)
+            + Vector3::new(self.integral[3], self.integral[4], self.integral[5]);
         let f_w = r_yaw * f_h;
-        let t_w = r_yaw * wh.fixed_rows::<3>(3);
+        let t_w = r_yaw * t_h;
         let wrench = [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z];
 
         // Force distribution (4-40)–(4-43).
