@@ -18,7 +18,8 @@ use crate::output::{statics_json, statics_table};
 use crate::record::Recorder;
 use crate::scenario::{self, Flow, RunSummary};
 
-use argos_ctrl::{JointPdStand, ToeTrajectoryController, ToeTrajectoryParams};
+use crate::walk::{TABLE_4_5, TerrainKind, WalkController, WalkResult, WalkSetup};
+use argos_ctrl::{JointPdStand, WalkCommand};
 use argos_sim::{ContactConfig, RobotState, Sim, SimConfig};
 
 /// argos: motion planning and control of the Argos quadruped.
@@ -52,10 +53,40 @@ pub enum Ground {
 }
 
 /// Walking frameworks.
-#[derive(Debug, Clone, Copy, ValueEnum)]
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
 pub enum Framework {
     /// Thesis 4.2: toe-level trajectory tracking with joint PD.
     Toe,
+    /// Thesis 4.3: virtual model, force-distribution QP (Clarabel) and (4-44) torques.
+    #[value(alias = "force-distribution")]
+    Vmc,
+}
+
+/// Terrains of `argos walk`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum TerrainArg {
+    /// Level ground.
+    Flat,
+    /// Level to x = 1 m, then a 5 m ramp of `--angle-deg` (negative: downhill).
+    Ramp,
+    /// Up a 3 m ramp of `--angle-deg` from x = 1 m and down again.
+    Hill,
+    /// A step of `--step-height` at x = 1.5 m (negative: down).
+    Step,
+}
+
+fn parse_push(s: &str) -> Result<[f64; 4], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("push `{s}`: {e}"))?;
+    if v.len() != 4 || v.iter().any(|x| !x.is_finite()) || v[3] < 0.0 || v[2] < 0.0 {
+        return Err(format!(
+            "push `{s}`: expected FX,FY,START,DURATION (N, N, s, s; finite, times ≥ 0)"
+        ));
+    }
+    Ok([v[0], v[1], v[2], v[3]])
 }
 
 /// Subcommands.
@@ -165,19 +196,45 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Walk Argos in the simulator with a thesis framework (today: `toe`, framework 1 of 4.2:
-    /// trot, swing polynomials, IK and the joint PD of Table 4-1, on the ground of 4.2.3).
+    /// Walk Argos in the simulator with a thesis framework: `vmc` (framework 2 of 4.3, optimal
+    /// force distribution, commanded by --vx/--vy/--yaw-rate) or `toe` (framework 1 of 4.2, toe
+    /// trajectories at its fixed stride, on the ground of 4.2.3).
     Walk {
-        /// Controller: `toe` (framework 1 of 4.2).
-        #[arg(long, value_enum, default_value = "toe")]
+        /// Controller.
+        #[arg(long, value_enum, default_value = "vmc")]
         controller: Framework,
+        /// Forward velocity command v_x [m/s] (vmc).
+        #[arg(long, default_value_t = 0.4, allow_hyphen_values = true)]
+        vx: f64,
+        /// Lateral velocity command v_y [m/s], positive left (vmc).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        vy: f64,
+        /// Yaw-rate command [rad/s], positive counter-clockwise (vmc).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        yaw_rate: f64,
         /// Simulated time [s].
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 10.0)]
         duration: f64,
-        /// Controller parameters (TOML of `ToeTrajectoryParams`; defaults: section 4.2.3).
+        /// Terrain.
+        #[arg(long, value_enum, default_value = "flat")]
+        terrain: TerrainArg,
+        /// Ramp/hill inclination [deg].
+        #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+        angle_deg: f64,
+        /// Step height [m] (negative: down).
+        #[arg(long, default_value_t = -0.03, allow_hyphen_values = true)]
+        step_height: f64,
+        /// A push on the trunk: FX,FY,START,DURATION in N, N, s, s (world frame; repeatable).
+        #[arg(long, value_parser = parse_push, allow_hyphen_values = true)]
+        push: Vec<[f64; 4]>,
+        /// Run the commands of Table 4-5 (0.2 … 0.9 m/s) and print the table (vmc).
+        #[arg(long)]
+        sweep: bool,
+        /// Controller parameters (TOML of `ForceDistributionParams` or `ToeTrajectoryParams`).
         #[arg(long, value_name = "FILE")]
         params: Option<PathBuf>,
-        /// Simulator configuration (TOML; default: k = 1e4 N/m, b = 1e3 N s/m of 4.2.3).
+        /// Simulator configuration (TOML; default: the ground of 2.5.2 for vmc, of 4.2.3 for
+        /// toe); --terrain and --push are applied on top.
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
         /// Record the run to this MCAP file (open it in Foxglove).
@@ -304,6 +361,39 @@ fn run_scenario(
         return Err(e.into());
     }
     Ok(summary)
+}
+
+/// [`crate::walk::walk`] with a progress bar and Ctrl-C handling.
+fn walk_with_progress(
+    model: &RobotModel,
+    setup: &WalkSetup,
+    urdf: &str,
+    out: Option<&std::path::Path>,
+    record_rate: f64,
+) -> Result<WalkResult, CliError> {
+    let flag = interrupted().clone();
+    let bar = ProgressBar::new((setup.duration * 1000.0).round() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("valid template"),
+    );
+    let mut k = 0u64;
+    let mut progress = |t: f64| {
+        k += 1;
+        if k.is_multiple_of(100) {
+            bar.set_position((t * 1000.0).round() as u64);
+        }
+        if flag.load(Ordering::SeqCst) {
+            Flow::Stop("interrupted".into())
+        } else {
+            Flow::Continue
+        }
+    };
+    let r = crate::walk::walk(model, setup, urdf, out, record_rate, &mut progress);
+    bar.finish_and_clear();
+    r
 }
 
 /// The robot released `clearance` above the ground in the stance `q`, held by a joint PD.
@@ -535,7 +625,15 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         }
         Command::Walk {
             controller,
+            vx,
+            vy,
+            yaw_rate,
             duration,
+            terrain,
+            angle_deg,
+            step_height,
+            push,
+            sweep,
             params,
             config,
             out,
@@ -543,62 +641,135 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             json,
         } => {
             positive_duration(*duration)?;
-            match controller {
+            let read_params = |path: &PathBuf| -> Result<String, CliError> {
+                std::fs::read_to_string(path).map_err(|e| CliError::Io {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                })
+            };
+            let bad_toml = |path: &PathBuf, e: toml::de::Error| {
+                argos_ctrl::CtrlError::Parameter(format!("{}: {e}", path.display()))
+            };
+            let command = WalkCommand {
+                vx: *vx,
+                vy: *vy,
+                yaw_rate: *yaw_rate,
+            };
+            let mut setup = match controller {
                 Framework::Toe => {
-                    let p: ToeTrajectoryParams = match params {
-                        None => ToeTrajectoryParams::default(),
-                        Some(path) => {
-                            let text = std::fs::read_to_string(path).map_err(|e| CliError::Io {
-                                path: path.display().to_string(),
-                                message: e.to_string(),
-                            })?;
-                            toml::from_str(&text).map_err(|e| {
-                                argos_ctrl::CtrlError::Parameter(format!("{}: {e}", path.display()))
-                            })?
-                        }
-                    };
-                    // Section 4.2.3: ground k = 1e4 N/m, b = 1e3 N s/m.
-                    let default = SimConfig {
-                        contact: ContactConfig {
-                            damping: 1e3,
-                            ..Default::default()
-                        },
-                        ..Default::default()
-                    };
-                    let cfg = sim_config(config, default)?;
-                    let ground_z = cfg.terrain.height(0.0, 0.0);
-                    let mut ctrl = ToeTrajectoryController::new(model.clone(), p)?;
-                    let mut sim = Sim::new(model.clone(), cfg)?;
-                    sim.reset(&RobotState::standing(
-                        &model,
-                        ctrl.initial_joint_angles(),
-                        ground_z,
-                        0.0,
-                    ))?;
-                    let summary = run_scenario(
-                        &mut sim,
-                        &mut ctrl,
-                        *duration,
-                        &urdf_text(&cli.urdf)?,
-                        out,
-                        *record_rate,
-                    )?;
-                    if *json {
-                        return Ok(serde_json::to_string_pretty(&summary)? + "\n");
+                    let mut s = WalkSetup::toe_trajectory(*duration);
+                    if let Some(path) = params {
+                        s.controller = WalkController::Toe(
+                            toml::from_str(&read_params(path)?).map_err(|e| bad_toml(path, e))?,
+                        );
                     }
-                    let mut s =
-                        run_summary(&summary, false, "walk (framework 1, toe trajectories)")?;
-                    s.push_str(&format!(
-                        "steady state (last 3/4): mean v_x {:.3} m/s, v_y {:.3} m/s, max |roll| {:.2}°, max |pitch| {:.2}°, lowest trunk {:.3} m\n",
-                        summary.steady_mean_base_velocity[0],
-                        summary.steady_mean_base_velocity[1],
-                        summary.steady_max_roll_pitch[0].to_degrees(),
-                        summary.steady_max_roll_pitch[1].to_degrees(),
-                        summary.min_base_height
-                    ));
-                    Ok(s)
+                    s
                 }
+                Framework::Vmc => {
+                    let mut s = WalkSetup::force_distribution(command, *duration);
+                    if let Some(path) = params {
+                        s.controller = WalkController::ForceDistribution(
+                            toml::from_str(&read_params(path)?).map_err(|e| bad_toml(path, e))?,
+                        );
+                    }
+                    s
+                }
+            };
+            setup.sim = sim_config(config, setup.sim.clone())?;
+            let angle = angle_deg.to_radians();
+            check_finite("terrain", &[angle, *step_height])?;
+            let kind = match terrain {
+                TerrainArg::Flat => None,
+                TerrainArg::Ramp => Some(TerrainKind::Ramp { angle }),
+                TerrainArg::Hill => Some(TerrainKind::Hill { angle }),
+                TerrainArg::Step => Some(TerrainKind::Step {
+                    height: *step_height,
+                }),
+            };
+            if let Some(k) = kind {
+                setup = setup.on(k);
             }
+            for p in push {
+                setup = setup.push([p[0], p[1], 0.0], p[2], p[3]);
+            }
+            let urdf = urdf_text(&cli.urdf)?;
+            if *sweep {
+                if *controller != Framework::Vmc {
+                    return Err(argos_ctrl::CtrlError::Parameter(
+                        "--sweep runs Table 4-5, a framework-2 (vmc) experiment".into(),
+                    )
+                    .into());
+                }
+                let mut rows = Vec::new();
+                for (v, thesis) in TABLE_4_5 {
+                    let mut s = setup.clone();
+                    s.command = WalkCommand { vx: v, ..command };
+                    let r = walk_with_progress(&model, &s, &urdf, None, *record_rate)?;
+                    rows.push((v, thesis, r));
+                }
+                if *json {
+                    let j: Vec<_> = rows
+                        .iter()
+                        .map(|(v, th, r)| json!({"command": v, "thesis_mean_vx": th, "result": r}))
+                        .collect();
+                    return Ok(serde_json::to_string_pretty(&j)? + "\n");
+                }
+                let mut s = String::from(
+                    "Table 4-5, framework 2 (mean v_x over the last 3/4 of each run)\n\
+                     v_x^d [m/s]  thesis [m/s]  argos [m/s]  error   max |roll|  max |pitch|  fell  QP median/p99 [µs]\n",
+                );
+                for (v, th, r) in &rows {
+                    let m = r.summary.steady_mean_base_velocity[0];
+                    let qp = r.summary.qp.as_ref();
+                    s.push_str(&format!(
+                        "{v:>11.2}  {th:>12.4}  {m:>11.4}  {:>+5.1}%  {:>9.2}°  {:>10.2}°  {:>4}  {:>6.1}/{:.1}\n",
+                        100.0 * (m - v) / v,
+                        r.summary.steady_max_roll_pitch[0].to_degrees(),
+                        r.summary.steady_max_roll_pitch[1].to_degrees(),
+                        if r.summary.fell { "yes" } else { "no" },
+                        qp.map_or(f64::NAN, |q| q.median_us),
+                        qp.map_or(f64::NAN, |q| q.p99_us),
+                    ));
+                }
+                return Ok(s);
+            }
+            let r = walk_with_progress(&model, &setup, &urdf, out.as_deref(), *record_rate)?;
+            if *json {
+                return Ok(serde_json::to_string_pretty(&r)? + "\n");
+            }
+            let title = match controller {
+                Framework::Toe => "walk (framework 1, toe trajectories)",
+                Framework::Vmc => "walk (framework 2, optimal force distribution)",
+            };
+            let sm = &r.summary;
+            let mut s = run_summary(sm, false, title)?;
+            s.push_str(&format!(
+                "steady state (last 3/4): mean v_x {:.3} m/s, v_y {:.3} m/s, yaw rate {:.3} rad/s, max |roll| {:.2}°, max |pitch| {:.2}°, lowest trunk {:.3} m, fell: {}\n",
+                sm.steady_mean_base_velocity[0],
+                sm.steady_mean_base_velocity[1],
+                sm.steady_mean_yaw_rate,
+                sm.steady_max_roll_pitch[0].to_degrees(),
+                sm.steady_max_roll_pitch[1].to_degrees(),
+                sm.min_base_height,
+                if sm.fell { "yes" } else { "no" }
+            ));
+            if controller == &Framework::Vmc {
+                s.push_str(&format!(
+                    "command: v_x {:.3} m/s, v_y {:.3} m/s, yaw rate {:.3} rad/s\n",
+                    command.vx, command.vy, command.yaw_rate
+                ));
+            }
+            if let Some(q) = &sm.qp {
+                s.push_str(&format!(
+                    "QP: {} solves, {} failures, solve time median {:.1} µs, p99 {:.1} µs, max {} iterations\n",
+                    q.solves, q.failures, q.median_us, q.p99_us, q.max_iterations
+                ));
+            }
+            s.push_str(&format!(
+                "faults survived: {} IK, {} contact-loss recoveries, {} QP fallbacks\n",
+                r.faults.ik, r.faults.contact_recoveries, r.faults.qp_failures
+            ));
+            Ok(s)
         }
         Command::Model { json } => {
             if *json {

@@ -20,3 +20,4 @@ pub mod cli;
 pub mod output;
 pub mod record;
 pub mod scenario;
+pub mod walk;

@@ -11,6 +11,8 @@
 //! | `/joints` | `argos.JointStates` | per joint: q, qd, tau and the command q_des, qd_des, kp, kd, tau_ff |
 //! | `/base` | `argos.BaseState` | trunk position, orientation, Euler angles, velocities |
 //! | `/feet` | `argos.FootStates` | per foot: ground force, contact, position |
+//! | `/controller` | `argos.ControllerState` | the controller's internals (framework 2: gait phase, leg modes, desired CoM and pose, virtual wrench, QP forces vs measured forces, footholds, QP solve) |
+//! | `/controller_scene` | `foxglove.SceneUpdate` | footholds (yellow), desired CoM (red), QP forces (blue arrows, 1 m per 500 N) |
 //!
 //! Metadata records: `argos.config` (simulator TOML, controller, robot) at the start and
 //! `argos.summary` (the run summary as JSON, with why it stopped) at the end. A run that is
@@ -21,6 +23,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
+use argos_ctrl::{LegMode, Telemetry};
 use argos_kin::{
     JointCommand, JointId, LegId, LinkVisual, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
     VisualShape,
@@ -173,11 +176,67 @@ pub fn schemas() -> Vec<(&'static str, Value)> {
             "argos.FootStates",
             json!({"title": "argos.FootStates", "type": "object", "properties": foot_props, "required": foot_req}),
         ),
+        ("argos.ControllerState", controller_schema()),
     ]
 }
 
+fn per_leg_schema(item: Value) -> Value {
+    let mut props = json!({});
+    for leg in LegId::ALL {
+        props[leg.name()] = item.clone();
+    }
+    let req: Vec<&str> = LegId::ALL.iter().map(|l| l.name()).collect();
+    json!({"type": "object", "properties": props, "required": req})
+}
+
+fn controller_schema() -> Value {
+    let legs_v3 = per_leg_schema(vec3_schema());
+    json!({"title": "argos.ControllerState", "type": "object", "properties": {
+        "timestamp": time_schema(), "t": {"type": "number"},
+        "stride_phase": per_leg_schema(json!({"type": "number"})),
+        "leg_mode": per_leg_schema(json!({"type": "string", "enum": ["swing", "stance", "recovery"]})),
+        "desired_com": vec3_schema(), "com": vec3_schema(), "desired_euler": vec3_schema(),
+        "desired_velocity": vec3_schema(),
+        "wrench": {"type": "object", "properties": {"force": vec3_schema(), "torque": vec3_schema()}, "required": ["force", "torque"]},
+        "qp_forces": legs_v3, "measured_forces": legs_v3, "footholds": legs_v3, "desired_feet": legs_v3,
+        "qp": {"type": ["object", "null"], "properties": {"solved": {"type": "boolean"}, "iterations": {"type": "integer"}, "solve_time": {"type": "number"}}}
+    }, "required": ["timestamp", "t", "stride_phase", "leg_mode", "desired_com", "com", "desired_euler", "desired_velocity", "wrench", "qp_forces", "measured_forces", "footholds", "desired_feet", "qp"]})
+}
+
+fn mode_name(m: LegMode) -> &'static str {
+    match m {
+        LegMode::Swing => "swing",
+        LegMode::Stance => "stance",
+        LegMode::Recovery => "recovery",
+    }
+}
+
+fn legs_v3(v: &[Vector3<f64>; NUM_LEGS]) -> Value {
+    let mut o = json!({});
+    for (i, leg) in LegId::ALL.iter().enumerate() {
+        o[leg.name()] = v3(&v[i]);
+    }
+    o
+}
+
+fn arrow(point: &Vector3<f64>, f: &Vector3<f64>, color: Value) -> Value {
+    let rot = UnitQuaternion::rotation_between(&Vector3::x(), f).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI)
+    });
+    let len = f.norm() / FORCE_ARROW_SCALE;
+    json!({"pose": {"position": v3(point), "orientation": quat(&rot)},
+        "shaft_length": 0.8 * len, "shaft_diameter": 0.02, "head_length": 0.2 * len, "head_diameter": 0.05,
+        "color": color})
+}
+
+fn scene(t: f64, id: &str, arrows: Vec<Value>, spheres: Vec<Value>) -> Value {
+    json!({"deletions": [], "entities": [{"timestamp": time(t), "frame_id": "world", "id": id,
+        "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": false, "metadata": [], "arrows": arrows, "cubes": [], "spheres": spheres,
+        "cylinders": [], "lines": [], "triangles": [], "texts": [], "models": []}]})
+}
+
 /// Topic → schema name of every channel argos writes.
-pub const CHANNELS: [(&str, &str); 7] = [
+pub const CHANNELS: [(&str, &str); 9] = [
     ("/tf", "foxglove.FrameTransforms"),
     ("/robot", "foxglove.SceneUpdate"),
     ("/contact_forces", "foxglove.SceneUpdate"),
@@ -185,6 +244,8 @@ pub const CHANNELS: [(&str, &str); 7] = [
     ("/joints", "argos.JointStates"),
     ("/base", "argos.BaseState"),
     ("/feet", "argos.FootStates"),
+    ("/controller", "argos.ControllerState"),
+    ("/controller_scene", "foxglove.SceneUpdate"),
 ];
 
 fn visual_entities(visuals: &[LinkVisual], t: f64) -> Value {
@@ -228,6 +289,7 @@ pub struct Recorder<W: Write + Seek> {
     sequence: u32,
     every: u64,
     ticks: u64,
+    last_written: bool,
     model: RobotModel,
     urdf_sent: bool,
     urdf: String,
@@ -307,6 +369,7 @@ impl<W: Write + Seek> Recorder<W> {
             sequence: 0,
             every,
             ticks: 0,
+            last_written: false,
             model: sim.model().clone(),
             urdf_sent: false,
             urdf: urdf.to_string(),
@@ -337,6 +400,7 @@ impl<W: Write + Seek> Recorder<W> {
     ) -> Result<(), RecordError> {
         let write = self.ticks.is_multiple_of(self.every);
         self.ticks += 1;
+        self.last_written = write;
         if !write {
             return Ok(());
         }
@@ -381,21 +445,74 @@ impl<W: Write + Seek> Recorder<W> {
             foot_msg[leg.name()] = json!({"force": v3(&obs.foot_forces[i]), "contact": obs.contact[i], "position": v3(&feet[i])});
             let f = forces[i].force;
             if f.norm() > 1e-6 {
-                let rot =
-                    UnitQuaternion::rotation_between(&Vector3::x(), &f).unwrap_or_else(|| {
-                        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI)
-                    });
-                let len = f.norm() / FORCE_ARROW_SCALE;
-                arrows.push(json!({"pose": {"position": v3(&forces[i].point), "orientation": quat(&rot)},
-                    "shaft_length": 0.8 * len, "shaft_diameter": 0.02, "head_length": 0.2 * len, "head_diameter": 0.05,
-                    "color": {"r": 0.1, "g": 0.8, "b": 0.2, "a": 1.0}}));
+                arrows.push(arrow(
+                    &forces[i].point,
+                    &f,
+                    json!({"r": 0.1, "g": 0.8, "b": 0.2, "a": 1.0}),
+                ));
             }
         }
         self.put("/feet", t, &foot_msg)?;
-        let arrows_update = json!({"deletions": [], "entities": [{"timestamp": time(t), "frame_id": "world", "id": "contact_forces",
-            "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": false, "metadata": [], "arrows": arrows, "cubes": [], "spheres": [],
-            "cylinders": [], "lines": [], "triangles": [], "texts": [], "models": []}]});
-        self.put("/contact_forces", t, &arrows_update)?;
+        self.put(
+            "/contact_forces",
+            t,
+            &scene(t, "contact_forces", arrows, vec![]),
+        )?;
+        Ok(())
+    }
+
+    /// Records a controller's internals for the control period just passed to
+    /// [`Recorder::record`] (written at the same rate).
+    pub fn record_controller(&mut self, tel: &Telemetry) -> Result<(), RecordError> {
+        if !self.last_written {
+            return Ok(());
+        }
+        let t = tel.t;
+        let mut phase = json!({});
+        let mut modes = json!({});
+        for (i, leg) in LegId::ALL.iter().enumerate() {
+            phase[leg.name()] = json!(tel.stride_phase[i]);
+            modes[leg.name()] = json!(mode_name(tel.leg_mode[i]));
+        }
+        let w = &tel.wrench;
+        let msg = json!({"timestamp": time(t), "t": t, "stride_phase": phase, "leg_mode": modes,
+            "desired_com": v3(&tel.desired_com), "com": v3(&tel.com), "desired_euler": v3(&tel.desired_euler),
+            "desired_velocity": v3(&tel.desired_velocity),
+            "wrench": {"force": {"x": w[0], "y": w[1], "z": w[2]}, "torque": {"x": w[3], "y": w[4], "z": w[5]}},
+            "qp_forces": legs_v3(&tel.qp_forces), "measured_forces": legs_v3(&tel.measured_forces),
+            "footholds": legs_v3(&tel.footholds), "desired_feet": legs_v3(&tel.desired_feet),
+            "qp": tel.qp.map(|q| json!({"solved": q.solved, "iterations": q.iterations, "solve_time": q.solve_time}))});
+        self.put("/controller", t, &msg)?;
+        let mut arrows = Vec::new();
+        let mut spheres = Vec::new();
+        let sphere = |p: &Vector3<f64>, d: f64, color: Value| {
+            json!({"pose": {"position": v3(p), "orientation": quat(&UnitQuaternion::identity())},
+                "size": {"x": d, "y": d, "z": d}, "color": color})
+        };
+        for i in 0..NUM_LEGS {
+            spheres.push(sphere(
+                &tel.footholds[i],
+                0.05,
+                json!({"r": 1.0, "g": 0.85, "b": 0.0, "a": 0.9}),
+            ));
+            if tel.qp_forces[i].norm() > 1e-6 {
+                arrows.push(arrow(
+                    &tel.desired_feet[i],
+                    &tel.qp_forces[i],
+                    json!({"r": 0.2, "g": 0.3, "b": 1.0, "a": 0.8}),
+                ));
+            }
+        }
+        spheres.push(sphere(
+            &tel.desired_com,
+            0.06,
+            json!({"r": 1.0, "g": 0.1, "b": 0.1, "a": 0.9}),
+        ));
+        self.put(
+            "/controller_scene",
+            t,
+            &scene(t, "controller", arrows, spheres),
+        )?;
         Ok(())
     }
 
@@ -453,6 +570,25 @@ pub struct RunData {
     pub contact: Vec<[bool; NUM_LEGS]>,
     /// Foot positions \[m\].
     pub foot_positions: Vec<[[f64; 3]; NUM_LEGS]>,
+    /// Controller rows (empty for controllers without telemetry), one per recorded period:
+    /// time \[s\].
+    pub controller_t: Vec<f64>,
+    /// Stride phase of each leg.
+    pub stride_phase: Vec<[f64; NUM_LEGS]>,
+    /// Leg modes: 0 swing, 1 stance (force control), 2 contact-loss recovery.
+    pub leg_mode: Vec<[u8; NUM_LEGS]>,
+    /// Desired CoM \[m\].
+    pub desired_com: Vec<[f64; 3]>,
+    /// Measured CoM \[m\].
+    pub com: Vec<[f64; 3]>,
+    /// Virtual wrench (force \[N\], torque \[N m\]).
+    pub wrench: Vec<[f64; 6]>,
+    /// QP foot forces \[N\].
+    pub qp_forces: Vec<[[f64; 3]; NUM_LEGS]>,
+    /// Foothold targets \[m\].
+    pub footholds: Vec<[[f64; 3]; NUM_LEGS]>,
+    /// QP solve time \[s\] (NaN where no QP ran).
+    pub qp_solve_time: Vec<f64>,
     /// The simulator configuration (TOML) the run used.
     pub config_toml: String,
     /// The run summary, if the file was finished.
@@ -508,6 +644,38 @@ fn collect(
         }
         "/base" => base_rows.push(v),
         "/feet" => foot_rows.push(v),
+        "/controller" => {
+            let legs3 = |key: &str| -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
+                let mut out = [[0.0; 3]; NUM_LEGS];
+                for (i, leg) in LegId::ALL.iter().enumerate() {
+                    out[i] = xyz(&v[key][leg.name()], key)?;
+                }
+                Ok(out)
+            };
+            let mut phase = [0.0; NUM_LEGS];
+            let mut mode = [0u8; NUM_LEGS];
+            for (i, leg) in LegId::ALL.iter().enumerate() {
+                phase[i] = num(&v["stride_phase"][leg.name()], "stride_phase")?;
+                mode[i] = match v["leg_mode"][leg.name()].as_str() {
+                    Some("swing") => 0,
+                    Some("stance") => 1,
+                    Some("recovery") => 2,
+                    other => return Err(RecordError::Format(format!("leg mode {other:?}"))),
+                };
+            }
+            let f = xyz(&v["wrench"]["force"], "wrench")?;
+            let tq = xyz(&v["wrench"]["torque"], "wrench")?;
+            run.controller_t.push(num(&v["t"], "t")?);
+            run.stride_phase.push(phase);
+            run.leg_mode.push(mode);
+            run.desired_com.push(xyz(&v["desired_com"], "desired_com")?);
+            run.com.push(xyz(&v["com"], "com")?);
+            run.wrench.push([f[0], f[1], f[2], tq[0], tq[1], tq[2]]);
+            run.qp_forces.push(legs3("qp_forces")?);
+            run.footholds.push(legs3("footholds")?);
+            run.qp_solve_time
+                .push(v["qp"]["solve_time"].as_f64().unwrap_or(f64::NAN));
+        }
         _ => {}
     }
     Ok(())

@@ -30,7 +30,7 @@ use crate::footstep::{DEFAULT_ETA, foothold};
 use crate::force_qp::{ForceDistribution, ForceQpParams};
 use crate::gait::{GaitSchedule, LegPhase};
 use crate::pose::desired_trunk_position;
-use crate::telemetry::{LegMode, QpTick, Telemetry};
+use crate::telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
 use crate::vmc::{VmcGains, kff_x, virtual_wrench};
 use crate::{Controller, CtrlError};
 
@@ -706,6 +706,14 @@ impl Controller for ForceDistributionController {
 
     fn telemetry(&self) -> Option<&Telemetry> {
         Some(&self.telemetry)
+    }
+
+    fn faults(&self) -> FaultCounts {
+        FaultCounts {
+            ik: self.ik_faults,
+            contact_recoveries: self.recoveries,
+            qp_failures: self.qp_failures,
+        }
     }
 }
 

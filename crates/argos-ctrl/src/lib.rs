@@ -36,7 +36,7 @@ pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkC
 pub use gait::{GaitSchedule, LegPhase};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
-pub use telemetry::{LegMode, QpTick, Telemetry};
+pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
 pub use toe::{ToeTrajectoryController, ToeTrajectoryParams};
 pub use vmc::{VmcGains, kff_x, virtual_wrench};
 
@@ -70,5 +70,10 @@ pub trait Controller {
     /// The internals of the last tick, for controllers that have them.
     fn telemetry(&self) -> Option<&Telemetry> {
         None
+    }
+
+    /// The recoverable faults survived so far.
+    fn faults(&self) -> FaultCounts {
+        FaultCounts::default()
     }
 }

@@ -82,3 +82,14 @@ impl Default for Telemetry {
         }
     }
 }
+
+/// Recoverable faults a controller survived so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct FaultCounts {
+    /// Position targets out of reach (the leg kept its last angles).
+    pub ik: u64,
+    /// Feet in stance by the schedule that sensed no force and were moved down (4.3.4).
+    pub contact_recoveries: u64,
+    /// QP solves that fell back to the last good or an even split of the forces.
+    pub qp_failures: u64,
+}

@@ -203,6 +203,13 @@ impl Controller for ToeTrajectoryController {
         "toe_trajectory"
     }
 
+    fn faults(&self) -> crate::FaultCounts {
+        crate::FaultCounts {
+            ik: self.ik_faults,
+            ..Default::default()
+        }
+    }
+
     fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
         if !t.is_finite() {
             return Err(CtrlError::Observation("time is not finite".into()));

@@ -1,0 +1,232 @@
+//! Walking runs: a thesis framework on a terrain with pushes, recorded or not. The CLI's
+//! `argos walk`, the Python `argos.walk` and the integration tests all go through [`walk`].
+
+use std::path::Path;
+
+use argos_ctrl::{
+    Controller, FaultCounts, ForceDistributionController, ForceDistributionParams,
+    ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
+};
+use argos_kin::{NUM_JOINTS, RobotModel};
+use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
+use serde::Serialize;
+
+use crate::cli::CliError;
+use crate::record::Recorder;
+use crate::scenario::{self, Flow, RunSummary};
+
+/// Which thesis framework walks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum WalkController {
+    /// Framework 1 (4.2): toe trajectories and joint PD.
+    Toe(ToeTrajectoryParams),
+    /// Framework 2 (4.3): virtual model and force-distribution QP.
+    ForceDistribution(ForceDistributionParams),
+}
+
+/// Terrains the CLI names (`--terrain`); any [`Terrain`] can be given through a sim config.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum TerrainKind {
+    /// Level ground at z = 0.
+    Flat,
+    /// Level for x < 1 m, then a ramp of `angle` \[rad\] (negative: downhill) 5 m long, then level.
+    Ramp {
+        /// Inclination \[rad\].
+        angle: f64,
+    },
+    /// Up a ramp of `angle` \[rad\] from x = 1 m for 3 m, then down again for 3 m.
+    Hill {
+        /// Inclination \[rad\].
+        angle: f64,
+    },
+    /// Level, then at x = 1.5 m a step of `height` \[m\] (negative: down).
+    Step {
+        /// Step height \[m\].
+        height: f64,
+    },
+}
+
+impl TerrainKind {
+    /// The terrain.
+    pub fn terrain(&self) -> Terrain {
+        let ramp = |lengths: &[f64], heights: &[f64]| {
+            // A heightfield with one row pair (the edge value holds across y) and samples at
+            // the ramp's kinks: cell = the ramp length (all ramps of a terrain equally long).
+            let cell = lengths[0];
+            let row: Vec<f64> = heights.to_vec();
+            Terrain::Heightfield {
+                origin: [1.0, -cell],
+                cell,
+                heights: vec![row.clone(), row.clone(), row],
+            }
+        };
+        match *self {
+            TerrainKind::Flat => Terrain::Flat { height: 0.0 },
+            TerrainKind::Ramp { angle } => ramp(&[5.0], &[0.0, 5.0 * angle.tan()]),
+            TerrainKind::Hill { angle } => {
+                let h = 3.0 * angle.tan();
+                ramp(&[3.0, 3.0], &[0.0, h, 0.0])
+            }
+            TerrainKind::Step { height } => Terrain::Steps {
+                heading: 0.0,
+                edges: vec![1.5],
+                heights: vec![0.0, height],
+            },
+        }
+    }
+}
+
+/// Everything a walking run needs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkSetup {
+    /// The controller and its parameters.
+    pub controller: WalkController,
+    /// The command (framework 2; framework 1 walks at its fixed stride).
+    pub command: WalkCommand,
+    /// Simulated time \[s\].
+    pub duration: f64,
+    /// The simulator configuration (terrain and pushes included).
+    pub sim: SimConfig,
+}
+
+impl WalkSetup {
+    /// Framework 2 at `command` on flat ground with the simulator defaults (the ground of 2.5.2).
+    pub fn force_distribution(command: WalkCommand, duration: f64) -> Self {
+        WalkSetup {
+            controller: WalkController::ForceDistribution(ForceDistributionParams::default()),
+            command,
+            duration,
+            sim: SimConfig::default(),
+        }
+    }
+
+    /// Framework 1 with the parameters and ground of 4.2.3 (k = 1e4 N/m, b = 1e3 N s/m).
+    pub fn toe_trajectory(duration: f64) -> Self {
+        WalkSetup {
+            controller: WalkController::Toe(ToeTrajectoryParams::default()),
+            command: WalkCommand::default(),
+            duration,
+            sim: SimConfig {
+                contact: ContactConfig {
+                    damping: 1e3,
+                    ..Default::default()
+                },
+                ..Default::default()
+            },
+        }
+    }
+
+    /// With `terrain`.
+    pub fn on(mut self, terrain: TerrainKind) -> Self {
+        self.sim.terrain = terrain.terrain();
+        self
+    }
+
+    /// With a push of `force` \[N\] (world frame) at the trunk from `start` for `duration` \[s\].
+    pub fn push(mut self, force: [f64; 3], start: f64, duration: f64) -> Self {
+        self.sim.pushes.push(Push {
+            start,
+            duration,
+            force,
+            ..Default::default()
+        });
+        self
+    }
+}
+
+/// A finished walk.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkResult {
+    /// The run summary (velocities, attitude, fall, QP statistics).
+    pub summary: RunSummary,
+    /// The command.
+    pub command: WalkCommand,
+    /// The recoverable faults the controller survived.
+    pub faults: FaultCounts,
+}
+
+/// What to do on every control period besides recording: e.g. a progress bar; return
+/// [`Flow::Stop`] to end the run.
+pub type Progress<'a> = &'a mut dyn FnMut(f64) -> Flow;
+
+/// Runs `setup` with `model`, recording to `out` at `record_rate` \[Hz\] if given.
+pub fn walk(
+    model: &RobotModel,
+    setup: &WalkSetup,
+    urdf: &str,
+    out: Option<&Path>,
+    record_rate: f64,
+    progress: Progress,
+) -> Result<WalkResult, CliError> {
+    if !(setup.duration.is_finite() && setup.duration > 0.0) {
+        return Err(CliError::Ctrl(argos_ctrl::CtrlError::Parameter(format!(
+            "duration must be positive, got {}",
+            setup.duration
+        ))));
+    }
+    setup.command.validate()?;
+    let ground_z = setup.sim.terrain.height(0.0, 0.0);
+    let mut sim = Sim::new(model.clone(), setup.sim.clone())?;
+    let (mut ctrl, q0): (Box<dyn Controller>, [f64; NUM_JOINTS]) = match &setup.controller {
+        WalkController::Toe(p) => {
+            let c = ToeTrajectoryController::new(model.clone(), p.clone())?;
+            let q0 = c.initial_joint_angles();
+            (Box::new(c), q0)
+        }
+        WalkController::ForceDistribution(p) => {
+            let c = ForceDistributionController::new(model.clone(), p.clone(), setup.command)?;
+            let q0 = c.initial_joint_angles();
+            (Box::new(c), q0)
+        }
+    };
+    sim.reset(&RobotState::standing(model, q0, ground_z, 0.0))?;
+    let mut recorder = match out {
+        Some(path) => Some(Recorder::create(
+            path,
+            &sim,
+            urdf,
+            ctrl.name(),
+            record_rate,
+        )?),
+        None => None,
+    };
+    let mut record_error = None;
+    let summary = scenario::run(
+        &mut sim,
+        ctrl.as_mut(),
+        setup.duration,
+        |sim, obs, cmd, tel| {
+            if let Some(r) = recorder.as_mut() {
+                let res = r
+                    .record(sim, obs, cmd)
+                    .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)));
+                if let Err(e) = res {
+                    record_error = Some(e);
+                    return Flow::Stop("recording failed".into());
+                }
+            }
+            progress(obs.t)
+        },
+    );
+    if let Some(r) = recorder {
+        r.finish(&summary)?;
+    }
+    if let Some(e) = record_error {
+        return Err(e.into());
+    }
+    Ok(WalkResult {
+        summary,
+        command: setup.command,
+        faults: ctrl.faults(),
+    })
+}
+
+/// The commands of Table 4-5 and the thesis's mean velocities for them.
+pub const TABLE_4_5: [(f64, f64); 6] = [
+    (0.2, 0.1945),
+    (0.35, 0.348),
+    (0.5, 0.4986),
+    (0.65, 0.6499),
+    (0.8, 0.7873),
+    (0.9, 0.8734),
+];
