@@ -22,7 +22,7 @@ use argos_kin::{
     GRAVITY, JOINTS_PER_LEG, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation,
     RobotModel, gravity_world, leg_joints, same_on_all_legs,
 };
-use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Rotation3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::ellipse::EllipseSwing;
@@ -132,6 +132,13 @@ pub struct ForceDistributionParams {
     ///   control it settles 5 cm (0.4 m/s) to 9 cm (0.9 m/s) above the desired height (the thesis
     ///   saw the same, 4.3.10), stretching the legs out of reach at high speed.
     pub ki: [f64; 6],
+    /// How much the desired trunk roll and pitch follow the ground plane fitted through the
+    /// feet's last contact points (0: level trunk as in the thesis's flat-ground runs, 1:
+    /// parallel to the ground). Measured at 0.3 m/s on 10°: 0 falls on the way down (a level
+    /// trunk needs the downhill legs 7.5 cm longer than nominal, beyond their reach); 1 walks
+    /// the ramps but falls at the crest of a hill, where the plane through the feet flips from
+    /// +10° to −10° within a stride; 0.5 walks all three.
+    pub follow_terrain: f64,
     /// Bound on each integral term \[N, N m\] (anti-windup).
     pub integral_limit: [f64; 6],
 }
@@ -159,6 +166,7 @@ impl Default for ForceDistributionParams {
             settle_time: 0.2,
             early_touchdown: 0.6,
             ki: [300.0, 300.0, 600.0, 0.0, 200.0, 0.0],
+            follow_terrain: 0.5,
             integral_limit: [150.0, 150.0, 150.0, 50.0, 50.0, 50.0],
         }
     }
@@ -197,6 +205,7 @@ impl ForceDistributionParams {
             self.contact_threshold,
             self.settle_time,
             self.early_touchdown,
+            self.follow_terrain,
         ]
         .iter()
         .chain(&self.swing_kp)
@@ -211,6 +220,7 @@ impl ForceDistributionParams {
             && self.contact_threshold >= 0.0
             && self.settle_time >= 0.0
             && self.eta >= 0.0
+            && (0.0..=1.0).contains(&self.follow_terrain)
             && self
                 .ki
                 .iter()
@@ -268,7 +278,10 @@ pub struct ForceDistributionController {
     t0: Option<f64>,
     last_t: f64,
     yaw_des: f64,
-    ground_z: f64,
+    /// Last contact point of each foot \[m\] (world).
+    contacts: [Vector3<f64>; NUM_LEGS],
+    /// Ground plane through them: z = z0 + gx (x − x0) + gy (y − y0).
+    ground: GroundPlane,
     /// The integral terms of the wrench, heading axes \[N, N m\].
     integral: [f64; 6],
     telemetry: Telemetry,
@@ -276,6 +289,36 @@ pub struct ForceDistributionController {
     recoveries: u64,
     qp_solves: u64,
     qp_failures: u64,
+}
+
+/// A ground plane z = z0 + gx (x − x0) + gy (y − y0) (world frame).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct GroundPlane {
+    origin: Vector3<f64>,
+    gradient: Vector2<f64>,
+}
+
+impl GroundPlane {
+    /// Least-squares plane through four points; a degenerate set keeps the gradient level.
+    fn fit(points: &[Vector3<f64>; NUM_LEGS]) -> GroundPlane {
+        let origin = points.iter().sum::<Vector3<f64>>() / NUM_LEGS as f64;
+        let (mut a, mut b) = (Matrix2::zeros(), Vector2::zeros());
+        for p in points {
+            let d = p - origin;
+            a += d.xy() * d.xy().transpose();
+            b += d.xy() * d.z;
+        }
+        let gradient = if a.determinant() > 1e-6 {
+            a.try_inverse().map_or(Vector2::zeros(), |ai| ai * b)
+        } else {
+            Vector2::zeros()
+        };
+        GroundPlane { origin, gradient }
+    }
+
+    fn height(&self, xy: &Vector2<f64>) -> f64 {
+        self.origin.z + self.gradient.dot(&(xy - self.origin.xy()))
+    }
 }
 
 fn yaw_rotation(yaw: f64) -> Matrix3<f64> {
@@ -331,7 +374,8 @@ impl ForceDistributionController {
             t0: None,
             last_t: 0.0,
             yaw_des: 0.0,
-            ground_z: 0.0,
+            contacts: [Vector3::zeros(); NUM_LEGS],
+            ground: GroundPlane::default(),
             integral: [0.0; 6],
             telemetry: Telemetry::default(),
             ik_faults: 0,
@@ -464,17 +508,16 @@ impl Controller for ForceDistributionController {
         self.last_t = obs.t;
         self.yaw_des = obs.base_euler().z;
         let rot = *obs.base_orientation.to_rotation_matrix().matrix();
-        let mut z = 0.0;
         for (i, lm) in self.model.legs.iter().enumerate() {
             let q = leg_joints(&obs.q, LegId::ALL[i]);
             let p = obs.base_position + rot * lm.foot_position_body(&q);
-            z += p.z - lm.foot_radius;
+            self.contacts[i] = p - Vector3::new(0.0, 0.0, lm.foot_radius);
             self.legs[i].mode = LegMode::Stance;
             self.legs[i].was_swing = false;
             self.legs[i].no_force_ticks = 0;
             self.legs[i].last_q = q;
         }
-        self.ground_z = z / NUM_LEGS as f64;
+        self.ground = GroundPlane::fit(&self.contacts);
         self.integral = [0.0; 6];
         Ok(())
     }
@@ -504,6 +547,7 @@ impl Controller for ForceDistributionController {
         let w = obs.base_angular_velocity;
 
         // Feet, contact points, modes (4.3.1, 4.3.4, 4.3.6).
+        self.yaw_des = wrap(self.yaw_des + cmd.yaw_rate * dt);
         let mut feet_w = [Vector3::zeros(); NUM_LEGS];
         let mut feet_h = [Vector3::zeros(); NUM_LEGS];
         let mut phases = [LegPhase::Stance {
@@ -553,21 +597,30 @@ impl Controller for ForceDistributionController {
         let stance: [bool; NUM_LEGS] =
             std::array::from_fn(|i| self.legs[i].mode == LegMode::Stance);
 
-        // Ground height under the robot: the stance feet's contact points.
+        // The ground: a plane through the feet's last contact points.
         let n_st = stance.iter().filter(|s| **s).count();
-        if n_st > 0 {
-            self.ground_z = (0..NUM_LEGS)
-                .filter(|&i| stance[i])
-                .map(|i| feet_w[i].z - self.model.legs[i].foot_radius)
-                .sum::<f64>()
-                / n_st as f64;
+        for i in 0..NUM_LEGS {
+            if stance[i] {
+                self.contacts[i] =
+                    feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius);
+            }
         }
+        self.ground = GroundPlane::fit(&self.contacts);
+        let slope_h = r_yaw.fixed_view::<2, 2>(0, 0).transpose() * self.ground.gradient;
+        let euler_des = Vector3::new(
+            p.follow_terrain * slope_h.y.atan(),
+            -p.follow_terrain * slope_h.x.atan(),
+            self.yaw_des,
+        );
 
         // Pose finder (4-34)–(4-37).
-        self.yaw_des = wrap(self.yaw_des + cmd.yaw_rate * dt);
         let xy: [Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet_w[i].xy());
         let pd_xy = desired_trunk_position(&xy, &phases);
-        let com_des = Vector3::new(pd_xy.x, pd_xy.y, self.ground_z + self.com_height);
+        let com_des = Vector3::new(
+            pd_xy.x,
+            pd_xy.y,
+            self.ground.height(&com.xy()) + self.com_height,
+        );
         let v_des_h = Vector3::new(cmd.vx, cmd.vy, 0.0);
         let v_des = r_yaw * v_des_h;
         let w_des = Vector3::new(0.0, 0.0, cmd.yaw_rate);
@@ -575,7 +628,11 @@ impl Controller for ForceDistributionController {
         // Virtual wrench (4-39) in heading axes, rotated to the world.
         let pos_err = r_yaw.transpose() * (com_des - com);
         let vel_err = r_yaw.transpose() * (v_des - v);
-        let euler_err = Vector3::new(-euler.x, -euler.y, wrap(self.yaw_des - euler.z));
+        let euler_err = Vector3::new(
+            euler_des.x - euler.x,
+            euler_des.y - euler.y,
+            wrap(self.yaw_des - euler.z),
+        );
         let omega_err = r_yaw.transpose() * (w_des - w);
         let weight = self.model.total_mass() * GRAVITY;
         let fff = forward_feed_forward(cmd.vx);
@@ -650,7 +707,7 @@ impl Controller for ForceDistributionController {
                     let v_hip =
                         r_yaw.transpose() * (v + w.cross(&(rot * self.model.legs[i].hip_position)));
                     let v_hip_des = v_des_h + w_des.cross(&hip_h[i]);
-                    let h_hip = (hip_w.z - self.ground_z).max(0.1);
+                    let h_hip = (hip_w.z - self.ground.height(&hip_w.xy())).max(0.1);
                     let rf = foothold(
                         &v_hip_des.xy(),
                         &v_hip.xy(),
@@ -659,10 +716,12 @@ impl Controller for ForceDistributionController {
                         p.eta,
                         GRAVITY,
                     )?;
+                    let (tx, ty) = (self.neutral[i].x + rf.x, self.neutral[i].y + rf.y);
+                    let at = hip_w.xy() + (r_yaw * Vector3::new(tx, ty, 0.0)).xy();
                     let target = Vector3::new(
-                        self.neutral[i].x + rf.x,
-                        self.neutral[i].y + rf.y,
-                        self.ground_z + self.model.legs[i].foot_radius - hip_w.z,
+                        tx,
+                        ty,
+                        self.ground.height(&at) + self.model.legs[i].foot_radius - hip_w.z,
                     );
                     let swing = EllipseSwing::new(
                         self.legs[i].swing_start,
@@ -692,7 +751,7 @@ impl Controller for ForceDistributionController {
             leg_mode: std::array::from_fn(|i| self.legs[i].mode),
             desired_com: com_des,
             com,
-            desired_euler: Vector3::new(0.0, 0.0, self.yaw_des),
+            desired_euler: euler_des,
             desired_velocity: v_des,
             wrench,
             qp_forces,
