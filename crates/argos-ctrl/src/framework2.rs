@@ -141,6 +141,11 @@ pub struct ForceDistributionParams {
     pub follow_terrain: f64,
     /// Bound on each integral term \[N, N m\] (anti-windup).
     pub integral_limit: [f64; 6],
+    /// The errors are clamped to ± these before they are integrated \[m/s, m/s, m, rad ×3\]
+    /// (anti-windup): the integrals are for the small steady biases; a push's large transient
+    /// error would otherwise wind them up and throw the robot back the other way (measured:
+    /// −0.28 m/s sideways 2 s after a 150 N lateral push without the clamp).
+    pub integral_error_band: [f64; 6],
 }
 
 impl Default for ForceDistributionParams {
@@ -165,9 +170,10 @@ impl Default for ForceDistributionParams {
             contact_loss_ticks: 3,
             settle_time: 0.2,
             early_touchdown: 0.6,
-            ki: [300.0, 300.0, 600.0, 0.0, 200.0, 0.0],
+            ki: [300.0, 0.0, 600.0, 0.0, 200.0, 0.0],
             follow_terrain: 0.5,
             integral_limit: [150.0, 150.0, 150.0, 50.0, 50.0, 50.0],
+            integral_error_band: [0.05, 0.05, 0.02, 0.02, 0.02, 0.02],
         }
     }
 }
@@ -214,6 +220,7 @@ impl ForceDistributionParams {
         .chain(&self.vmc.kd)
         .chain(&self.ki)
         .chain(&self.integral_limit)
+        .chain(&self.integral_error_band)
         .all(|v| v.is_finite());
         let signs = self.swing_height >= 0.0
             && self.recovery_speed > 0.0
@@ -650,8 +657,9 @@ impl Controller for ForceDistributionController {
                 euler_err.z,
             ];
             for k in 0..6 {
-                let lim = p.integral_limit[k];
-                self.integral[k] = (self.integral[k] + p.ki[k] * e[k] * dt).clamp(-lim, lim);
+                let (lim, band) = (p.integral_limit[k], p.integral_error_band[k]);
+                let ek = e[k].clamp(-band, band);
+                self.integral[k] = (self.integral[k] + p.ki[k] * ek * dt).clamp(-lim, lim);
             }
         }
         let f_h = wh.fixed_rows::<3>(0)
