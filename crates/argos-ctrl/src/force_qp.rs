@@ -233,7 +233,16 @@ impl ForceDistribution {
         wrench: &[f64; 6],
     ) -> ForceSolution {
         let mask = (0..NUM_LEGS).fold(0usize, |m, i| m | ((stance[i] as usize) << i));
-        let legs: Vec<usize> = (0..NUM_LEGS).filter(|&i| stance[i]).collect();
+        // No allocation per tick: the stance legs in a fixed array.
+        let mut leg_buf = [0usize; NUM_LEGS];
+        let mut n_legs = 0;
+        for i in 0..NUM_LEGS {
+            if stance[i] {
+                leg_buf[n_legs] = i;
+                n_legs += 1;
+            }
+        }
+        let legs = &leg_buf[..n_legs];
         let mut forces = [Vector3::zeros(); NUM_LEGS];
         if legs.is_empty() {
             return ForceSolution {
@@ -247,7 +256,7 @@ impl ForceDistribution {
         let outcome = if !finite {
             Err("non-finite QP input".to_string())
         } else {
-            self.solve_qp(mask, &legs, &stance, r, wrench)
+            self.solve_qp(mask, legs, &stance, r, wrench)
         };
         match outcome {
             Ok((f, iters)) => {
@@ -262,7 +271,7 @@ impl ForceDistribution {
                 self.faults += 1;
                 let f = self.last_good[mask].unwrap_or_else(|| {
                     let mut even = [Vector3::zeros(); NUM_LEGS];
-                    for &i in &legs {
+                    for &i in legs {
                         even[i] = Vector3::new(0.0, 0.0, self.weight / legs.len() as f64);
                     }
                     even
@@ -296,11 +305,14 @@ impl ForceDistribution {
         let (mu, f_min, f_max) = (self.params.mu, self.params.f_min, self.f_max);
         let qp = self.qps[mask].as_mut().expect("built above");
         // P = 2 H restricted to the stance legs, upper triangle column by column.
-        let idx: Vec<usize> = qp
-            .legs
-            .iter()
-            .flat_map(|&l| (0..3).map(move |k| 3 * l + k))
-            .collect();
+        let mut idx = [0usize; 3 * NUM_LEGS];
+        for (j, &l) in qp.legs.iter().enumerate() {
+            for k in 0..3 {
+                idx[3 * j + k] = 3 * l + k;
+            }
+        }
+        let n = 3 * qp.legs.len();
+        let idx = &idx[..n];
         let mut k = 0;
         for c in 0..idx.len() {
             for rr in 0..=c {
