@@ -68,7 +68,7 @@ fn trots_at_about_0_4_m_s_for_20_s() {
 #[test]
 fn argos_walk_prints_the_steady_velocity() {
     let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args(["walk", "--duration", "8", "--json"])
+        .args(["walk", "--controller", "toe", "--duration", "8", "--json"])
         .output()
         .unwrap();
     assert!(
@@ -77,14 +77,22 @@ fn argos_walk_prints_the_steady_velocity() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let vx = v["steady_mean_base_velocity"][0].as_f64().unwrap();
+    let vx = v["summary"]["steady_mean_base_velocity"][0]
+        .as_f64()
+        .unwrap();
     assert!((0.3..=0.5).contains(&vx), "{vx}");
     let dir = std::env::temp_dir().join(format!("argos-walk-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("bad.toml");
     std::fs::write(&p, "step_length = 5.0\n").unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args(["walk", "--params", p.to_str().unwrap()])
+        .args([
+            "walk",
+            "--controller",
+            "toe",
+            "--params",
+            p.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -164,3 +164,76 @@ fn ten_degree_slopes_up_down_and_over_a_crest() {
         assert!(x > 0.3 * secs * 0.8, "{name}: only reached x = {x:.2}");
     }
 }
+
+#[test]
+fn argos_walk_vmc_prints_the_summary_and_records_the_internals() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("argos-walk-vmc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mcap = dir.join("walk.mcap");
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args([
+            "walk",
+            "--controller",
+            "vmc",
+            "--vx",
+            "0.4",
+            "--duration",
+            "3",
+            "--json",
+        ])
+        .args(["--terrain", "flat", "--record-rate", "50", "--out"])
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["summary"];
+    let vx = s["steady_mean_base_velocity"][0].as_f64().unwrap();
+    assert!((0.3..0.5).contains(&vx), "{vx}");
+    assert_eq!(s["fell"], false);
+    let qp = &s["qp"];
+    assert!(qp["solves"].as_u64().unwrap() > 2900, "{qp}");
+    assert_eq!(qp["failures"], 0);
+    assert!(qp["median_us"].as_f64().unwrap() > 0.0);
+    assert!(qp["p99_us"].as_f64().unwrap() >= qp["median_us"].as_f64().unwrap());
+    // The internals are in the file: QP forces balance the measured ones on average.
+    let d = read_run(&mcap).unwrap();
+    assert_eq!(d.controller_t.len(), d.t.len());
+    assert!(d.controller_t.len() >= 140);
+    let n = d.qp_forces.len() as f64;
+    let (qp_z, meas_z): (f64, f64) = (0..d.qp_forces.len()).fold((0.0, 0.0), |(a, b), k| {
+        let q: f64 = d.qp_forces[k].iter().map(|f| f[2]).sum();
+        let m: f64 = d.foot_forces[k].iter().map(|f| f[2]).sum();
+        (a + q / n, b + m / n)
+    });
+    let weight = RobotModel::argos().unwrap().total_mass() * 9.81;
+    assert!(
+        (meas_z - weight).abs() < 0.05 * weight,
+        "measured {meas_z} N vs weight {weight}"
+    );
+    assert!(
+        (qp_z - weight).abs() < 0.15 * weight,
+        "QP {qp_z} N vs weight {weight}"
+    );
+    assert!(d.leg_mode.iter().any(|m| m.contains(&0)) && d.leg_mode.iter().any(|m| m.contains(&1)));
+    // Bad commands are typed errors, not panics.
+    for bad in [["--vx", "nan"], ["--yaw-rate", "9"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+            .args(["walk", "--duration", "1"])
+            .args(bad)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("walk command"),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
