@@ -479,9 +479,8 @@ impl ForceDistributionController {
                     .map(|ji| ji * (to_trunk * v_h))
                     .unwrap_or_else(Vector3::zeros)
             }
-            Err(e) => {
-                if std::env::var("ARGOS_DEBUG").is_ok() {
-                    eprintln!("leg {leg} target {:?} {e}", p_h);
+            Err(_) => {
+                                    eprintln!("leg {leg} target {:?} {e}", p_h);
                 }
                 self.ik_faults += 1;
                 Vector3::zeros()
@@ -819,20 +818,64 @@ mod tests {
     }
 
     #[test]
-    fn nominal_height_and_standing_wrench() {
+    fn standing_on_four_feet_gives_the_statics_torques() {
+        // The robot at rest in the Table 4-3 stance at its desired height, all feet loaded,
+        // during the settle time: the wrench is m g straight up, the QP's min-norm forces are
+        // the statics' and (4-44) gives the statics' torques (argos-kin's solve_statics, an
+        // independent least-norm solution).
         let m = RobotModel::argos().unwrap();
-        let c = ForceDistributionController::new(
+        let mut c = ForceDistributionController::new(
             m.clone(),
             ForceDistributionParams::default(),
             WalkCommand::default(),
         )
         .unwrap();
-        // The hip 0.93 m above the foot centre in the Table 4-3 stance, minus the trunk CoM
-        // offset: about 0.96 m of CoM height above the contact points.
-        assert!(
-            (c.com_height() - 0.96).abs() < 0.03,
-            "CoM height {}",
-            c.com_height()
-        );
+        let q = c.initial_joint_angles();
+        let st = argos_kin::solve_statics(&m, &q, [true; NUM_LEGS]).unwrap();
+        assert!((c.com_height() - st.com_height).abs() < 1e-12);
+        let mut obs = Observation::at_rest();
+        obs.q = q;
+        obs.base_position = Vector3::new(0.0, 0.0, st.trunk_height);
+        for i in 0..NUM_LEGS {
+            obs.foot_forces[i] = st.legs[i].force;
+            obs.contact[i] = true;
+        }
+        c.reset(&obs).unwrap();
+        let cmd = c.update(0.0, &obs).unwrap();
+        let tel = c.telemetry().unwrap();
+        let w = tel.wrench;
+        assert!(w[0].abs() + w[1].abs() < 1e-9 && w[3..].iter().all(|v| v.abs() < 1e-9));
+        assert!((w[2] - st.weight).abs() < 1e-9, "{w:?}");
+        for i in 0..NUM_LEGS {
+            assert_eq!(tel.leg_mode[i], LegMode::Stance);
+            assert!(
+                (tel.qp_forces[i] - st.legs[i].force).norm() < 0.01,
+                "{i}: {:?} vs {:?}",
+                tel.qp_forces[i],
+                st.legs[i].force
+            );
+            for j in 0..3 {
+                let tau = cmd.joints[3 * i + j].tau_ff;
+                assert!(
+                    (tau - st.legs[i].torques[j]).abs() < 0.01,
+                    "leg {i} joint {j}: {tau} vs {}",
+                    st.legs[i].torques[j]
+                );
+                assert_eq!(cmd.joints[3 * i + j].kp, 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn ground_plane_through_four_contacts() {
+        let plane = |x: f64, y: f64| 0.1 + 0.176 * x - 0.05 * y;
+        let pts = [(0.4, 0.25), (0.45, -0.22), (-0.42, 0.2), (-0.4, -0.26)]
+            .map(|(x, y)| Vector3::new(x, y, plane(x, y)));
+        let g = GroundPlane::fit(&pts);
+        assert!((g.gradient - Vector2::new(0.176, -0.05)).norm() < 1e-12);
+        assert!((g.height(&Vector2::new(1.0, 2.0)) - plane(1.0, 2.0)).abs() < 1e-12);
+        // Degenerate (all on a line): level, through their mean height.
+        let line = [0.0, 0.1, 0.2, 0.3].map(|x| Vector3::new(x, 0.0, x));
+        assert_eq!(GroundPlane::fit(&line).gradient, Vector2::zeros());
     }
 }
