@@ -480,8 +480,6 @@ impl ForceDistributionController {
                     .unwrap_or_else(Vector3::zeros)
             }
             Err(_) => {
-                                    eprintln!("leg {leg} target {:?} {e}", p_h);
-                }
                 self.ik_faults += 1;
                 Vector3::zeros()
             }
