@@ -1,5 +1,7 @@
 //! Framework 2 of the thesis (4.3): Argos trotting by optimal force distribution (virtual model,
-//! Clarabel QP, (4-44) torques), printing the trunk state once a second and the summary.
+//! Clarabel QP, (4-44) torques), printing the trunk state and leg modes (w swing, s stance,
+//! r recovery) twice a second, the summary, where the feet landed against the planned
+//! footholds and how the vertical force was shared.
 //! `cargo run --release --example force_distribution_walk -- [VX] [SECONDS] [VY] [YAW_RATE] [PARAMS.toml]`
 
 use argos::ctrl::{ForceDistributionController, ForceDistributionParams, LegMode, WalkCommand};
@@ -27,7 +29,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         0.0,
     ))?;
     let (mut fm, mut fq, mut fsw, mut n) = (0.0, 0.0, 0.0, 0.0);
-    let mut bins = [0.0f64; 11];
     let mut prev: Option<argos::ctrl::Telemetry> = None;
     let mut land_err = Vec::new();
     let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, tel| {
@@ -43,16 +44,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n += 1.0;
             for i in 0..4 {
                 fq += t.qp_forces[i].z;
-                if t.leg_mode[i] == LegMode::Stance {
-                    fm += t.measured_forces[i].z;
-                } else {
-                    fsw += t.measured_forces[i].z;
-                    if t.leg_mode[i] == LegMode::Recovery {
-                        bins[10] += t.measured_forces[i].z;
-                    } else {
-                        let ph = (t.stride_phase[i] / 0.375 * 10.0).min(9.0) as usize;
-                        bins[ph] += t.measured_forces[i].z;
-                    }
+                match t.leg_mode[i] {
+                    LegMode::Stance => fm += t.measured_forces[i].z,
+                    _ => fsw += t.measured_forces[i].z,
                 }
             }
         }
@@ -71,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 })
                 .unwrap_or_default();
             println!(
-                "t {:5.2} x {:7.3} y {:6.3} z {:.3} v ({:6.3}, {:6.3}) roll {:6.2}° pitch {:6.2}° yaw {:7.2}° legs {modes} com_z {:.3}/{:.3} Fz {:.0} ground {:.3}",
+                "t {:5.2} x {:7.3} y {:6.3} z {:.3} v ({:6.3}, {:6.3}) roll {:6.2}° pitch {:6.2}° yaw {:7.2}° legs {modes} CoM z {:.3} (desired {:.3}) F_z {:.0} N",
                 obs.t,
                 obs.base_position.x,
                 obs.base_position.y,
@@ -84,18 +78,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 tel.map_or(0.0, |t| t.com.z),
                 tel.map_or(0.0, |t| t.desired_com.z),
                 tel.map_or(0.0, |t| t.wrench[2]),
-                tel.map_or(0.0, |t| t.desired_com.z) - 0.0
             );
         }
         Flow::Continue
     });
     println!("{}", serde_json::to_string_pretty(&summary)?);
     println!(
-        "swing force by tenth of swing, then recovery: {:?}",
-        bins.map(|b| (b / n).round())
-    );
-    println!(
-        "mean Fz: qp {:.1}, measured stance {:.1}, measured non-stance {:.1}",
+        "mean vertical force [N]: QP {:.1}, measured on force-controlled feet {:.1}, on the others {:.1}",
         fq / n,
         fm / n,
         fsw / n
