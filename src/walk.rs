@@ -15,8 +15,10 @@ use crate::cli::CliError;
 use crate::record::Recorder;
 use crate::scenario::{self, Flow, RunSummary};
 
-/// Which thesis framework walks.
+/// Which thesis framework walks. (Made once per run, so the variants' size difference does not
+/// matter.)
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(clippy::large_enum_variant)]
 pub enum WalkController {
     /// Framework 1 (4.2): toe trajectories and joint PD.
     Toe(ToeTrajectoryParams),
