@@ -89,6 +89,110 @@ fn skew(v: &Vector3<f64>) -> SMatrix<f64, 3, 3> {
     SMatrix::<f64, 3, 3>::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
+/// Coefficients of constraint row `r` (0..6) of one leg on (F_x, F_y, F_z): the rows of
+/// [`ForceDistribution`]'s A y ≤ b.
+fn row_coefficients(r: usize, mu: f64) -> [f64; 3] {
+    match r {
+        0 => [0.0, 0.0, -1.0],
+        1 => [0.0, 0.0, 1.0],
+        2 => [1.0, 0.0, -mu],
+        3 => [-1.0, 0.0, -mu],
+        4 => [0.0, 1.0, -mu],
+        _ => [0.0, -1.0, -mu],
+    }
+}
+
+const MAX_N: usize = 3 * NUM_LEGS;
+const MAX_KKT: usize = 2 * MAX_N;
+
+/// Active-set polishing of an interior-point solution of min yᵀ H_s y s.t. A y ≤ b (H_s = H on
+/// the stance indices `idx`): starting from the constraints Clarabel's duals mark active
+/// (z > s), solve the equality-constrained KKT system, add the most violated constraint or drop
+/// the most negative multiplier, at most 6 rounds. Returns the exact optimum if the KKT
+/// conditions hold (feasible, multipliers ≥ 0), else None (Clarabel's answer stands).
+///
+/// Why: with W = 1e-5 the objective is nearly flat along some force directions (Hessian
+/// condition number ~7e6): Clarabel's default stop (1e-8 relative gap) then left forces off by
+/// up to 2e-3 relative on 23 of 10 000 random 3- and 4-leg draws against qpOASES/DAQP
+/// (`benches/reference/force_qp_vs_casadi.py`); tighter tolerances cost up to 131 iterations.
+/// Fixed-size matrices: no allocation.
+fn polish(
+    h: &SMatrix<f64, 12, 12>,
+    idx: &[usize],
+    b: &[f64],
+    mu: f64,
+    mut active: [bool; ROWS_PER_LEG * NUM_LEGS],
+) -> Option<[f64; MAX_N]> {
+    let n = idx.len();
+    let m_all = ROWS_PER_LEG * n / 3;
+    let scale = b[..m_all].iter().fold(1.0f64, |a, v| a.max(v.abs()));
+    let tol = 1e-9 * scale;
+    for _round in 0..6 {
+        let mut list = [0usize; MAX_N];
+        let mut m = 0;
+        for (i, a) in active.iter().enumerate().take(m_all) {
+            if *a {
+                if m == MAX_N {
+                    return None;
+                }
+                list[m] = i;
+                m += 1;
+            }
+        }
+        // KKT [2 H_s  Aᵀ; A  0] [y; λ] = [0; b], padded to a fixed size with the identity.
+        let mut k = SMatrix::<f64, MAX_KKT, MAX_KKT>::identity();
+        let mut rhs = SVector::<f64, MAX_KKT>::zeros();
+        for r in 0..n {
+            for c in 0..n {
+                k[(r, c)] = 2.0 * h[(idx[r], idx[c])];
+            }
+        }
+        for (a, &i) in list[..m].iter().enumerate() {
+            let (leg, rr) = (i / ROWS_PER_LEG, i % ROWS_PER_LEG);
+            let coef = row_coefficients(rr, mu);
+            for (d, cf) in coef.iter().enumerate() {
+                k[(n + a, 3 * leg + d)] = *cf;
+                k[(3 * leg + d, n + a)] = *cf;
+            }
+            k[(n + a, n + a)] = 0.0;
+            rhs[n + a] = b[i];
+        }
+        let sol = k.lu().solve(&rhs)?;
+        if !sol.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        // Most violated inactive constraint, most negative multiplier.
+        let mut worst_viol = (tol, None);
+        for i in 0..m_all {
+            if active[i] {
+                continue;
+            }
+            let (leg, rr) = (i / ROWS_PER_LEG, i % ROWS_PER_LEG);
+            let coef = row_coefficients(rr, mu);
+            let g = (0..3).map(|d| coef[d] * sol[3 * leg + d]).sum::<f64>() - b[i];
+            if g > worst_viol.0 {
+                worst_viol = (g, Some(i));
+            }
+        }
+        let mut worst_mult = (-1e-9, None);
+        for a in 0..m {
+            if sol[n + a] < worst_mult.0 {
+                worst_mult = (sol[n + a], Some(list[a]));
+            }
+        }
+        match (worst_viol.1, worst_mult.1) {
+            (None, None) => {
+                let mut y = [0.0; MAX_N];
+                y[..n].copy_from_slice(&sol.as_slice()[..n]);
+                return Some(y);
+            }
+            (Some(i), _) => active[i] = true,
+            (None, Some(i)) => active[i] = false,
+        }
+    }
+    None
+}
+
 impl ForceDistribution {
     /// The QP for `model` (its weight sets F_max = 3 m g unless given).
     pub fn new(model: &RobotModel, params: ForceQpParams) -> Result<Self, CtrlError> {
@@ -340,12 +444,25 @@ impl ForceDistribution {
         if sol.status != SolverStatus::Solved || !sol.x.iter().all(|v| v.is_finite()) {
             return Err(format!("Clarabel status {:?}", sol.status));
         }
+        let mut y = [0.0; 3 * NUM_LEGS];
+        y[..n].copy_from_slice(&sol.x[..n]);
+        let mut active = [false; ROWS_PER_LEG * NUM_LEGS];
+        for (i, a) in active
+            .iter_mut()
+            .enumerate()
+            .take(ROWS_PER_LEG * qp.legs.len())
+        {
+            *a = sol.z[i] > sol.s[i];
+        }
+        if let Some(polished) = polish(&h, idx, &qp.b, mu, active) {
+            y = polished;
+        }
         let mut f = [Vector3::zeros(); NUM_LEGS];
         for (j, &l) in qp.legs.iter().enumerate() {
             f[l] = Vector3::new(
-                sol.x[3 * j] + x_u[3 * l],
-                sol.x[3 * j + 1] + x_u[3 * l + 1],
-                sol.x[3 * j + 2] + x_u[3 * l + 2],
+                y[3 * j] + x_u[3 * l],
+                y[3 * j + 1] + x_u[3 * l + 1],
+                y[3 * j + 2] + x_u[3 * l + 2],
             );
         }
         Ok((f, sol.iterations))

@@ -4,7 +4,8 @@
 //! This file only converts: Python sequences / NumPy arrays in, NumPy arrays and dicts out,
 //! [`KinError`], [`argos_sim::SimError`] and [`argos_ctrl::CtrlError`] to the `argos.ArgosError`
 //! hierarchy. Every number is computed by argos-kin, argos-sim, argos-ctrl or the root crate
-//! (`Sim.run` is `argos::scenario::run` with the recorder as its observer).
+//! (`Sim.run` is `argos::scenario::run` with the recorder as its observer, `walk` is
+//! `argos::walk::walk` recording to a file it reads back).
 //! Every array that enters is checked for its length ([`KinError::WrongLength`]) and for NaN and
 //! infinity ([`argos_kin::check_finite`]) before it reaches the kinematics, so a NaN input raises
 //! `argos.InvalidInputError` and never comes back as a NaN output. Two exceptions, both
@@ -12,13 +13,17 @@
 //! TOML file), and the values of a joint command by `Sim::step` (which rejects a NaN command and
 //! keeps its state); their lengths are still checked here. Controller parameters and
 //! observations handed to a controller are checked by argos-ctrl itself and raise
-//! `argos.ControllerError`.
+//! `argos.ControllerError`; so do parameter dicts serde rejects (an unknown key, a wrong type)
+//! and NaN or infinity in them, which JSON cannot carry to argos-ctrl.
 
 use std::path::PathBuf;
 
 use argos::scenario::{self, Flow, RunSummary, StopReason};
+use argos::walk::{TerrainKind, WalkController, WalkSetup};
 use argos_ctrl::{
-    Controller, CtrlError, JointPdStand, ToeTrajectoryController, ToeTrajectoryParams,
+    Controller, CtrlError, ForceDistribution, ForceDistributionController, ForceDistributionParams,
+    ForceQpParams, JointPdStand, LegMode, Telemetry, ToeTrajectoryController, ToeTrajectoryParams,
+    WalkCommand,
 };
 use argos_kin::frames;
 use argos_kin::{
@@ -32,7 +37,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 // ---------------------------------------------------------------------------------------------
 // Exceptions
@@ -129,6 +134,20 @@ fn to_py_err(e: KinError) -> PyErr {
 /// argos-ctrl errors as `argos.ControllerError` with the Rust error's `Display` string.
 fn ctrl_to_py_err(e: CtrlError) -> PyErr {
     ControllerError::new_err(e.to_string())
+}
+
+/// Errors of `argos::walk::walk` (the CLI's error type): each through the mapping of the crate
+/// it comes from, with the Rust error's `Display` string.
+fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
+    use argos::cli::CliError;
+    match e {
+        CliError::Kin(k) => to_py_err(k),
+        CliError::Sim(s) => sim_to_py_err(s),
+        CliError::Ctrl(c) => ctrl_to_py_err(c),
+        CliError::Record(r) => record_to_py_err(r),
+        e @ CliError::Io { .. } => RecordError::new_err(e.to_string()),
+        e @ CliError::Json(_) => ArgosError::new_err(e.to_string()),
+    }
 }
 
 trait IntoPyResult<T> {
@@ -267,6 +286,115 @@ fn stance_flags(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[bool; NUM_LEGS]> {
 
 fn leg_id(name: &str) -> PyResult<LegId> {
     name.parse::<LegId>().py()
+}
+
+/// One finite 3-vector per leg (FL, FR, RL, RR): a (4, 3) array or 4 sequences of 3 numbers.
+fn legs_vec3(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<[Vector3<f64>; NUM_LEGS]> {
+    let r = rows(obj, what, 3)?;
+    check_len(what, NUM_LEGS, r.len())?;
+    Ok(std::array::from_fn(|i| {
+        Vector3::new(r[i][0], r[i][1], r[i][2])
+    }))
+}
+
+/// A Python value as JSON, for deserialising a parameter struct with serde (argos-ctrl's
+/// `deny_unknown_fields` then rejects unknown keys): dicts with str keys, lists and tuples,
+/// str, bool, int, float, None, and anything with ``tolist`` (NumPy arrays and scalars). NaN
+/// and infinity raise ControllerError naming the entry (`path`), as a controller's own check
+/// of a parameter would.
+fn py_to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<serde_json::Value> {
+    use serde_json::Value;
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        if let Ok(i) = obj.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+        if let Ok(u) = obj.extract::<u64>() {
+            return Ok(Value::from(u));
+        }
+        return Err(ctrl_to_py_err(CtrlError::Parameter(format!(
+            "{path}: the integer {obj} is out of range"
+        ))));
+    }
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        let v = f.value();
+        if !v.is_finite() {
+            return Err(ctrl_to_py_err(CtrlError::Parameter(format!(
+                "{path} must be finite, got {v}"
+            ))));
+        }
+        return Ok(Value::from(v));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(Value::String(s.to_str()?.to_string()));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key: String = k.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "{path}: keys must be str, got {}",
+                    k.repr().map(|r| r.to_string()).unwrap_or_default()
+                ))
+            })?;
+            let value = py_to_json(&v, &format!("{path}.{key}"))?;
+            map.insert(key, value);
+        }
+        return Ok(Value::Object(map));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = obj.extract()?;
+        return items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| py_to_json(v, &format!("{path}[{i}]")))
+            .collect::<PyResult<Vec<_>>>()
+            .map(Value::Array);
+    }
+    if obj.hasattr("tolist")? {
+        return py_to_json(&obj.call_method0("tolist")?, path);
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "{path}: cannot use a {} as a parameter value",
+        obj.get_type().name()?
+    )))
+}
+
+/// A parameter dict as JSON (None: none given); its errors when serde rejects it are
+/// ControllerError, as for a parameter file of the CLI.
+fn params_json(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<serde_json::Value>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) => {
+            if !o.is_instance_of::<PyDict>() {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "params must be a dict, got {}",
+                    o.get_type().name()?
+                )));
+            }
+            py_to_json(o, "params").map(Some)
+        }
+    }
+}
+
+/// serde's rejection of a parameter dict as the CLI reports a bad parameter file.
+fn bad_params(e: serde_json::Error) -> PyErr {
+    ctrl_to_py_err(CtrlError::Parameter(format!("params: {e}")))
+}
+
+/// A JSON value (`serde_json::to_value` of a Rust struct) as Python objects (``json.loads``).
+fn json_to_py<'py>(
+    py: Python<'py>,
+    v: Result<serde_json::Value, serde_json::Error>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = v.map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (v.to_string(),))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1500,9 +1628,10 @@ impl PySim {
         Ok(())
     }
 
-    /// Runs the native controller ``controller`` (a ``ToeTrajectoryController`` or a
-    /// ``JointPdStand``) for ``duration`` [s] entirely in Rust (``argos::scenario::run``, no
-    /// Python per step, the GIL released) and returns the run summary as a dict.
+    /// Runs the native controller ``controller`` (a ``ToeTrajectoryController``, a
+    /// ``ForceDistributionController`` or a ``JointPdStand``) for ``duration`` [s] entirely in
+    /// Rust (``argos::scenario::run``, no Python per step, the GIL released) and returns the run
+    /// summary as a dict.
     ///
     /// The loop is ``obs = sim.observe()``, ``controller.reset(obs)``, then every control
     /// period ``cmd = controller.update(obs["t"], obs)`` and ``obs = sim.step(**cmd)``. A
@@ -1511,8 +1640,9 @@ impl PySim {
     /// runs can be chained.
     ///
     /// ``record``: an MCAP file (str or os.PathLike) to record the run to at ``rate_hz`` [Hz]
-    /// (as ``start_recording``), finished with the summary; without it, a recording started
-    /// with ``start_recording`` records the run's steps too.
+    /// (as ``start_recording``, plus the controller's internals for a
+    /// ``ForceDistributionController``), finished with the summary; without it, a recording
+    /// started with ``start_recording`` records the run's steps too.
     ///
     /// Summary keys: ``controller``, ``simulated_time`` [s], ``steps``, ``stop`` (``{"kind":
     /// "completed"}``), ``controller_faults``, ``final_base_position`` [m] (3),
@@ -1520,7 +1650,10 @@ impl PySim {
     /// ``final_torques`` [N m] (12), ``final_foot_forces`` (normal, FL, FR, RL, RR) [N] (4),
     /// ``mean_base_velocity`` [m/s] (3), ``steady_mean_base_velocity`` [m/s] (3, over the last
     /// three quarters of the run), ``steady_max_roll_pitch`` [rad] (2, same span),
-    /// ``min_base_height`` [m], ``wall_time`` [s], ``real_time_factor``.
+    /// ``steady_mean_yaw_rate`` [rad/s] (same span), ``min_base_height`` [m], ``fell`` (the
+    /// trunk sank below half its starting height or tilted beyond 45 deg), ``qp`` (for a
+    /// ``ForceDistributionController``: ``{solves, failures, median_us, p99_us,
+    /// max_iterations}``, else None), ``wall_time`` [s], ``real_time_factor``.
     ///
     /// Raises ControllerError if the controller fails 50 times in a row (or its ``reset``
     /// fails), SimError if a step is rejected or diverges, RecordError if the file cannot be
@@ -1555,7 +1688,7 @@ impl PySim {
                 "recording rate must be positive, got {rate_hz}"
             )));
         }
-        let (mut toe, mut stand);
+        let (mut toe, mut stand, mut fd);
         let ctrl: &mut (dyn Controller + Send) =
             if let Ok(c) = controller.cast::<PyToeTrajectoryController>() {
                 toe = c.try_borrow_mut()?;
@@ -1563,10 +1696,14 @@ impl PySim {
             } else if let Ok(c) = controller.cast::<PyJointPdStand>() {
                 stand = c.try_borrow_mut()?;
                 &mut stand.inner
+            } else if let Ok(c) = controller.cast::<PyForceDistributionController>() {
+                fd = c.try_borrow_mut()?;
+                &mut fd.inner
             } else {
                 return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-                    "Sim.run needs a native controller (ToeTrajectoryController or JointPdStand), \
-                     got {}; step a Python controller with Sim.step",
+                    "Sim.run needs a native controller (ToeTrajectoryController, \
+                     ForceDistributionController or JointPdStand), got {}; step a Python \
+                     controller with Sim.step",
                     controller.get_type().name()?
                 )));
             };
@@ -1601,9 +1738,11 @@ impl PySim {
         let controller_name = ctrl.name().to_string();
         let outcome = py.detach(|| {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                scenario::run(inner, ctrl, duration, |sim, obs, cmd, _| {
+                scenario::run(inner, ctrl, duration, |sim, obs, cmd, tel| {
                     if let Some(r) = rec.as_mut()
-                        && let Err(e) = r.record(sim, obs, cmd)
+                        && let Err(e) = r
+                            .record(sim, obs, cmd)
+                            .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)))
                     {
                         record_error = Some(e);
                         return Flow::Stop("recording failed".into());
@@ -1653,16 +1792,7 @@ impl PySim {
         } else if let Err(e) = finished {
             Some(record_to_py_err(e))
         } else {
-            match &summary.stop {
-                StopReason::Completed => None,
-                StopReason::ControllerFailed(m) => Some(ControllerError::new_err(format!(
-                    "controller {} failed at t = {:.4} s: {m}",
-                    summary.controller,
-                    inner.time()
-                ))),
-                StopReason::SimulatorFailed(m) => Some(SimError::new_err(m.clone())),
-                StopReason::Stopped(m) => Some(SimError::new_err(format!("run stopped: {m}"))),
-            }
+            stop_error(&summary, inner.time())
         };
         match err {
             None => Ok(summary_py),
@@ -1930,6 +2060,19 @@ fn command_dict<'py>(py: Python<'py>, cmd: &JointCommand) -> PyResult<Bound<'py,
     d.set_item("kd", arr1(py, &field(|j| j.kd)))?;
     d.set_item("tau_ff", arr1(py, &field(|j| j.tau_ff)))?;
     Ok(d)
+}
+
+/// The exception for a run that did not complete (`t`: the simulated time it stopped at).
+fn stop_error(summary: &RunSummary, t: f64) -> Option<PyErr> {
+    match &summary.stop {
+        StopReason::Completed => None,
+        StopReason::ControllerFailed(m) => Some(ControllerError::new_err(format!(
+            "controller {} failed at t = {t:.4} s: {m}",
+            summary.controller,
+        ))),
+        StopReason::SimulatorFailed(m) => Some(SimError::new_err(m.clone())),
+        StopReason::Stopped(m) => Some(SimError::new_err(format!("run stopped: {m}"))),
+    }
 }
 
 /// A run summary as Python objects (serde_json, then ``json.loads``).
@@ -2237,6 +2380,347 @@ impl PyJointPdStand {
     }
 }
 
+/// A walk command from Python numbers; checked by argos-ctrl (`WalkCommand::validate`).
+fn walk_command(vx: f64, vy: f64, yaw_rate: f64) -> PyResult<WalkCommand> {
+    let c = WalkCommand { vx, vy, yaw_rate };
+    c.validate().py()?;
+    Ok(c)
+}
+
+fn command_to_py<'py>(py: Python<'py>, c: &WalkCommand) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("vx", c.vx)?;
+    d.set_item("vy", c.vy)?;
+    d.set_item("yaw_rate", c.yaw_rate)?;
+    Ok(d)
+}
+
+fn leg_mode_name(m: LegMode) -> &'static str {
+    match m {
+        LegMode::Swing => "swing",
+        LegMode::Stance => "stance",
+        LegMode::Recovery => "recovery",
+    }
+}
+
+fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", t.t)?;
+    d.set_item("stride_phase", arr1(py, &t.stride_phase))?;
+    d.set_item(
+        "leg_mode",
+        PyTuple::new(py, t.leg_mode.iter().map(|m| leg_mode_name(*m)))?,
+    )?;
+    d.set_item("desired_com", arr1(py, t.desired_com.as_slice()))?;
+    d.set_item("com", arr1(py, t.com.as_slice()))?;
+    d.set_item("desired_euler", arr1(py, t.desired_euler.as_slice()))?;
+    d.set_item("desired_velocity", arr1(py, t.desired_velocity.as_slice()))?;
+    d.set_item("wrench", arr1(py, &t.wrench))?;
+    d.set_item("qp_forces", rows_to_arr2(py, &t.qp_forces))?;
+    d.set_item("measured_forces", rows_to_arr2(py, &t.measured_forces))?;
+    d.set_item("footholds", rows_to_arr2(py, &t.footholds))?;
+    d.set_item("desired_feet", rows_to_arr2(py, &t.desired_feet))?;
+    match &t.qp {
+        Some(q) => {
+            let qd = PyDict::new(py);
+            qd.set_item("solved", q.solved)?;
+            qd.set_item("iterations", q.iterations)?;
+            qd.set_item("solve_time", q.solve_time)?;
+            d.set_item("qp", qd)?;
+        }
+        None => d.set_item("qp", py.None())?,
+    }
+    Ok(d)
+}
+
+/// Framework 2 of the thesis (section 4.3): motion planning and control by optimal force
+/// distribution, commanded by the forward velocity ``vx`` [m/s], the lateral velocity ``vy``
+/// [m/s] (positive left) and the yaw rate ``yaw_rate`` [rad/s] (positive counter-clockwise),
+/// in the heading frame.
+///
+/// Every control period the gait scheduler (4.3.1: a trot with all-stance phases, T = 0.8 s,
+/// T_sw = 0.3 s) picks the swing legs; swing feet go to the footholds of (4-13)-(4-17) along
+/// the ellipse (4-18)-(4-33) under a joint PD (4-38); the pose finder (4-34)-(4-37) and the
+/// virtual model (4-39) give the wrench the stance feet must apply, the QP (4-40)-(4-43) (see
+/// ``ForceDistribution``) distributes it over them and (4-44) turns the forces into joint
+/// torques. A foot in stance by the schedule that senses no force moves straight down until it
+/// does (4.3.4).
+///
+/// ``params``: a dict of ``ForceDistributionParams`` fields (the keys of ``ctrl.params``, with
+/// nested dicts for ``gait``, ``vmc`` and ``qp``); missing keys keep the defaults (section
+/// 4.3.10 and Tables 4-2 to 4-4, with the changes argos measured, documented in the Rust
+/// docs). ``model`` defaults to ``RobotModel.argos()``. Raises ControllerError for an unknown
+/// key, a value of the wrong type, NaN, infinity or a value outside its domain, and for a
+/// command that is not finite or beyond |vx|, |vy| <= 1.5 m/s, |yaw_rate| <= 1.5 rad/s.
+///
+/// The controller keeps state (gait clock, leg modes, integral terms, fault counts), changed
+/// by ``update`` and by ``Sim.run``, which runs it in Rust without Python per step (its
+/// ``reset``, called at the start of every run, restarts the gait from standing):
+///
+/// >>> ctrl = argos.ForceDistributionController(vx=0.4)
+/// >>> sim = argos.Sim()
+/// >>> sim.reset_standing(ctrl.initial_joint_angles())
+/// >>> summary = sim.run(ctrl, 10.0)
+/// >>> summary["steady_mean_base_velocity"][0]  # about 0.4 m/s forward
+#[pyclass(module = "argos", name = "ForceDistributionController")]
+struct PyForceDistributionController {
+    inner: ForceDistributionController,
+}
+
+#[pymethods]
+impl PyForceDistributionController {
+    #[new]
+    #[pyo3(signature = (vx = 0.4, vy = 0.0, yaw_rate = 0.0, params = None, model = None))]
+    fn new(
+        vx: f64,
+        vy: f64,
+        yaw_rate: f64,
+        params: Option<&Bound<'_, PyAny>>,
+        model: Option<PyRef<'_, PyRobotModel>>,
+    ) -> PyResult<Self> {
+        let model = match model {
+            Some(m) => m.inner.clone(),
+            None => RobotModel::argos().py()?,
+        };
+        let params: ForceDistributionParams = match params_json(params)? {
+            Some(v) => serde_json::from_value(v).map_err(bad_params)?,
+            None => ForceDistributionParams::default(),
+        };
+        let command = WalkCommand { vx, vy, yaw_rate };
+        Ok(PyForceDistributionController {
+            inner: ForceDistributionController::new(model, params, command).py()?,
+        })
+    }
+
+    /// The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+    /// ``Sim.step`` / ``Sim.observe`` returns; ``base_euler`` is ignored): a dict of 12-arrays
+    /// ``q_des`` [rad], ``qd_des`` [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff``
+    /// [N m], so ``sim.step(**cmd)`` applies it (stance legs are torque-controlled: kp = kd = 0).
+    ///
+    /// The first call after construction calls ``reset(obs)``. A missing key or a wrong length
+    /// raises InvalidInputError; NaN or infinity in ``obs`` or ``t`` raises ControllerError.
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        obs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let obs = observation_from_py(obs)?;
+        let cmd = self.inner.update(t, &obs).py()?;
+        command_dict(py, &cmd)
+    }
+
+    /// Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+    /// the first ``update``): restarts the gait clock (all legs stand for the settle time), takes
+    /// the desired yaw and the ground height from ``obs`` and clears the integral terms.
+    fn reset(&mut self, obs: &Bound<'_, PyAny>) -> PyResult<()> {
+        let obs = observation_from_py(obs)?;
+        self.inner.reset(&obs).py()
+    }
+
+    /// Changes the command (takes effect at the next tick): forward ``vx`` and lateral ``vy``
+    /// [m/s], ``yaw_rate`` [rad/s]. Raises ControllerError (keeping the old command) for a value
+    /// that is not finite or beyond 1.5.
+    #[pyo3(signature = (vx, vy = 0.0, yaw_rate = 0.0))]
+    fn set_command(&mut self, vx: f64, vy: f64, yaw_rate: f64) -> PyResult<()> {
+        self.inner
+            .set_command(WalkCommand { vx, vy, yaw_rate })
+            .py()
+    }
+
+    /// The current command as a dict: ``vx``, ``vy`` [m/s], ``yaw_rate`` [rad/s].
+    #[getter]
+    fn command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        command_to_py(py, &self.inner.command())
+    }
+
+    /// The joint angles of the nominal stance (Table 4-3: hip -36 deg, knee 72 deg) [rad],
+    /// shape (12,), for starting a run (``sim.reset_standing(ctrl.initial_joint_angles())``).
+    fn initial_joint_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.initial_joint_angles())
+    }
+
+    /// Desired CoM height above the ground [m] (the nominal stance's).
+    #[getter]
+    fn com_height(&self) -> f64 {
+        self.inner.com_height()
+    }
+
+    /// The parameters as a dict of ``ForceDistributionParams`` fields (nested dicts ``gait``,
+    /// ``vmc``, ``qp``), so ``ForceDistributionController(params=ctrl.params)`` builds the same
+    /// controller.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, serde_json::to_value(self.inner.params()))
+    }
+
+    /// The recoverable faults survived since the controller was built, as a dict: ``ik``
+    /// (position targets out of reach), ``contact_recoveries`` (stance feet that lost contact
+    /// and were moved down, 4.3.4), ``qp_failures`` (QP solves that fell back), plus
+    /// ``qp_solves``.
+    #[getter]
+    fn faults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let f = self.inner.faults();
+        let d = PyDict::new(py);
+        d.set_item("ik", f.ik)?;
+        d.set_item("contact_recoveries", f.contact_recoveries)?;
+        d.set_item("qp_failures", f.qp_failures)?;
+        d.set_item("qp_solves", self.inner.qp_solves())?;
+        Ok(d)
+    }
+
+    /// The internals of the last tick as a dict (world frame): ``t`` [s], ``stride_phase`` (4,),
+    /// ``leg_mode`` (4 of "swing", "stance", "recovery"), ``desired_com``, ``com`` [m],
+    /// ``desired_euler`` [rad], ``desired_velocity`` [m/s] (3,), ``wrench`` (6,) (force [N],
+    /// torque about the CoM [N m]), ``qp_forces``, ``measured_forces`` [N], ``footholds``,
+    /// ``desired_feet`` [m] (4, 3), ``qp`` (``{solved, iterations, solve_time}`` or None).
+    #[getter]
+    fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = Controller::telemetry(&self.inner)
+            .copied()
+            .unwrap_or_default();
+        telemetry_dict(py, &t)
+    }
+
+    /// The controller's name in recordings and run summaries: "force_distribution".
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.inner.command();
+        format!(
+            "ForceDistributionController(vx={} m/s, vy={} m/s, yaw_rate={} rad/s)",
+            c.vx, c.vy, c.yaw_rate
+        )
+    }
+}
+
+/// The force-distribution QP of thesis 4.3.8, (4-40)-(4-43), solved with Clarabel:
+/// minimise (A x - b)^T S (A x - b) + x^T W x subject to F_min <= F_z,i <= F_max,
+/// |F_x,i| <= mu F_z,i and |F_y,i| <= mu F_z,i, over the ground reaction forces x of the stance
+/// feet only; A = [I ...; [r_i]x ...] (4-42) maps them to the force and the torque about the
+/// CoM, b is the desired wrench. Axes x forward, y left, z up (z the ground normal).
+///
+/// ``params``: a dict of ``ForceQpParams`` fields: ``wrench_weights`` S of (F_x, F_y, F_z, T_x,
+/// T_y, T_z) (default 1, 1, 1, 20, 20, 5: Table 4-4 in argos axes), ``force_weight`` W (1e-5),
+/// ``mu`` (0.8), ``f_min`` [N] (2) and ``f_max`` [N] (None: three times the weight of
+/// ``model``, which defaults to ``RobotModel.argos()``). Raises ControllerError for an unknown
+/// key or a value outside its domain. One solver per stance set is kept and updated in place,
+/// as in the controller.
+#[pyclass(module = "argos", name = "ForceDistribution")]
+struct PyForceDistribution {
+    inner: ForceDistribution,
+    params: ForceQpParams,
+}
+
+#[pymethods]
+impl PyForceDistribution {
+    #[new]
+    #[pyo3(signature = (params = None, model = None))]
+    fn new(
+        params: Option<&Bound<'_, PyAny>>,
+        model: Option<PyRef<'_, PyRobotModel>>,
+    ) -> PyResult<Self> {
+        let model = match model {
+            Some(m) => m.inner.clone(),
+            None => RobotModel::argos().py()?,
+        };
+        let params: ForceQpParams = match params_json(params)? {
+            Some(v) => serde_json::from_value(v).map_err(bad_params)?,
+            None => ForceQpParams::default(),
+        };
+        Ok(PyForceDistribution {
+            inner: ForceDistribution::new(&model, params).py()?,
+            params,
+        })
+    }
+
+    /// Distributes ``wrench`` = (F_x, F_y, F_z [N], T_x, T_y, T_z [N m]), the force and the
+    /// torque about the CoM, over the feet flagged in ``stance`` (4 bools, FL, FR, RL, RR) at
+    /// the contact points ``r`` [m], shape (4, 3), relative to the CoM (rows of swing feet are
+    /// ignored).
+    ///
+    /// Returns ``(forces, solved, iterations)``: the ground reaction forces [N], shape (4, 3),
+    /// zero for swing feet; whether Clarabel solved the QP; its interior-point iterations. If
+    /// it did not solve, the forces are the last good ones of this stance set (or the weight
+    /// split evenly) and ``faults`` counts it. A wrong length, NaN or infinity raises
+    /// InvalidInputError.
+    fn solve<'py>(
+        &mut self,
+        py: Python<'py>,
+        stance: &Bound<'py, PyAny>,
+        r: &Bound<'py, PyAny>,
+        wrench: &Bound<'py, PyAny>,
+    ) -> PyResult<(Arr2<'py>, bool, u32)> {
+        let stance = stance_flags(Some(stance))?;
+        let r = legs_vec3(r, "contact points r")?;
+        let w = array_n::<6>(wrench, "wrench")?;
+        let sol = self.inner.solve(stance, &r, &w);
+        Ok((rows_to_arr2(py, &sol.forces), sol.solved, sol.iterations))
+    }
+
+    /// The objective (4-40), (A x - b)^T S (A x - b) + x^T W x, of ``forces`` [N], shape (4, 3),
+    /// for ``stance``, ``r`` and ``wrench`` as in ``solve`` (rows of swing feet are ignored).
+    fn objective(
+        &self,
+        stance: &Bound<'_, PyAny>,
+        r: &Bound<'_, PyAny>,
+        wrench: &Bound<'_, PyAny>,
+        forces: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
+        let stance = stance_flags(Some(stance))?;
+        let r = legs_vec3(r, "contact points r")?;
+        let w = array_n::<6>(wrench, "wrench")?;
+        let f = legs_vec3(forces, "forces")?;
+        Ok(self.inner.objective(&stance, &r, &w, &f))
+    }
+
+    /// Whether ``forces`` [N], shape (4, 3), satisfy the constraints of (4-40) to ``tol`` [N]
+    /// for the feet flagged in ``stance`` (swing feet must have exactly zero force).
+    #[pyo3(signature = (stance, forces, tol = 1e-6))]
+    fn feasible(
+        &self,
+        stance: &Bound<'_, PyAny>,
+        forces: &Bound<'_, PyAny>,
+        tol: f64,
+    ) -> PyResult<bool> {
+        let stance = stance_flags(Some(stance))?;
+        let f = legs_vec3(forces, "forces")?;
+        check_finite("tolerance", &[tol]).py()?;
+        Ok(self.inner.feasible(&stance, &f, tol))
+    }
+
+    /// F_max, the upper bound of every normal force [N].
+    #[getter]
+    fn f_max(&self) -> f64 {
+        self.inner.f_max()
+    }
+
+    /// Solves that fell back (not solved) since the QP was built.
+    #[getter]
+    fn faults(&self) -> u64 {
+        self.inner.faults()
+    }
+
+    /// The parameters as a dict of ``ForceQpParams`` fields (``f_max`` None: three times the
+    /// weight), so ``ForceDistribution(params=qp.params)`` builds the same QP.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, serde_json::to_value(self.params))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ForceDistribution(mu={}, f_min={} N, f_max={} N)",
+            self.params.mu,
+            self.params.f_min,
+            self.inner.f_max()
+        )
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Module functions
 // ---------------------------------------------------------------------------------------------
@@ -2289,9 +2773,22 @@ fn euler_rate_map<'py>(
 /// ``base_orientation`` (N, 4) as (w, x, y, z); ``foot_forces`` and ``foot_positions``
 /// (N, 4, 3); ``contact`` (N, 4) bool; ``config_toml`` (str) and ``summary`` (dict, or None if
 /// the file was cut short). Raises RecordError for a missing or foreign file.
+///
+/// The controller's internals, one row per recorded period of a controller that reports them
+/// (``ForceDistributionController``; M = 0 rows otherwise): ``controller_t`` (M,) [s], the
+/// time of the control tick (one control period before ``t``, the time after its step);
+/// ``stride_phase`` (M, 4); ``leg_mode`` (M, 4) uint8, 0 swing, 1 stance (force control),
+/// 2 contact-loss recovery; ``desired_com`` and ``com`` (M, 3) [m]; ``wrench`` (M, 6), the
+/// virtual wrench (force [N], torque about the CoM [N m]); ``qp_forces`` (M, 4, 3) [N];
+/// ``footholds`` (M, 4, 3) [m]; ``qp_solve_time`` (M,) [s], NaN where no QP ran.
 #[pyfunction]
 fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let run = argos::record::read_run(&path).map_err(record_to_py_err)?;
+    run_dict(py, &run)
+}
+
+/// `RunData` as the dict of `read_run`.
+fn run_dict<'py>(py: Python<'py>, run: &argos::record::RunData) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = run.t.len();
     d.set_item("t", run.t.clone().into_pyarray(py))?;
@@ -2331,6 +2828,30 @@ fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>>
         "contact",
         Array2::from_shape_fn((n, NUM_LEGS), |(i, l)| run.contact[i][l]).into_pyarray(py),
     )?;
+    // The controller's internals (framework 2; zero rows for controllers without them).
+    let m = run.controller_t.len();
+    d.set_item("controller_t", run.controller_t.clone().into_pyarray(py))?;
+    d.set_item(
+        "stride_phase",
+        Array2::from_shape_fn((m, NUM_LEGS), |(i, l)| run.stride_phase[i][l]).into_pyarray(py),
+    )?;
+    d.set_item(
+        "leg_mode",
+        Array2::from_shape_fn((m, NUM_LEGS), |(i, l)| run.leg_mode[i][l]).into_pyarray(py),
+    )?;
+    let c3 = |rows: &Vec<[f64; 3]>| Array2::from_shape_fn((m, 3), |(i, j)| rows[i][j]);
+    d.set_item("desired_com", c3(&run.desired_com).into_pyarray(py))?;
+    d.set_item("com", c3(&run.com).into_pyarray(py))?;
+    d.set_item(
+        "wrench",
+        Array2::from_shape_fn((m, 6), |(i, j)| run.wrench[i][j]).into_pyarray(py),
+    )?;
+    let c43 = |rows: &Vec<[[f64; 3]; NUM_LEGS]>| {
+        numpy::ndarray::Array3::from_shape_fn((m, NUM_LEGS, 3), |(i, l, j)| rows[i][l][j])
+    };
+    d.set_item("qp_forces", c43(&run.qp_forces).into_pyarray(py))?;
+    d.set_item("footholds", c43(&run.footholds).into_pyarray(py))?;
+    d.set_item("qp_solve_time", run.qp_solve_time.clone().into_pyarray(py))?;
     d.set_item("config_toml", run.config_toml.clone())?;
     match &run.summary {
         Some(v) => {
@@ -2339,6 +2860,234 @@ fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>>
         }
         None => d.set_item("summary", py.None())?,
     }
+    Ok(d)
+}
+
+/// A temporary MCAP file for a run that is read back and not kept; deleted on drop.
+struct TempRun(PathBuf);
+
+impl TempRun {
+    fn new() -> Self {
+        static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
+        TempRun(std::env::temp_dir().join(format!(
+            "argos-walk-{}-{n}-{nanos}.mcap",
+            std::process::id()
+        )))
+    }
+}
+
+impl Drop for TempRun {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
+/// (``argos::walk::walk``, entirely in Rust with the GIL released), and returns the recorded
+/// run as NumPy arrays.
+///
+/// ``controller``: "vmc" (alias "force_distribution"; framework 2 of 4.3, optimal force
+/// distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]) or "toe"
+/// (framework 1 of 4.2, toe trajectories at its fixed stride; the command is checked but not
+/// used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
+/// a 5 m ramp of ``angle_deg`` [deg], negative downhill); "hill" (up a 3 m ramp of
+/// ``angle_deg`` from x = 1 m, then down again); "step" (a step of ``step_height`` [m] at
+/// x = 1.5 m, negative down). ``pushes``: a sequence of ``(fx, fy, start, duration)`` [N, N, s,
+/// s], world-frame forces on the trunk. ``params``: a dict of the controller's parameters (the
+/// keys of ``ForceDistributionController.params``, or of ``ToeTrajectoryParams``: those of
+/// ``ToeTrajectoryController.params``); missing keys keep the defaults. ``sim_config``: a
+/// ``SimConfig`` instead of the default ground (vmc: that of 2.5.2; toe: that of 4.2.3, damping
+/// 1e3 N s/m); a ``terrain`` other than "flat" and the ``pushes`` are applied on top.
+/// ``record``: an MCAP file to keep (open it in Foxglove); without it the run is recorded to a
+/// temporary file, read back and deleted. ``record_rate`` [Hz]: rows per simulated second.
+///
+/// Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
+/// ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
+/// ``desired_com``, ``com``, ``wrench``, ``qp_forces``, ``footholds``, ``qp_solve_time``, with
+/// no rows for "toe") with ``summary``: the run summary (the keys of ``Sim.run``'s, among them
+/// ``steady_mean_base_velocity``, ``steady_mean_yaw_rate`` [rad/s], ``fell`` and ``qp``:
+/// ``{solves, failures, median_us, p99_us, max_iterations}``, None for "toe"); ``faults``:
+/// ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``.
+///
+/// Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
+/// terrain or the pushes, a negative push time or a non-positive ``record_rate``;
+/// ControllerError for a bad command (not finite, |vx|, |vy| > 1.5 m/s, |yaw_rate| > 1.5
+/// rad/s), a non-positive ``duration``, an unknown, mistyped or out-of-range parameter, or a
+/// controller that fails 50 times in a row; SimError for a rejected configuration or a diverged
+/// step; RecordError if the file cannot be written; KeyboardInterrupt on Ctrl-C. An exception
+/// raised after the run started carries its summary as ``summary`` (the recording is finished).
+///
+/// >>> run = argos.walk(vx=0.4, duration=10.0)
+/// >>> run["summary"]["steady_mean_base_velocity"][0]  # m/s forward
+/// >>> run["qp_forces"].shape  # (2500, 4, 3) at 250 Hz
+/// >>> run = argos.walk(terrain="step", pushes=[(0.0, 100.0, 4.0, 0.2)], record="walk.mcap")
+#[pyfunction]
+#[pyo3(
+    signature = (
+        controller = "vmc",
+        vx = 0.4,
+        vy = 0.0,
+        yaw_rate = 0.0,
+        duration = 10.0,
+        terrain = "flat",
+        angle_deg = 10.0,
+        step_height = -0.03,
+        pushes = None,
+        params = None,
+        sim_config = None,
+        record = None,
+        record_rate = 250.0
+    ),
+    text_signature = "(controller=\"vmc\", vx=0.4, vy=0.0, yaw_rate=0.0, duration=10.0, \
+                      terrain=\"flat\", angle_deg=10.0, step_height=-0.03, pushes=None, \
+                      params=None, sim_config=None, record=None, record_rate=250.0)"
+)]
+#[allow(clippy::too_many_arguments)]
+fn walk<'py>(
+    py: Python<'py>,
+    controller: &str,
+    vx: f64,
+    vy: f64,
+    yaw_rate: f64,
+    duration: f64,
+    terrain: &str,
+    angle_deg: f64,
+    step_height: f64,
+    pushes: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    sim_config: Option<PyRef<'py, PySimConfig>>,
+    record: Option<PathBuf>,
+    record_rate: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let command = walk_command(vx, vy, yaw_rate)?;
+    let params = params_json(params)?;
+    let mut setup = match controller {
+        "vmc" | "force_distribution" | "force-distribution" => {
+            let mut s = WalkSetup::force_distribution(command, duration);
+            if let Some(v) = params {
+                s.controller = WalkController::ForceDistribution(
+                    serde_json::from_value::<ForceDistributionParams>(v).map_err(bad_params)?,
+                );
+            }
+            s
+        }
+        "toe" | "toe_trajectory" => {
+            let mut s = WalkSetup::toe_trajectory(duration);
+            if let Some(v) = params {
+                s.controller = WalkController::Toe(
+                    serde_json::from_value::<ToeTrajectoryParams>(v).map_err(bad_params)?,
+                );
+            }
+            s
+        }
+        other => {
+            return Err(to_py_err(KinError::UnknownName {
+                kind: "controller",
+                name: other.to_string(),
+                expected: "vmc (alias force_distribution), toe",
+            }));
+        }
+    };
+    if let Some(c) = sim_config {
+        setup.sim = c.inner.clone();
+    }
+    let angle = angle_deg.to_radians();
+    check_finite("terrain", &[angle, step_height]).py()?;
+    let kind = match terrain {
+        "flat" => None,
+        "ramp" => Some(TerrainKind::Ramp { angle }),
+        "hill" => Some(TerrainKind::Hill { angle }),
+        "step" => Some(TerrainKind::Step {
+            height: step_height,
+        }),
+        other => {
+            return Err(to_py_err(KinError::UnknownName {
+                kind: "terrain",
+                name: other.to_string(),
+                expected: "flat, ramp, hill, step",
+            }));
+        }
+    };
+    if let Some(k) = kind {
+        setup = setup.on(k);
+    }
+    if let Some(pushes) = pushes.filter(|p| !p.is_none()) {
+        let list: Vec<Bound<'py, PyAny>> = pushes.extract().map_err(|e| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "pushes must be a sequence of (fx, fy, start, duration): {e}"
+            ))
+        })?;
+        for (i, p) in list.iter().enumerate() {
+            let [fx, fy, start, dur] = array_n::<4>(p, &format!("push {i}"))?;
+            if start < 0.0 || dur < 0.0 {
+                return Err(InvalidInputError::new_err(format!(
+                    "push {i}: expected (fx, fy, start, duration) in N, N, s, s with times >= 0, \
+                     got start {start}, duration {dur}"
+                )));
+            }
+            setup = setup.push([fx, fy, 0.0], start, dur);
+        }
+    }
+    check_finite("recording rate", &[record_rate]).py()?;
+    if record_rate <= 0.0 {
+        return Err(InvalidInputError::new_err(format!(
+            "recording rate must be positive, got {record_rate}"
+        )));
+    }
+    let model = RobotModel::argos().py()?;
+    let temp = if record.is_none() {
+        Some(TempRun::new())
+    } else {
+        None
+    };
+    let path = record.unwrap_or_else(|| temp.as_ref().expect("no record path").0.clone());
+    let mut interrupt = None;
+    let mut n = 0u64;
+    let result = py.detach(|| {
+        let mut progress = |_t: f64| {
+            n += 1;
+            // Ctrl-C: Python's signal handlers run only with the GIL (as in Sim.run).
+            if n.is_multiple_of(250)
+                && let Err(e) = Python::attach(|py| py.check_signals())
+            {
+                interrupt = Some(e);
+                return Flow::Stop("interrupted".into());
+            }
+            Flow::Continue
+        };
+        argos::walk::walk(
+            &model,
+            &setup,
+            argos_kin::ARGOS_URDF,
+            Some(&path),
+            record_rate,
+            &mut progress,
+        )
+    });
+    let result = result.map_err(cli_to_py_err)?;
+    let summary_py = summary_to_py(py, &result.summary)?;
+    let err = match interrupt {
+        Some(e) => Some(e),
+        None => stop_error(&result.summary, result.summary.simulated_time),
+    };
+    if let Some(e) = err {
+        e.value(py).setattr("summary", summary_py)?;
+        return Err(e);
+    }
+    let run = argos::record::read_run(&path).map_err(record_to_py_err)?;
+    drop(temp);
+    let d = run_dict(py, &run)?;
+    d.set_item("summary", summary_py)?;
+    let f = PyDict::new(py);
+    f.set_item("ik", result.faults.ik)?;
+    f.set_item("contact_recoveries", result.faults.contact_recoveries)?;
+    f.set_item("qp_failures", result.faults.qp_failures)?;
+    d.set_item("faults", f)?;
+    d.set_item("command", command_to_py(py, &result.command)?)?;
     Ok(d)
 }
 
@@ -2368,6 +3117,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RecordError", py.get_type::<RecordError>())?;
     m.add("ControllerError", py.get_type::<ControllerError>())?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
+    m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_class::<PyRobotModel>()?;
     m.add_class::<PyLeg>()?;
     m.add_class::<PySrbd>()?;
@@ -2376,6 +3126,8 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySim>()?;
     m.add_class::<PyToeTrajectoryController>()?;
     m.add_class::<PyJointPdStand>()?;
+    m.add_class::<PyForceDistributionController>()?;
+    m.add_class::<PyForceDistribution>()?;
     m.add_function(wrap_pyfunction!(thesis_stance, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(euler_from_rotation, m)?)?;

@@ -13,9 +13,11 @@ Every error is an :class:`ArgosError`; inputs of the wrong length or with NaN/in
 :class:`InvalidInputError` before any computation. The simulator (:class:`Sim`,
 :class:`SimConfig`) raises :class:`SimError` for invalid configuration values and rejected
 joint commands (NaN included), keeping its state. The native controllers
-(:class:`ToeTrajectoryController`, framework 1 of the thesis, and :class:`JointPdStand`) raise
-:class:`ControllerError` for invalid parameters and observations; ``Sim.run`` runs them in Rust,
-without Python per step.
+(:class:`ToeTrajectoryController`, framework 1 of the thesis, :class:`ForceDistributionController`,
+framework 2, and :class:`JointPdStand`) raise :class:`ControllerError` for invalid parameters and
+observations; ``Sim.run`` runs them in Rust, without Python per step. :func:`walk` runs a whole
+walking experiment (``argos walk``) and returns it as arrays; :class:`ForceDistribution` is
+framework 2's force-distribution QP on its own.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -26,6 +28,8 @@ without Python per step.
 >>> ctrl = argos.ToeTrajectoryController()
 >>> sim.reset_standing(ctrl.initial_joint_angles())
 >>> summary = sim.run(ctrl, 20.0)  # the trot of thesis section 4.2
+>>> run = argos.walk(controller="vmc", vx=0.4, duration=10.0)  # framework 2 of section 4.3
+>>> run["summary"]["steady_mean_base_velocity"], run["qp_forces"].shape
 """
 
 from ._argos import (
@@ -34,6 +38,8 @@ from ._argos import (
     LEGS,
     ArgosError,
     ControllerError,
+    ForceDistribution,
+    ForceDistributionController,
     InvalidInputError,
     JointLimitError,
     JointPdStand,
@@ -56,6 +62,7 @@ from ._argos import (
     read_run,
     rotation_from_euler,
     thesis_stance,
+    walk,
 )
 
 __all__ = [
@@ -64,6 +71,8 @@ __all__ = [
     "LEGS",
     "ArgosError",
     "ControllerError",
+    "ForceDistribution",
+    "ForceDistributionController",
     "InvalidInputError",
     "JointLimitError",
     "JointPdStand",
@@ -86,4 +95,5 @@ __all__ = [
     "read_run",
     "rotation_from_euler",
     "thesis_stance",
+    "walk",
 ]

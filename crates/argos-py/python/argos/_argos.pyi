@@ -19,6 +19,8 @@ __all__ = [
     "LEGS",
     "ArgosError",
     "ControllerError",
+    "ForceDistribution",
+    "ForceDistributionController",
     "InvalidInputError",
     "JointLimitError",
     "JointPdStand",
@@ -41,6 +43,7 @@ __all__ = [
     "read_run",
     "rotation_from_euler",
     "thesis_stance",
+    "walk",
 ]
 
 __version__: Final[str]
@@ -605,14 +608,15 @@ class Sim:
         """
     def run(
         self,
-        controller: ToeTrajectoryController | JointPdStand,
+        controller: ToeTrajectoryController | ForceDistributionController | JointPdStand,
         duration: float,
         record: str | os.PathLike[str] | None = None,
         rate_hz: float = 250.0,
     ) -> _RunSummary:
-        """Runs the native controller ``controller`` (a ``ToeTrajectoryController`` or a
-        ``JointPdStand``) for ``duration`` [s] entirely in Rust (``argos::scenario::run``, no
-        Python per step, the GIL released) and returns the run summary as a dict.
+        """Runs the native controller ``controller`` (a ``ToeTrajectoryController``, a
+        ``ForceDistributionController`` or a ``JointPdStand``) for ``duration`` [s] entirely in
+        Rust (``argos::scenario::run``, no Python per step, the GIL released) and returns the run
+        summary as a dict.
 
         The loop is ``obs = sim.observe()``, ``controller.reset(obs)``, then every control
         period ``cmd = controller.update(obs["t"], obs)`` and ``obs = sim.step(**cmd)``. A
@@ -621,8 +625,9 @@ class Sim:
         runs can be chained.
 
         ``record``: an MCAP file (str or os.PathLike) to record the run to at ``rate_hz`` [Hz]
-        (as ``start_recording``), finished with the summary; without it, a recording started
-        with ``start_recording`` records the run's steps too.
+        (as ``start_recording``, plus the controller's internals for a
+        ``ForceDistributionController``), finished with the summary; without it, a recording
+        started with ``start_recording`` records the run's steps too.
 
         Summary keys: ``controller``, ``simulated_time`` [s], ``steps``, ``stop`` (``{"kind":
         "completed"}``), ``controller_faults``, ``final_base_position`` [m] (3),
@@ -630,7 +635,10 @@ class Sim:
         ``final_torques`` [N m] (12), ``final_foot_forces`` (normal, FL, FR, RL, RR) [N] (4),
         ``mean_base_velocity`` [m/s] (3), ``steady_mean_base_velocity`` [m/s] (3, over the last
         three quarters of the run), ``steady_max_roll_pitch`` [rad] (2, same span),
-        ``min_base_height`` [m], ``wall_time`` [s], ``real_time_factor``.
+        ``steady_mean_yaw_rate`` [rad/s] (same span), ``min_base_height`` [m], ``fell`` (the
+        trunk sank below half its starting height or tilted beyond 45 deg), ``qp`` (for a
+        ``ForceDistributionController``: ``{solves, failures, median_us, p99_us,
+        max_iterations}``, else None), ``wall_time`` [s], ``real_time_factor``.
 
         Raises ControllerError if the controller fails 50 times in a row (or its ``reset``
         fails), SimError if a step is rejected or diverges, RecordError if the file cannot be
@@ -657,6 +665,13 @@ class _RunStop(TypedDict):
     kind: Literal["completed", "controller_failed", "simulator_failed", "stopped"]
     message: NotRequired[str]
 
+class _QpStats(TypedDict):
+    solves: int
+    failures: int
+    median_us: float
+    p99_us: float
+    max_iterations: int
+
 class _RunSummary(TypedDict):
     controller: str
     simulated_time: float
@@ -673,6 +688,9 @@ class _RunSummary(TypedDict):
     steady_mean_base_velocity: list[float]
     steady_max_roll_pitch: list[float]
     min_base_height: float
+    steady_mean_yaw_rate: float
+    fell: bool
+    qp: _QpStats | None
     wall_time: float
     real_time_factor: float | None
 
@@ -820,6 +838,192 @@ class JointPdStand:
     def name(self) -> str:
         """The controller's name in recordings and run summaries: "joint_pd_stand"."""
 
+class _WalkCommand(TypedDict):
+    vx: float
+    vy: float
+    yaw_rate: float
+
+class _QpTick(TypedDict):
+    solved: bool
+    iterations: int
+    solve_time: float
+
+class _Telemetry(TypedDict):
+    t: float
+    stride_phase: _Array
+    leg_mode: tuple[str, str, str, str]
+    desired_com: _Array
+    com: _Array
+    desired_euler: _Array
+    desired_velocity: _Array
+    wrench: _Array
+    qp_forces: _Array
+    measured_forces: _Array
+    footholds: _Array
+    desired_feet: _Array
+    qp: _QpTick | None
+
+class _ControllerFaults(TypedDict):
+    ik: int
+    contact_recoveries: int
+    qp_failures: int
+    qp_solves: int
+
+@final
+class ForceDistributionController:
+    """Framework 2 of the thesis (section 4.3): motion planning and control by optimal force
+    distribution, commanded by the forward velocity ``vx`` [m/s], the lateral velocity ``vy``
+    [m/s] (positive left) and the yaw rate ``yaw_rate`` [rad/s] (positive counter-clockwise),
+    in the heading frame.
+
+    Every control period the gait scheduler (4.3.1: a trot with all-stance phases, T = 0.8 s,
+    T_sw = 0.3 s) picks the swing legs; swing feet go to the footholds of (4-13)-(4-17) along
+    the ellipse (4-18)-(4-33) under a joint PD (4-38); the pose finder (4-34)-(4-37) and the
+    virtual model (4-39) give the wrench the stance feet must apply, the QP (4-40)-(4-43) (see
+    ``ForceDistribution``) distributes it over them and (4-44) turns the forces into joint
+    torques. A foot in stance by the schedule that senses no force moves straight down until it
+    does (4.3.4).
+
+    ``params``: a dict of ``ForceDistributionParams`` fields (the keys of ``ctrl.params``, with
+    nested dicts for ``gait``, ``vmc`` and ``qp``); missing keys keep the defaults (section
+    4.3.10 and Tables 4-2 to 4-4, with the changes argos measured, documented in the Rust
+    docs). ``model`` defaults to ``RobotModel.argos()``. Raises ControllerError for an unknown
+    key, a value of the wrong type, NaN, infinity or a value outside its domain, and for a
+    command that is not finite or beyond |vx|, |vy| <= 1.5 m/s, |yaw_rate| <= 1.5 rad/s.
+
+    The controller keeps state (gait clock, leg modes, integral terms, fault counts), changed
+    by ``update`` and by ``Sim.run``, which runs it in Rust without Python per step (its
+    ``reset``, called at the start of every run, restarts the gait from standing):
+
+    >>> ctrl = argos.ForceDistributionController(vx=0.4)
+    >>> sim = argos.Sim()
+    >>> sim.reset_standing(ctrl.initial_joint_angles())
+    >>> summary = sim.run(ctrl, 10.0)
+    >>> summary["steady_mean_base_velocity"][0]  # about 0.4 m/s forward
+    """
+
+    def __new__(
+        cls,
+        vx: float = 0.4,
+        vy: float = 0.0,
+        yaw_rate: float = 0.0,
+        params: Mapping[str, Any] | None = None,
+        model: RobotModel | None = None,
+    ) -> ForceDistributionController: ...
+    def update(self, t: float, obs: Mapping[str, Any]) -> _JointCommand:
+        """The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
+        ``Sim.step`` / ``Sim.observe`` returns; ``base_euler`` is ignored): a dict of 12-arrays
+        ``q_des`` [rad], ``qd_des`` [rad/s], ``kp`` [N m/rad], ``kd`` [N m s/rad], ``tau_ff``
+        [N m], so ``sim.step(**cmd)`` applies it (stance legs are torque-controlled: kp = kd = 0).
+
+        The first call after construction calls ``reset(obs)``. A missing key or a wrong length
+        raises InvalidInputError; NaN or infinity in ``obs`` or ``t`` raises ControllerError.
+        """
+    def reset(self, obs: Mapping[str, Any]) -> None:
+        """Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it once before
+        the first ``update``): restarts the gait clock (all legs stand for the settle time), takes
+        the desired yaw and the ground height from ``obs`` and clears the integral terms.
+        """
+    def set_command(self, vx: float, vy: float = 0.0, yaw_rate: float = 0.0) -> None:
+        """Changes the command (takes effect at the next tick): forward ``vx`` and lateral ``vy``
+        [m/s], ``yaw_rate`` [rad/s]. Raises ControllerError (keeping the old command) for a value
+        that is not finite or beyond 1.5.
+        """
+    @property
+    def command(self) -> _WalkCommand:
+        """The current command as a dict: ``vx``, ``vy`` [m/s], ``yaw_rate`` [rad/s]."""
+    def initial_joint_angles(self) -> _Array:
+        """The joint angles of the nominal stance (Table 4-3: hip -36 deg, knee 72 deg) [rad],
+        shape (12,), for starting a run (``sim.reset_standing(ctrl.initial_joint_angles())``).
+        """
+    @property
+    def com_height(self) -> float:
+        """Desired CoM height above the ground [m] (the nominal stance's)."""
+    @property
+    def params(self) -> dict[str, Any]:
+        """The parameters as a dict of ``ForceDistributionParams`` fields (nested dicts ``gait``,
+        ``vmc``, ``qp``), so ``ForceDistributionController(params=ctrl.params)`` builds the same
+        controller.
+        """
+    @property
+    def faults(self) -> _ControllerFaults:
+        """The recoverable faults survived since the controller was built, as a dict: ``ik``
+        (position targets out of reach), ``contact_recoveries`` (stance feet that lost contact
+        and were moved down, 4.3.4), ``qp_failures`` (QP solves that fell back), plus
+        ``qp_solves``.
+        """
+    @property
+    def telemetry(self) -> _Telemetry:
+        """The internals of the last tick as a dict (world frame): ``t`` [s], ``stride_phase`` (4,),
+        ``leg_mode`` (4 of "swing", "stance", "recovery"), ``desired_com``, ``com`` [m],
+        ``desired_euler`` [rad], ``desired_velocity`` [m/s] (3,), ``wrench`` (6,) (force [N],
+        torque about the CoM [N m]), ``qp_forces``, ``measured_forces`` [N], ``footholds``,
+        ``desired_feet`` [m] (4, 3), ``qp`` (``{solved, iterations, solve_time}`` or None).
+        """
+    @property
+    def name(self) -> str:
+        """The controller's name in recordings and run summaries: "force_distribution"."""
+
+class _ForceQpParams(TypedDict):
+    wrench_weights: list[float]
+    force_weight: float
+    mu: float
+    f_min: float
+    f_max: float | None
+
+@final
+class ForceDistribution:
+    """The force-distribution QP of thesis 4.3.8, (4-40)-(4-43), solved with Clarabel:
+    minimise (A x - b)^T S (A x - b) + x^T W x subject to F_min <= F_z,i <= F_max,
+    |F_x,i| <= mu F_z,i and |F_y,i| <= mu F_z,i, over the ground reaction forces x of the stance
+    feet only; A = [I ...; [r_i]x ...] (4-42) maps them to the force and the torque about the
+    CoM, b is the desired wrench. Axes x forward, y left, z up (z the ground normal).
+
+    ``params``: a dict of ``ForceQpParams`` fields: ``wrench_weights`` S of (F_x, F_y, F_z, T_x,
+    T_y, T_z) (default 1, 1, 1, 20, 20, 5: Table 4-4 in argos axes), ``force_weight`` W (1e-5),
+    ``mu`` (0.8), ``f_min`` [N] (2) and ``f_max`` [N] (None: three times the weight of
+    ``model``, which defaults to ``RobotModel.argos()``). Raises ControllerError for an unknown
+    key or a value outside its domain. One solver per stance set is kept and updated in place,
+    as in the controller.
+    """
+
+    def __new__(
+        cls,
+        params: Mapping[str, Any] | None = None,
+        model: RobotModel | None = None,
+    ) -> ForceDistribution: ...
+    def solve(self, stance: Sequence[bool], r: ArrayLike, wrench: ArrayLike) -> tuple[_Array, bool, int]:
+        """Distributes ``wrench`` = (F_x, F_y, F_z [N], T_x, T_y, T_z [N m]), the force and the
+        torque about the CoM, over the feet flagged in ``stance`` (4 bools, FL, FR, RL, RR) at
+        the contact points ``r`` [m], shape (4, 3), relative to the CoM (rows of swing feet are
+        ignored).
+
+        Returns ``(forces, solved, iterations)``: the ground reaction forces [N], shape (4, 3),
+        zero for swing feet; whether Clarabel solved the QP; its interior-point iterations. If
+        it did not solve, the forces are the last good ones of this stance set (or the weight
+        split evenly) and ``faults`` counts it. A wrong length, NaN or infinity raises
+        InvalidInputError.
+        """
+    def objective(self, stance: Sequence[bool], r: ArrayLike, wrench: ArrayLike, forces: ArrayLike) -> float:
+        """The objective (4-40), (A x - b)^T S (A x - b) + x^T W x, of ``forces`` [N], shape (4, 3),
+        for ``stance``, ``r`` and ``wrench`` as in ``solve`` (rows of swing feet are ignored).
+        """
+    def feasible(self, stance: Sequence[bool], forces: ArrayLike, tol: float = 1e-6) -> bool:
+        """Whether ``forces`` [N], shape (4, 3), satisfy the constraints of (4-40) to ``tol`` [N]
+        for the feet flagged in ``stance`` (swing feet must have exactly zero force).
+        """
+    @property
+    def f_max(self) -> float:
+        """F_max, the upper bound of every normal force [N]."""
+    @property
+    def faults(self) -> int:
+        """Solves that fell back (not solved) since the QP was built."""
+    @property
+    def params(self) -> _ForceQpParams:
+        """The parameters as a dict of ``ForceQpParams`` fields (``f_max`` None: three times the
+        weight), so ``ForceDistribution(params=qp.params)`` builds the same QP.
+        """
+
 def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Reads an MCAP run written by argos (the CLI's ``--out`` or ``Sim.start_recording``) into
     NumPy arrays, one row per recorded control period: ``t`` (N,) [s]; ``q``, ``qd``, ``tau``,
@@ -828,6 +1032,75 @@ def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
     ``base_orientation`` (N, 4) as (w, x, y, z); ``foot_forces`` and ``foot_positions``
     (N, 4, 3); ``contact`` (N, 4) bool; ``config_toml`` (str) and ``summary`` (dict, or None if
     the file was cut short). Raises RecordError for a missing or foreign file.
+
+    The controller's internals, one row per recorded period of a controller that reports them
+    (``ForceDistributionController``; M = 0 rows otherwise): ``controller_t`` (M,) [s], the
+    time of the control tick (one control period before ``t``, the time after its step);
+    ``stride_phase`` (M, 4); ``leg_mode`` (M, 4) uint8, 0 swing, 1 stance (force control),
+    2 contact-loss recovery; ``desired_com`` and ``com`` (M, 3) [m]; ``wrench`` (M, 6), the
+    virtual wrench (force [N], torque about the CoM [N m]); ``qp_forces`` (M, 4, 3) [N];
+    ``footholds`` (M, 4, 3) [m]; ``qp_solve_time`` (M,) [s], NaN where no QP ran.
+    """
+
+class _WalkFaults(TypedDict):
+    ik: int
+    contact_recoveries: int
+    qp_failures: int
+
+def walk(
+    controller: Literal["vmc", "force_distribution", "toe"] = "vmc",
+    vx: float = 0.4,
+    vy: float = 0.0,
+    yaw_rate: float = 0.0,
+    duration: float = 10.0,
+    terrain: Literal["flat", "ramp", "hill", "step"] = "flat",
+    angle_deg: float = 10.0,
+    step_height: float = -0.03,
+    pushes: Sequence[Sequence[float]] | None = None,
+    params: Mapping[str, Any] | None = None,
+    sim_config: SimConfig | None = None,
+    record: str | os.PathLike[str] | None = None,
+    record_rate: float = 250.0,
+) -> dict[str, Any]:
+    """Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
+    (``argos::walk::walk``, entirely in Rust with the GIL released), and returns the recorded
+    run as NumPy arrays.
+
+    ``controller``: "vmc" (alias "force_distribution"; framework 2 of 4.3, optimal force
+    distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]) or "toe"
+    (framework 1 of 4.2, toe trajectories at its fixed stride; the command is checked but not
+    used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
+    a 5 m ramp of ``angle_deg`` [deg], negative downhill); "hill" (up a 3 m ramp of
+    ``angle_deg`` from x = 1 m, then down again); "step" (a step of ``step_height`` [m] at
+    x = 1.5 m, negative down). ``pushes``: a sequence of ``(fx, fy, start, duration)`` [N, N, s,
+    s], world-frame forces on the trunk. ``params``: a dict of the controller's parameters (the
+    keys of ``ForceDistributionController.params``, or of ``ToeTrajectoryParams``: those of
+    ``ToeTrajectoryController.params``); missing keys keep the defaults. ``sim_config``: a
+    ``SimConfig`` instead of the default ground (vmc: that of 2.5.2; toe: that of 4.2.3, damping
+    1e3 N s/m); a ``terrain`` other than "flat" and the ``pushes`` are applied on top.
+    ``record``: an MCAP file to keep (open it in Foxglove); without it the run is recorded to a
+    temporary file, read back and deleted. ``record_rate`` [Hz]: rows per simulated second.
+
+    Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
+    ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
+    ``desired_com``, ``com``, ``wrench``, ``qp_forces``, ``footholds``, ``qp_solve_time``, with
+    no rows for "toe") with ``summary``: the run summary (the keys of ``Sim.run``'s, among them
+    ``steady_mean_base_velocity``, ``steady_mean_yaw_rate`` [rad/s], ``fell`` and ``qp``:
+    ``{solves, failures, median_us, p99_us, max_iterations}``, None for "toe"); ``faults``:
+    ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``.
+
+    Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
+    terrain or the pushes, a negative push time or a non-positive ``record_rate``;
+    ControllerError for a bad command (not finite, |vx|, |vy| > 1.5 m/s, |yaw_rate| > 1.5
+    rad/s), a non-positive ``duration``, an unknown, mistyped or out-of-range parameter, or a
+    controller that fails 50 times in a row; SimError for a rejected configuration or a diverged
+    step; RecordError if the file cannot be written; KeyboardInterrupt on Ctrl-C. An exception
+    raised after the run started carries its summary as ``summary`` (the recording is finished).
+
+    >>> run = argos.walk(vx=0.4, duration=10.0)
+    >>> run["summary"]["steady_mean_base_velocity"][0]  # m/s forward
+    >>> run["qp_forces"].shape  # (2500, 4, 3) at 250 Hz
+    >>> run = argos.walk(terrain="step", pushes=[(0.0, 100.0, 4.0, 0.2)], record="walk.mcap")
     """
 
 def thesis_stance() -> _Array:
