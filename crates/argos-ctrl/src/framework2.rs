@@ -455,7 +455,9 @@ impl ForceDistributionController {
     fn stride_phase(&self, leg: usize, t_rel: f64) -> f64 {
         let tg = (t_rel - self.params.settle_time).max(0.0);
         let g = &self.params.gait;
-        (tg / g.period - g.offsets[leg]).rem_euclid(1.0)
+        let ph = (tg / g.period - g.offsets[leg]).rem_euclid(1.0);
+        // rem_euclid of a tiny negative number rounds to 1.0.
+        if ph >= 1.0 { 0.0 } else { ph }
     }
 
     /// Joint target of a position-controlled leg whose foot should be at `p_h` moving at `v_h`
