@@ -199,7 +199,8 @@ fn controller_schema() -> Value {
         "desired_velocity": vec3_schema(),
         "wrench": {"type": "object", "properties": {"force": vec3_schema(), "torque": vec3_schema()}, "required": ["force", "torque"]},
         "qp_forces": legs_v3, "measured_forces": legs_v3, "footholds": legs_v3, "desired_feet": legs_v3,
-        "qp": {"type": ["object", "null"], "properties": {"solved": {"type": "boolean"}, "iterations": {"type": "integer"}, "solve_time": {"type": "number"}}}
+        "qp": {"type": ["object", "null"], "properties": {"solved": {"type": "boolean"}, "iterations": {"type": "integer"}, "solve_time": {"type": "number"}}},
+        "support_margin": {"type": ["number", "null"]}
     }, "required": ["timestamp", "t", "stride_phase", "leg_mode", "desired_com", "com", "desired_euler", "desired_velocity", "wrench", "qp_forces", "measured_forces", "footholds", "desired_feet", "qp"]})
 }
 
@@ -481,7 +482,8 @@ impl<W: Write + Seek> Recorder<W> {
             "wrench": {"force": {"x": w[0], "y": w[1], "z": w[2]}, "torque": {"x": w[3], "y": w[4], "z": w[5]}},
             "qp_forces": legs_v3(&tel.qp_forces), "measured_forces": legs_v3(&tel.measured_forces),
             "footholds": legs_v3(&tel.footholds), "desired_feet": legs_v3(&tel.desired_feet),
-            "qp": tel.qp.map(|q| json!({"solved": q.solved, "iterations": q.iterations, "solve_time": q.solve_time}))});
+            "qp": tel.qp.map(|q| json!({"solved": q.solved, "iterations": q.iterations, "solve_time": q.solve_time})),
+            "support_margin": tel.support_margin});
         self.put("/controller", t, &msg)?;
         let mut arrows = Vec::new();
         let mut spheres = Vec::new();

@@ -237,3 +237,50 @@ fn argos_walk_vmc_prints_the_summary_and_records_the_internals() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn commands_change_while_walking() {
+    use argos::ctrl::{Controller, ForceDistributionController, ForceDistributionParams};
+    use argos::sim::{RobotState, Sim, SimConfig};
+    let model = RobotModel::argos().unwrap();
+    let mut ctrl = ForceDistributionController::new(
+        model.clone(),
+        ForceDistributionParams::default(),
+        WalkCommand::forward(0.3),
+    )
+    .unwrap();
+    let mut sim = Sim::new(model.clone(), SimConfig::default()).unwrap();
+    sim.reset(&RobotState::standing(
+        &model,
+        ctrl.initial_joint_angles(),
+        0.0,
+        0.0,
+    ))
+    .unwrap();
+    let mut obs = sim.observe();
+    ctrl.reset(&obs).unwrap();
+    let (mut x3, mut x4, mut x7, mut x8) = (0.0, 0.0, 0.0, 0.0);
+    let mut margins = Vec::new();
+    for k in 0..8000 {
+        if k == 4000 {
+            ctrl.set_command(WalkCommand::forward(0.7)).unwrap();
+        }
+        let cmd = ctrl.update(obs.t, &obs).unwrap();
+        margins.extend(ctrl.telemetry().unwrap().support_margin);
+        obs = sim.step(&cmd).unwrap();
+        match k {
+            2399 => x3 = obs.base_position.x,
+            3199 => x4 = obs.base_position.x,
+            6399 => x7 = obs.base_position.x,
+            7199 => x8 = obs.base_position.x,
+            _ => {}
+        }
+    }
+    // Mean over one stride before and after the change.
+    let (v1, v2) = ((x4 - x3) / 0.8, (x8 - x7) / 0.8);
+    assert!((v1 - 0.3).abs() < 0.03, "before: {v1:.3} m/s");
+    assert!((v2 - 0.7).abs() < 0.07, "after: {v2:.3} m/s");
+    // A trot stands on support lines: the margin is mostly negative (dynamic, not static,
+    // stability), positive in the four-leg phases.
+    assert!(margins.iter().any(|m| *m > 0.0) && margins.iter().any(|m| *m < 0.0));
+}

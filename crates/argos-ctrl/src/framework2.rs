@@ -766,6 +766,10 @@ impl Controller for ForceDistributionController {
             footholds,
             desired_feet,
             qp: qp_tick,
+            support_margin: {
+                let (poly, n) = crate::gait::support_polygon(&xy, &stance);
+                crate::gait::stability_margin(&poly[..n], &com.xy())
+            },
         };
         Ok(out)
     }

@@ -1,10 +1,11 @@
 //! Gait schedules: which leg is in swing or stance at time t, as data (period, swing
-//! duration, per-leg phase offsets).
+//! duration, per-leg phase offsets), and the support polygon of the stance feet.
 
 use serde::{Deserialize, Serialize};
 
 use crate::CtrlError;
 use argos_kin::NUM_LEGS;
+use nalgebra::Vector2;
 
 /// Where one leg is in its cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,9 +104,100 @@ impl GaitSchedule {
     }
 }
 
+/// The support polygon (thesis 4.3.1, Fig. 4-12) of the feet in `stance`: their horizontal
+/// positions in convex order (FL, FR, RR, RL around the footprint), `len` of them (4: a
+/// quadrilateral, 3: a triangle, 2: a support line).
+pub fn support_polygon(
+    feet: &[Vector2<f64>; NUM_LEGS],
+    stance: &[bool; NUM_LEGS],
+) -> ([Vector2<f64>; NUM_LEGS], usize) {
+    let mut out = [Vector2::zeros(); NUM_LEGS];
+    let mut n = 0;
+    // FL, FR, RR, RL is the order around a quadruped's footprint.
+    for i in [0, 1, 3, 2] {
+        if stance[i] {
+            out[n] = feet[i];
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
+/// Signed distance \[m\] of `p` from the border of a convex support polygon (positive inside,
+/// the static stability margin), or −distance to the support line or point for fewer than three
+/// vertices; None for an empty polygon.
+pub fn stability_margin(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> Option<f64> {
+    let seg = |a: &Vector2<f64>, b: &Vector2<f64>| {
+        let d = b - a;
+        let t = if d.norm_squared() > 0.0 {
+            ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a + d * t - p).norm()
+    };
+    match polygon.len() {
+        0 => None,
+        1 => Some(-(polygon[0] - p).norm()),
+        2 => Some(-seg(&polygon[0], &polygon[1])),
+        n => {
+            // Orientation-independent: inside iff all edge cross products share a sign.
+            let mut sign = 0.0f64;
+            let mut inside = true;
+            let mut dist = f64::INFINITY;
+            for k in 0..n {
+                let (a, b) = (&polygon[k], &polygon[(k + 1) % n]);
+                let c = (b - a).perp(&(p - a));
+                if c != 0.0 {
+                    if sign == 0.0 {
+                        sign = c.signum();
+                    } else if c.signum() != sign {
+                        inside = false;
+                    }
+                }
+                dist = dist.min(seg(a, b));
+            }
+            Some(if inside { dist } else { -dist })
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn support_polygons_and_margins() {
+        let feet = [
+            Vector2::new(0.43, 0.23),
+            Vector2::new(0.43, -0.23),
+            Vector2::new(-0.43, 0.23),
+            Vector2::new(-0.43, -0.23),
+        ];
+        let (poly, n) = support_polygon(&feet, &[true; 4]);
+        assert_eq!(n, 4);
+        // The centre of a 0.86 × 0.46 rectangle is 0.23 m from its nearest edge.
+        let m = stability_margin(&poly[..n], &Vector2::zeros()).unwrap();
+        assert!((m - 0.23).abs() < 1e-12);
+        assert!(stability_margin(&poly[..n], &Vector2::new(0.6, 0.0)).unwrap() < 0.0);
+        // A trot's diagonal pair: a support line through the centre, margin 0 there.
+        let (line, n) = support_polygon(&feet, &[true, false, false, true]);
+        assert_eq!(n, 2);
+        assert!(
+            stability_margin(&line[..n], &Vector2::zeros())
+                .unwrap()
+                .abs()
+                < 1e-12
+        );
+        let off = stability_margin(&line[..n], &Vector2::new(0.0, 0.1)).unwrap();
+        assert!(off < 0.0);
+        // Three legs: a triangle.
+        let (tri, n) = support_polygon(&feet, &[true, true, true, false]);
+        assert_eq!(n, 3);
+        assert!(stability_margin(&tri[..n], &Vector2::new(0.2, 0.0)).unwrap() > 0.0);
+        assert!(stability_margin(&tri[..n], &Vector2::new(-0.3, -0.1)).unwrap() < 0.0);
+        assert!(stability_margin(&[], &Vector2::zeros()).is_none());
+    }
 
     #[test]
     fn trot_alternates_diagonal_pairs() {

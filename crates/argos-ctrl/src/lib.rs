@@ -33,7 +33,7 @@ pub mod vmc;
 pub use ellipse::EllipseSwing;
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkCommand};
-pub use gait::{GaitSchedule, LegPhase};
+pub use gait::{GaitSchedule, LegPhase, stability_margin, support_polygon};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};

@@ -61,6 +61,9 @@ pub struct Telemetry {
     pub desired_feet: [Vector3<f64>; NUM_LEGS],
     /// The QP solve of this tick, if one ran (at least one stance leg).
     pub qp: Option<QpTick>,
+    /// Static stability margin of the CoM's ground projection in the support polygon of the
+    /// force-controlled feet \[m\] (negative: outside, or off the support line of a trot).
+    pub support_margin: Option<f64>,
 }
 
 impl Default for Telemetry {
@@ -79,6 +82,7 @@ impl Default for Telemetry {
             footholds: [Vector3::zeros(); NUM_LEGS],
             desired_feet: [Vector3::zeros(); NUM_LEGS],
             qp: None,
+            support_margin: None,
         }
     }
 }
