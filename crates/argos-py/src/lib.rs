@@ -2430,6 +2430,7 @@ fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, Py
         }
         None => d.set_item("qp", py.None())?,
     }
+    d.set_item("support_margin", t.support_margin)?;
     Ok(d)
 }
 

@@ -862,6 +862,7 @@ class _Telemetry(TypedDict):
     footholds: _Array
     desired_feet: _Array
     qp: _QpTick | None
+    support_margin: float | None
 
 class _ControllerFaults(TypedDict):
     ik: int
