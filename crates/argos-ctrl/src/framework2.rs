@@ -189,12 +189,14 @@ impl ForceDistributionParams {
     }
 
     /// The thesis's controller as written: Table 4-2 swing gains, no integral terms, no
-    /// gravity compensation in swing, no early touch-down.
+    /// gravity compensation in swing, no early touch-down, a level trunk
+    /// (`assets/framework2-thesis.toml` holds the same for `argos walk --params`).
     pub fn thesis() -> Self {
         ForceDistributionParams {
             swing_gravity_compensation: false,
             early_touchdown: 1.0,
             ki: [0.0; 6],
+            follow_terrain: 0.0,
             ..Self::default().table_4_2_swing_gains()
         }
     }
@@ -868,6 +870,14 @@ mod tests {
                 assert_eq!(cmd.joints[3 * i + j].kp, 0.0);
             }
         }
+    }
+
+    #[test]
+    fn the_thesis_preset_file_is_the_thesis_preset() {
+        let text = include_str!("../../../assets/framework2-thesis.toml");
+        let p: ForceDistributionParams = toml::from_str(text).unwrap();
+        assert_eq!(p, ForceDistributionParams::thesis());
+        assert!(toml::from_str::<ForceDistributionParams>("no_such_gain = 1.0").is_err());
     }
 
     #[test]
