@@ -98,9 +98,7 @@ def test_walk_controller_arrays_describe_the_trot(vmc_run: dict[str, Any]) -> No
     mode = vmc_run["leg_mode"]
     assert set(np.unique(mode)) <= {0, 1, 2} and {0, 1} <= set(np.unique(mode))
     phase = vmc_run["stride_phase"]
-    # Documented as [0, 1); argos-ctrl's rem_euclid returns exactly 1.0 for a phase a rounding
-    # error below 0 (e.g. at t = 0.6 s for the legs of offset 0.5).
-    assert np.all((phase >= 0.0) & (phase <= 1.0))
+    assert np.all((phase >= 0.0) & (phase < 1.0))
     f = vmc_run["qp_forces"]
     stance = mode == 1
     # Swing feet get no QP force; stance feet at least F_min = 2 N and within the pyramid.
