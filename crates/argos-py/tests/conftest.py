@@ -1,5 +1,7 @@
 """Shared fixtures of the argos Python tests."""
 
+import signal
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -39,3 +41,15 @@ def random_leg_q(leg: argos.Leg, rng: np.random.Generator) -> np.ndarray:
 def random_q12(model: argos.RobotModel, rng: np.random.Generator) -> np.ndarray:
     lim = model.joint_limits
     return rng.uniform(lim[:, 0], lim[:, 1])
+
+
+@pytest.fixture
+def sigint_raises() -> Iterator[None]:
+    """Ctrl-C (SIGINT) raises KeyboardInterrupt during the test, even where the test runner
+    inherited SIGINT as ignored (a shell's background job): the Ctrl-C tests interrupt
+    themselves with ``_thread.interrupt_main``, which does nothing for an ignored signal."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)

@@ -266,7 +266,7 @@ def test_run_errors() -> None:
     assert sim.run(stand, 0.0)["steps"] == 0
 
 
-def test_ctrl_c_stops_the_run_and_finishes_the_recording(tmp_path: Path) -> None:
+def test_ctrl_c_stops_the_run_and_finishes_the_recording(tmp_path: Path, sigint_raises: None) -> None:
     # The GIL is released during the run: the timer thread gets to interrupt the main thread.
     path = tmp_path / "interrupted.mcap"
     ctrl = argos.ToeTrajectoryController()
@@ -274,11 +274,11 @@ def test_ctrl_c_stops_the_run_and_finishes_the_recording(tmp_path: Path) -> None
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     with pytest.raises(KeyboardInterrupt) as info:
-        sim.run(ctrl, 600.0, record=path)
+        sim.run(ctrl, 60.0, record=path)
     timer.join()
     summary = info.value.summary  # type: ignore[attr-defined]
     assert summary["stop"] == {"kind": "stopped", "message": "interrupted"}
-    assert 0.0 < summary["simulated_time"] < 600.0 and sim.time == pytest.approx(summary["simulated_time"])
+    assert 0.0 < summary["simulated_time"] < 60.0 and sim.time == pytest.approx(summary["simulated_time"])
     assert argos.read_run(path)["summary"]["stop"]["kind"] == "stopped"
 
 

@@ -227,17 +227,17 @@ def test_walk_errors(tmp_path: Path) -> None:
     assert issubclass(argos.ControllerError, argos.ArgosError)
 
 
-def test_ctrl_c_stops_a_walk_and_finishes_its_recording(tmp_path: Path) -> None:
+def test_ctrl_c_stops_a_walk_and_finishes_its_recording(tmp_path: Path, sigint_raises: None) -> None:
     # The GIL is released during the walk: the timer thread gets to interrupt the main thread.
     path = tmp_path / "interrupted.mcap"
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     with pytest.raises(KeyboardInterrupt) as info:
-        argos.walk(duration=600.0, record=path)
+        argos.walk(duration=60.0, record=path)
     timer.join()
     summary = info.value.summary  # type: ignore[attr-defined]
     assert summary["stop"] == {"kind": "stopped", "message": "interrupted"}
-    assert 0.0 < summary["simulated_time"] < 600.0
+    assert 0.0 < summary["simulated_time"] < 60.0
     assert argos.read_run(path)["summary"]["stop"]["kind"] == "stopped"
 
 
