@@ -1,5 +1,21 @@
 //! # argos-to
 //!
-//! The sparse interior-point/SQP NLP solver, direct transcriptions and the trajectory
-//! optimisation of thesis 4.4. **Not implemented yet**: this crate is intentionally empty until
-//! its issue lands.
+//! argos's own NLP solver and, in its issues, the direct transcriptions and the trajectory
+//! optimisation of thesis 4.4.
+//!
+//! - [`nlp`]: the problem interface, a sparse NLP with bounds, constraint Jacobian and
+//!   Hessian of the Lagrangian given as triplets with a structure fixed once;
+//! - [`ipm`]: a primal-dual interior-point method with a filter line search (Wächter & Biegler,
+//!   thesis ref. \[61\]) on a sparse LDLᵀ KKT factorisation (QDLDL with AMD ordering, from
+//!   Clarabel) with inertia correction;
+//! - [`problems`]: Hock–Schittkowski and other test problems with their known optima.
+#![warn(missing_docs)]
+#![allow(clippy::needless_range_loop)]
+
+pub mod ipm;
+mod kkt;
+pub mod nlp;
+pub mod problems;
+
+pub use ipm::{IpmOptions, Solution, SolveError, Status, solve};
+pub use nlp::{EvalError, INF, Nlp, ProblemError};

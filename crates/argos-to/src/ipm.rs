@@ -1,0 +1,939 @@
+//! A primal-dual interior-point method for [`Nlp`]s in the spirit of Wächter & Biegler (2006,
+//! "On the implementation of an interior-point filter line-search algorithm", thesis ref. [61]):
+//! slacks for the inequality rows, a log barrier on every finite bound with a monotone
+//! (Fiacco–McCormick) barrier update, the fraction-to-boundary rule, a filter line search with
+//! the switching condition, the Armijo rule and second-order corrections, and inertia
+//! correction of the KKT matrix factored by sparse LDLᵀ ([`crate::kkt`]).
+//!
+//! Not yet: the feasibility-restoration phase (a line search that fails reports
+//! [`Status::LocallyInfeasible`] at a stationary point of the infeasibility, else
+//! [`Status::RestorationFailed`]), scaling, warm starts, quasi-Newton Hessians.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::kkt::Kkt;
+use crate::nlp::{EvalError, INF, Nlp, ProblemError, check};
+
+/// Options; defaults follow IPOPT's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IpmOptions {
+    /// Convergence tolerance on the scaled optimality error (IPOPT `tol`: 1e-8).
+    pub tol: f64,
+    /// Iteration limit.
+    pub max_iter: usize,
+    /// Initial barrier parameter (IPOPT `mu_init`: 0.1).
+    pub mu_init: f64,
+    /// Print one line per iteration to stderr.
+    pub verbose: bool,
+}
+
+impl Default for IpmOptions {
+    fn default() -> Self {
+        IpmOptions {
+            tol: 1e-8,
+            max_iter: 3000,
+            mu_init: 0.1,
+            verbose: false,
+        }
+    }
+}
+
+/// Why the solver stopped.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", content = "message", rename_all = "snake_case")]
+pub enum Status {
+    /// The optimality error is below `tol`.
+    Optimal,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The line search failed at a point where the infeasibility ‖c‖ is stationary and not zero.
+    LocallyInfeasible,
+    /// The line search failed elsewhere (a restoration phase would be needed).
+    RestorationFailed,
+    /// The iterates grow without bound (‖x‖∞ > 1e20).
+    Diverging,
+    /// The KKT matrix could not be made to have the right inertia.
+    StepComputationFailed,
+    /// A callback returned NaN or infinity at an iterate (not at a trial point: those are cut).
+    InvalidNumber(String),
+    /// A callback failed at an iterate.
+    CallbackFailed(String),
+}
+
+/// What one iteration did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct IterationLog {
+    /// Objective.
+    pub objective: f64,
+    /// ‖c‖∞.
+    pub primal_infeasibility: f64,
+    /// Scaled ‖∇L‖∞.
+    pub dual_infeasibility: f64,
+    /// Barrier parameter.
+    pub mu: f64,
+    /// Primal step length.
+    pub alpha: f64,
+    /// Hessian regularisation δ_w of the inertia correction.
+    pub delta_w: f64,
+}
+
+/// The result of a solve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Solution {
+    /// Why it stopped.
+    pub status: Status,
+    /// The last iterate.
+    pub x: Vec<f64>,
+    /// Constraint multipliers (sign: the Lagrangian is f + λᵀg).
+    pub lambda: Vec<f64>,
+    /// Multipliers of the lower and upper variable bounds (≥ 0).
+    pub z_lower: Vec<f64>,
+    /// Multipliers of the upper bounds (≥ 0).
+    pub z_upper: Vec<f64>,
+    /// f(x).
+    pub objective: f64,
+    /// g(x).
+    pub constraints: Vec<f64>,
+    /// Largest violation of a constraint or variable bound.
+    pub max_violation: f64,
+    /// Iterations.
+    pub iterations: usize,
+    /// Per-iteration log.
+    pub log: Vec<IterationLog>,
+    /// Wall-clock time of the solve \[s\].
+    pub solve_time: f64,
+    /// Of which in callbacks \[s\].
+    pub callback_time: f64,
+    /// Of which in KKT factorisations and solves \[s\].
+    pub linear_solver_time: f64,
+}
+
+/// Everything the callbacks give at one point.
+#[derive(Clone)]
+struct Point {
+    f: f64,
+    grad: Vec<f64>,
+    g: Vec<f64>,
+}
+
+struct Problem<'a> {
+    nlp: &'a mut dyn Nlp,
+    n: usize,
+    m: usize,
+    /// Inequality rows: (row, slack index).
+    ineq: Vec<(usize, usize)>,
+    /// Bounds of z = (x, s).
+    l: Vec<f64>,
+    u: Vec<f64>,
+    /// Right-hand side of the equality rows (g_L), 0 for inequality rows.
+    b: Vec<f64>,
+    slack_of_row: Vec<Option<usize>>,
+    callback_time: f64,
+}
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+impl Problem<'_> {
+    fn eval(&mut self, z: &[f64]) -> Result<Point, String> {
+        let t = Instant::now();
+        let x = &z[..self.n];
+        let f = self.nlp.objective(x).map_err(|e: EvalError| e.0)?;
+        let mut grad = vec![0.0; self.n];
+        self.nlp.gradient(x, &mut grad).map_err(|e| e.0)?;
+        let mut g = vec![0.0; self.m];
+        self.nlp.constraints(x, &mut g).map_err(|e| e.0)?;
+        self.callback_time += t.elapsed().as_secs_f64();
+        if !f.is_finite() || !finite(&grad) || !finite(&g) {
+            return Err("non-finite objective, gradient or constraint value".into());
+        }
+        Ok(Point { f, grad, g })
+    }
+
+    /// c(z): g − g_L on equality rows, g − s on inequality rows.
+    fn residual(&self, p: &Point, z: &[f64]) -> Vec<f64> {
+        (0..self.m)
+            .map(|i| match self.slack_of_row[i] {
+                Some(k) => p.g[i] - z[self.n + k],
+                None => p.g[i] - self.b[i],
+            })
+            .collect()
+    }
+
+    fn barrier(&self, p: &Point, z: &[f64], mu: f64) -> f64 {
+        let mut phi = p.f;
+        for i in 0..z.len() {
+            if self.l[i] > -INF {
+                phi -= mu * (z[i] - self.l[i]).ln();
+            }
+            if self.u[i] < INF {
+                phi -= mu * (self.u[i] - z[i]).ln();
+            }
+        }
+        phi
+    }
+}
+
+fn norm1(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).sum()
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// Pushes `v` into the interior of [l, u] (IPOPT's bound_push / bound_frac, 1e-2 each).
+fn push_inside(v: f64, l: f64, u: f64) -> f64 {
+    let (k1, k2) = (1e-2, 1e-2);
+    let mut v = v;
+    if l > -INF && u < INF && l == u {
+        return l;
+    }
+    if l > -INF {
+        let p = if u < INF {
+            (k1 * l.abs().max(1.0)).min(k2 * (u - l))
+        } else {
+            k1 * l.abs().max(1.0)
+        };
+        v = v.max(l + p);
+    }
+    if u < INF {
+        let p = if l > -INF {
+            (k1 * u.abs().max(1.0)).min(k2 * (u - l))
+        } else {
+            k1 * u.abs().max(1.0)
+        };
+        v = v.min(u - p);
+    }
+    v
+}
+
+/// Why a solve could not start.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum SolveError {
+    /// The problem description is invalid.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// A callback failed or returned NaN at the starting point.
+    #[error("at the starting point: {0}")]
+    Start(String),
+}
+
+/// Solves `nlp` from its initial point.
+pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveError> {
+    let start = Instant::now();
+    let c = check(nlp)?;
+    let (n, m) = (c.n, c.m);
+    // Fixed variables (x_L = x_U) stay at their value: bounds l = u are handled by keeping the
+    // variable's step zero (huge diagonal); simplest exact treatment.
+    let mut ineq = Vec::new();
+    let mut slack_of_row = vec![None; m];
+    for i in 0..m {
+        if c.g_l[i] != c.g_u[i] {
+            slack_of_row[i] = Some(ineq.len());
+            ineq.push((i, ineq.len()));
+        }
+    }
+    let ns = ineq.len();
+    let nz = n + ns;
+    let mut l = c.x_l.clone();
+    let mut u = c.x_u.clone();
+    for &(row, _) in &ineq {
+        l.push(c.g_l[row]);
+        u.push(c.g_u[row]);
+    }
+    let fixed: Vec<bool> = (0..nz).map(|i| l[i] == u[i]).collect();
+    let mut prob = Problem {
+        nlp,
+        n,
+        m,
+        ineq: ineq.clone(),
+        l: l.iter()
+            .zip(&fixed)
+            .map(|(v, f)| if *f { -INF } else { *v })
+            .collect(),
+        u: u.iter()
+            .zip(&fixed)
+            .map(|(v, f)| if *f { INF } else { *v })
+            .collect(),
+        b: c.g_l.clone(),
+        slack_of_row,
+        callback_time: 0.0,
+    };
+    let (has_l, has_u): (Vec<bool>, Vec<bool>) = (
+        prob.l.iter().map(|v| *v > -INF).collect(),
+        prob.u.iter().map(|v| *v < INF).collect(),
+    );
+
+    // Starting point.
+    let mut z = vec![0.0; nz];
+    for i in 0..n {
+        z[i] = if fixed[i] {
+            l[i]
+        } else {
+            push_inside(c.x0[i], l[i], u[i])
+        };
+    }
+    let mut p = prob.eval(&z).map_err(SolveError::Start)?;
+    for &(row, k) in &prob.ineq {
+        z[n + k] = push_inside(p.g[row], l[n + k], u[n + k]);
+    }
+    let (mut vl, mut vu) = (
+        has_l
+            .iter()
+            .map(|h| if *h { 1.0 } else { 0.0 })
+            .collect::<Vec<_>>(),
+        has_u
+            .iter()
+            .map(|h| if *h { 1.0 } else { 0.0 })
+            .collect::<Vec<_>>(),
+    );
+
+    let (mut kkt, layout) = Kkt::new(n, ns, m, &c.hess, &c.jac, &ineq);
+    let n_in = layout.hess + layout.jac + ns;
+    let mut input = vec![0.0; n_in];
+    for v in &mut input[layout.hess + layout.jac..] {
+        *v = -1.0;
+    }
+    let mut jac_vals = vec![0.0; layout.jac];
+    let mut hess_vals = vec![0.0; layout.hess];
+    let mut lin_time = 0.0;
+    let eval_jac = |prob: &mut Problem, x: &[f64], out: &mut [f64]| -> Result<(), String> {
+        let t = Instant::now();
+        prob.nlp.jacobian_values(x, out).map_err(|e| e.0)?;
+        prob.callback_time += t.elapsed().as_secs_f64();
+        if finite(out) {
+            Ok(())
+        } else {
+            Err("non-finite Jacobian value".into())
+        }
+    };
+    let jt_times = |jac: &[f64], lambda: &[f64], out: &mut [f64]| {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &(r, col)) in c.jac.iter().enumerate() {
+            out[col] += jac[k] * lambda[r];
+        }
+        for &(row, s) in &ineq {
+            out[n + s] -= lambda[row];
+        }
+    };
+    let fix_sigma = 1e20;
+
+    // Least-squares multipliers: [I Jᵀ; J 0] (w, λ) = (−(∇f − v_L + v_U), 0).
+    eval_jac(&mut prob, &z[..n], &mut jac_vals).map_err(SolveError::Start)?;
+    input[layout.hess..layout.hess + layout.jac].copy_from_slice(&jac_vals);
+    kkt.set(&input);
+    let mut lambda = vec![0.0; m];
+    if m > 0 {
+        let sig: Vec<f64> = (0..nz)
+            .map(|i| if fixed[i] { fix_sigma } else { 1.0 })
+            .collect();
+        if kkt.factor(&sig, 0.0, 1e-9).is_some() {
+            let mut rhs = vec![0.0; nz + m];
+            for i in 0..nz {
+                let gi = if i < n { p.grad[i] } else { 0.0 };
+                rhs[i] = -(gi - vl[i] + vu[i]);
+            }
+            kkt.solve(&sig, 0.0, &mut rhs);
+            let est = &rhs[nz..];
+            if norm_inf(est) <= 1e3 {
+                lambda.copy_from_slice(est);
+            }
+        }
+    }
+
+    let mut mu = options.mu_init;
+    let mut filter: Vec<(f64, f64)> = Vec::new();
+    let mut cz = prob.residual(&p, &z);
+    let theta0 = norm1(&cz);
+    let theta_max = 1e4 * theta0.max(1.0);
+    let theta_min = 1e-4 * theta0.max(1.0);
+    let mut delta_w_last = 0.0f64;
+    let mut log = Vec::new();
+    let mut status = Status::MaxIterations;
+    let mut iter = 0;
+    let mut grad_l = vec![0.0; nz];
+    let mut restorations = 0usize;
+    loop {
+        // Derivatives at the iterate.
+        if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals) {
+            status = Status::InvalidNumber(e);
+            break;
+        }
+        jt_times(&jac_vals, &lambda, &mut grad_l);
+        for i in 0..n {
+            grad_l[i] += p.grad[i];
+        }
+        for i in 0..nz {
+            grad_l[i] += -vl[i] + vu[i];
+        }
+        // Optimality error (IPOPT (5)), s_max = 100.
+        let nb = has_l.iter().chain(&has_u).filter(|h| **h).count();
+        let s_d = ((norm1(&lambda) + norm1(&vl) + norm1(&vu)) / ((m + nb).max(1) as f64))
+            .max(100.0)
+            / 100.0;
+        let s_c = ((norm1(&vl) + norm1(&vu)) / (nb.max(1) as f64)).max(100.0) / 100.0;
+        let dual_inf = (0..nz)
+            .filter(|&i| !fixed[i])
+            .fold(0.0f64, |a, i| a.max(grad_l[i].abs()));
+        let primal_inf = norm_inf(&cz);
+        let compl = |mu: f64| {
+            let mut e = 0.0f64;
+            for i in 0..nz {
+                if has_l[i] {
+                    e = e.max(((z[i] - prob.l[i]) * vl[i] - mu).abs());
+                }
+                if has_u[i] {
+                    e = e.max(((prob.u[i] - z[i]) * vu[i] - mu).abs());
+                }
+            }
+            e
+        };
+        let err0 = (dual_inf / s_d).max(primal_inf).max(compl(0.0) / s_c);
+        if options.verbose {
+            eprintln!(
+                "{iter:4} f {:+.8e} inf_pr {primal_inf:.2e} inf_du {:.2e} mu {mu:.1e}",
+                p.f,
+                dual_inf / s_d
+            );
+        }
+        if err0 <= options.tol {
+            status = Status::Optimal;
+            break;
+        }
+        if iter >= options.max_iter {
+            break;
+        }
+        if norm_inf(&z[..n]) > 1e20 {
+            status = Status::Diverging;
+            break;
+        }
+        // Monotone barrier update.
+        loop {
+            let err_mu = (dual_inf / s_d).max(primal_inf).max(compl(mu) / s_c);
+            if err_mu > 10.0 * mu || mu <= options.tol / 10.0 {
+                break;
+            }
+            mu = (options.tol / 10.0).max((0.2 * mu).min(mu.powf(1.5)));
+            filter.clear();
+        }
+        let tau = 0.99f64.max(1.0 - mu);
+
+        // KKT values.
+        let t = Instant::now();
+        let obj_factor = 1.0;
+        let lam_g: Vec<f64> = lambda.clone();
+        {
+            let tc = Instant::now();
+            let r = prob
+                .nlp
+                .hessian_values(&z[..n], obj_factor, &lam_g, &mut hess_vals);
+            prob.callback_time += tc.elapsed().as_secs_f64();
+            if let Err(e) = r {
+                status = Status::CallbackFailed(e.0);
+                break;
+            }
+            if !finite(&hess_vals) {
+                status = Status::InvalidNumber("non-finite Hessian value".into());
+                break;
+            }
+        }
+        input[..layout.hess].copy_from_slice(&hess_vals);
+        input[layout.hess..layout.hess + layout.jac].copy_from_slice(&jac_vals);
+        kkt.set(&input);
+        let sigma: Vec<f64> = (0..nz)
+            .map(|i| {
+                if fixed[i] {
+                    return fix_sigma;
+                }
+                let mut s = 0.0;
+                if has_l[i] {
+                    s += vl[i] / (z[i] - prob.l[i]);
+                }
+                if has_u[i] {
+                    s += vu[i] / (prob.u[i] - z[i]);
+                }
+                s
+            })
+            .collect();
+        // Inertia correction (IPOPT Algorithm IC).
+        let delta_c = 1e-9;
+        let mut delta_w = 0.0;
+        let mut ok = matches!(kkt.factor(&sigma, 0.0, delta_c), Some(pos) if pos == nz);
+        if !ok {
+            delta_w = if delta_w_last == 0.0 {
+                1e-4
+            } else {
+                (delta_w_last / 3.0).max(1e-20)
+            };
+            loop {
+                if matches!(kkt.factor(&sigma, delta_w, delta_c), Some(pos) if pos == nz) {
+                    ok = true;
+                    delta_w_last = delta_w;
+                    break;
+                }
+                delta_w *= if delta_w_last == 0.0 { 100.0 } else { 8.0 };
+                if delta_w > 1e40 {
+                    break;
+                }
+            }
+        }
+        if !ok {
+            lin_time += t.elapsed().as_secs_f64();
+            status = Status::StepComputationFailed;
+            break;
+        }
+        // Right-hand side −(∇φ_μ + Jᵀλ; c).
+        let mut grad_phi = vec![0.0; nz];
+        for i in 0..nz {
+            let gi = if i < n { p.grad[i] } else { 0.0 };
+            let mut b = gi;
+            if has_l[i] {
+                b -= mu / (z[i] - prob.l[i]);
+            }
+            if has_u[i] {
+                b += mu / (prob.u[i] - z[i]);
+            }
+            grad_phi[i] = b;
+        }
+        let mut jtl = vec![0.0; nz];
+        jt_times(&jac_vals, &lambda, &mut jtl);
+        let mut rhs = vec![0.0; nz + m];
+        for i in 0..nz {
+            rhs[i] = if fixed[i] {
+                0.0
+            } else {
+                -(grad_phi[i] + jtl[i])
+            };
+        }
+        for i in 0..m {
+            rhs[nz + i] = -cz[i];
+        }
+        kkt.solve(&sigma, delta_w, &mut rhs);
+        lin_time += t.elapsed().as_secs_f64();
+        let (dz, dlam) = rhs.split_at(nz);
+        let (dz, dlam) = (dz.to_vec(), dlam.to_vec());
+        let dvl: Vec<f64> = (0..nz)
+            .map(|i| {
+                if has_l[i] {
+                    mu / (z[i] - prob.l[i]) - vl[i] - vl[i] / (z[i] - prob.l[i]) * dz[i]
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let dvu: Vec<f64> = (0..nz)
+            .map(|i| {
+                if has_u[i] {
+                    mu / (prob.u[i] - z[i]) - vu[i] + vu[i] / (prob.u[i] - z[i]) * dz[i]
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        // Fraction to the boundary.
+        let frac = |x: &[f64], d: &[f64], lo: &[f64], hi: &[f64]| -> f64 {
+            let mut a = 1.0f64;
+            for i in 0..x.len() {
+                if lo[i] > -INF && d[i] < 0.0 {
+                    a = a.min(-tau * (x[i] - lo[i]) / d[i]);
+                }
+                if hi[i] < INF && d[i] > 0.0 {
+                    a = a.min(tau * (hi[i] - x[i]) / d[i]);
+                }
+            }
+            a
+        };
+        let alpha_max = frac(&z, &dz, &prob.l, &prob.u);
+        let mut alpha_z = 1.0f64;
+        for i in 0..nz {
+            if has_l[i] && dvl[i] < 0.0 {
+                alpha_z = alpha_z.min(-tau * vl[i] / dvl[i]);
+            }
+            if has_u[i] && dvu[i] < 0.0 {
+                alpha_z = alpha_z.min(-tau * vu[i] / dvu[i]);
+            }
+        }
+
+        // Filter line search (IPOPT section 2.3) with second-order corrections.
+        let theta = norm1(&cz);
+        let phi = prob.barrier(&p, &z, mu);
+        let dphi: f64 = (0..nz).map(|i| grad_phi[i] * dz[i]).sum();
+        let (s_phi, s_theta, delta, eta, g_theta, g_phi): (f64, f64, f64, f64, f64, f64) =
+            (2.3, 1.1, 1.0, 1e-8, 1e-5, 1e-8);
+        let alpha_min = {
+            let mut a: f64 = g_theta;
+            if dphi < 0.0 {
+                a = a.min(g_phi * theta / -dphi);
+                if theta <= theta_min {
+                    a = a.min(delta * theta.powf(s_theta) / (-dphi).powf(s_phi));
+                }
+            }
+            0.05 * a
+        };
+        let trial = |prob: &mut Problem, zt: &[f64]| -> Option<(Point, f64, f64)> {
+            let pt = prob.eval(zt).ok()?;
+            let th = norm1(&prob.residual(&pt, zt));
+            let ph = prob.barrier(&pt, zt, mu);
+            ph.is_finite().then_some((pt, th, ph))
+        };
+        // Some(augment the filter) if the trial point (θ, φ) at step a is accepted.
+        let decide = |th: f64, ph: f64, a: f64, filter: &[(f64, f64)]| -> Option<bool> {
+            let in_filter = filter.iter().any(|&(ft, fp)| th >= ft && ph >= fp);
+            if th > theta_max || in_filter {
+                return None;
+            }
+            let switching = dphi < 0.0 && a * (-dphi).powf(s_phi) > delta * theta.powf(s_theta);
+            if theta <= theta_min && switching {
+                (ph <= phi + eta * a * dphi).then_some(false)
+            } else if th <= (1.0 - g_theta) * theta || ph <= phi - g_phi * theta {
+                Some(true)
+            } else {
+                None
+            }
+        };
+        let mut alpha = alpha_max;
+        let mut accepted: Option<(Vec<f64>, Point, bool, f64)> = None;
+        let mut first = true;
+        while alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
+            let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
+            if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
+                if let Some(augment) = decide(th, ph, alpha, &filter) {
+                    accepted = Some((zt, pt, augment, alpha));
+                    break;
+                }
+                if first && th >= theta {
+                    // Second-order correction: c_soc = α c(z) + c(z + α d), up to 4 times.
+                    let ct = prob.residual(&pt, &zt);
+                    let mut c_soc: Vec<f64> = (0..m).map(|i| alpha * cz[i] + ct[i]).collect();
+                    let mut theta_old = th;
+                    for _ in 0..4 {
+                        let mut r = vec![0.0; nz + m];
+                        for i in 0..nz {
+                            r[i] = if fixed[i] {
+                                0.0
+                            } else {
+                                -alpha * (grad_phi[i] + jtl[i])
+                            };
+                        }
+                        for i in 0..m {
+                            r[nz + i] = -c_soc[i];
+                        }
+                        kkt.solve(&sigma, delta_w, &mut r);
+                        let alpha_soc = frac(&z, &r[..nz], &prob.l, &prob.u);
+                        let zs: Vec<f64> = (0..nz).map(|i| z[i] + alpha_soc * r[i]).collect();
+                        let Some((ps, ths, phs)) = trial(&mut prob, &zs) else {
+                            break;
+                        };
+                        if let Some(augment) = decide(ths, phs, alpha, &filter) {
+                            accepted = Some((zs, ps, augment, alpha));
+                            break;
+                        }
+                        if ths > 0.99 * theta_old {
+                            break;
+                        }
+                        let cs = prob.residual(&ps, &zs);
+                        for i in 0..m {
+                            c_soc[i] = alpha_soc * c_soc[i] + cs[i];
+                        }
+                        theta_old = ths;
+                    }
+                    if accepted.is_some() {
+                        break;
+                    }
+                }
+            }
+            first = false;
+            alpha *= 0.5;
+        }
+        let Some((zt, pt, augment, a)) = accepted else {
+            // No acceptable step: the feasibility restoration phase minimises the
+            // infeasibility from here; a minimum with ‖c‖ > 0 is a locally infeasible point.
+            restorations += 1;
+            let theta_here = theta;
+            let resto = restore(&mut prob, &z, &c.jac, &c.hess, mu, options);
+            match resto {
+                Some((zr, theta_r)) if theta_r < 0.9 * theta_here && restorations <= 20 => {
+                    let Ok(pr) = prob.eval(&zr) else {
+                        status = Status::RestorationFailed;
+                        break;
+                    };
+                    z = zr;
+                    p = pr;
+                    cz = prob.residual(&p, &z);
+                    lambda.iter_mut().for_each(|v| *v = 0.0);
+                    for i in 0..nz {
+                        if has_l[i] {
+                            vl[i] = (mu / (z[i] - prob.l[i])).min(1e3);
+                        }
+                        if has_u[i] {
+                            vu[i] = (mu / (prob.u[i] - z[i])).min(1e3);
+                        }
+                    }
+                    filter.clear();
+                    filter.push((theta_here, f64::INFINITY));
+                    iter += 1;
+                    continue;
+                }
+                Some((_, theta_r)) if theta_r > options.tol.sqrt() => {
+                    status = Status::LocallyInfeasible;
+                    break;
+                }
+                _ => {
+                    status = Status::RestorationFailed;
+                    break;
+                }
+            }
+        };
+        if augment {
+            filter.push(((1.0 - g_theta) * theta, phi - g_phi * theta));
+        }
+        z = zt;
+        p = pt;
+        cz = prob.residual(&p, &z);
+        for i in 0..m {
+            lambda[i] += a * dlam[i];
+        }
+        for i in 0..nz {
+            if has_l[i] {
+                vl[i] += alpha_z * dvl[i];
+                let d = z[i] - prob.l[i];
+                vl[i] = vl[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+            }
+            if has_u[i] {
+                vu[i] += alpha_z * dvu[i];
+                let d = prob.u[i] - z[i];
+                vu[i] = vu[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+            }
+        }
+        iter += 1;
+        log.push(IterationLog {
+            objective: p.f,
+            primal_infeasibility: norm_inf(&cz),
+            dual_infeasibility: dual_inf / s_d,
+            mu,
+            alpha: a,
+            delta_w,
+        });
+    }
+    let x = z[..n].to_vec();
+    let mut viol = norm_inf(&cz);
+    for i in 0..n {
+        viol = viol.max(c.x_l[i] - x[i]).max(x[i] - c.x_u[i]);
+    }
+    for i in 0..m {
+        viol = viol.max(c.g_l[i] - p.g[i]).max(p.g[i] - c.g_u[i]);
+    }
+    Ok(Solution {
+        status,
+        objective: p.f,
+        constraints: p.g.clone(),
+        max_violation: viol.max(0.0),
+        x,
+        lambda,
+        z_lower: vl[..n].to_vec(),
+        z_upper: vu[..n].to_vec(),
+        iterations: iter,
+        log,
+        solve_time: start.elapsed().as_secs_f64(),
+        callback_time: prob.callback_time,
+        linear_solver_time: lin_time,
+    })
+}
+
+/// The feasibility-restoration problem: min ½‖c(z)‖² + ½ ζ ‖D (z − z_R)‖² over z = (x, s)
+/// within the bounds, D = diag(min(1, 1/|z_R,i|)), ζ = 1e-6 (a small proximity term keeps the
+/// Hessian regular where c does not determine z). Exact Hessian JᵀJ + Σ cᵢ ∇²gᵢ + ζ D².
+struct Restoration<'p, 'n> {
+    prob: &'p mut Problem<'n>,
+    z_r: Vec<f64>,
+    d2: Vec<f64>,
+    zeta: f64,
+    jac: Vec<(usize, usize)>,
+    /// Rows of the Jacobian: (column, entry index) of each.
+    rows: Vec<Vec<(usize, usize)>>,
+    hess: Vec<(usize, usize)>,
+    /// Lower-triangle structure and, per structure entry, its position.
+    structure: Vec<(usize, usize)>,
+    index: std::collections::HashMap<(usize, usize), usize>,
+}
+
+impl<'p, 'n> Restoration<'p, 'n> {
+    fn new(
+        prob: &'p mut Problem<'n>,
+        z_r: &[f64],
+        jac: &[(usize, usize)],
+        hess: &[(usize, usize)],
+    ) -> Self {
+        let (n, m) = (prob.n, prob.m);
+        let nz = z_r.len();
+        let mut rows: Vec<Vec<(usize, usize)>> = vec![Vec::new(); m];
+        for (k, &(r, col)) in jac.iter().enumerate() {
+            rows[r].push((col, k));
+        }
+        let mut set = std::collections::BTreeSet::new();
+        for i in 0..nz {
+            set.insert((i, i));
+        }
+        for &(r, col) in hess {
+            set.insert((r.max(col), r.min(col)));
+        }
+        for r in 0..m {
+            let mut cols: Vec<usize> = rows[r].iter().map(|e| e.0).collect();
+            if let Some(k) = prob.slack_of_row[r] {
+                cols.push(n + k);
+            }
+            for &a in &cols {
+                for &b in &cols {
+                    if a >= b {
+                        set.insert((a, b));
+                    }
+                }
+            }
+        }
+        let structure: Vec<(usize, usize)> = set.into_iter().collect();
+        let index = structure.iter().enumerate().map(|(k, e)| (*e, k)).collect();
+        let d2 = z_r
+            .iter()
+            .map(|v| (1.0f64).min(1.0 / v.abs()).powi(2))
+            .collect();
+        Restoration {
+            prob,
+            z_r: z_r.to_vec(),
+            d2,
+            zeta: 1e-6,
+            jac: jac.to_vec(),
+            rows,
+            hess: hess.to_vec(),
+            structure,
+            index,
+        }
+    }
+
+    fn residual_and_jacobian(&mut self, z: &[f64]) -> Result<(Vec<f64>, Vec<f64>), EvalError> {
+        let n = self.prob.n;
+        let p = self.prob.eval(z).map_err(EvalError)?;
+        let c = self.prob.residual(&p, z);
+        let mut jv = vec![0.0; self.jac.len()];
+        self.prob.nlp.jacobian_values(&z[..n], &mut jv)?;
+        Ok((c, jv))
+    }
+}
+
+impl Nlp for Restoration<'_, '_> {
+    fn num_variables(&self) -> usize {
+        self.z_r.len()
+    }
+    fn num_constraints(&self) -> usize {
+        0
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], _: &mut [f64], _: &mut [f64]) {
+        x_l.copy_from_slice(&self.prob.l);
+        x_u.copy_from_slice(&self.prob.u);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.z_r)
+    }
+    fn objective(&mut self, z: &[f64]) -> Result<f64, EvalError> {
+        let p = self.prob.eval(z).map_err(EvalError)?;
+        let c = self.prob.residual(&p, z);
+        let prox: f64 = (0..z.len())
+            .map(|i| self.d2[i] * (z[i] - self.z_r[i]).powi(2))
+            .sum();
+        Ok(0.5 * c.iter().map(|v| v * v).sum::<f64>() + 0.5 * self.zeta * prox)
+    }
+    fn gradient(&mut self, z: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
+        let n = self.prob.n;
+        let (c, jv) = self.residual_and_jacobian(z)?;
+        for i in 0..z.len() {
+            grad[i] = self.zeta * self.d2[i] * (z[i] - self.z_r[i]);
+        }
+        for (k, &(r, col)) in self.jac.iter().enumerate() {
+            grad[col] += jv[k] * c[r];
+        }
+        for r in 0..c.len() {
+            if let Some(s) = self.prob.slack_of_row[r] {
+                grad[n + s] -= c[r];
+            }
+        }
+        Ok(())
+    }
+    fn constraints(&mut self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        Vec::new()
+    }
+    fn jacobian_values(&mut self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        self.structure.clone()
+    }
+    fn hessian_values(
+        &mut self,
+        z: &[f64],
+        obj_factor: f64,
+        _: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let n = self.prob.n;
+        let (c, jv) = self.residual_and_jacobian(z)?;
+        values.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..z.len() {
+            values[self.index[&(i, i)]] += self.zeta * self.d2[i];
+        }
+        // Σ cᵢ ∇²gᵢ: the problem's Hessian with σ = 0 and λ = c.
+        let mut hv = vec![0.0; self.hess.len()];
+        self.prob.nlp.hessian_values(&z[..n], 0.0, &c, &mut hv)?;
+        for (k, &(r, col)) in self.hess.iter().enumerate() {
+            values[self.index[&(r.max(col), r.min(col))]] += hv[k];
+        }
+        // JᵀJ, the slack columns included (entry −1).
+        for r in 0..c.len() {
+            let mut entries: Vec<(usize, f64)> =
+                self.rows[r].iter().map(|&(col, k)| (col, jv[k])).collect();
+            if let Some(s) = self.prob.slack_of_row[r] {
+                entries.push((n + s, -1.0));
+            }
+            for &(a, va) in &entries {
+                for &(b, vb) in &entries {
+                    if a >= b {
+                        values[self.index[&(a, b)]] += va * vb;
+                    }
+                }
+            }
+        }
+        values.iter_mut().for_each(|v| *v *= obj_factor);
+        Ok(())
+    }
+}
+
+/// Runs the restoration phase from z; returns the point it reached and its ‖c‖₁, or None if
+/// its solve failed.
+fn restore(
+    prob: &mut Problem,
+    z: &[f64],
+    jac: &[(usize, usize)],
+    hess: &[(usize, usize)],
+    mu: f64,
+    options: &IpmOptions,
+) -> Option<(Vec<f64>, f64)> {
+    let mut r = Restoration::new(prob, z, jac, hess);
+    let opts = IpmOptions {
+        mu_init: mu.max(1e-2),
+        verbose: false,
+        ..options.clone()
+    };
+    let sol = solve(&mut r, &opts).ok()?;
+    if !matches!(sol.status, Status::Optimal | Status::MaxIterations) {
+        return None;
+    }
+    let zr = sol.x;
+    let p = prob.eval(&zr).ok()?;
+    let theta = norm1(&prob.residual(&p, &zr));
+    Some((zr, theta))
+}
