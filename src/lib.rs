@@ -7,14 +7,16 @@
 //!   SRBD/LIPM models, statics, the robot interface types;
 //! - [`sim`] (`argos-sim`): the Rapier simulator with compliant contact;
 //! - [`ctrl`] (`argos-ctrl`): the `Controller` trait and controllers;
+//! - [`to`] (`argos-to`): the NLP solver (and, in their issues, transcriptions and the
+//!   trajectory optimisation);
 //! - [`scenario`]: the closed loop of simulator and controller.
 //!
-//! The walking controllers and the trajectory optimisation (`argos-to`) follow in their issues.
 #![warn(missing_docs)]
 
 pub use argos_ctrl as ctrl;
 pub use argos_kin as kin;
 pub use argos_sim as sim;
+pub use argos_to as to;
 
 pub mod cli;
 pub mod output;
