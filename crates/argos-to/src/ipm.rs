@@ -515,7 +515,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         kkt.solve(&sigma, delta_w, &mut rhs);
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
-        let (dz, dlam) = (dz.to_vec(), dlam.to_vec());
+        let (mut dz, dlam) = (dz.to_vec(), dlam.to_vec());
+        // Fixed variables do not move (their huge Σ makes the step ~1e-20; make it exact).
+        for i in 0..nz {
+            if fixed[i] {
+                dz[i] = 0.0;
+            }
+        }
         let dvl: Vec<f64> = (0..nz)
             .map(|i| {
                 if has_l[i] {
@@ -623,6 +629,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                             r[nz + i] = -c_soc[i];
                         }
                         kkt.solve(&sigma, delta_w, &mut r);
+                        for i in 0..nz {
+                            if fixed[i] {
+                                r[i] = 0.0;
+                            }
+                        }
                         let alpha_soc = frac(&z, &r[..nz], &prob.l, &prob.u);
                         let zs: Vec<f64> = (0..nz).map(|i| z[i] + alpha_soc * r[i]).collect();
                         let Some((ps, ths, phs)) = trial(&mut prob, &zs) else {

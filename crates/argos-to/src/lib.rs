@@ -8,14 +8,20 @@
 //! - [`ipm`]: a primal-dual interior-point method with a filter line search (Wächter & Biegler,
 //!   thesis ref. \[61\]) on a sparse LDLᵀ KKT factorisation (QDLDL with AMD ordering, from
 //!   Clarabel) with inertia correction;
-//! - [`problems`]: Hock–Schittkowski and other test problems with their known optima.
+//! - [`problems`]: Hock–Schittkowski and other test problems with their known optima;
+//! - [`elements`]: NLPs assembled from small elements with exact derivatives by forward-mode AD;
+//! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal collocation so far);
+//! - [`two_link`]: the two-link manipulator of thesis 3.6.
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
+pub mod elements;
 pub mod ipm;
 mod kkt;
 pub mod nlp;
+pub mod ocp;
 pub mod problems;
+pub mod two_link;
 
 pub use ipm::{IpmOptions, Solution, SolveError, Status, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};

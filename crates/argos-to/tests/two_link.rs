@@ -1,0 +1,158 @@
+//! Trapezoidal collocation of the two-link swing-up (thesis 3.6): exact derivatives (against
+//! finite differences) and solutions.
+#![allow(clippy::needless_range_loop)]
+
+use argos_to::ocp::{FinalTime, Objective, Trapezoidal};
+use argos_to::two_link::TwoLink;
+use argos_to::{IpmOptions, Nlp, Status, solve};
+
+fn point(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+        .collect()
+}
+
+#[test]
+fn derivatives_match_finite_differences() {
+    let mut nlp = Trapezoidal {
+        ocp: TwoLink::default().with_tracking_cost(),
+        segments: 5,
+        final_time: FinalTime::Free {
+            min: 1.0,
+            max: 6.0,
+            guess: 3.0,
+        },
+        objective: Objective::Integral,
+    }
+    .nlp();
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let mut x = point(n, 7);
+    x[n - 1] = 2.5; // the final time
+    let lambda = point(m, 9);
+    let h = 1e-6;
+    let mut grad = vec![0.0; n];
+    nlp.gradient(&x, &mut grad).unwrap();
+    let js = nlp.jacobian_structure();
+    let mut jv = vec![0.0; js.len()];
+    nlp.jacobian_values(&x, &mut jv).unwrap();
+    let mut jac = vec![vec![0.0; n]; m];
+    for (k, &(r, c)) in js.iter().enumerate() {
+        jac[r][c] += jv[k];
+    }
+    let hs = nlp.hessian_structure();
+    let mut hv = vec![0.0; hs.len()];
+    nlp.hessian_values(&x, 0.7, &lambda, &mut hv).unwrap();
+    let mut hess = vec![vec![0.0; n]; n];
+    for (k, &(r, c)) in hs.iter().enumerate() {
+        hess[r][c] += hv[k];
+        if r != c {
+            hess[c][r] += hv[k];
+        }
+    }
+    // ∇L = 0.7 ∇f + Jᵀλ by AD, differenced for the Hessian.
+    let grad_l = |nlp: &mut dyn Nlp, x: &[f64]| {
+        let mut g = vec![0.0; n];
+        nlp.gradient(x, &mut g).unwrap();
+        let mut jv = vec![0.0; js.len()];
+        nlp.jacobian_values(x, &mut jv).unwrap();
+        let mut out: Vec<f64> = g.iter().map(|v| 0.7 * v).collect();
+        for (k, &(r, c)) in js.iter().enumerate() {
+            out[c] += lambda[r] * jv[k];
+        }
+        out
+    };
+    let mut worst = [0.0f64; 3];
+    for j in 0..n {
+        let (mut xp, mut xm) = (x.clone(), x.clone());
+        xp[j] += h;
+        xm[j] -= h;
+        let fd = (nlp.objective(&xp).unwrap() - nlp.objective(&xm).unwrap()) / (2.0 * h);
+        worst[0] = worst[0].max((fd - grad[j]).abs() / (1.0 + grad[j].abs()));
+        let (mut gp, mut gm) = (vec![0.0; m], vec![0.0; m]);
+        nlp.constraints(&xp, &mut gp).unwrap();
+        nlp.constraints(&xm, &mut gm).unwrap();
+        for r in 0..m {
+            let fd = (gp[r] - gm[r]) / (2.0 * h);
+            worst[1] = worst[1].max((fd - jac[r][j]).abs() / (1.0 + jac[r][j].abs()));
+        }
+        let (lp, lm) = (grad_l(&mut nlp, &xp), grad_l(&mut nlp, &xm));
+        for i in 0..n {
+            let fd = (lp[i] - lm[i]) / (2.0 * h);
+            worst[2] = worst[2].max((fd - hess[i][j]).abs() / (1.0 + hess[i][j].abs()));
+        }
+    }
+    assert!(
+        worst.iter().all(|w| *w < 1e-6),
+        "relative errors: gradient {:.1e}, Jacobian {:.1e}, Hessian {:.1e}",
+        worst[0],
+        worst[1],
+        worst[2]
+    );
+}
+
+#[test]
+fn swing_up_by_trapezoidal_collocation() {
+    // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 27
+    // iterations).
+    let tr = Trapezoidal {
+        ocp: TwoLink::default(),
+        segments: 40,
+        final_time: FinalTime::Fixed(4.0),
+        objective: Objective::Integral,
+    };
+    let mut nlp = tr.nlp();
+    let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
+    println!(
+        "fixed T: {:?}, {} iterations, J = {:.6}, violation {:.1e}, {:.1} ms",
+        sol.status,
+        sol.iterations,
+        sol.objective,
+        sol.max_violation,
+        sol.solve_time * 1e3
+    );
+    assert_eq!(sol.status, Status::Optimal);
+    // The collocation defects (3-9) vanish: the dynamics hold at the collocation points.
+    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
+    let (t, x, u) = nlp.elements.unpack(&sol.x);
+    assert_eq!(t.len(), 41);
+    assert!((x[40][0] - std::f64::consts::PI).abs() < 1e-12 && x[0][0] == 0.0);
+    assert!(u.iter().flatten().all(|v| v.abs() <= 20.0 + 1e-8));
+    // The objective is the trapezoid (3-38) of u².
+    let h = 4.0 / 40.0;
+    let j: f64 = (0..40)
+        .map(|k| {
+            0.5 * h
+                * (u[k].iter().map(|v| v * v).sum::<f64>()
+                    + u[k + 1].iter().map(|v| v * v).sum::<f64>())
+        })
+        .sum();
+    assert!((j - sol.objective).abs() < 1e-9 * j.max(1.0));
+
+    // Free final time in [1, 6] s with (3-49)/(3-50) (Setup 2).
+    let mut nlp = Trapezoidal {
+        ocp: TwoLink::default().with_tracking_cost(),
+        segments: 30,
+        final_time: FinalTime::Free {
+            min: 1.0,
+            max: 6.0,
+            guess: 3.0,
+        },
+        objective: Objective::NodeSum,
+    }
+    .nlp();
+    let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
+    let t_f = sol.x[nlp.num_variables() - 1];
+    println!(
+        "free T: {:?}, {} iterations, J = {:.6}, T = {t_f:.3} s, violation {:.1e}",
+        sol.status, sol.iterations, sol.objective, sol.max_violation
+    );
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(sol.max_violation < 1e-8);
+    assert!((1.0..=6.0).contains(&t_f));
+}
