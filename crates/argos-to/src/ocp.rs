@@ -2,11 +2,12 @@
 //!
 //! An [`Ocp`]: dynamics ẋ = f(x, u), a running cost w(x, u), state and control bounds, a fixed
 //! initial state and (optionally) a fixed final state, over a fixed or free final time.
-//! [`Trapezoidal`] transcribes it by trapezoidal collocation (3-6)–(3-12) into an
-//! [`Elements`] problem, i.e. a sparse NLP ([`ElementNlp`]) with exact derivatives.
+//! [`Collocation`] transcribes it by trapezoidal collocation (3-6)–(3-12) or Hermite–Simpson
+//! collocation (3-13)–(3-15) (separated form) into an [`Elements`] problem, i.e. a sparse NLP
+//! ([`ElementNlp`]) with exact derivatives.
 //!
-//! Variable layout, node-major (so the KKT matrix is banded in time): [x₀, u₀, x₁, u₁, …, x_N,
-//! u_N, T], T only with a free final time.
+//! Variable layout, point-major (so the KKT matrix is banded in time): [x₀, u₀, (x_½, u_½,) x₁,
+//! u₁, …, x_N, u_N, T], T only with a free final time.
 
 use num_dual::DualNum;
 
@@ -59,11 +60,23 @@ pub enum Objective {
     NodeSum,
 }
 
-/// Trapezoidal collocation (3-6)–(3-9) of an [`Ocp`] on N uniform segments; the initial guess
-/// is the linear interpolation (3-43)–(3-46) from the initial to the final state, controls 0.
-pub struct Trapezoidal<P> {
+/// A collocation method (thesis 3.3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Method {
+    /// Trapezoidal collocation (3-6)–(3-12): points are the N + 1 nodes.
+    Trapezoidal,
+    /// Hermite–Simpson collocation, separated form (3-13)–(3-15): the midpoint states and
+    /// controls are decision variables, 2N + 1 points.
+    HermiteSimpson,
+}
+
+/// A direct collocation of an [`Ocp`] on N uniform segments. The initial guess is the linear
+/// interpolation (3-43)–(3-46) from the initial to the final state, controls 0.
+pub struct Collocation<P> {
     /// The problem.
     pub ocp: P,
+    /// The method.
+    pub method: Method,
     /// Number of segments N.
     pub segments: usize,
     /// The final time.
@@ -72,7 +85,7 @@ pub struct Trapezoidal<P> {
     pub objective: Objective,
 }
 
-impl<P: Ocp> Trapezoidal<P> {
+impl<P: Ocp> Collocation<P> {
     /// The transcription as a sparse NLP.
     pub fn nlp(self) -> ElementNlp<Self> {
         ElementNlp::new(self)
@@ -82,27 +95,44 @@ impl<P: Ocp> Trapezoidal<P> {
         self.ocp.nx() + self.ocp.nu()
     }
 
+    /// Points per segment: 1 (trapezoidal) or 2 (node and midpoint).
+    fn stride(&self) -> usize {
+        match self.method {
+            Method::Trapezoidal => 1,
+            Method::HermiteSimpson => 2,
+        }
+    }
+
+    /// Number of points (nodes and, for Hermite–Simpson, midpoints).
+    pub fn num_points(&self) -> usize {
+        self.stride() * self.segments + 1
+    }
+
     fn time_var(&self) -> Option<usize> {
-        matches!(self.final_time, FinalTime::Free { .. }).then(|| (self.segments + 1) * self.node())
+        matches!(self.final_time, FinalTime::Free { .. }).then(|| self.num_points() * self.node())
     }
 
-    /// The variables of node k: x_k, u_k.
-    fn node_vars(&self, k: usize) -> Vec<usize> {
-        (k * self.node()..(k + 1) * self.node()).collect()
+    fn point_vars(&self, p: usize) -> Vec<usize> {
+        (p * self.node()..(p + 1) * self.node()).collect()
     }
 
-    /// State and control trajectories of a solution: (t, x per node, u per node).
-    pub fn unpack(&self, z: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
-        let (nx, nn) = (self.ocp.nx(), self.node());
-        let t_f = match self.final_time {
+    /// The final time of a solution \[s\].
+    pub fn final_time_of(&self, z: &[f64]) -> f64 {
+        match self.final_time {
             FinalTime::Fixed(t) => t,
             FinalTime::Free { .. } => z[self.time_var().expect("free time")],
-        };
-        let n = self.segments;
+        }
+    }
+
+    /// The trajectories at the nodes of a solution: (t, x per node, u per node).
+    pub fn unpack(&self, z: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let (nx, nn, n) = (self.ocp.nx(), self.node(), self.segments);
+        let t_f = self.final_time_of(z);
+        let at = |k: usize| k * self.stride() * nn;
         let t = (0..=n).map(|k| t_f * k as f64 / n as f64).collect();
-        let x = (0..=n).map(|k| z[k * nn..k * nn + nx].to_vec()).collect();
+        let x = (0..=n).map(|k| z[at(k)..at(k) + nx].to_vec()).collect();
         let u = (0..=n)
-            .map(|k| z[k * nn + nx..(k + 1) * nn].to_vec())
+            .map(|k| z[at(k) + nx..at(k) + nn].to_vec())
             .collect();
         (t, x, u)
     }
@@ -115,24 +145,25 @@ impl<P: Ocp> Trapezoidal<P> {
     }
 }
 
-impl<P: Ocp> Elements for Trapezoidal<P> {
+impl<P: Ocp> Elements for Collocation<P> {
     fn num_variables(&self) -> usize {
-        (self.segments + 1) * self.node() + usize::from(self.time_var().is_some())
+        self.num_points() * self.node() + usize::from(self.time_var().is_some())
     }
 
     fn variables(&self, x_l: &mut [f64], x_u: &mut [f64], x0: &mut [f64]) {
-        let (nx, nn, n) = (self.ocp.nx(), self.node(), self.segments);
+        let (nx, nn) = (self.ocp.nx(), self.node());
+        let np = self.num_points();
         let (sl, su) = self.ocp.state_bounds();
         let (ul, uu) = self.ocp.control_bounds();
         let xi = self.ocp.initial_state();
         let xf = self.ocp.final_state();
-        for k in 0..=n {
-            let o = k * nn;
+        for p in 0..np {
+            let o = p * nn;
             x_l[o..o + nx].copy_from_slice(&sl);
             x_u[o..o + nx].copy_from_slice(&su);
             x_l[o + nx..o + nn].copy_from_slice(&ul);
             x_u[o + nx..o + nn].copy_from_slice(&uu);
-            let s = k as f64 / n as f64;
+            let s = p as f64 / (np - 1) as f64;
             for i in 0..nx {
                 let end = xf.as_ref().map_or(xi[i], |f| f[i]);
                 x0[o + i] = xi[i] + s * (end - xi[i]);
@@ -142,8 +173,9 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
         x_l[..nx].copy_from_slice(&xi);
         x_u[..nx].copy_from_slice(&xi);
         if let Some(f) = xf {
-            x_l[n * nn..n * nn + nx].copy_from_slice(&f);
-            x_u[n * nn..n * nn + nx].copy_from_slice(&f);
+            let o = (np - 1) * nn;
+            x_l[o..o + nx].copy_from_slice(&f);
+            x_u[o..o + nx].copy_from_slice(&f);
         }
         if let (Some(i), FinalTime::Free { min, max, guess }) = (self.time_var(), self.final_time) {
             (x_l[i], x_u[i], x0[i]) = (min, max, guess);
@@ -151,11 +183,11 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
     }
 
     fn num_objective_elements(&self) -> usize {
-        self.segments + 1
+        self.num_points()
     }
 
     fn objective_vars(&self, e: usize) -> Vec<usize> {
-        let mut v = self.node_vars(e);
+        let mut v = self.point_vars(e);
         v.extend(self.time_var());
         v
     }
@@ -163,16 +195,23 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
     fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
         let nx = self.ocp.nx();
         let w = self.ocp.running_cost(&v[..nx], &v[nx..self.node()]);
-        let n = self.segments;
+        let last = self.num_points() - 1;
+        let is_node = e % self.stride() == 0;
         match self.objective {
-            // (3-6): h/2 at the ends, h inside.
             Objective::Integral => {
-                let h = self.horizon(v) / n as f64;
-                let weight = if e == 0 || e == n { 0.5 } else { 1.0 };
+                let h = self.horizon(v) / self.segments as f64;
+                // Trapezoid (3-6) or Simpson (3-13) weights.
+                let weight = match (self.method, is_node, e == 0 || e == last) {
+                    (Method::Trapezoidal, _, true) => 0.5,
+                    (Method::Trapezoidal, _, false) => 1.0,
+                    (Method::HermiteSimpson, true, true) => 1.0 / 6.0,
+                    (Method::HermiteSimpson, true, false) => 2.0 / 6.0,
+                    (Method::HermiteSimpson, false, _) => 4.0 / 6.0,
+                };
                 w * h * weight
             }
             Objective::NodeSum => {
-                if e == 0 {
+                if e == 0 || !is_node {
                     D::from(0.0)
                 } else {
                     w
@@ -186,14 +225,17 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
     }
 
     fn constraint_vars(&self, e: usize) -> Vec<usize> {
-        let mut v = self.node_vars(e);
-        v.extend(self.node_vars(e + 1));
+        let s = self.stride();
+        let mut v: Vec<usize> = (s * e..=s * e + s)
+            .flat_map(|p| self.point_vars(p))
+            .collect();
         v.extend(self.time_var());
         v
     }
 
     fn constraint_rows(&self, e: usize) -> (usize, usize) {
-        (e * self.ocp.nx(), self.ocp.nx())
+        let rows = self.stride() * self.ocp.nx();
+        (e * rows, rows)
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {
@@ -201,7 +243,9 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
         hi.fill(0.0);
     }
 
-    /// (3-9): x_{k+1} − x_k − h/2 (f_k + f_{k+1}) = 0.
+    /// Trapezoidal (3-9): x_{k+1} − x_k − h/2 (f_k + f_{k+1}) = 0. Hermite–Simpson, separated:
+    /// (3-14) x_{k+1} − x_k − h/6 (f_k + 4 f_{k+½} + f_{k+1}) = 0 and (3-15)
+    /// x_{k+½} − ½ (x_k + x_{k+1}) − h/8 (f_k − f_{k+1}) = 0.
     fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
         &self,
         _: usize,
@@ -210,18 +254,35 @@ impl<P: Ocp> Elements for Trapezoidal<P> {
     ) {
         let (nx, nn) = (self.ocp.nx(), self.node());
         let h = self.horizon(v) / self.segments as f64;
-        let mut f0 = vec![D::from(0.0); nx];
-        let mut f1 = vec![D::from(0.0); nx];
-        self.ocp.dynamics(&v[..nx], &v[nx..nn], &mut f0);
-        self.ocp
-            .dynamics(&v[nn..nn + nx], &v[nn + nx..2 * nn], &mut f1);
-        for i in 0..nx {
-            out[i] = v[nn + i] - v[i] - h * 0.5 * (f0[i] + f1[i]);
+        let f = |p: usize| {
+            let mut d = vec![D::from(0.0); nx];
+            self.ocp.dynamics(
+                &v[p * nn..p * nn + nx],
+                &v[p * nn + nx..(p + 1) * nn],
+                &mut d,
+            );
+            d
+        };
+        let x = |p: usize, i: usize| v[p * nn + i];
+        match self.method {
+            Method::Trapezoidal => {
+                let (f0, f1) = (f(0), f(1));
+                for i in 0..nx {
+                    out[i] = x(1, i) - x(0, i) - h * 0.5 * (f0[i] + f1[i]);
+                }
+            }
+            Method::HermiteSimpson => {
+                let (f0, fm, f1) = (f(0), f(1), f(2));
+                for i in 0..nx {
+                    out[i] = x(2, i) - x(0, i) - h / 6.0 * (f0[i] + fm[i] * 4.0 + f1[i]);
+                    out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5 - h / 8.0 * (f0[i] - f1[i]);
+                }
+            }
         }
     }
 
     fn num_constraints(&self) -> usize {
-        self.segments * self.ocp.nx()
+        self.segments * self.stride() * self.ocp.nx()
     }
 }
 

@@ -2,7 +2,7 @@
 //! finite differences) and solutions.
 #![allow(clippy::needless_range_loop)]
 
-use argos_to::ocp::{FinalTime, Objective, Trapezoidal};
+use argos_to::ocp::{Collocation, FinalTime, Method, Objective};
 use argos_to::two_link::TwoLink;
 use argos_to::{IpmOptions, Nlp, Status, solve};
 
@@ -20,7 +20,14 @@ fn point(n: usize, seed: u64) -> Vec<f64> {
 
 #[test]
 fn derivatives_match_finite_differences() {
-    let mut nlp = Trapezoidal {
+    for method in [Method::Trapezoidal, Method::HermiteSimpson] {
+        check_derivatives(method);
+    }
+}
+
+fn check_derivatives(method: Method) {
+    let mut nlp = Collocation {
+        method,
         ocp: TwoLink::default().with_tracking_cost(),
         segments: 5,
         final_time: FinalTime::Free {
@@ -89,7 +96,7 @@ fn derivatives_match_finite_differences() {
     }
     assert!(
         worst.iter().all(|w| *w < 1e-6),
-        "relative errors: gradient {:.1e}, Jacobian {:.1e}, Hessian {:.1e}",
+        "{method:?}: relative errors: gradient {:.1e}, Jacobian {:.1e}, Hessian {:.1e}",
         worst[0],
         worst[1],
         worst[2]
@@ -100,7 +107,8 @@ fn derivatives_match_finite_differences() {
 fn swing_up_by_trapezoidal_collocation() {
     // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 27
     // iterations).
-    let tr = Trapezoidal {
+    let tr = Collocation {
+        method: Method::Trapezoidal,
         ocp: TwoLink::default(),
         segments: 40,
         final_time: FinalTime::Fixed(4.0),
@@ -135,7 +143,8 @@ fn swing_up_by_trapezoidal_collocation() {
     assert!((j - sol.objective).abs() < 1e-9 * j.max(1.0));
 
     // Free final time in [1, 6] s with (3-49)/(3-50) (Setup 2).
-    let mut nlp = Trapezoidal {
+    let mut nlp = Collocation {
+        method: Method::Trapezoidal,
         ocp: TwoLink::default().with_tracking_cost(),
         segments: 30,
         final_time: FinalTime::Free {
@@ -155,4 +164,31 @@ fn swing_up_by_trapezoidal_collocation() {
     assert_eq!(sol.status, Status::Optimal);
     assert!(sol.max_violation < 1e-8);
     assert!((1.0..=6.0).contains(&t_f));
+}
+
+#[test]
+fn swing_up_by_hermite_simpson_collocation() {
+    // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 30
+    // iterations).
+    let mut nlp = Collocation {
+        ocp: TwoLink::default(),
+        method: Method::HermiteSimpson,
+        segments: 40,
+        final_time: FinalTime::Fixed(4.0),
+        objective: Objective::Integral,
+    }
+    .nlp();
+    let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
+    println!(
+        "Hermite-Simpson: {:?}, {} iterations, J = {:.6}, violation {:.1e}, {:.1} ms",
+        sol.status,
+        sol.iterations,
+        sol.objective,
+        sol.max_violation,
+        sol.solve_time * 1e3
+    );
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
+    let (_, x, _) = nlp.elements.unpack(&sol.x);
+    assert!((x[40][0] - std::f64::consts::PI).abs() < 1e-12);
 }
