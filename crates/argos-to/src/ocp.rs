@@ -196,7 +196,7 @@ impl<P: Ocp> Elements for Collocation<P> {
         let nx = self.ocp.nx();
         let w = self.ocp.running_cost(&v[..nx], &v[nx..self.node()]);
         let last = self.num_points() - 1;
-        let is_node = e % self.stride() == 0;
+        let is_node = e.is_multiple_of(self.stride());
         match self.objective {
             Objective::Integral => {
                 let h = self.horizon(v) / self.segments as f64;
