@@ -26,7 +26,10 @@ pub trait Elements {
     fn num_constraint_elements(&self) -> usize;
     /// The global variables constraint element `e` depends on.
     fn constraint_vars(&self, e: usize) -> Vec<usize>;
-    /// Its rows: (first global row, number of rows).
+    /// Its rows: (first global row, number of rows). Several elements may add to the same rows
+    /// (a constraint row is the sum of its elements' values): splitting a row block into terms
+    /// that each depend on fewer variables makes its Hessian cheaper. An element lists each
+    /// variable once.
     fn constraint_rows(&self, e: usize) -> (usize, usize);
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
@@ -178,10 +181,15 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         Ok(())
     }
     fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        g.iter_mut().for_each(|v| *v = 0.0);
         for (e, b) in self.con.iter().enumerate() {
             let v = local(x, &b.vars, |_, v| v);
             let (r0, nr) = b.rows;
-            self.elements.constraint_element(e, &v, &mut g[r0..r0 + nr]);
+            let mut out = vec![0.0; nr];
+            self.elements.constraint_element(e, &v, &mut out);
+            for r in 0..nr {
+                g[r0 + r] += out[r];
+            }
         }
         Ok(())
     }
@@ -197,6 +205,7 @@ impl<E: Elements> Nlp for ElementNlp<E> {
                 let v = local(x, &b.vars, |i, v| {
                     Dual64::new(v, if i == j { 1.0 } else { 0.0 })
                 });
+                out.iter_mut().for_each(|o| *o = Dual64::from(0.0));
                 self.elements.constraint_element(e, &v, &mut out);
                 for r in 0..b.rows.1 {
                     values[b.jac[r * nv + j]] += out[r].eps;
@@ -247,6 +256,7 @@ impl<E: Elements> Nlp for ElementNlp<E> {
             let mut k = 0;
             for a in 0..b.vars.len() {
                 for c in 0..=a {
+                    out.iter_mut().for_each(|o| *o = HyperDual64::from(0.0));
                     self.elements.constraint_element(e, &hd(b, a, c), &mut out);
                     values[b.hess[k]] += (0..nr)
                         .map(|r| lambda[r0 + r] * out[r].eps1eps2)

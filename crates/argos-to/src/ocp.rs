@@ -220,22 +220,30 @@ impl<P: Ocp> Elements for Collocation<P> {
         }
     }
 
+    /// Per segment, one element for the terms linear in the states and one per point of the
+    /// segment for its dynamics term (which depends only on that point's x, u and T): the
+    /// Hessian then costs a few passes per point instead of one per pair of segment variables.
     fn num_constraint_elements(&self) -> usize {
-        self.segments
+        self.segments * (self.stride() + 2)
     }
 
     fn constraint_vars(&self, e: usize) -> Vec<usize> {
-        let s = self.stride();
-        let mut v: Vec<usize> = (s * e..=s * e + s)
-            .flat_map(|p| self.point_vars(p))
-            .collect();
-        v.extend(self.time_var());
-        v
+        let (s, nx) = (self.stride(), self.ocp.nx());
+        let (k, part) = (e / (s + 2), e % (s + 2));
+        if part == 0 {
+            (s * k..=s * k + s)
+                .flat_map(|p| self.point_vars(p).into_iter().take(nx))
+                .collect()
+        } else {
+            let mut v = self.point_vars(s * k + part - 1);
+            v.extend(self.time_var());
+            v
+        }
     }
 
     fn constraint_rows(&self, e: usize) -> (usize, usize) {
         let rows = self.stride() * self.ocp.nx();
-        (e * rows, rows)
+        (e / (self.stride() + 2) * rows, rows)
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {
@@ -245,38 +253,45 @@ impl<P: Ocp> Elements for Collocation<P> {
 
     /// Trapezoidal (3-9): x_{k+1} − x_k − h/2 (f_k + f_{k+1}) = 0. Hermite–Simpson, separated:
     /// (3-14) x_{k+1} − x_k − h/6 (f_k + 4 f_{k+½} + f_{k+1}) = 0 and (3-15)
-    /// x_{k+½} − ½ (x_k + x_{k+1}) − h/8 (f_k − f_{k+1}) = 0.
+    /// x_{k+½} − ½ (x_k + x_{k+1}) − h/8 (f_k − f_{k+1}) = 0. Element 0 of a segment holds the
+    /// state terms, element 1 + q the dynamics terms of the segment's point q.
     fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
         &self,
-        _: usize,
+        e: usize,
         v: &[D],
         out: &mut [D],
     ) {
-        let (nx, nn) = (self.ocp.nx(), self.node());
-        let h = self.horizon(v) / self.segments as f64;
-        let f = |p: usize| {
-            let mut d = vec![D::from(0.0); nx];
-            self.ocp.dynamics(
-                &v[p * nn..p * nn + nx],
-                &v[p * nn + nx..(p + 1) * nn],
-                &mut d,
-            );
-            d
-        };
-        let x = |p: usize, i: usize| v[p * nn + i];
-        match self.method {
-            Method::Trapezoidal => {
-                let (f0, f1) = (f(0), f(1));
-                for i in 0..nx {
-                    out[i] = x(1, i) - x(0, i) - h * 0.5 * (f0[i] + f1[i]);
+        let (nx, nn, s) = (self.ocp.nx(), self.node(), self.stride());
+        let part = e % (s + 2);
+        if part == 0 {
+            // v holds the states of the segment's points in order.
+            let x = |p: usize, i: usize| v[p * nx + i];
+            for i in 0..nx {
+                match self.method {
+                    Method::Trapezoidal => out[i] = x(1, i) - x(0, i),
+                    Method::HermiteSimpson => {
+                        out[i] = x(2, i) - x(0, i);
+                        out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5;
+                    }
                 }
             }
-            Method::HermiteSimpson => {
-                let (f0, fm, f1) = (f(0), f(1), f(2));
-                for i in 0..nx {
-                    out[i] = x(2, i) - x(0, i) - h / 6.0 * (f0[i] + fm[i] * 4.0 + f1[i]);
-                    out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5 - h / 8.0 * (f0[i] - f1[i]);
-                }
+            return;
+        }
+        let q = part - 1;
+        let h = self.horizon(v) / self.segments as f64;
+        let mut f = vec![D::from(0.0); nx];
+        self.ocp.dynamics(&v[..nx], &v[nx..nn], &mut f);
+        // Coefficients of f in the quadrature rows and in the Hermite-interpolation rows.
+        let (quad, hermite) = match (self.method, q) {
+            (Method::Trapezoidal, _) => (-0.5, 0.0),
+            (Method::HermiteSimpson, 0) => (-1.0 / 6.0, -1.0 / 8.0),
+            (Method::HermiteSimpson, 1) => (-4.0 / 6.0, 0.0),
+            (Method::HermiteSimpson, _) => (-1.0 / 6.0, 1.0 / 8.0),
+        };
+        for i in 0..nx {
+            out[i] = h * f[i] * quad;
+            if s == 2 {
+                out[nx + i] = h * f[i] * hermite;
             }
         }
     }
