@@ -2,9 +2,9 @@
 //!
 //! An [`Ocp`]: dynamics ẋ = f(x, u), a running cost w(x, u), state and control bounds, a fixed
 //! initial state and (optionally) a fixed final state, over a fixed or free final time.
-//! [`Collocation`] transcribes it by trapezoidal collocation (3-6)–(3-12) or Hermite–Simpson
-//! collocation (3-13)–(3-15) (separated form) into an [`Elements`] problem, i.e. a sparse NLP
-//! ([`ElementNlp`]) with exact derivatives.
+//! [`Transcription`] turns it by trapezoidal collocation (3-6)–(3-12), Hermite–Simpson
+//! collocation (3-13)–(3-15) (separated form) or RK4 multiple shooting (3-4)–(3-5) into an
+//! [`Elements`] problem, i.e. a sparse NLP ([`ElementNlp`]) with exact derivatives.
 //!
 //! Variable layout, point-major (so the KKT matrix is banded in time): [x₀, u₀, (x_½, u_½,) x₁,
 //! u₁, …, x_N, u_N, T], T only with a free final time.
@@ -68,11 +68,14 @@ pub enum Method {
     /// Hermite–Simpson collocation, separated form (3-13)–(3-15): the midpoint states and
     /// controls are decision variables, 2N + 1 points.
     HermiteSimpson,
+    /// Multiple shooting (3-4)–(3-5) with one RK4 step per segment: x_{k+1} = RK4(x_k, u_k, h),
+    /// controls constant over each segment (u_N enters only a node-sum objective).
+    MultipleShooting,
 }
 
-/// A direct collocation of an [`Ocp`] on N uniform segments. The initial guess is the linear
+/// A direct transcription of an [`Ocp`] on N uniform segments. The initial guess is the linear
 /// interpolation (3-43)–(3-46) from the initial to the final state, controls 0.
-pub struct Collocation<P> {
+pub struct Transcription<P> {
     /// The problem.
     pub ocp: P,
     /// The method.
@@ -85,7 +88,7 @@ pub struct Collocation<P> {
     pub objective: Objective,
 }
 
-impl<P: Ocp> Collocation<P> {
+impl<P: Ocp> Transcription<P> {
     /// The transcription as a sparse NLP.
     pub fn nlp(self) -> ElementNlp<Self> {
         ElementNlp::new(self)
@@ -98,8 +101,17 @@ impl<P: Ocp> Collocation<P> {
     /// Points per segment: 1 (trapezoidal) or 2 (node and midpoint).
     fn stride(&self) -> usize {
         match self.method {
-            Method::Trapezoidal => 1,
+            Method::Trapezoidal | Method::MultipleShooting => 1,
             Method::HermiteSimpson => 2,
+        }
+    }
+
+    /// Constraint elements per segment: the state terms, then one dynamics term per point
+    /// (collocation) or the RK4 step from the segment's first point (shooting).
+    fn parts(&self) -> usize {
+        match self.method {
+            Method::MultipleShooting => 2,
+            _ => self.stride() + 2,
         }
     }
 
@@ -145,7 +157,7 @@ impl<P: Ocp> Collocation<P> {
     }
 }
 
-impl<P: Ocp> Elements for Collocation<P> {
+impl<P: Ocp> Elements for Transcription<P> {
     fn num_variables(&self) -> usize {
         self.num_points() * self.node() + usize::from(self.time_var().is_some())
     }
@@ -202,6 +214,14 @@ impl<P: Ocp> Elements for Collocation<P> {
                 let h = self.horizon(v) / self.segments as f64;
                 // Trapezoid (3-6) or Simpson (3-13) weights.
                 let weight = match (self.method, is_node, e == 0 || e == last) {
+                    // Controls constant over a segment: the rectangle rule.
+                    (Method::MultipleShooting, _, _) => {
+                        if e == last {
+                            0.0
+                        } else {
+                            1.0
+                        }
+                    }
                     (Method::Trapezoidal, _, true) => 0.5,
                     (Method::Trapezoidal, _, false) => 1.0,
                     (Method::HermiteSimpson, true, true) => 1.0 / 6.0,
@@ -224,12 +244,12 @@ impl<P: Ocp> Elements for Collocation<P> {
     /// segment for its dynamics term (which depends only on that point's x, u and T): the
     /// Hessian then costs a few passes per point instead of one per pair of segment variables.
     fn num_constraint_elements(&self) -> usize {
-        self.segments * (self.stride() + 2)
+        self.segments * self.parts()
     }
 
     fn constraint_vars(&self, e: usize) -> Vec<usize> {
         let (s, nx) = (self.stride(), self.ocp.nx());
-        let (k, part) = (e / (s + 2), e % (s + 2));
+        let (k, part) = (e / self.parts(), e % self.parts());
         if part == 0 {
             (s * k..=s * k + s)
                 .flat_map(|p| self.point_vars(p).into_iter().take(nx))
@@ -243,7 +263,7 @@ impl<P: Ocp> Elements for Collocation<P> {
 
     fn constraint_rows(&self, e: usize) -> (usize, usize) {
         let rows = self.stride() * self.ocp.nx();
-        (e / (self.stride() + 2) * rows, rows)
+        (e / self.parts() * rows, rows)
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {
@@ -262,13 +282,14 @@ impl<P: Ocp> Elements for Collocation<P> {
         out: &mut [D],
     ) {
         let (nx, nn, s) = (self.ocp.nx(), self.node(), self.stride());
-        let part = e % (s + 2);
+        let part = e % self.parts();
         if part == 0 {
             // v holds the states of the segment's points in order.
             let x = |p: usize, i: usize| v[p * nx + i];
             for i in 0..nx {
                 match self.method {
                     Method::Trapezoidal => out[i] = x(1, i) - x(0, i),
+                    Method::MultipleShooting => out[i] = x(1, i),
                     Method::HermiteSimpson => {
                         out[i] = x(2, i) - x(0, i);
                         out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5;
@@ -279,11 +300,30 @@ impl<P: Ocp> Elements for Collocation<P> {
         }
         let q = part - 1;
         let h = self.horizon(v) / self.segments as f64;
+        if self.method == Method::MultipleShooting {
+            // (3-4)–(3-5): −RK4(x_k, u_k, h).
+            let (x, u) = (&v[..nx], &v[nx..nn]);
+            let f = |x: &[D]| {
+                let mut d = vec![D::from(0.0); nx];
+                self.ocp.dynamics(x, u, &mut d);
+                d
+            };
+            let step =
+                |k: &[D], a: f64| -> Vec<D> { (0..nx).map(|i| x[i] + h * k[i] * a).collect() };
+            let k1 = f(x);
+            let k2 = f(&step(&k1, 0.5));
+            let k3 = f(&step(&k2, 0.5));
+            let k4 = f(&step(&k3, 1.0));
+            for i in 0..nx {
+                out[i] = -(x[i] + h / 6.0 * (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]));
+            }
+            return;
+        }
         let mut f = vec![D::from(0.0); nx];
         self.ocp.dynamics(&v[..nx], &v[nx..nn], &mut f);
         // Coefficients of f in the quadrature rows and in the Hermite-interpolation rows.
         let (quad, hermite) = match (self.method, q) {
-            (Method::Trapezoidal, _) => (-0.5, 0.0),
+            (Method::Trapezoidal | Method::MultipleShooting, _) => (-0.5, 0.0),
             (Method::HermiteSimpson, 0) => (-1.0 / 6.0, -1.0 / 8.0),
             (Method::HermiteSimpson, 1) => (-4.0 / 6.0, 0.0),
             (Method::HermiteSimpson, _) => (-1.0 / 6.0, 1.0 / 8.0),

@@ -2,7 +2,7 @@
 //! finite differences) and solutions.
 #![allow(clippy::needless_range_loop)]
 
-use argos_to::ocp::{Collocation, FinalTime, Method, Objective};
+use argos_to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos_to::two_link::TwoLink;
 use argos_to::{IpmOptions, Nlp, Status, solve};
 
@@ -20,13 +20,17 @@ fn point(n: usize, seed: u64) -> Vec<f64> {
 
 #[test]
 fn derivatives_match_finite_differences() {
-    for method in [Method::Trapezoidal, Method::HermiteSimpson] {
+    for method in [
+        Method::Trapezoidal,
+        Method::HermiteSimpson,
+        Method::MultipleShooting,
+    ] {
         check_derivatives(method);
     }
 }
 
 fn check_derivatives(method: Method) {
-    let mut nlp = Collocation {
+    let mut nlp = Transcription {
         method,
         ocp: TwoLink::default().with_tracking_cost(),
         segments: 5,
@@ -107,7 +111,7 @@ fn check_derivatives(method: Method) {
 fn swing_up_by_trapezoidal_collocation() {
     // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 27
     // iterations).
-    let tr = Collocation {
+    let tr = Transcription {
         method: Method::Trapezoidal,
         ocp: TwoLink::default(),
         segments: 40,
@@ -143,7 +147,7 @@ fn swing_up_by_trapezoidal_collocation() {
     assert!((j - sol.objective).abs() < 1e-9 * j.max(1.0));
 
     // Free final time in [1, 6] s with (3-49)/(3-50) (Setup 2).
-    let mut nlp = Collocation {
+    let mut nlp = Transcription {
         method: Method::Trapezoidal,
         ocp: TwoLink::default().with_tracking_cost(),
         segments: 30,
@@ -170,7 +174,7 @@ fn swing_up_by_trapezoidal_collocation() {
 fn swing_up_by_hermite_simpson_collocation() {
     // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 30
     // iterations).
-    let mut nlp = Collocation {
+    let mut nlp = Transcription {
         ocp: TwoLink::default(),
         method: Method::HermiteSimpson,
         segments: 40,
@@ -191,4 +195,29 @@ fn swing_up_by_hermite_simpson_collocation() {
     assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
     let (_, x, _) = nlp.elements.unpack(&sol.x);
     assert!((x[40][0] - std::f64::consts::PI).abs() < 1e-12);
+}
+
+#[test]
+fn swing_up_by_multiple_shooting() {
+    // The shared reference: N = 40, T = 4 s fixed, objective (3-37) (CasADi+IPOPT: 43
+    // iterations).
+    let mut nlp = Transcription {
+        ocp: TwoLink::default(),
+        method: Method::MultipleShooting,
+        segments: 40,
+        final_time: FinalTime::Fixed(4.0),
+        objective: Objective::Integral,
+    }
+    .nlp();
+    let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
+    println!(
+        "multiple shooting: {:?}, {} iterations, J = {:.6}, violation {:.1e}, {:.1} ms",
+        sol.status,
+        sol.iterations,
+        sol.objective,
+        sol.max_violation,
+        sol.solve_time * 1e3
+    );
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
 }
