@@ -423,7 +423,6 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let tau = 0.99f64.max(1.0 - mu);
 
         // KKT values.
-        let t = Instant::now();
         let obj_factor = 1.0;
         let lam_g: Vec<f64> = lambda.clone();
         {
@@ -441,6 +440,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 break;
             }
         }
+        let t = Instant::now();
         input[..layout.hess].copy_from_slice(&hess_vals);
         input[layout.hess..layout.hess + layout.jac].copy_from_slice(&jac_vals);
         kkt.set(&input);
@@ -687,6 +687,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                     filter.clear();
                     filter.push((theta_here, f64::INFINITY));
                     iter += 1;
+                    log.push(IterationLog {
+                        objective: p.f,
+                        primal_infeasibility: norm_inf(&cz),
+                        dual_infeasibility: f64::NAN,
+                        mu,
+                        alpha: f64::NAN,
+                        delta_w: f64::NAN,
+                    });
                     continue;
                 }
                 Some((_, theta_r)) if theta_r > options.tol.sqrt() => {

@@ -9,11 +9,16 @@
 //! over z = (x, s) (variables, slacks of the inequality rows) and the constraint multipliers,
 //! factored by LDLᵀ with an AMD fill-reducing ordering (Clarabel's QDLDL): the pattern and
 //! the ordering are computed once per problem, every iteration refactors the values. The
-//! factorisation has no pivoting, so δ_c > 0 keeps it quasi-definite; the inertia (the signs of
-//! D) tells whether W + Σ + δ_w I is positive definite on the null space of J.
+//! factorisation has no pivoting: static shifts of 1e-9 on both blocks (removed from the step
+//! by iterative refinement) keep a positive semi-definite W + Σ from producing zero pivots,
+//! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
+//! null space of J.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+
+/// Static regularisation of the primal block in the factorisation \[-\].
+const STATIC_PRIMAL: f64 = 1e-9;
 
 /// The KKT matrix pattern, its values and its factorisation.
 pub(crate) struct Kkt {
@@ -124,7 +129,11 @@ impl Kkt {
     /// Factors with Σ, δ_w, δ_c on the diagonals; returns the number of positive pivots, or
     /// None if a pivot was zero (singular).
     pub fn factor(&mut self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Option<usize> {
-        let v = self.with_diagonals(sigma, delta_w, delta_c);
+        // A static δ = 1e-9 on the primal block as well: without pivoting, a positive
+        // semi-definite W + Σ with a zero on its diagonal (a free variable the objective is
+        // linear in) would give a zero pivot and a needless inertia correction. Iterative
+        // refinement in `solve` removes both static shifts from the step.
+        let v = self.with_diagonals(sigma, delta_w + STATIC_PRIMAL, delta_c);
         let dim = self.n_z + self.m;
         match self.factor.as_mut() {
             Some(f) => {
