@@ -14,9 +14,13 @@
 //! keeps its state); their lengths are still checked here. Controller parameters and
 //! observations handed to a controller are checked by argos-ctrl itself and raise
 //! `argos.ControllerError`; so do parameter dicts serde rejects (an unknown key, a wrong type)
-//! and NaN or infinity in them, which JSON cannot carry to argos-ctrl.
+//! and NaN or infinity in them, which JSON cannot carry to argos-ctrl. The NLP solver's binding
+//! (`argos.nlp`, Python callbacks as an `argos::to::Nlp`) is in [`nlp`]; its problem checks are
+//! the solver's own.
 
 use std::path::PathBuf;
+
+mod nlp;
 
 use argos::scenario::{self, Flow, RunSummary, StopReason};
 use argos::walk::{TerrainKind, WalkController, WalkSetup};
@@ -104,6 +108,13 @@ create_exception!(
     ControllerError,
     ArgosError,
     "A controller rejected a parameter or an observation (NaN, infinity), or failed during a run."
+);
+
+create_exception!(
+    argos,
+    NlpError,
+    ArgosError,
+    "argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a missing Hessian) raises InvalidInputError instead."
 );
 
 fn record_to_py_err(e: argos::record::RecordError) -> PyErr {
@@ -3117,6 +3128,10 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SimError", py.get_type::<SimError>())?;
     m.add("RecordError", py.get_type::<RecordError>())?;
     m.add("ControllerError", py.get_type::<ControllerError>())?;
+    m.add("NlpError", py.get_type::<NlpError>())?;
+    m.add_function(wrap_pyfunction!(nlp::nlp_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(nlp::nlp_solve_test_problem, m)?)?;
+    m.add_function(wrap_pyfunction!(nlp::nlp_test_problem_names, m)?)?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_class::<PyRobotModel>()?;

@@ -1,7 +1,10 @@
 """Shared fixtures of the argos Python tests."""
 
+import importlib.util
 import signal
+import sys
 from collections.abc import Iterator
+from types import ModuleType
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +15,18 @@ import argos
 # crates/argos-py/tests -> ../../.. is the repository root.
 REPO_ROOT = Path(__file__).resolve().parent.parent.parent.parent
 URDF_PATH = REPO_ROOT / "assets" / "argos.urdf"
+
+
+def load_reference_script(name: str) -> ModuleType:
+    """Imports ``benches/reference/<name>.py`` (the independent reference scripts the tests run
+    with fewer draws)."""
+    path = REPO_ROOT / "benches" / "reference" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
 
 
 @pytest.fixture(scope="session")

@@ -2,27 +2,13 @@
 (qpOASES and DAQP through CasADi), on random wrench demands around the stance: the comparison
 of ``benches/reference/force_qp_vs_casadi.py`` with fewer draws."""
 
-import importlib.util
-import sys
-
 import pytest
 
-from conftest import REPO_ROOT
+from conftest import load_reference_script
 
-SCRIPT = REPO_ROOT / "benches" / "reference" / "force_qp_vs_casadi.py"
 DRAWS = 2000
 
-
-def _reference():
-    spec = importlib.util.spec_from_file_location("force_qp_vs_casadi", SCRIPT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-reference = _reference()
+reference = load_reference_script("force_qp_vs_casadi")
 
 
 @pytest.mark.parametrize("solver", ["qpoases", "daqp"])

@@ -78,3 +78,23 @@ def test_every_native_callable_has_a_docstring():
             for attr, value in vars(obj).items():
                 if not attr.startswith("_"):
                     assert getattr(value, "__doc__", None), f"{name}.{attr}"
+
+
+def test_nlp_submodule_exports_and_docstrings():
+    # argos.nlp is a Python module over private native functions (``_nlp_*``, in the stub).
+    import argos.nlp
+    from argos import nlp
+
+    assert nlp is argos.nlp
+    assert sorted(nlp.__all__) == sorted(set(nlp.__all__))
+    for name in nlp.__all__:
+        obj = getattr(nlp, name)
+        if callable(obj):
+            assert obj.__doc__, f"argos.nlp.{name} has no docstring"
+    assert nlp.NlpError is argos.NlpError is native.NlpError
+    for name in ("_nlp_solve", "_nlp_solve_test_problem", "_nlp_test_problem_names"):
+        assert callable(getattr(native, name)), name
+    # The Python signature of solve is the native one.
+    assert list(inspect.signature(nlp.solve).parameters) == list(
+        inspect.signature(native._nlp_solve).parameters
+    )

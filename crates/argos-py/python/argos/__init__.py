@@ -1,5 +1,5 @@
 """argos: the Argos quadruped's robot model, kinematics, simulator and controllers, from Rust
-(argos-kin, argos-sim, argos-ctrl).
+(argos-kin, argos-sim, argos-ctrl) and its own NLP solver (argos-to).
 
 Conventions (all SI, radians):
 
@@ -17,7 +17,9 @@ joint commands (NaN included), keeping its state. The native controllers
 framework 2, and :class:`JointPdStand`) raise :class:`ControllerError` for invalid parameters and
 observations; ``Sim.run`` runs them in Rust, without Python per step. :func:`walk` runs a whole
 walking experiment (``argos walk``) and returns it as arrays; :class:`ForceDistribution` is
-framework 2's force-distribution QP on its own.
+framework 2's force-distribution QP on its own. :mod:`argos.nlp` is argos's own NLP solver (an
+interior point, IPOPT's algorithm) for problems given as Python callbacks in cyipopt's style,
+and its built-in test problems; it raises :class:`NlpError` when a callback fails.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -30,6 +32,7 @@ framework 2's force-distribution QP on its own.
 >>> summary = sim.run(ctrl, 20.0)  # the trot of thesis section 4.2
 >>> run = argos.walk(controller="vmc", vx=0.4, duration=10.0)  # framework 2 of section 4.3
 >>> run["summary"]["steady_mean_base_velocity"], run["qp_forces"].shape
+>>> argos.nlp.solve_test_problem("Hs071")["x"]  # [1.0, 4.743, 3.821, 1.379]
 """
 
 from ._argos import (
@@ -45,6 +48,7 @@ from ._argos import (
     JointPdStand,
     Leg,
     Lipm,
+    NlpError,
     RecordError,
     RobotModel,
     Sim,
@@ -64,6 +68,7 @@ from ._argos import (
     thesis_stance,
     walk,
 )
+from . import nlp
 
 __all__ = [
     "GRAVITY",
@@ -78,6 +83,7 @@ __all__ = [
     "JointPdStand",
     "Leg",
     "Lipm",
+    "NlpError",
     "RecordError",
     "RobotModel",
     "Sim",

@@ -3,7 +3,7 @@
 """
 
 import os
-from typing import Any, ClassVar, Final, Literal, Mapping, Sequence, TypedDict, final
+from typing import Any, Callable, ClassVar, Final, Literal, Mapping, Sequence, TypedDict, final
 
 from typing_extensions import NotRequired
 
@@ -26,6 +26,7 @@ __all__ = [
     "JointPdStand",
     "Leg",
     "Lipm",
+    "NlpError",
     "RobotModel",
     "Sim",
     "SimConfig",
@@ -83,6 +84,11 @@ class SimError(ArgosError):
 
 class ControllerError(ArgosError):
     """A controller rejected a parameter or an observation (NaN, infinity), or failed during a run."""
+
+class NlpError(ArgosError):
+    """argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a missing Hessian) raises InvalidInputError instead."""
+
+    result: dict[str, Any]
 
 class _JointTorques(TypedDict):
     abad: float
@@ -1124,3 +1130,33 @@ def euler_rate_map(euler: ArrayLike) -> _Array:
     the angular velocity in the world frame [rad/s], for ``euler`` = [roll, pitch, yaw] [rad].
     Raises SingularityError at pitch = +-90 deg.
     """
+
+# The native side of ``argos.nlp`` (the Python module documents the API and its types).
+
+def _nlp_solve(
+    objective: Callable[[_Array], float],
+    gradient: Callable[[_Array], ArrayLike],
+    x0: ArrayLike,
+    *,
+    constraints: Callable[[_Array], ArrayLike] | None = None,
+    jacobian: Callable[[_Array], ArrayLike] | None = None,
+    jacobian_structure: Any = None,
+    hessian: Callable[[_Array, _Array, float], ArrayLike] | None = None,
+    hessian_structure: Any = None,
+    lb: ArrayLike | None = None,
+    ub: ArrayLike | None = None,
+    cl: ArrayLike | None = None,
+    cu: ArrayLike | None = None,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+) -> dict[str, Any]:
+    """The native side of ``argos.nlp.solve`` (which documents it)."""
+
+def _nlp_test_problem_names(*, include_infeasible: bool = False) -> list[str]:
+    """The native side of ``argos.nlp.test_problem_names`` (which documents it)."""
+
+def _nlp_solve_test_problem(
+    name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False
+) -> dict[str, Any]:
+    """The native side of ``argos.nlp.solve_test_problem`` (which documents it)."""

@@ -1,0 +1,225 @@
+"""argos.nlp: argos's own NLP solver (argos-to's primal-dual interior point, IPOPT's algorithm)
+for problems given by Python callbacks, in the style of cyipopt::
+
+    minimise f(x)  subject to  cl <= g(x) <= cu,  lb <= x <= ub
+
+The constraint Jacobian and the Hessian of the Lagrangian are sparse: each callback returns the
+values of the entries whose (row, column) indices a structure ``(rows, cols)`` gives once.
+Bounds at or beyond +-1e19 (``INF``), ``inf`` included, are absent; rows with ``cl == cu`` are
+equalities; a variable with ``lb == ub`` is fixed. The Lagrangian is f + lambda^T g (IPOPT's
+sign), so ``lambda`` is IPOPT's ``mult_g`` and ``z_lower``/``z_upper`` are ``mult_x_L`` and
+``mult_x_U``.
+
+Errors: an invalid problem description raises :class:`argos.InvalidInputError` (messages of the
+solver's own checks are the Rust solver's), a callback that cannot be evaluated at the starting
+point or that raises during the solve raises :class:`NlpError` (``argos.NlpError``). A solve
+that ends without convergence is not an error: read ``status``.
+
+>>> import numpy as np
+>>> from argos import nlp
+>>> res = nlp.solve(
+...     lambda x: (x[0] - 1) ** 2 + (x[1] - 2) ** 2,
+...     lambda x: np.array([2 * (x[0] - 1), 2 * (x[1] - 2)]),
+...     [0.0, 0.0],
+...     hessian=lambda x, lagrange, obj_factor: obj_factor * np.array([2.0, 2.0]),
+...     hessian_structure=([0, 1], [0, 1]),
+...     ub=[0.5, np.inf],
+... )
+>>> res["status"], res["x"]  # ('optimal', array([0.5, 2. ]))
+>>> nlp.solve_test_problem("Hs071")["objective"]  # 17.0140173
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Optional, Sequence, Tuple, TypedDict, Union, cast
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._argos import (
+    NlpError,
+    _nlp_solve,
+    _nlp_solve_test_problem,
+    _nlp_test_problem_names,
+)
+
+__all__ = [
+    "INF",
+    "NlpError",
+    "NlpLog",
+    "NlpResult",
+    "TestProblemResult",
+    "solve",
+    "solve_test_problem",
+    "test_problem_names",
+]
+
+INF = 1e19
+"""Bounds at or beyond +-INF are infinite (IPOPT's ``nlp_lower_bound_inf``)."""
+
+_Array = NDArray[np.float64]
+_Structure = Union[Tuple[ArrayLike, ArrayLike], ArrayLike]
+_StructureArg = Optional[Union[_Structure, Callable[[], _Structure]]]
+
+
+class NlpLog(TypedDict):
+    """One entry per step of the solve (a restoration phase counts as an iteration but adds no
+    entry), each of shape (steps,)."""
+
+    objective: _Array
+    primal_infeasibility: _Array
+    dual_infeasibility: _Array
+    mu: _Array
+    alpha: _Array
+    delta_w: _Array
+
+
+NlpResult = TypedDict(
+    "NlpResult",
+    {
+        "success": bool,
+        "status": str,
+        "status_message": Optional[str],
+        "x": _Array,
+        "objective": float,
+        "lambda": _Array,
+        "z_lower": _Array,
+        "z_upper": _Array,
+        "constraints": _Array,
+        "max_violation": float,
+        "iterations": int,
+        "solve_time": float,
+        "callback_time": float,
+        "linear_solver_time": float,
+        "log": NlpLog,
+    },
+)
+NlpResult.__doc__ = """The result of :func:`solve` (see there)."""
+
+
+class TestProblemResult(NlpResult):
+    """The result of :func:`solve_test_problem`: :func:`solve`'s with the problem's ``name``
+    and its known optimal objective ``optimum`` (None for "Infeasible")."""
+
+    name: str
+    optimum: Optional[float]
+
+
+def solve(
+    objective: Callable[[_Array], float],
+    gradient: Callable[[_Array], ArrayLike],
+    x0: ArrayLike,
+    *,
+    constraints: Optional[Callable[[_Array], ArrayLike]] = None,
+    jacobian: Optional[Callable[[_Array], ArrayLike]] = None,
+    jacobian_structure: _StructureArg = None,
+    hessian: Optional[Callable[[_Array, _Array, float], ArrayLike]] = None,
+    hessian_structure: _StructureArg = None,
+    lb: Optional[ArrayLike] = None,
+    ub: Optional[ArrayLike] = None,
+    cl: Optional[ArrayLike] = None,
+    cu: Optional[ArrayLike] = None,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+) -> NlpResult:
+    """Solves min f(x) s.t. cl <= g(x) <= cu, lb <= x <= ub from ``x0`` with argos's interior
+    point, calling back into Python for every function and derivative (cyipopt's conventions).
+
+    Callbacks (each receives a fresh float64 array ``x`` of shape (n,)):
+
+    - ``objective(x) -> float``: f(x);
+    - ``gradient(x) -> array (n,)``: the gradient of f;
+    - ``constraints(x) -> array (m,)``: g(x), with m = ``len(cl)`` (or ``len(cu)``);
+    - ``jacobian(x) -> array (nnz,)``: the entries dg_rows[k]/dx_cols[k] of the Jacobian, in
+      the order of ``jacobian_structure = (rows, cols)`` (default: dense, row by row; a dense
+      (m, n) array may then be returned);
+    - ``hessian(x, lagrange, obj_factor) -> array (nnz_h,)``: the entries of the lower triangle
+      (rows[k] >= cols[k]) of obj_factor * Hess f(x) + sum_i lagrange[i] * Hess g_i(x) in the
+      order of ``hessian_structure = (rows, cols)`` (default: the dense lower triangle row by
+      row, the order of ``numpy.tril_indices(n)``). Duplicate entries are summed. The Hessian is
+      required: the solver has no quasi-Newton approximation yet.
+
+    A structure is ``(rows, cols)`` (two integer sequences of one length, e.g. the result of
+    ``numpy.nonzero``) or a callable returning it (cyipopt's ``jacobianstructure``).
+
+    Bounds: ``lb``, ``ub`` (n,) default to -inf and +inf; ``cl``, ``cu`` (m,), of which at least
+    one is needed with ``constraints``, default to -inf and +inf. Values at or beyond +-1e19
+    (``inf`` included) are infinite.
+
+    ``tol`` is the tolerance on IPOPT's scaled optimality error (IPOPT's ``tol``), ``max_iter``
+    the iteration limit; ``verbose`` prints one line per iteration to stderr.
+
+    Returns a dict: ``x`` (n,), ``objective``, ``constraints`` g(x) (m,), ``lambda`` (m,) the
+    constraint multipliers (cyipopt's ``mult_g``; the Lagrangian is f + lambda^T g),
+    ``z_lower``, ``z_upper`` (n,) the bound multipliers >= 0 (``mult_x_L``, ``mult_x_U``),
+    ``status`` ("optimal", "max_iterations", "locally_infeasible", "restoration_failed",
+    "diverging", "step_computation_failed", "invalid_number", "callback_failed"),
+    ``status_message`` (what was invalid, for the last two; else None), ``success`` (status is
+    "optimal"), ``iterations``, ``max_violation`` (the largest violation of a constraint or
+    bound), ``solve_time``, ``callback_time`` (of which in the callbacks, Python included) and
+    ``linear_solver_time`` [s], and ``log``: per step ``objective``, ``primal_infeasibility``,
+    ``dual_infeasibility``, ``mu``, ``alpha``, ``delta_w`` arrays.
+
+    Raises InvalidInputError for an invalid description: lengths of ``lb``, ``ub``, ``cl``,
+    ``cu`` that do not match, bounds with lower > upper or NaN, a structure whose ``rows`` and
+    ``cols`` differ in length, with a negative or out-of-range index or (Hessian) an entry above
+    the diagonal, a non-finite ``x0``, a missing ``hessian``, ``constraints`` without
+    ``jacobian`` or bounds, or a non-positive ``tol``; TypeError for a callback that is not
+    callable. Raises NlpError if the solve cannot start (a callback returns NaN or infinity at
+    the starting point) or a callback fails: it raises (the NlpError names the callback, carries
+    the exception's message and is chained from it) or returns a value of the wrong type or
+    length. KeyboardInterrupt and other non-``Exception`` errors are re-raised as they are. An
+    error during the iterations (not at the start) carries the result dict, at the last
+    iterate, as its ``result`` attribute.
+
+    NaN or infinity returned at a trial point is not an error: the step is cut (return NaN where
+    the functions are undefined). At an accepted iterate it ends the solve with status
+    "invalid_number".
+    """
+    return cast(
+        NlpResult,
+        _nlp_solve(
+            objective,
+            gradient,
+            x0,
+            constraints=constraints,
+            jacobian=jacobian,
+            jacobian_structure=jacobian_structure,
+            hessian=hessian,
+            hessian_structure=hessian_structure,
+            lb=lb,
+            ub=ub,
+            cl=cl,
+            cu=cu,
+            tol=tol,
+            max_iter=max_iter,
+            verbose=verbose,
+        ),
+    )
+
+
+def test_problem_names(*, include_infeasible: bool = False) -> list[str]:
+    """The names of argos-to's built-in test problems (``argos::to::problems::TestProblem``):
+    Rosenbrock, 20 Hock-Schittkowski problems ("Hs001" ... "Hs076", HS071 is "Hs071") and
+    "Degenerate" (two linearly dependent active constraints), each with a known optimum; with
+    ``include_infeasible`` also "Infeasible" (no feasible point)."""
+    return list(_nlp_test_problem_names(include_infeasible=include_infeasible))
+
+
+# Not a test for pytest to collect when a test module imports it.
+test_problem_names.__test__ = False  # type: ignore[attr-defined]
+
+
+def solve_test_problem(
+    name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False
+) -> TestProblemResult:
+    """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
+    ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
+    released), with the options of :func:`solve`. Returns :func:`solve`'s dict with ``name`` and
+    the known optimal objective ``optimum`` (None for "Infeasible"). Raises InvalidInputError
+    for an unknown name or a non-positive ``tol``."""
+    return cast(
+        TestProblemResult,
+        _nlp_solve_test_problem(name, tol=tol, max_iter=max_iter, verbose=verbose),
+    )

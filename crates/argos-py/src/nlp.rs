@@ -1,0 +1,615 @@
+//! The native side of `argos.nlp` (the Python module `argos/nlp.py` documents the API): Python
+//! callbacks as an [`argos::to::Nlp`], solved by argos's interior point, and the built-in test
+//! problems of [`argos::to::problems`].
+//!
+//! Only conversions happen here. Every check of the problem description that the solver makes
+//! (bounds in order and not NaN, structure entries in range and in the lower triangle, a finite
+//! start) is the solver's own, with its message: a [`SolveError::Problem`] raises
+//! `argos.InvalidInputError`. The binding itself checks what the solver cannot see: that the
+//! callbacks are callable, the lengths of the bound vectors, that a structure is two index
+//! sequences of one length without negative entries, and that a Hessian is given; those raise
+//! `InvalidInputError` (or `TypeError` for a value of the wrong type) too.
+//!
+//! Callbacks: a callback that raises, or returns a value of the wrong type or length, is a
+//! failure that ends the solve. The first failure is kept; from then on every callback returns
+//! an [`EvalError`] with its message without calling Python, so the solver stops within its
+//! iteration (a trial point that fails is cut, the restoration phase that follows fails at its
+//! start). The solve then raises `argos.NlpError` with the failure's message, chained from the
+//! Python exception (`__cause__`); an exception that is not an `Exception` (KeyboardInterrupt,
+//! SystemExit) is re-raised as it is. NaN or infinity returned by a callback is not a failure of
+//! the binding: the solver cuts the step at a trial point, ends with status `invalid_number` at
+//! an iterate, and fails to start ([`SolveError::Start`], `NlpError`) at the starting point.
+
+use argos::to::problems::{AdNlp, TestProblem};
+use argos::to::{self, EvalError, INF, IpmOptions, Nlp, Solution, SolveError};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray};
+use pyo3::exceptions::{PyException, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTypeMethods};
+
+use crate::{InvalidInputError, NlpError, arr1, check_len, floats};
+
+/// The first failed callback of a solve.
+struct Failure {
+    /// The message every later callback returns as its [`EvalError`].
+    message: String,
+    /// The Python exception it raised (None for a return value of the wrong type or length).
+    exception: Option<PyErr>,
+}
+
+/// Why one callback failed.
+enum CallbackError {
+    /// It raised (or Ctrl-C arrived).
+    Raised(PyErr),
+    /// It returned something unusable: what.
+    Malformed(String),
+}
+
+impl From<PyErr> for CallbackError {
+    fn from(e: PyErr) -> Self {
+        CallbackError::Raised(e)
+    }
+}
+
+/// A problem given by Python callables in the style of cyipopt.
+struct PyNlp<'py> {
+    py: Python<'py>,
+    objective: Bound<'py, PyAny>,
+    gradient: Bound<'py, PyAny>,
+    constraints: Option<Bound<'py, PyAny>>,
+    jacobian: Option<Bound<'py, PyAny>>,
+    hessian: Bound<'py, PyAny>,
+    x0: Vec<f64>,
+    x_l: Vec<f64>,
+    x_u: Vec<f64>,
+    g_l: Vec<f64>,
+    g_u: Vec<f64>,
+    jac: Vec<(usize, usize)>,
+    hess: Vec<(usize, usize)>,
+    failure: Option<Failure>,
+}
+
+/// `type: message` of a Python exception (the type alone if the message is empty).
+fn describe(py: Python<'_>, e: &PyErr) -> String {
+    let ty = e
+        .get_type(py)
+        .qualname()
+        .map(|s| s.to_string())
+        .unwrap_or_else(|_| "exception".into());
+    match e.value(py).str() {
+        Ok(s) if !s.to_string().is_empty() => format!("{ty}: {s}"),
+        _ => ty,
+    }
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .qualname()
+        .map(|s| s.to_string())
+        .unwrap_or_else(|_| "an object".into())
+}
+
+/// Copies a callback's array of floats into `out`: a float64 NumPy array of any shape
+/// (C order), any other NumPy array (converted), or a sequence of numbers.
+fn read_values(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), CallbackError> {
+    let py = obj.py();
+    let mut copy = |s: &[f64]| -> Result<(), CallbackError> {
+        if s.len() != out.len() {
+            return Err(CallbackError::Malformed(format!(
+                "returned {} values, expected {}",
+                s.len(),
+                out.len()
+            )));
+        }
+        out.copy_from_slice(s);
+        Ok(())
+    };
+    if obj.cast::<PyUntypedArray>().is_ok() {
+        let contiguous = py
+            .import("numpy")?
+            .call_method1("ascontiguousarray", (obj, "float64"))?;
+        let a = contiguous.cast::<PyArrayDyn<f64>>().map_err(PyErr::from)?;
+        let ro = a.try_readonly().map_err(|e| {
+            CallbackError::Malformed(format!("returned an array that cannot be read: {e}"))
+        })?;
+        let s = ro.as_slice().map_err(|e| {
+            CallbackError::Malformed(format!("returned an array that cannot be read: {e}"))
+        })?;
+        return copy(s);
+    }
+    match obj.extract::<Vec<f64>>() {
+        Ok(v) => copy(&v),
+        Err(_) => Err(CallbackError::Malformed(format!(
+            "returned {}, not an array of {} numbers",
+            type_name(obj),
+            out.len()
+        ))),
+    }
+}
+
+impl<'py> PyNlp<'py> {
+    /// Runs one callback unless an earlier one failed; keeps its failure.
+    fn guard<T>(
+        &mut self,
+        name: &str,
+        f: impl FnOnce(&Self) -> Result<T, CallbackError>,
+    ) -> Result<T, EvalError> {
+        if let Some(fail) = &self.failure {
+            return Err(EvalError(fail.message.clone()));
+        }
+        let result = match self.py.check_signals() {
+            Ok(()) => f(self),
+            Err(e) => Err(CallbackError::Raised(e)),
+        };
+        result.map_err(|e| {
+            let fail = match e {
+                CallbackError::Raised(err) => Failure {
+                    message: format!("{name} callback raised {}", describe(self.py, &err)),
+                    exception: Some(err),
+                },
+                CallbackError::Malformed(what) => Failure {
+                    message: format!("{name} callback {what}"),
+                    exception: None,
+                },
+            };
+            let message = fail.message.clone();
+            self.failure = Some(fail);
+            EvalError(message)
+        })
+    }
+
+    fn x(&self, x: &[f64]) -> Bound<'py, PyArray1<f64>> {
+        arr1(self.py, x)
+    }
+}
+
+impl Nlp for PyNlp<'_> {
+    fn num_variables(&self) -> usize {
+        self.x0.len()
+    }
+    fn num_constraints(&self) -> usize {
+        self.g_l.len()
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        x_l.copy_from_slice(&self.x_l);
+        x_u.copy_from_slice(&self.x_u);
+        g_l.copy_from_slice(&self.g_l);
+        g_u.copy_from_slice(&self.g_u);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.x0);
+    }
+    fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
+        self.guard("objective", |s| {
+            let r = s.objective.call1((s.x(x),))?;
+            r.extract::<f64>().map_err(|_| {
+                CallbackError::Malformed(format!("returned {}, not a number", type_name(&r)))
+            })
+        })
+    }
+    fn gradient(&mut self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
+        self.guard("gradient", |s| {
+            read_values(&s.gradient.call1((s.x(x),))?, grad)
+        })
+    }
+    fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        if g.is_empty() {
+            return Ok(());
+        }
+        self.guard("constraints", |s| match &s.constraints {
+            Some(c) => read_values(&c.call1((s.x(x),))?, g),
+            None => Ok(()),
+        })
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.jac.clone()
+    }
+    fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        if values.is_empty() {
+            return Ok(());
+        }
+        self.guard("jacobian", |s| match &s.jacobian {
+            Some(j) => read_values(&j.call1((s.x(x),))?, values),
+            None => Ok(()),
+        })
+    }
+    fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        self.hess.clone()
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        if values.is_empty() {
+            return Ok(());
+        }
+        self.guard("hessian", |s| {
+            let r = s.hessian.call1((s.x(x), arr1(s.py, lambda), obj_factor))?;
+            read_values(&r, values)
+        })
+    }
+}
+
+fn invalid(msg: String) -> PyErr {
+    InvalidInputError::new_err(msg)
+}
+
+fn callable<'py>(obj: Bound<'py, PyAny>, what: &str) -> PyResult<Bound<'py, PyAny>> {
+    if obj.is_callable() {
+        Ok(obj)
+    } else {
+        Err(PyTypeError::new_err(format!(
+            "{what} must be callable, got {}",
+            type_name(&obj)
+        )))
+    }
+}
+
+fn opt_callable<'py>(
+    obj: Option<Bound<'py, PyAny>>,
+    what: &str,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    obj.filter(|o| !o.is_none())
+        .map(|o| callable(o, what))
+        .transpose()
+}
+
+/// Indices of a structure: a sequence (or NumPy array) of non-negative integers.
+fn indices(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
+    if let Ok(a) = obj.cast::<PyArray1<i64>>()
+        && let Ok(ro) = a.try_readonly()
+        && let Ok(s) = ro.as_slice()
+    {
+        return Ok(s.to_vec());
+    }
+    obj.extract::<Vec<i64>>()
+        .map_err(|e| PyTypeError::new_err(format!("{what} must be a sequence of integers: {e}")))
+}
+
+/// A structure `(rows, cols)` (or a callable returning one, as cyipopt's `jacobianstructure`),
+/// `default` if None.
+fn structure(
+    obj: Option<Bound<'_, PyAny>>,
+    what: &str,
+    default: impl FnOnce() -> Vec<(usize, usize)>,
+) -> PyResult<Vec<(usize, usize)>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(default());
+    };
+    let obj = if obj.is_callable() { obj.call0()? } else { obj };
+    let parts: Vec<Bound<'_, PyAny>> = obj.extract().map_err(|e| {
+        PyTypeError::new_err(format!(
+            "{what} must be (rows, cols), two sequences of integers: {e}"
+        ))
+    })?;
+    if parts.len() != 2 {
+        return Err(invalid(format!(
+            "{what} must be (rows, cols), two sequences of integers, got {} sequences",
+            parts.len()
+        )));
+    }
+    let rows = indices(&parts[0], &format!("{what} rows"))?;
+    let cols = indices(&parts[1], &format!("{what} cols"))?;
+    if rows.len() != cols.len() {
+        return Err(invalid(format!(
+            "{what}: {} rows but {} cols (entry k is (rows[k], cols[k]))",
+            rows.len(),
+            cols.len()
+        )));
+    }
+    rows.iter()
+        .zip(&cols)
+        .enumerate()
+        .map(|(k, (&r, &c))| {
+            if r < 0 || c < 0 {
+                Err(invalid(format!(
+                    "{what}: entry {k} = ({r}, {c}) has a negative index"
+                )))
+            } else {
+                Ok((r as usize, c as usize))
+            }
+        })
+        .collect()
+}
+
+/// A bound vector of length `n` (`fill` where None), values at or beyond ±1e19 as ±1e19 (the
+/// solver's infinity; NaN is kept for the solver's check to reject).
+fn bound_vector(
+    obj: Option<Bound<'_, PyAny>>,
+    what: &str,
+    n: usize,
+    fill: f64,
+) -> PyResult<Vec<f64>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(vec![fill; n]);
+    };
+    let v = floats(&obj, what)?;
+    check_len(what, n, v.len())?;
+    Ok(v.into_iter().map(|x| x.clamp(-INF, INF)).collect())
+}
+
+fn options(tol: f64, max_iter: usize, verbose: bool) -> PyResult<IpmOptions> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(invalid(format!(
+            "tol must be positive and finite, got {tol}"
+        )));
+    }
+    Ok(IpmOptions {
+        tol,
+        max_iter,
+        verbose,
+        ..IpmOptions::default()
+    })
+}
+
+/// The status as its snake-case name and its message (for `invalid_number` and
+/// `callback_failed`), from the solver's own serialisation.
+fn status_of(sol: &Solution) -> (String, Option<String>) {
+    match serde_json::to_value(&sol.status) {
+        Ok(v) => (
+            v["kind"].as_str().unwrap_or("unknown").to_string(),
+            v.get("message").and_then(|m| m.as_str()).map(String::from),
+        ),
+        Err(_) => (format!("{:?}", sol.status), None),
+    }
+}
+
+fn solution_dict<'py>(py: Python<'py>, sol: &Solution) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let (status, message) = status_of(sol);
+    d.set_item("success", status == "optimal")?;
+    d.set_item("status", status)?;
+    d.set_item("status_message", message)?;
+    d.set_item("x", arr1(py, &sol.x))?;
+    d.set_item("objective", sol.objective)?;
+    d.set_item("lambda", arr1(py, &sol.lambda))?;
+    d.set_item("z_lower", arr1(py, &sol.z_lower))?;
+    d.set_item("z_upper", arr1(py, &sol.z_upper))?;
+    d.set_item("constraints", arr1(py, &sol.constraints))?;
+    d.set_item("max_violation", sol.max_violation)?;
+    d.set_item("iterations", sol.iterations)?;
+    d.set_item("solve_time", sol.solve_time)?;
+    d.set_item("callback_time", sol.callback_time)?;
+    d.set_item("linear_solver_time", sol.linear_solver_time)?;
+    let log = PyDict::new(py);
+    let column =
+        |f: fn(&to::ipm::IterationLog) -> f64| -> Vec<f64> { sol.log.iter().map(f).collect() };
+    log.set_item("objective", arr1(py, &column(|l| l.objective)))?;
+    log.set_item(
+        "primal_infeasibility",
+        arr1(py, &column(|l| l.primal_infeasibility)),
+    )?;
+    log.set_item(
+        "dual_infeasibility",
+        arr1(py, &column(|l| l.dual_infeasibility)),
+    )?;
+    log.set_item("mu", arr1(py, &column(|l| l.mu)))?;
+    log.set_item("alpha", arr1(py, &column(|l| l.alpha)))?;
+    log.set_item("delta_w", arr1(py, &column(|l| l.delta_w)))?;
+    d.set_item("log", log)?;
+    Ok(d)
+}
+
+/// The exception of a failed solve: NlpError(message) from the callback's exception, or the
+/// exception itself if it is not an `Exception` (KeyboardInterrupt, SystemExit).
+fn failure_error(py: Python<'_>, message: String, exception: Option<PyErr>) -> PyErr {
+    match exception {
+        Some(e) if !e.is_instance_of::<PyException>(py) => e,
+        Some(e) => {
+            let err = NlpError::new_err(message);
+            err.set_cause(py, Some(e));
+            err
+        }
+        None => NlpError::new_err(message),
+    }
+}
+
+/// The native side of ``argos.nlp.solve`` (which documents it).
+#[pyfunction]
+#[pyo3(
+    name = "_nlp_solve",
+    signature = (
+        objective,
+        gradient,
+        x0,
+        *,
+        constraints = None,
+        jacobian = None,
+        jacobian_structure = None,
+        hessian = None,
+        hessian_structure = None,
+        lb = None,
+        ub = None,
+        cl = None,
+        cu = None,
+        tol = 1e-8,
+        max_iter = 3000,
+        verbose = false
+    )
+)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn nlp_solve<'py>(
+    py: Python<'py>,
+    objective: Bound<'py, PyAny>,
+    gradient: Bound<'py, PyAny>,
+    x0: Bound<'py, PyAny>,
+    constraints: Option<Bound<'py, PyAny>>,
+    jacobian: Option<Bound<'py, PyAny>>,
+    jacobian_structure: Option<Bound<'py, PyAny>>,
+    hessian: Option<Bound<'py, PyAny>>,
+    hessian_structure: Option<Bound<'py, PyAny>>,
+    lb: Option<Bound<'py, PyAny>>,
+    ub: Option<Bound<'py, PyAny>>,
+    cl: Option<Bound<'py, PyAny>>,
+    cu: Option<Bound<'py, PyAny>>,
+    tol: f64,
+    max_iter: usize,
+    verbose: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = options(tol, max_iter, verbose)?;
+    let objective = callable(objective, "objective")?;
+    let gradient = callable(gradient, "gradient")?;
+    let constraints = opt_callable(constraints, "constraints")?;
+    let jacobian = opt_callable(jacobian, "jacobian")?;
+    let Some(hessian) = opt_callable(hessian, "hessian")? else {
+        return Err(invalid(
+            "hessian is required: argos's interior point has no quasi-Newton approximation yet; \
+             pass hessian(x, lagrange, obj_factor) returning the lower triangle of \
+             obj_factor * ∇²f(x) + Σ lagrange[i] * ∇²g_i(x) at hessian_structure"
+                .into(),
+        ));
+    };
+    let x0 = floats(&x0, "x0")?;
+    let n = x0.len();
+    let x_l = bound_vector(lb, "lb", n, -INF)?;
+    let x_u = bound_vector(ub, "ub", n, INF)?;
+    let given = |o: &Option<Bound<'py, PyAny>>| o.as_ref().is_some_and(|o| !o.is_none());
+    let m = match &constraints {
+        None => {
+            if given(&cl) || given(&cu) {
+                return Err(invalid("cl and cu need constraints".into()));
+            }
+            if given(&jacobian) || given(&jacobian_structure) {
+                return Err(invalid(
+                    "jacobian and jacobian_structure need constraints".into(),
+                ));
+            }
+            0
+        }
+        Some(_) => {
+            if jacobian.is_none() {
+                return Err(invalid(
+                    "constraints need their jacobian (jacobian(x) returning the values at \
+                     jacobian_structure)"
+                        .into(),
+                ));
+            }
+            match (&cl, &cu) {
+                (Some(c), _) if !c.is_none() => floats(c, "cl")?.len(),
+                (_, Some(c)) if !c.is_none() => floats(c, "cu")?.len(),
+                _ => {
+                    return Err(invalid(
+                        "constraints need their bounds cl and/or cu (cl = cu for an equality)"
+                            .into(),
+                    ));
+                }
+            }
+        }
+    };
+    let g_l = bound_vector(cl, "cl", m, -INF)?;
+    let g_u = bound_vector(cu, "cu", m, INF)?;
+    let jac = if m == 0 {
+        Vec::new()
+    } else {
+        structure(jacobian_structure, "jacobian_structure", || {
+            (0..m).flat_map(|r| (0..n).map(move |c| (r, c))).collect()
+        })?
+    };
+    let hess = structure(hessian_structure, "hessian_structure", || {
+        (0..n).flat_map(|r| (0..=r).map(move |c| (r, c))).collect()
+    })?;
+    let mut nlp = PyNlp {
+        py,
+        objective,
+        gradient,
+        constraints,
+        jacobian,
+        hessian,
+        x0,
+        x_l,
+        x_u,
+        g_l,
+        g_u,
+        jac,
+        hess,
+        failure: None,
+    };
+    let result = to::solve(&mut nlp, &opts);
+    let failure = nlp.failure.take();
+    match result {
+        Err(e @ SolveError::Problem(_)) => Err(invalid(e.to_string())),
+        Err(e @ SolveError::Start(_)) => Err(failure_error(
+            py,
+            e.to_string(),
+            failure.and_then(|f| f.exception),
+        )),
+        Ok(sol) => {
+            let d = solution_dict(py, &sol)?;
+            let Some(f) = failure else {
+                return Ok(d);
+            };
+            let message = format!(
+                "{} (the solve stopped at iteration {}; the exception's `result` is its last \
+                 iterate)",
+                f.message, sol.iterations
+            );
+            let err = failure_error(py, message, f.exception);
+            // A KeyboardInterrupt takes attributes too; if an exception does not, it is
+            // raised without.
+            let _ = err.value(py).setattr("result", d);
+            Err(err)
+        }
+    }
+}
+
+/// The built-in test problems, those with a known optimum first, in the order of
+/// [`TestProblem::SOLVABLE`].
+fn all_problems() -> Vec<TestProblem> {
+    let mut v = TestProblem::SOLVABLE.to_vec();
+    v.push(TestProblem::Infeasible);
+    v
+}
+
+fn problem_name(p: TestProblem) -> String {
+    format!("{p:?}")
+}
+
+/// The native side of ``argos.nlp.test_problem_names`` (which documents it).
+#[pyfunction]
+#[pyo3(name = "_nlp_test_problem_names", signature = (*, include_infeasible = false))]
+pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
+    all_problems()
+        .into_iter()
+        .filter(|p| include_infeasible || p.optimum().is_some())
+        .map(problem_name)
+        .collect()
+}
+
+/// The native side of ``argos.nlp.solve_test_problem`` (which documents it).
+#[pyfunction]
+#[pyo3(
+    name = "_nlp_solve_test_problem",
+    signature = (name, *, tol = 1e-8, max_iter = 3000, verbose = false)
+)]
+pub(crate) fn nlp_solve_test_problem<'py>(
+    py: Python<'py>,
+    name: &str,
+    tol: f64,
+    max_iter: usize,
+    verbose: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = options(tol, max_iter, verbose)?;
+    let problems = all_problems();
+    let Some(&problem) = problems
+        .iter()
+        .find(|p| problem_name(**p).eq_ignore_ascii_case(name))
+    else {
+        let names: Vec<String> = problems.into_iter().map(problem_name).collect();
+        return Err(invalid(format!(
+            "unknown test problem {name:?}; expected one of {}",
+            names.join(", ")
+        )));
+    };
+    let result = py.detach(|| to::solve(&mut AdNlp(problem), &opts));
+    let sol = result.map_err(|e| match e {
+        SolveError::Problem(_) => invalid(e.to_string()),
+        SolveError::Start(_) => NlpError::new_err(e.to_string()),
+    })?;
+    let d = solution_dict(py, &sol)?;
+    d.set_item("name", problem_name(problem))?;
+    d.set_item("optimum", problem.optimum())?;
+    Ok(d)
+}
