@@ -130,6 +130,8 @@ struct Problem<'a> {
     /// Right-hand side of the equality rows (g_L), 0 for inequality rows.
     b: Vec<f64>,
     slack_of_row: Vec<Option<usize>>,
+    /// Values of the fixed variables (x_L = x_U): they carry no barrier and never move.
+    fixed_value: Vec<Option<f64>>,
     callback_time: f64,
 }
 
@@ -261,6 +263,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             .collect(),
         b: c.g_l.clone(),
         slack_of_row,
+        fixed_value: (0..nz).map(|i| fixed[i].then_some(l[i])).collect(),
         callback_time: 0.0,
     };
     let (has_l, has_u): (Vec<bool>, Vec<bool>) = (
@@ -852,6 +855,12 @@ impl Nlp for Restoration<'_, '_> {
     fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], _: &mut [f64], _: &mut [f64]) {
         x_l.copy_from_slice(&self.prob.l);
         x_u.copy_from_slice(&self.prob.u);
+        // Fixed variables stay fixed in the restoration too.
+        for (i, v) in self.prob.fixed_value.iter().enumerate() {
+            if let Some(v) = v {
+                (x_l[i], x_u[i]) = (*v, *v);
+            }
+        }
     }
     fn initial_point(&self, x: &mut [f64]) {
         x.copy_from_slice(&self.z_r)

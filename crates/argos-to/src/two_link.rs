@@ -131,3 +131,99 @@ impl Ocp for TwoLink {
         Some(Self::goal().to_vec())
     }
 }
+
+/// A two-link swing-up as the thesis's setups pose it (Table 3-1), transcribed and solved.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SwingUp {
+    /// The method.
+    pub method: crate::ocp::Method,
+    /// Segments N.
+    pub segments: usize,
+    /// Final time.
+    pub final_time: crate::ocp::FinalTime,
+    /// Objective: (3-37) ∫u² (`Integral`, with `TwoLink::weights` None) or (3-49) node sum with
+    /// the weights (3-50).
+    pub objective: crate::ocp::Objective,
+}
+
+/// The solved swing-up: the solver's result and the node trajectories.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SwingUpResult {
+    /// The setup.
+    pub setup: SwingUp,
+    /// The model.
+    pub model: TwoLink,
+    /// The solver's result (status, iterations, objective, violation, timings).
+    pub solution: crate::ipm::Solution,
+    /// Node times \[s\].
+    pub t: Vec<f64>,
+    /// Node states (q₁, q₂, q̇₁, q̇₂).
+    pub x: Vec<Vec<f64>>,
+    /// Node controls (u₁, u₂) \[N m\].
+    pub u: Vec<Vec<f64>>,
+}
+
+impl SwingUp {
+    /// Setup 1 of Table 3-1 for `method`: objective (3-37), final time free in [1, 6] s
+    /// (Table 3-2), N = 40.
+    pub fn setup1(method: crate::ocp::Method) -> Self {
+        SwingUp {
+            method,
+            segments: 40,
+            final_time: crate::ocp::FinalTime::Free {
+                min: 1.0,
+                max: 6.0,
+                guess: 4.0,
+            },
+            objective: crate::ocp::Objective::Integral,
+        }
+    }
+
+    /// Setup 2 of Table 3-1: objective (3-49) with (3-50), final time free in [1, 6] s or fixed
+    /// at 6 s (Table 3-3), N = 40.
+    pub fn setup2(method: crate::ocp::Method, free_time: bool) -> Self {
+        SwingUp {
+            method,
+            segments: 40,
+            final_time: if free_time {
+                crate::ocp::FinalTime::Free {
+                    min: 1.0,
+                    max: 6.0,
+                    guess: 4.0,
+                }
+            } else {
+                crate::ocp::FinalTime::Fixed(6.0)
+            },
+            objective: crate::ocp::Objective::NodeSum,
+        }
+    }
+
+    /// Transcribes and solves it with `options`.
+    pub fn solve(
+        &self,
+        options: &crate::ipm::IpmOptions,
+    ) -> Result<SwingUpResult, crate::ipm::SolveError> {
+        let model = match self.objective {
+            crate::ocp::Objective::Integral => TwoLink::default(),
+            crate::ocp::Objective::NodeSum => TwoLink::default().with_tracking_cost(),
+        };
+        let mut nlp = crate::ocp::Transcription {
+            ocp: model,
+            method: self.method,
+            segments: self.segments,
+            final_time: self.final_time,
+            objective: self.objective,
+        }
+        .nlp();
+        let solution = crate::ipm::solve(&mut nlp, options)?;
+        let (t, x, u) = nlp.elements.unpack(&solution.x);
+        Ok(SwingUpResult {
+            setup: self.clone(),
+            model,
+            solution,
+            t,
+            x,
+            u,
+        })
+    }
+}

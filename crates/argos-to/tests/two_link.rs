@@ -221,3 +221,36 @@ fn swing_up_by_multiple_shooting() {
     assert_eq!(sol.status, Status::Optimal);
     assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
 }
+
+#[test]
+fn the_setups_of_tables_3_2_and_3_3_solve() {
+    use argos_to::two_link::SwingUp;
+    let methods = [
+        Method::Trapezoidal,
+        Method::HermiteSimpson,
+        Method::MultipleShooting,
+    ];
+    let mut setups: Vec<(&str, SwingUp)> = Vec::new();
+    for m in methods {
+        setups.push(("setup 1 (3-37), T free", SwingUp::setup1(m)));
+        setups.push(("setup 2 (3-49), T free", SwingUp::setup2(m, true)));
+        setups.push(("setup 2 (3-49), T = 6 s", SwingUp::setup2(m, false)));
+    }
+    for (name, s) in setups {
+        let r = s.solve(&IpmOptions::default()).unwrap();
+        let sol = &r.solution;
+        println!(
+            "{name:24} {:?}: {:?}, {} iterations, J = {:.4}, T = {:.3} s, violation {:.1e}, {:.1} ms",
+            s.method,
+            sol.status,
+            sol.iterations,
+            sol.objective,
+            r.t.last().unwrap(),
+            sol.max_violation,
+            sol.solve_time * 1e3
+        );
+        assert_eq!(sol.status, Status::Optimal, "{name} {:?}", s.method);
+        assert!(sol.max_violation < 1e-8);
+        assert!((r.x.last().unwrap()[0] - std::f64::consts::PI).abs() < 1e-12);
+    }
+}

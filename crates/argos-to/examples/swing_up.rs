@@ -1,0 +1,37 @@
+//! The two-link swing-up of thesis 3.6 by any transcription, printing the solver's progress.
+//! `cargo run --release -p argos-to --example swing_up -- [trapezoidal|hermite-simpson|multiple-shooting] [1|2] [free|fixed]`
+
+use argos_to::IpmOptions;
+use argos_to::ocp::Method;
+use argos_to::two_link::SwingUp;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let method = match args.get(1).map(String::as_str) {
+        Some("hermite-simpson") => Method::HermiteSimpson,
+        Some("multiple-shooting") => Method::MultipleShooting,
+        _ => Method::Trapezoidal,
+    };
+    let free = args.get(3).map(String::as_str) != Some("fixed");
+    let setup = match args.get(2).map(String::as_str) {
+        Some("2") => SwingUp::setup2(method, free),
+        _ => SwingUp::setup1(method),
+    };
+    let r = setup
+        .solve(&IpmOptions {
+            verbose: true,
+            ..Default::default()
+        })
+        .expect("the setup is well posed");
+    let s = &r.solution;
+    println!(
+        "{:?}: {:?} after {} iterations, J = {:.6}, T = {:.3} s, max violation {:.1e}, {:.1} ms",
+        method,
+        s.status,
+        s.iterations,
+        s.objective,
+        r.t.last().unwrap(),
+        s.max_violation,
+        s.solve_time * 1e3
+    );
+}
