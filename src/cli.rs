@@ -62,6 +62,17 @@ pub enum Framework {
     Vmc,
 }
 
+/// Transcriptions of `argos two-link`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum TwoLinkMethod {
+    /// Trapezoidal collocation (3-6)–(3-12).
+    Trapezoidal,
+    /// Hermite–Simpson collocation, separated form (3-13)–(3-15).
+    HermiteSimpson,
+    /// RK4 multiple shooting (3-4)–(3-5).
+    MultipleShooting,
+}
+
 /// Terrains of `argos walk`.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
 pub enum TerrainArg {
@@ -247,6 +258,33 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The two-link manipulator swing-up of thesis 3.6 solved by argos's own NLP solver:
+    /// Table 3-1's setup 1 (objective (3-37)) or 2 ((3-49) with (3-50)), free final time in
+    /// [1, 6] s or fixed (setup 1: 4 s, setup 2: 6 s). Prints iterations, solve time,
+    /// objective and the largest constraint violation; writes the trajectory.
+    TwoLink {
+        /// Transcription.
+        #[arg(long, value_enum, default_value = "trapezoidal")]
+        method: TwoLinkMethod,
+        /// Table 3-1 setup: 1 or 2.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+        setup: u8,
+        /// Free final time in [1, 6] s (otherwise fixed).
+        #[arg(long)]
+        free_time: bool,
+        /// Number of segments N.
+        #[arg(long, default_value_t = 40)]
+        segments: usize,
+        /// Write the node trajectory as CSV (t, q1, q2, qd1, qd2, u1, u2).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write the trajectory to MCAP (`/two_link`, `/two_link_scene`).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Summary of the robot model: masses, lengths, limits.
     Model {
         /// Print JSON.
@@ -273,6 +311,9 @@ pub enum CliError {
     /// Recording failed.
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
+    /// The NLP solver could not start (an invalid problem).
+    #[error("NLP: {0}")]
+    Nlp(String),
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -770,6 +811,54 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 r.faults.ik, r.faults.contact_recoveries, r.faults.qp_failures
             ));
             Ok(s)
+        }
+        Command::TwoLink {
+            method,
+            setup,
+            free_time,
+            segments,
+            csv,
+            out,
+            json,
+        } => {
+            let m = match method {
+                TwoLinkMethod::Trapezoidal => argos_to::ocp::Method::Trapezoidal,
+                TwoLinkMethod::HermiteSimpson => argos_to::ocp::Method::HermiteSimpson,
+                TwoLinkMethod::MultipleShooting => argos_to::ocp::Method::MultipleShooting,
+            };
+            let s = crate::two_link::setup(m, *setup, *free_time, *segments);
+            let r = crate::two_link::solve(&s)?;
+            if let Some(p) = csv {
+                crate::two_link::write_csv(&r, p)?;
+            }
+            if let Some(p) = out {
+                crate::two_link::write_mcap(&r, p)?;
+            }
+            let summary = crate::two_link::summary(&r);
+            if *json {
+                return Ok(serde_json::to_string_pretty(&summary)? + "\n");
+            }
+            let sol = &r.solution;
+            Ok(format!(
+                "two-link swing-up (thesis 3.6), setup {setup}, {m:?}, N = {segments}, final time {}: {:?}\n\
+                 {} iterations, {:.2} ms ({:.2} ms in callbacks, {:.2} ms in the linear solver), objective {:.6}, T = {:.4} s, max constraint violation {:.1e}\n\
+                 {} variables, {} constraints\n",
+                if *free_time {
+                    "free in [1, 6] s"
+                } else {
+                    "fixed"
+                },
+                sol.status,
+                sol.iterations,
+                sol.solve_time * 1e3,
+                sol.callback_time * 1e3,
+                sol.linear_solver_time * 1e3,
+                sol.objective,
+                r.t.last().copied().unwrap_or(0.0),
+                sol.max_violation,
+                sol.x.len(),
+                sol.constraints.len()
+            ))
         }
         Command::Model { json } => {
             if *json {

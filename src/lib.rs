@@ -22,4 +22,5 @@ pub mod cli;
 pub mod output;
 pub mod record;
 pub mod scenario;
+pub mod two_link;
 pub mod walk;
