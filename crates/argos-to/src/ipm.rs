@@ -27,6 +27,24 @@ pub struct IpmOptions {
     pub mu_init: f64,
     /// Print one line per iteration to stderr.
     pub verbose: bool,
+    /// Start from a previous solution (primal and dual), e.g. the shifted solution of the last
+    /// NMPC step; with it the point is pushed into the bounds by 1e-6 only and `mu_init` should
+    /// be small (1e-4 … 1e-6).
+    pub warm_start: Option<WarmStart>,
+}
+
+/// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
+/// n, n).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WarmStart {
+    /// Variables.
+    pub x: Vec<f64>,
+    /// Constraint multipliers.
+    pub lambda: Vec<f64>,
+    /// Lower-bound multipliers.
+    pub z_lower: Vec<f64>,
+    /// Upper-bound multipliers.
+    pub z_upper: Vec<f64>,
 }
 
 impl Default for IpmOptions {
@@ -36,6 +54,7 @@ impl Default for IpmOptions {
             max_iter: 3000,
             mu_init: 0.1,
             verbose: false,
+            warm_start: None,
         }
     }
 }
@@ -187,9 +206,9 @@ fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a, x| a.max(x.abs()))
 }
 
-/// Pushes `v` into the interior of [l, u] (IPOPT's bound_push / bound_frac, 1e-2 each).
-fn push_inside(v: f64, l: f64, u: f64) -> f64 {
-    let (k1, k2) = (1e-2, 1e-2);
+/// Pushes `v` into the interior of [l, u] by `push` (IPOPT's bound_push / bound_frac: 1e-2).
+fn push_inside(v: f64, l: f64, u: f64, push: f64) -> f64 {
+    let (k1, k2) = (push, push);
     let mut v = v;
     if l > -INF && u < INF && l == u {
         return l;
@@ -272,17 +291,36 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     );
 
     // Starting point.
+    let warm = options.warm_start.as_ref();
+    if let Some(w) = warm
+        && (w.x.len() != n || w.lambda.len() != m || w.z_lower.len() != n || w.z_upper.len() != n)
+    {
+        return Err(SolveError::Start(format!(
+            "warm start has lengths x {}, λ {}, z_L {}, z_U {} for n = {n}, m = {m}",
+            w.x.len(),
+            w.lambda.len(),
+            w.z_lower.len(),
+            w.z_upper.len()
+        )));
+    }
+    let push = if warm.is_some() { 1e-6 } else { 1e-2 };
+    let x_start = warm.map_or(&c.x0, |w| &w.x);
+    if let Some(i) = x_start.iter().position(|v| !v.is_finite()) {
+        return Err(SolveError::Start(format!(
+            "warm start x[{i}] is not finite"
+        )));
+    }
     let mut z = vec![0.0; nz];
     for i in 0..n {
         z[i] = if fixed[i] {
             l[i]
         } else {
-            push_inside(c.x0[i], l[i], u[i])
+            push_inside(x_start[i], l[i], u[i], push)
         };
     }
     let mut p = prob.eval(&z).map_err(SolveError::Start)?;
     for &(row, k) in &prob.ineq {
-        z[n + k] = push_inside(p.g[row], l[n + k], u[n + k]);
+        z[n + k] = push_inside(p.g[row], l[n + k], u[n + k], push);
     }
     let (mut vl, mut vu) = (
         has_l
@@ -330,7 +368,27 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     input[layout.hess..layout.hess + layout.jac].copy_from_slice(&jac_vals);
     kkt.set(&input);
     let mut lambda = vec![0.0; m];
-    if m > 0 {
+    if let Some(w) = warm {
+        lambda.copy_from_slice(&w.lambda);
+        for i in 0..n {
+            if has_l[i] {
+                vl[i] = w.z_lower[i].max(1e-6 * options.mu_init);
+            }
+            if has_u[i] {
+                vu[i] = w.z_upper[i].max(1e-6 * options.mu_init);
+            }
+        }
+        // Slack multipliers from the constraint multipliers' sign (∂L/∂s = −λ − v_L + v_U = 0).
+        for &(row, k) in &prob.ineq {
+            let i = n + k;
+            if has_l[i] {
+                vl[i] = (-lambda[row]).max(options.mu_init);
+            }
+            if has_u[i] {
+                vu[i] = lambda[row].max(options.mu_init);
+            }
+        }
+    } else if m > 0 {
         let sig: Vec<f64> = (0..nz)
             .map(|i| if fixed[i] { fix_sigma } else { 1.0 })
             .collect();

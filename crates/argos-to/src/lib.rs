@@ -11,6 +11,7 @@
 //! - [`problems`]: Hock–Schittkowski and other test problems with their known optima;
 //! - [`elements`]: NLPs assembled from small elements with exact derivatives by forward-mode AD;
 //! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal collocation so far);
+//! - [`nmpc`]: nonlinear model predictive control with shift-and-warm-start (thesis 3.4);
 //! - [`two_link`]: the two-link manipulator of thesis 3.6.
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
@@ -19,9 +20,10 @@ pub mod elements;
 pub mod ipm;
 mod kkt;
 pub mod nlp;
+pub mod nmpc;
 pub mod ocp;
 pub mod problems;
 pub mod two_link;
 
-pub use ipm::{IpmOptions, Solution, SolveError, Status, solve};
+pub use ipm::{IpmOptions, Solution, SolveError, Status, WarmStart, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};

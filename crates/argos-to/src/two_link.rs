@@ -31,6 +31,12 @@ pub struct TwoLink {
     /// Running cost: (3-37) u² if None, else (3-49)'s (x − x_F)ᵀQ(x − x_F) + uᵀRu with
     /// diagonal Q and R.
     pub weights: Option<([f64; 4], [f64; 2])>,
+    /// The initial state (3-39): hanging at rest by default; an NMPC step starts from the
+    /// measured state.
+    pub x0: [f64; 4],
+    /// Whether the final state is constrained to the goal (3-39) (false for NMPC, where the
+    /// goal enters only the objective (3-53)).
+    pub terminal_constraint: bool,
 }
 
 impl Default for TwoLink {
@@ -44,6 +50,8 @@ impl Default for TwoLink {
             g: 9.81,
             u_max: 20.0,
             weights: None,
+            x0: [0.0; 4],
+            terminal_constraint: true,
         }
     }
 }
@@ -53,6 +61,16 @@ impl TwoLink {
     pub fn with_tracking_cost(self) -> Self {
         TwoLink {
             weights: Some(([0.1, 0.01, 0.1, 0.1], [0.08, 0.08])),
+            ..self
+        }
+    }
+
+    /// With the NMPC weights (3-55) of Setup 4 and no terminal constraint, from `x0`.
+    pub fn for_nmpc(self, x0: [f64; 4]) -> Self {
+        TwoLink {
+            weights: Some(([0.6, 0.06, 0.001, 0.01], [0.06, 0.006])),
+            x0,
+            terminal_constraint: false,
             ..self
         }
     }
@@ -124,11 +142,11 @@ impl Ocp for TwoLink {
     }
 
     fn initial_state(&self) -> Vec<f64> {
-        vec![0.0; 4]
+        self.x0.to_vec()
     }
 
     fn final_state(&self) -> Option<Vec<f64>> {
-        Some(Self::goal().to_vec())
+        self.terminal_constraint.then(|| Self::goal().to_vec())
     }
 }
 

@@ -254,3 +254,44 @@ fn the_setups_of_tables_3_2_and_3_3_solve() {
         assert!((r.x.last().unwrap()[0] - std::f64::consts::PI).abs() < 1e-12);
     }
 }
+
+#[test]
+fn nmpc_swings_up_with_multiple_shooting() {
+    // Setup 4 of 3.6.4 in closed loop: horizon 20, sampling 0.05 s, (3-53) with (3-55), no
+    // terminal constraint, warm-started from the shifted solution. The shared CasADi reference
+    // reaches the goal at t = 3.25 s with 6.1 ms per MPC step.
+    let goal = TwoLink::goal();
+    let run = argos_to::nmpc::run(
+        |x| TwoLink::default().for_nmpc([x[0], x[1], x[2], x[3]]),
+        Method::MultipleShooting,
+        20,
+        0.05,
+        &[0.0; 4],
+        &goal,
+        0.05,
+        6.0,
+        &IpmOptions::default(),
+    )
+    .unwrap();
+    let mut times = run.solve_times.clone();
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    let mean_it = run.iterations.iter().sum::<usize>() as f64 / run.iterations.len() as f64;
+    println!(
+        "NMPC: reached the goal at {:?} s; {} solves, median {:.2} ms, mean {:.1} iterations, {} not optimal; final x {:?}",
+        run.reached_at,
+        run.solve_times.len(),
+        median * 1e3,
+        mean_it,
+        run.not_optimal,
+        run.x.last().unwrap()
+    );
+    let reached = run.reached_at.expect("the swing-up reaches the goal");
+    assert!(reached < 6.0);
+    let last = run.x.last().unwrap();
+    assert!(
+        last.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 0.05),
+        "{last:?}"
+    );
+    assert!(run.u.iter().flatten().all(|u| u.abs() <= 20.0 + 1e-9));
+}
