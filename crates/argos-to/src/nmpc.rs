@@ -18,8 +18,10 @@ pub struct NmpcRun {
     pub x: Vec<Vec<f64>>,
     /// Controls applied over each interval.
     pub u: Vec<Vec<f64>>,
-    /// Wall-clock time of each solve \[s\].
+    /// Wall-clock time of each solve \[s\] (the solver's, set-up of the KKT pattern included).
     pub solve_times: Vec<f64>,
+    /// Wall-clock time of transcribing each step's problem \[s\].
+    pub transcription_times: Vec<f64>,
     /// Interior-point iterations of each solve.
     pub iterations: Vec<usize>,
     /// Solves that did not end `Optimal` (their first control was applied anyway).
@@ -76,12 +78,14 @@ pub fn run<P: Ocp>(
         x: vec![x.clone()],
         u: Vec::new(),
         solve_times: Vec::new(),
+        transcription_times: Vec::new(),
         iterations: Vec::new(),
         not_optimal: 0,
         reached_at: None,
     };
     let mut warm: Option<WarmStart> = None;
     for k in 0..steps {
+        let started = std::time::Instant::now();
         let ocp = make(&x);
         let (nx, nu) = (ocp.nx(), ocp.nu());
         let mut nlp = Transcription {
@@ -92,6 +96,8 @@ pub fn run<P: Ocp>(
             objective: Objective::NodeSum,
         }
         .nlp();
+        run.transcription_times
+            .push(started.elapsed().as_secs_f64());
         let opts = IpmOptions {
             warm_start: warm.take(),
             mu_init: if k == 0 { options.mu_init } else { 1e-4 },

@@ -277,6 +277,12 @@ fn nmpc_swings_up_with_multiple_shooting() {
     times.sort_by(f64::total_cmp);
     let median = times[times.len() / 2];
     let mean_it = run.iterations.iter().sum::<usize>() as f64 / run.iterations.len() as f64;
+    let mut tt = run.transcription_times.clone();
+    tt.sort_by(f64::total_cmp);
+    println!(
+        "NMPC transcription: median {:.3} ms per step",
+        tt[tt.len() / 2] * 1e3
+    );
     println!(
         "NMPC: reached the goal at {:?} s; {} solves, median {:.2} ms, mean {:.1} iterations, {} not optimal; final x {:?}",
         run.reached_at,
