@@ -21,7 +21,7 @@ use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 const STATIC_PRIMAL: f64 = 1e-9;
 
 /// The KKT matrix pattern, its values and its factorisation.
-pub(crate) struct Kkt {
+pub struct Kkt {
     /// Size of the primal block N = n + slacks.
     pub n_z: usize,
     /// Number of constraints.
@@ -41,8 +41,10 @@ pub(crate) struct Kkt {
 
 /// Triplet layout of the KKT values: Hessian entries first, then the Jacobian entries, then
 /// the slack entries (value −1).
-pub(crate) struct Layout {
+pub struct Layout {
+    /// Number of Hessian entries (the first input values).
     pub hess: usize,
+    /// Number of Jacobian entries (the next ones; the slack entries follow).
     pub jac: usize,
 }
 

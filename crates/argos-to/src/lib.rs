@@ -18,7 +18,7 @@
 
 pub mod elements;
 pub mod ipm;
-mod kkt;
+pub mod kkt;
 pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
