@@ -158,6 +158,7 @@ fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
         CliError::Record(r) => record_to_py_err(r),
         e @ CliError::Io { .. } => RecordError::new_err(e.to_string()),
         e @ CliError::Json(_) => ArgosError::new_err(e.to_string()),
+        e @ CliError::Nlp(_) => NlpError::new_err(e.to_string()),
     }
 }
 
@@ -3132,6 +3133,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nlp::nlp_solve, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_solve_test_problem, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_test_problem_names, m)?)?;
+    m.add_function(wrap_pyfunction!(nlp::nlp_two_link, m)?)?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_class::<PyRobotModel>()?;

@@ -1,6 +1,7 @@
 //! The native side of `argos.nlp` (the Python module `argos/nlp.py` documents the API): Python
-//! callbacks as an [`argos::to::Nlp`], solved by argos's interior point, and the built-in test
-//! problems of [`argos::to::problems`].
+//! callbacks as an [`argos::to::Nlp`], solved by argos's interior point, the built-in test
+//! problems of [`argos::to::problems`], and the two-link swing-up of
+//! [`argos::to::two_link::SwingUp`] (transcribed and solved in Rust without the GIL).
 //!
 //! Only conversions happen here. Every check of the problem description that the solver makes
 //! (bounds in order and not NaN, structure entries in range and in the lower triangle, a finite
@@ -20,9 +21,13 @@
 //! the binding: the solver cuts the step at a trial point, ends with status `invalid_number` at
 //! an iterate, and fails to start ([`SolveError::Start`], `NlpError`) at the starting point.
 
+use argos::to::elements::Elements;
+use argos::to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos::to::problems::{AdNlp, TestProblem};
+use argos::to::two_link::{SwingUp, TwoLink};
 use argos::to::{self, EvalError, INF, IpmOptions, Nlp, Solution, SolveError};
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray};
 use pyo3::exceptions::{PyException, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTypeMethods};
@@ -611,5 +616,223 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     let d = solution_dict(py, &sol)?;
     d.set_item("name", problem_name(problem))?;
     d.set_item("optimum", problem.optimum())?;
+    Ok(d)
+}
+
+/// The method named `name` (`argos.nlp.two_link`'s names).
+fn two_link_method(name: &str) -> PyResult<Method> {
+    match name {
+        "trapezoidal" => Ok(Method::Trapezoidal),
+        "hermite-simpson" => Ok(Method::HermiteSimpson),
+        "multiple-shooting" => Ok(Method::MultipleShooting),
+        _ => Err(invalid(format!(
+            "unknown method {name:?}; expected one of \"trapezoidal\", \"hermite-simpson\", \
+             \"multiple-shooting\""
+        ))),
+    }
+}
+
+/// The swing-up `setup` (1 or 2 of Table 3-1) with `segments` and the final time: `final_time`
+/// fixes it, else the setup's (setup 1: free; setup 2: free or fixed at 6 s by `free_time`).
+fn two_link_setup(
+    method: Method,
+    setup: i64,
+    free_time: bool,
+    segments: i64,
+    final_time: Option<f64>,
+) -> PyResult<SwingUp> {
+    let mut s = match setup {
+        1 => {
+            if !free_time && final_time.is_none() {
+                return Err(invalid(
+                    "setup 1 (Table 3-2) has a free final time only; pass final_time to fix it"
+                        .into(),
+                ));
+            }
+            SwingUp::setup1(method)
+        }
+        2 => SwingUp::setup2(method, free_time),
+        _ => return Err(invalid(format!("setup must be 1 or 2, got {setup}"))),
+    };
+    if segments < 1 {
+        return Err(invalid(format!(
+            "segments must be at least 1, got {segments}"
+        )));
+    }
+    s.segments = segments as usize;
+    if let Some(t) = final_time {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(invalid(format!(
+                "final_time must be positive and finite, got {t}"
+            )));
+        }
+        s.final_time = FinalTime::Fixed(t);
+    }
+    Ok(s)
+}
+
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Trapezoidal => "trapezoidal",
+        Method::HermiteSimpson => "hermite-simpson",
+        Method::MultipleShooting => "multiple-shooting",
+    }
+}
+
+/// Rows of equal length as a (rows, cols) array.
+fn rows_arr2<'py>(py: Python<'py>, rows: &[Vec<f64>], cols: usize) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    Array2::from_shape_vec((rows.len(), cols), flat)
+        .expect("rows of one length")
+        .into_pyarray(py)
+}
+
+/// An NLP started from a given point instead of its own initial point.
+struct StartAt<N> {
+    nlp: N,
+    start: Vec<f64>,
+}
+
+impl<N: Nlp> Nlp for StartAt<N> {
+    fn num_variables(&self) -> usize {
+        self.nlp.num_variables()
+    }
+    fn num_constraints(&self) -> usize {
+        self.nlp.num_constraints()
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        self.nlp.bounds(x_l, x_u, g_l, g_u)
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.start);
+    }
+    fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
+        self.nlp.objective(x)
+    }
+    fn gradient(&mut self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
+        self.nlp.gradient(x, grad)
+    }
+    fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        self.nlp.constraints(x, g)
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.nlp.jacobian_structure()
+    }
+    fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        self.nlp.jacobian_values(x, values)
+    }
+    fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        self.nlp.hessian_structure()
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        self.nlp.hessian_values(x, obj_factor, lambda, values)
+    }
+}
+
+/// The transcription that [`SwingUp::solve`] solves (its model chosen as there; the tests check
+/// that both give the same solve from the default guess).
+fn swing_up_transcription(setup: &SwingUp) -> Transcription<TwoLink> {
+    Transcription {
+        ocp: match setup.objective {
+            Objective::Integral => TwoLink::default(),
+            Objective::NodeSum => TwoLink::default().with_tracking_cost(),
+        },
+        method: setup.method,
+        segments: setup.segments,
+        final_time: setup.final_time,
+        objective: setup.objective,
+    }
+}
+
+/// A solved swing-up: the solver's result and the node trajectories (t, x, u).
+type Solved = (Solution, Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+/// `setup` solved from `start`: [`SwingUp::solve`] with the transcription's initial point
+/// replaced.
+fn solve_swing_up_from(
+    setup: &SwingUp,
+    start: Vec<f64>,
+    options: &IpmOptions,
+) -> Result<Solved, SolveError> {
+    let mut nlp = StartAt {
+        nlp: swing_up_transcription(setup).nlp(),
+        start,
+    };
+    let sol = to::solve(&mut nlp, options)?;
+    let (t, x, u) = nlp.nlp.elements.unpack(&sol.x);
+    Ok((sol, t, x, u))
+}
+
+/// The native side of ``argos.nlp.two_link`` (which documents it).
+#[pyfunction]
+#[pyo3(
+    name = "_nlp_two_link",
+    signature = (
+        method = "trapezoidal",
+        *,
+        setup = 1,
+        free_time = true,
+        segments = 40,
+        final_time = None,
+        initial_guess = None,
+        tol = 1e-8,
+        max_iter = 3000,
+        verbose = false
+    )
+)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn nlp_two_link<'py>(
+    py: Python<'py>,
+    method: &str,
+    setup: i64,
+    free_time: bool,
+    segments: i64,
+    final_time: Option<f64>,
+    initial_guess: Option<Bound<'py, PyAny>>,
+    tol: f64,
+    max_iter: usize,
+    verbose: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = options(tol, max_iter, verbose)?;
+    let m = two_link_method(method)?;
+    let s = two_link_setup(m, setup, free_time, segments, final_time)?;
+    let start = match initial_guess.filter(|o| !o.is_none()) {
+        None => None,
+        Some(o) => {
+            let z0 = floats(&o, "initial_guess")?;
+            check_len(
+                "initial_guess",
+                swing_up_transcription(&s).num_variables(),
+                z0.len(),
+            )?;
+            Some(z0)
+        }
+    };
+    let result = py.detach(|| match start {
+        None => s.solve(&opts).map(|r| (r.solution, r.t, r.x, r.u)),
+        Some(z0) => solve_swing_up_from(&s, z0, &opts),
+    });
+    let (sol, t, x, u) = result.map_err(|e| match e {
+        SolveError::Problem(_) => invalid(e.to_string()),
+        SolveError::Start(_) => NlpError::new_err(e.to_string()),
+    })?;
+    let d = solution_dict(py, &sol)?;
+    // The decision vector is `z`; `x` is the state trajectory.
+    d.del_item("x")?;
+    d.set_item("z", arr1(py, &sol.x))?;
+    d.set_item("method", method_name(m))?;
+    d.set_item("setup", setup)?;
+    d.set_item("segments", s.segments)?;
+    d.set_item("free_time", matches!(s.final_time, FinalTime::Free { .. }))?;
+    d.set_item("final_time", *t.last().expect("N + 1 nodes"))?;
+    d.set_item("t", arr1(py, &t))?;
+    d.set_item("x", rows_arr2(py, &x, 4))?;
+    d.set_item("u", rows_arr2(py, &u, 2))?;
     Ok(d)
 }

@@ -92,9 +92,17 @@ def test_nlp_submodule_exports_and_docstrings():
         if callable(obj):
             assert obj.__doc__, f"argos.nlp.{name} has no docstring"
     assert nlp.NlpError is argos.NlpError is native.NlpError
-    for name in ("_nlp_solve", "_nlp_solve_test_problem", "_nlp_test_problem_names"):
+    for name in (
+        "_nlp_solve",
+        "_nlp_solve_test_problem",
+        "_nlp_test_problem_names",
+        "_nlp_two_link",
+    ):
         assert callable(getattr(native, name)), name
-    # The Python signature of solve is the native one.
+    # The Python signatures of solve and two_link are the native ones.
     assert list(inspect.signature(nlp.solve).parameters) == list(
         inspect.signature(native._nlp_solve).parameters
+    )
+    assert list(inspect.signature(nlp.two_link).parameters) == list(
+        inspect.signature(native._nlp_two_link).parameters
     )

@@ -1,5 +1,5 @@
 //! The two-link swing-up of thesis 3.6 by any transcription, printing the solver's progress.
-//! `cargo run --release -p argos-to --example swing_up -- [trapezoidal|hermite-simpson|multiple-shooting] [1|2] [free|fixed]`
+//! `cargo run --release -p argos-to --example swing_up -- [trapezoidal|hermite-simpson|multiple-shooting] [1|2] [free|fixed]` (setup 1 fixed: T = 4 s)
 
 use argos_to::IpmOptions;
 use argos_to::ocp::Method;
@@ -13,10 +13,13 @@ fn main() {
         _ => Method::Trapezoidal,
     };
     let free = args.get(3).map(String::as_str) != Some("fixed");
-    let setup = match args.get(2).map(String::as_str) {
+    let mut setup = match args.get(2).map(String::as_str) {
         Some("2") => SwingUp::setup2(method, free),
         _ => SwingUp::setup1(method),
     };
+    if args.get(2).map(String::as_str) != Some("2") && !free {
+        setup.final_time = argos_to::ocp::FinalTime::Fixed(4.0);
+    }
     let r = setup
         .solve(&IpmOptions {
             verbose: true,

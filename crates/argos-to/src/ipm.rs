@@ -129,6 +129,10 @@ pub struct Solution {
     pub linear_solver_time: f64,
 }
 
+/// An accepted trial: the point, its evaluation, whether to augment the filter, the primal step,
+/// and the second-order-correction direction if the point is one.
+type Accepted = (Vec<f64>, Point, bool, f64, Option<Vec<f64>>);
+
 /// Everything the callbacks give at one point.
 #[derive(Clone)]
 struct Point {
@@ -663,13 +667,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
         };
         let mut alpha = alpha_max;
-        let mut accepted: Option<(Vec<f64>, Point, bool, f64)> = None;
+        let mut accepted: Option<Accepted> = None;
         let mut first = true;
         while alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
             if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
                 if let Some(augment) = decide(th, ph, alpha, &filter) {
-                    accepted = Some((zt, pt, augment, alpha));
+                    accepted = Some((zt, pt, augment, alpha, None));
                     break;
                 }
                 if first && th >= theta {
@@ -680,10 +684,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                     for _ in 0..4 {
                         let mut r = vec![0.0; nz + m];
                         for i in 0..nz {
+                            // IPOPT's SOC: the dual-infeasibility part of the right-hand side
+                            // unchanged, the constraint part c_soc (Wächter & Biegler 2006,
+                            // section 2.4).
                             r[i] = if fixed[i] {
                                 0.0
                             } else {
-                                -alpha * (grad_phi[i] + jtl[i])
+                                -(grad_phi[i] + jtl[i])
                             };
                         }
                         for i in 0..m {
@@ -701,7 +708,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                             break;
                         };
                         if let Some(augment) = decide(ths, phs, alpha, &filter) {
-                            accepted = Some((zs, ps, augment, alpha));
+                            accepted = Some((zs, ps, augment, alpha_soc, Some(r.clone())));
                             break;
                         }
                         if ths > 0.99 * theta_old {
@@ -721,7 +728,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             first = false;
             alpha *= 0.5;
         }
-        let Some((zt, pt, augment, a)) = accepted else {
+        let Some((zt, pt, augment, a, soc)) = accepted else {
             // No acceptable step: the feasibility restoration phase minimises the
             // infeasibility from here; a minimum with ‖c‖ > 0 is a locally infeasible point.
             restorations += 1;
@@ -771,6 +778,43 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         if augment {
             filter.push(((1.0 - g_theta) * theta, phi - g_phi * theta));
         }
+        // After a second-order correction the multipliers follow its direction, as in IPOPT.
+        let (dlam, dvl, dvu, alpha_z) = match soc {
+            None => (dlam, dvl, dvu, alpha_z),
+            Some(r) => {
+                let d = &r[..nz];
+                let dvl: Vec<f64> = (0..nz)
+                    .map(|i| {
+                        if has_l[i] {
+                            let g = z[i] - prob.l[i];
+                            mu / g - vl[i] - vl[i] / g * d[i]
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                let dvu: Vec<f64> = (0..nz)
+                    .map(|i| {
+                        if has_u[i] {
+                            let g = prob.u[i] - z[i];
+                            mu / g - vu[i] + vu[i] / g * d[i]
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                let mut az = 1.0f64;
+                for i in 0..nz {
+                    if has_l[i] && dvl[i] < 0.0 {
+                        az = az.min(-tau * vl[i] / dvl[i]);
+                    }
+                    if has_u[i] && dvu[i] < 0.0 {
+                        az = az.min(-tau * vu[i] / dvu[i]);
+                    }
+                }
+                (r[nz..].to_vec(), dvl, dvu, az)
+            }
+        };
         z = zt;
         p = pt;
         cz = prob.residual(&p, &z);

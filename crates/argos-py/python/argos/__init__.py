@@ -19,7 +19,8 @@ observations; ``Sim.run`` runs them in Rust, without Python per step. :func:`wal
 walking experiment (``argos walk``) and returns it as arrays; :class:`ForceDistribution` is
 framework 2's force-distribution QP on its own. :mod:`argos.nlp` is argos's own NLP solver (an
 interior point, IPOPT's algorithm) for problems given as Python callbacks in cyipopt's style,
-and its built-in test problems; it raises :class:`NlpError` when a callback fails.
+its built-in test problems and the two-link swing-up of thesis 3.6 (:func:`argos.nlp.two_link`);
+it raises :class:`NlpError` when a callback fails.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -33,6 +34,7 @@ and its built-in test problems; it raises :class:`NlpError` when a callback fail
 >>> run = argos.walk(controller="vmc", vx=0.4, duration=10.0)  # framework 2 of section 4.3
 >>> run["summary"]["steady_mean_base_velocity"], run["qp_forces"].shape
 >>> argos.nlp.solve_test_problem("Hs071")["x"]  # [1.0, 4.743, 3.821, 1.379]
+>>> argos.nlp.two_link("trapezoidal", final_time=4.0)["objective"]  # 4.5148
 """
 
 from ._argos import (

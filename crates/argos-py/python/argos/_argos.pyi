@@ -1160,3 +1160,17 @@ def _nlp_solve_test_problem(
     name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve_test_problem`` (which documents it)."""
+
+def _nlp_two_link(
+    method: str = "trapezoidal",
+    *,
+    setup: int = 1,
+    free_time: bool = True,
+    segments: int = 40,
+    final_time: float | None = None,
+    initial_guess: ArrayLike | None = None,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+) -> dict[str, Any]:
+    """The native side of ``argos.nlp.two_link`` (which documents it)."""

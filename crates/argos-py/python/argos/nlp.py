@@ -10,6 +10,10 @@ equalities; a variable with ``lb == ub`` is fixed. The Lagrangian is f + lambda^
 sign), so ``lambda`` is IPOPT's ``mult_g`` and ``z_lower``/``z_upper`` are ``mult_x_L`` and
 ``mult_x_U``.
 
+:func:`two_link` solves the two-link swing-up of thesis 3.6 (argos-to's transcriptions:
+trapezoidal, Hermite-Simpson, RK4 multiple shooting) entirely in Rust, and
+:func:`solve_test_problem` argos-to's built-in test problems.
+
 Errors: an invalid problem description raises :class:`argos.InvalidInputError` (messages of the
 solver's own checks are the Rust solver's), a callback that cannot be evaluated at the starting
 point or that raises during the solve raises :class:`NlpError` (``argos.NlpError``). A solve
@@ -27,6 +31,8 @@ that ends without convergence is not an error: read ``status``.
 ... )
 >>> res["status"], res["x"]  # ('optimal', array([0.5, 2. ]))
 >>> nlp.solve_test_problem("Hs071")["objective"]  # 17.0140173
+>>> swing = nlp.two_link("hermite-simpson", final_time=4.0)  # thesis 3.6, in Rust
+>>> swing["objective"], swing["x"][-1]  # J of (3-37); (pi, 0, 0, 0)
 """
 
 from __future__ import annotations
@@ -41,6 +47,7 @@ from ._argos import (
     _nlp_solve,
     _nlp_solve_test_problem,
     _nlp_test_problem_names,
+    _nlp_two_link,
 )
 
 __all__ = [
@@ -49,9 +56,11 @@ __all__ = [
     "NlpLog",
     "NlpResult",
     "TestProblemResult",
+    "TwoLinkResult",
     "solve",
     "solve_test_problem",
     "test_problem_names",
+    "two_link",
 ]
 
 INF = 1e19
@@ -104,6 +113,36 @@ class TestProblemResult(NlpResult):
     name: str
     optimum: Optional[float]
 
+
+TwoLinkResult = TypedDict(
+    "TwoLinkResult",
+    {
+        "success": bool,
+        "status": str,
+        "status_message": Optional[str],
+        "objective": float,
+        "lambda": _Array,
+        "z_lower": _Array,
+        "z_upper": _Array,
+        "constraints": _Array,
+        "max_violation": float,
+        "iterations": int,
+        "solve_time": float,
+        "callback_time": float,
+        "linear_solver_time": float,
+        "log": NlpLog,
+        "z": _Array,
+        "method": str,
+        "setup": int,
+        "segments": int,
+        "free_time": bool,
+        "final_time": float,
+        "t": _Array,
+        "x": _Array,
+        "u": _Array,
+    },
+)
+TwoLinkResult.__doc__ = """The result of :func:`two_link` (see there)."""
 
 def solve(
     objective: Callable[[_Array], float],
@@ -222,4 +261,64 @@ def solve_test_problem(
     return cast(
         TestProblemResult,
         _nlp_solve_test_problem(name, tol=tol, max_iter=max_iter, verbose=verbose),
+    )
+
+
+def two_link(
+    method: str = "trapezoidal",
+    *,
+    setup: int = 1,
+    free_time: bool = True,
+    segments: int = 40,
+    final_time: Optional[float] = None,
+    initial_guess: Optional[ArrayLike] = None,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+) -> TwoLinkResult:
+    """The two-link swing-up of thesis 3.6 (``argos::to::two_link::SwingUp``): from hanging,
+    x = (q1, q2, q1dot, q2dot) = 0, to upright, (pi, 0, 0, 0), transcribed and solved entirely in
+    Rust (the GIL is released) with the options of :func:`solve`.
+
+    The manipulator is (3-23)-(3-35) with two uniform rods of 1 kg and 0.5 m, |u| <= 20 N m,
+    |q1| <= 1.5 pi, |q2| <= pi. ``method`` is the transcription on ``segments`` uniform
+    segments: "trapezoidal" collocation (3-6)-(3-12), "hermite-simpson" collocation in separated
+    form (3-13)-(3-15) (the midpoint states and controls are variables) or "multiple-shooting"
+    (3-4)-(3-5) with one RK4 step per segment and the controls constant over it. ``setup`` is
+    Table 3-1's: 1 minimises (3-37), the integral of u^2 by the method's quadrature
+    (trapezoid, Simpson, or the rectangle rule for shooting), with the final time free in
+    [1, 6] s (guess 4 s; Table 3-2); 2 minimises (3-49), the sum over the nodes k = 1..N of
+    (x_k - x_F)^T Q (x_k - x_F) + u_k^T R u_k with the weights (3-50), with the final time free
+    in [1, 6] s or, if not ``free_time``, fixed at 6 s (Table 3-3). A ``final_time`` [s] fixes
+    the final time at that value instead, for either setup (setup 1 without it must have
+    ``free_time``).
+
+    The decision vector ``z`` is point-major, [x_0, u_0, (x_1/2, u_1/2,) x_1, u_1, ..., x_N, u_N,
+    (T)]: 6 values per point, N + 1 points (2N + 1 for Hermite-Simpson, with the midpoints
+    between the nodes), T last with a free final time. The solve starts from ``initial_guess``,
+    such a vector (e.g. another solver's solution; only the primal point, the multipliers start
+    as in a cold start), or by default from the linear interpolation of the states from the
+    initial to the final state over the points (3-43)-(3-46), controls 0 (and T = 4 s).
+
+    Returns :func:`solve`'s dict in which ``x`` is the state trajectory and the decision vector
+    is ``z``, with ``method``, ``setup``, ``segments``, ``free_time``, ``final_time`` T [s] and
+    the node trajectories ``t`` (N + 1,) [s], ``x`` (N + 1, 4) and ``u`` (N + 1, 2) [N m]; the
+    constraints are the transcription's defects (all equalities, ``max_violation`` includes
+    them). Raises InvalidInputError for an unknown ``method``, a ``setup`` other than 1 or 2,
+    ``segments`` < 1, a non-positive or non-finite ``final_time``, setup 1 without a free or
+    given final time, an ``initial_guess`` of the wrong length or not finite, or a non-positive
+    ``tol``; TypeError for arguments of the wrong type."""
+    return cast(
+        TwoLinkResult,
+        _nlp_two_link(
+            method,
+            setup=setup,
+            free_time=free_time,
+            segments=segments,
+            final_time=final_time,
+            initial_guess=initial_guess,
+            tol=tol,
+            max_iter=max_iter,
+            verbose=verbose,
+        ),
     )

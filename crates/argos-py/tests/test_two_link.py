@@ -1,0 +1,210 @@
+"""argos.nlp.two_link: the two-link swing-up of thesis 3.6 (argos-to's transcriptions and
+interior point, in Rust): results, the decision-vector layout, boundary conditions, bounds,
+restarts and errors. The comparison with CasADi+IPOPT is in test_two_link_reference.py."""
+
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import argos
+from argos import nlp
+
+METHODS = ["trapezoidal", "hermite-simpson", "multiple-shooting"]
+GOAL = np.array([math.pi, 0.0, 0.0, 0.0])
+
+
+def points(method: str, segments: int = 40) -> int:
+    return (2 if method == "hermite-simpson" else 1) * segments + 1
+
+
+def default_guess(method: str, free_time: bool, segments: int = 40) -> np.ndarray:
+    """ocp.rs's initial guess: states linear from 0 to the goal over the points, controls 0,
+    T = 4 s last if free."""
+    n = points(method, segments)
+    per_point = np.zeros((n, 6))
+    per_point[:, :4] = (np.arange(n) / (n - 1))[:, None] * GOAL  # as ocp.rs rounds it
+    z = per_point.ravel()
+    return np.append(z, 4.0) if free_time else z
+
+
+@pytest.fixture(scope="module", params=METHODS)
+def reference_solve(request: pytest.FixtureRequest) -> nlp.TwoLinkResult:
+    """The shared reference problem: T = 4 s fixed, objective (3-37)."""
+    return nlp.two_link(request.param, final_time=4.0)
+
+
+def test_reference_problem_result(reference_solve: nlp.TwoLinkResult) -> None:
+    r = reference_solve
+    method = r["method"]
+    assert r["status"] == "optimal" and r["success"], r["status_message"]
+    assert r["status_message"] is None
+    assert r["setup"] == 1 and r["segments"] == 40 and not r["free_time"]
+    assert r["final_time"] == 4.0
+    assert r["max_violation"] < 1e-8
+    assert 0 < r["iterations"] < 100
+    assert r["solve_time"] > 0 and r["objective"] > 0
+    # Shapes: nodes, and the point-major decision vector.
+    n = points(method)
+    assert r["t"].shape == (41,) and r["x"].shape == (41, 4) and r["u"].shape == (41, 2)
+    assert r["z"].shape == (6 * n,)
+    assert r["constraints"].shape == r["lambda"].shape == ((n - 1) * 4,)
+    assert r["z_lower"].shape == r["z_upper"].shape == r["z"].shape
+    np.testing.assert_allclose(r["t"], np.linspace(0.0, 4.0, 41), rtol=0, atol=1e-12)
+    # Nodes are every point (every other one for Hermite-Simpson, midpoints in between).
+    nodes = r["z"].reshape(n, 6)[:: 2 if method == "hermite-simpson" else 1]
+    np.testing.assert_array_equal(nodes[:, :4], r["x"])
+    np.testing.assert_array_equal(nodes[:, 4:], r["u"])
+    # Boundary conditions (fixed variables) and bounds.
+    np.testing.assert_array_equal(r["x"][0], np.zeros(4))
+    np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-12)
+    u_all = r["z"].reshape(n, 6)[:, 4:]
+    assert np.all(np.abs(u_all) <= 20.0 + 1e-8)
+    assert np.all(np.abs(r["z"].reshape(n, 6)[:, 0]) <= 1.5 * math.pi + 1e-8)
+    assert np.all(np.abs(r["z"].reshape(n, 6)[:, 1]) <= math.pi + 1e-8)
+    assert np.max(np.abs(r["constraints"])) < 1e-8
+
+
+def test_reference_objective_is_the_methods_quadrature_of_u_squared(
+    reference_solve: nlp.TwoLinkResult,
+) -> None:
+    r = reference_solve
+    method, h = r["method"], 4.0 / 40
+    n = points(method)
+    w = np.sum(r["z"].reshape(n, 6)[:, 4:] ** 2, axis=1)
+    if method == "trapezoidal":
+        weights = np.full(n, h)
+        weights[[0, -1]] = h / 2
+    elif method == "hermite-simpson":
+        weights = np.where(np.arange(n) % 2 == 1, 4 * h / 6, 2 * h / 6)
+        weights[[0, -1]] = h / 6
+    else:  # the rectangle rule, controls constant over a segment
+        weights = np.full(n, h)
+        weights[-1] = 0.0
+    assert math.isclose(float(weights @ w), r["objective"], rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("setup,free_time", [(1, True), (2, True), (2, False)])
+def test_the_setups_of_tables_3_2_and_3_3(method: str, setup: int, free_time: bool) -> None:
+    r = nlp.two_link(method, setup=setup, free_time=free_time)
+    assert r["status"] == "optimal", r["status_message"]
+    assert r["setup"] == setup and r["free_time"] == free_time
+    assert r["max_violation"] < 1e-8
+    n = points(method)
+    assert r["z"].shape == (6 * n + int(free_time),)
+    if free_time:
+        assert 1.0 <= r["final_time"] <= 6.0 and r["z"][-1] == r["final_time"]
+    else:
+        assert r["final_time"] == 6.0
+    assert r["t"][-1] == pytest.approx(r["final_time"], abs=1e-12)
+    np.testing.assert_array_equal(r["x"][0], np.zeros(4))
+    np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-12)
+    assert np.all(np.abs(r["u"]) <= 20.0 + 1e-8)
+    if setup == 2:
+        # (3-49) with (3-50): the node sum over k = 1..N.
+        q, rr = np.array([0.1, 0.01, 0.1, 0.1]), np.array([0.08, 0.08])
+        j = np.sum((r["x"][1:] - GOAL) ** 2 @ q + r["u"][1:] ** 2 @ rr)
+        assert math.isclose(j, r["objective"], rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("setup,free_time", [(1, True), (2, False)])
+def test_the_default_guess_given_explicitly_gives_the_same_solve(
+    setup: int, free_time: bool
+) -> None:
+    # Two paths in the binding (SwingUp::solve, and the transcription started from a point):
+    # from the default guess they are the same solve.
+    a = nlp.two_link("hermite-simpson", setup=setup, free_time=free_time)
+    b = nlp.two_link(
+        "hermite-simpson",
+        setup=setup,
+        free_time=free_time,
+        initial_guess=default_guess("hermite-simpson", free_time),
+    )
+    assert a["iterations"] == b["iterations"]
+    assert a["objective"] == b["objective"]
+    np.testing.assert_array_equal(a["z"], b["z"])
+
+
+def test_restart_from_a_solution_stays_there() -> None:
+    a = nlp.two_link("multiple-shooting", final_time=4.0)
+    b = nlp.two_link("multiple-shooting", final_time=4.0, initial_guess=a["z"])
+    assert b["status"] == "optimal"
+    assert b["iterations"] < a["iterations"]
+    assert b["objective"] == pytest.approx(a["objective"], rel=1e-9)
+    assert np.max(np.abs(b["z"] - a["z"])) < 1e-6
+
+
+def test_segments_and_final_time_options() -> None:
+    r = nlp.two_link("trapezoidal", segments=10, final_time=3.0, setup=2)
+    assert r["status"] == "optimal"
+    assert r["x"].shape == (11, 4) and r["z"].shape == (66,)
+    assert r["final_time"] == 3.0 and not r["free_time"]
+    # final_time overrides free_time.
+    r = nlp.two_link("trapezoidal", segments=10, final_time=3.0, free_time=True)
+    assert r["final_time"] == 3.0
+
+
+def test_max_iterations_is_a_status() -> None:
+    r = nlp.two_link("trapezoidal", final_time=4.0, max_iter=3)
+    assert r["status"] == "max_iterations" and not r["success"] and r["iterations"] == 3
+
+
+def test_errors() -> None:
+    with pytest.raises(argos.InvalidInputError, match=r'unknown method "rk4"; expected one of'):
+        nlp.two_link("rk4")
+    with pytest.raises(argos.InvalidInputError, match="unknown method"):
+        nlp.two_link("Trapezoidal")
+    with pytest.raises(argos.InvalidInputError, match="segments must be at least 1, got 0"):
+        nlp.two_link(segments=0)
+    with pytest.raises(argos.InvalidInputError, match="segments must be at least 1, got -3"):
+        nlp.two_link(segments=-3)
+    with pytest.raises(argos.InvalidInputError, match="setup must be 1 or 2, got 3"):
+        nlp.two_link(setup=3)
+    with pytest.raises(argos.InvalidInputError, match="setup 1 .* free final time only"):
+        nlp.two_link(setup=1, free_time=False)
+    for t in (0.0, -1.0, math.nan, math.inf):
+        with pytest.raises(argos.InvalidInputError, match="final_time must be positive"):
+            nlp.two_link(final_time=t)
+    with pytest.raises(argos.InvalidInputError, match="tol must be positive"):
+        nlp.two_link(tol=0.0)
+    wrong_length = "initial_guess must have 247 elements, got 3"
+    with pytest.raises(argos.InvalidInputError, match=wrong_length):
+        nlp.two_link(initial_guess=[0.0, 0.0, 0.0])
+    bad = default_guess("trapezoidal", free_time=False)
+    bad[7] = math.nan
+    with pytest.raises(argos.InvalidInputError, match="NaN"):
+        nlp.two_link(final_time=4.0, initial_guess=bad)
+    with pytest.raises(TypeError):
+        nlp.two_link(3)  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        nlp.two_link(initial_guess="abc")
+    with pytest.raises(TypeError):
+        nlp.two_link("trapezoidal", 2)  # type: ignore[misc]  # setup is keyword-only
+
+
+def test_the_gil_is_released_during_the_solve() -> None:
+    ticks = 0
+    stop = threading.Event()
+
+    def ticker() -> None:
+        nonlocal ticks
+        while not stop.is_set():
+            ticks += 1
+            time.sleep(0.002)
+
+    thread = threading.Thread(target=ticker)
+    thread.start()
+    try:
+        time.sleep(0.01)
+        before = ticks
+        r = nlp.two_link("multiple-shooting", setup=1)  # about 0.2 s
+        during = ticks - before
+    finally:
+        stop.set()
+        thread.join()
+    assert r["status"] == "optimal"
+    # With the GIL held the ticker could not run during the solve.
+    assert during >= 0.2 * r["solve_time"] / 0.002 * 0.5, (during, r["solve_time"])
