@@ -2,13 +2,13 @@
 ``benches/reference/two_link_vs_casadi.py`` (the shared reference, T = 4 s fixed, objective
 (3-37), N = 40, the three methods), one solve per solver and method.
 
-Issue #5 asks for objectives within 0.1 % of IPOPT's. The swing-up is nonconvex, and the two
-solvers' iterates part after some iterations on Hermite–Simpson and multiple shooting, reaching
-different local optima. So this test asserts two things. Trapezoidal must agree exactly: same
-iterates, 22 iterations each. For the other two methods, each solver started at the other's
-solution must stay there, so both answers are local optima of the same problem. It also checks
-that the dynamics hold at argos's solution (defects < 1e-8) and that argos's multipliers make
-CasADi's Lagrangian stationary."""
+Issue #5 asks for objectives within 0.1 % of IPOPT's. The swing-up is nonconvex. Trapezoidal
+collocation and multiple shooting reach IPOPT's optimum; trapezoidal also takes its exact path,
+22 iterations each. On Hermite–Simpson the two solvers' iterates part at iteration 17 and reach
+different local optima. So for Hermite–Simpson the test asserts only that each solver started at
+the other's solution stays there: both answers are local optima of the same problem. For every
+method it checks that the dynamics hold at argos's solution (defects < 1e-8) and that argos's
+multipliers make CasADi's Lagrangian stationary."""
 
 import pytest
 from conftest import load_reference_script
@@ -31,8 +31,9 @@ def test_case_a_against_ipopt(method: str) -> None:
     # The dynamics hold at the collocation points.
     assert row.defect < reference.DEFECT_TOLERANCE, report
     verdict = row.verdict()
-    if method == "trapezoidal":
-        assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
-        assert row.argos_iterations == row.ipopt_iterations, report
-    else:
+    if method == "hermite-simpson":
         assert verdict == "agree" or verdict.startswith("different local optima"), report
+    else:
+        assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
+    if method == "trapezoidal":
+        assert row.argos_iterations == row.ipopt_iterations, report

@@ -31,6 +31,10 @@ pub struct IpmOptions {
     /// NMPC step; with it the point is pushed into the bounds by 1e-6 only and `mu_init` should
     /// be small (1e-4 … 1e-6).
     pub warm_start: Option<WarmStart>,
+    /// Stop as soon as an iterate is feasible (‖c‖∞ ≤ tol) with f ≤ this value
+    /// ([`Status::TargetReached`]); the restoration phase uses it to stop once the
+    /// infeasibility has dropped enough, as IPOPT's does, instead of minimising it to the end.
+    pub objective_target: Option<f64>,
 }
 
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
@@ -55,6 +59,7 @@ impl Default for IpmOptions {
             mu_init: 0.1,
             verbose: false,
             warm_start: None,
+            objective_target: None,
         }
     }
 }
@@ -65,6 +70,8 @@ impl Default for IpmOptions {
 pub enum Status {
     /// The optimality error is below `tol`.
     Optimal,
+    /// A feasible iterate reached `IpmOptions::objective_target`.
+    TargetReached,
     /// The iteration limit was reached.
     MaxIterations,
     /// The line search failed at a point where the infeasibility ‖c‖ is stationary and not zero.
@@ -467,6 +474,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         }
         if err0 <= options.tol {
             status = Status::Optimal;
+            break;
+        }
+        if options
+            .objective_target
+            .is_some_and(|target| p.f <= target && primal_inf <= options.tol)
+        {
+            status = Status::TargetReached;
             break;
         }
         if iter >= options.max_iter {
@@ -1052,14 +1066,27 @@ fn restore(
     mu: f64,
     options: &IpmOptions,
 ) -> Option<(Vec<f64>, f64)> {
+    // Stop once ‖c‖₂ has dropped tenfold (IPOPT returns from its restoration as soon as the
+    // original filter accepts the point): minimising ½‖c‖² to the end took over a thousand
+    // iterations on the multiple-shooting swing-up, the proximity term being tiny.
+    let start = {
+        let p = prob.eval(z).ok()?;
+        prob.residual(&p, z).iter().map(|v| v * v).sum::<f64>()
+    };
     let mut r = Restoration::new(prob, z, jac, hess);
     let opts = IpmOptions {
         mu_init: mu.max(1e-2),
         verbose: false,
+        warm_start: None,
+        objective_target: Some(0.5 * 0.01 * start),
+        max_iter: 500,
         ..options.clone()
     };
     let sol = solve(&mut r, &opts).ok()?;
-    if !matches!(sol.status, Status::Optimal | Status::MaxIterations) {
+    if !matches!(
+        sol.status,
+        Status::Optimal | Status::TargetReached | Status::MaxIterations
+    ) {
         return None;
     }
     let zr = sol.x;
