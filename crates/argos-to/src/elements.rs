@@ -1,12 +1,15 @@
 //! NLPs assembled from small *elements*: an objective term or a block of constraint rows that
 //! each depend on a few variables (one node or one segment of a transcription). Each element is
 //! written once, generically over the number type; [`ElementNlp`] gives the sparse NLP with
-//! exact derivatives by forward-mode AD per element (dual numbers for gradients and Jacobian
-//! blocks, hyper-dual numbers for Hessian blocks), the structures computed once.
+//! exact derivatives by forward-mode AD per element, the structures computed once. An element
+//! of up to [`MAX_ONE_PASS`] variables is evaluated once with statically sized vector duals
+//! (`DualSVec64<N>`: value and full gradient, i.e. all its Jacobian rows; `Dual2SVec64<N>`:
+//! value, gradient and Hessian of every row, weighted by the multipliers). Larger elements take
+//! one dual pass per variable and one hyper-dual pass per variable pair.
 
 use std::collections::HashMap;
 
-use num_dual::{Dual64, DualNum, HyperDual64};
+use num_dual::{Dual2SVec64, Dual64, DualNum, DualSVec64, HyperDual64};
 
 use crate::nlp::{EvalError, Nlp};
 
@@ -139,6 +142,183 @@ fn local<T: Copy>(x: &[f64], vars: &[usize], f: impl Fn(usize, f64) -> T) -> Vec
     vars.iter().enumerate().map(|(i, &v)| f(i, x[v])).collect()
 }
 
+/// Largest element (number of local variables) evaluated in one pass with statically sized
+/// vector duals; larger elements fall back to one hyper-dual pass per variable pair.
+pub const MAX_ONE_PASS: usize = 16;
+
+/// A computation done for one static element size `N`.
+trait PerSize {
+    fn call<const N: usize>(self);
+    fn fallback(self);
+}
+
+macro_rules! dispatch_sizes {
+    ($n:expr, $p:expr, $($k:literal)*) => {
+        match $n {
+            $($k => $p.call::<$k>(),)*
+            _ => $p.fallback(),
+        }
+    };
+}
+
+fn dispatch<P: PerSize>(n: usize, p: P) {
+    dispatch_sizes!(n, p, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+fn duals<const N: usize>(x: &[f64], vars: &[usize]) -> [DualSVec64<N>; N] {
+    std::array::from_fn(|i| DualSVec64::<N>::from_re(x[vars[i]]).derivative(i))
+}
+
+fn duals2<const N: usize>(x: &[f64], vars: &[usize]) -> [Dual2SVec64<N>; N] {
+    std::array::from_fn(|i| Dual2SVec64::<N>::from_re(x[vars[i]]).derivative(i))
+}
+
+/// The objective gradient of one element.
+struct Grad<'a, E> {
+    el: &'a E,
+    e: usize,
+    b: &'a Block,
+    x: &'a [f64],
+    grad: &'a mut [f64],
+}
+
+impl<E: Elements> PerSize for Grad<'_, E> {
+    fn call<const N: usize>(self) {
+        let f = self.el.objective_element(self.e, &duals::<N>(self.x, &self.b.vars));
+        if let Some(g) = f.eps.0 {
+            for (i, &v) in self.b.vars.iter().enumerate() {
+                self.grad[v] += g[i];
+            }
+        }
+    }
+    fn fallback(self) {
+        let b = self.b;
+        for j in 0..b.vars.len() {
+            let v = local(self.x, &b.vars, |i, v| {
+                Dual64::new(v, if i == j { 1.0 } else { 0.0 })
+            });
+            self.grad[b.vars[j]] += self.el.objective_element(self.e, &v).eps;
+        }
+    }
+}
+
+/// The Jacobian block of one constraint element.
+struct Jac<'a, E> {
+    el: &'a E,
+    e: usize,
+    b: &'a Block,
+    x: &'a [f64],
+    values: &'a mut [f64],
+}
+
+impl<E: Elements> PerSize for Jac<'_, E> {
+    fn call<const N: usize>(self) {
+        let nr = self.b.rows.1;
+        let mut out = vec![DualSVec64::<N>::from_re(0.0); nr];
+        self.el
+            .constraint_element(self.e, &duals::<N>(self.x, &self.b.vars), &mut out);
+        for (r, o) in out.iter().enumerate() {
+            if let Some(g) = &o.eps.0 {
+                for i in 0..N {
+                    self.values[self.b.jac[r * N + i]] += g[i];
+                }
+            }
+        }
+    }
+    fn fallback(self) {
+        let b = self.b;
+        let nv = b.vars.len();
+        let mut out = vec![Dual64::from(0.0); b.rows.1];
+        for j in 0..nv {
+            let v = local(self.x, &b.vars, |i, v| {
+                Dual64::new(v, if i == j { 1.0 } else { 0.0 })
+            });
+            out.iter_mut().for_each(|o| *o = Dual64::from(0.0));
+            self.el.constraint_element(self.e, &v, &mut out);
+            for r in 0..b.rows.1 {
+                self.values[b.jac[r * nv + j]] += out[r].eps;
+            }
+        }
+    }
+}
+
+/// The Hessian block of σ f_e (objective element) or of Σ_r λ_r g_{e,r} (constraint element).
+struct Hess<'a, E> {
+    el: &'a E,
+    e: usize,
+    b: &'a Block,
+    x: &'a [f64],
+    /// `Ok(σ)`: an objective element with factor σ; `Err(λ)`: the block's multipliers.
+    weights: Result<f64, &'a [f64]>,
+    values: &'a mut [f64],
+}
+
+impl<E: Elements> Hess<'_, E> {
+    fn scatter(&mut self, k: usize, h: f64) {
+        self.values[self.b.hess[k]] += h;
+    }
+}
+
+impl<E: Elements> PerSize for Hess<'_, E> {
+    fn call<const N: usize>(mut self) {
+        let v = duals2::<N>(self.x, &self.b.vars);
+        let mut h = nalgebra::SMatrix::<f64, N, N>::zeros();
+        match self.weights {
+            Ok(sigma) => {
+                if let Some(m) = self.el.objective_element(self.e, &v).v2.0 {
+                    h += m * sigma;
+                }
+            }
+            Err(lambda) => {
+                let mut out = vec![Dual2SVec64::<N>::from_re(0.0); self.b.rows.1];
+                self.el.constraint_element(self.e, &v, &mut out);
+                for (o, &l) in out.iter().zip(lambda) {
+                    if let (Some(m), true) = (&o.v2.0, l != 0.0) {
+                        h += m * l;
+                    }
+                }
+            }
+        }
+        let mut k = 0;
+        for a in 0..N {
+            for c in 0..=a {
+                self.scatter(k, h[(a, c)]);
+                k += 1;
+            }
+        }
+    }
+    fn fallback(mut self) {
+        let b = self.b;
+        let x = self.x;
+        let hd = |a: usize, c: usize| {
+            local(x, &b.vars, |i, v| {
+                HyperDual64::new(
+                    v,
+                    if i == a { 1.0 } else { 0.0 },
+                    if i == c { 1.0 } else { 0.0 },
+                    0.0,
+                )
+            })
+        };
+        let mut out = vec![HyperDual64::from(0.0); b.rows.1];
+        let mut k = 0;
+        for a in 0..b.vars.len() {
+            for c in 0..=a {
+                let h = match self.weights {
+                    Ok(sigma) => sigma * self.el.objective_element(self.e, &hd(a, c)).eps1eps2,
+                    Err(lambda) => {
+                        out.iter_mut().for_each(|o| *o = HyperDual64::from(0.0));
+                        self.el.constraint_element(self.e, &hd(a, c), &mut out);
+                        out.iter().zip(lambda).map(|(o, l)| l * o.eps1eps2).sum()
+                    }
+                };
+                self.scatter(k, h);
+                k += 1;
+            }
+        }
+    }
+}
+
 impl<E: Elements> Nlp for ElementNlp<E> {
     fn num_variables(&self) -> usize {
         self.elements.num_variables()
@@ -161,31 +341,38 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         self.elements.variables(&mut l, &mut u, x);
     }
     fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
-        Ok((0..self.obj.len())
-            .map(|e| {
-                let v = local(x, &self.obj[e].vars, |_, v| v);
-                self.elements.objective_element(e, &v)
-            })
-            .sum())
+        let mut sum = 0.0;
+        let mut v = Vec::new();
+        for (e, b) in self.obj.iter().enumerate() {
+            v.clear();
+            v.extend(b.vars.iter().map(|&i| x[i]));
+            sum += self.elements.objective_element(e, &v);
+        }
+        Ok(sum)
     }
     fn gradient(&mut self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
-        grad.iter_mut().for_each(|g| *g = 0.0);
+        grad.fill(0.0);
         for (e, b) in self.obj.iter().enumerate() {
-            for j in 0..b.vars.len() {
-                let v = local(x, &b.vars, |i, v| {
-                    Dual64::new(v, if i == j { 1.0 } else { 0.0 })
-                });
-                grad[b.vars[j]] += self.elements.objective_element(e, &v).eps;
-            }
+            let p = Grad {
+                el: &self.elements,
+                e,
+                b,
+                x,
+                grad: &mut *grad,
+            };
+            dispatch(b.vars.len(), p);
         }
         Ok(())
     }
     fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
-        g.iter_mut().for_each(|v| *v = 0.0);
+        g.fill(0.0);
+        let (mut v, mut out) = (Vec::new(), Vec::new());
         for (e, b) in self.con.iter().enumerate() {
-            let v = local(x, &b.vars, |_, v| v);
+            v.clear();
+            v.extend(b.vars.iter().map(|&i| x[i]));
             let (r0, nr) = b.rows;
-            let mut out = vec![0.0; nr];
+            out.clear();
+            out.resize(nr, 0.0);
             self.elements.constraint_element(e, &v, &mut out);
             for r in 0..nr {
                 g[r0 + r] += out[r];
@@ -197,20 +384,16 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         self.jac_structure.clone()
     }
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
-        values.iter_mut().for_each(|v| *v = 0.0);
+        values.fill(0.0);
         for (e, b) in self.con.iter().enumerate() {
-            let nv = b.vars.len();
-            let mut out = vec![Dual64::from(0.0); b.rows.1];
-            for j in 0..nv {
-                let v = local(x, &b.vars, |i, v| {
-                    Dual64::new(v, if i == j { 1.0 } else { 0.0 })
-                });
-                out.iter_mut().for_each(|o| *o = Dual64::from(0.0));
-                self.elements.constraint_element(e, &v, &mut out);
-                for r in 0..b.rows.1 {
-                    values[b.jac[r * nv + j]] += out[r].eps;
-                }
-            }
+            let p = Jac {
+                el: &self.elements,
+                e,
+                b,
+                x,
+                values: &mut *values,
+            };
+            dispatch(b.vars.len(), p);
         }
         Ok(())
     }
@@ -224,46 +407,35 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        values.iter_mut().for_each(|v| *v = 0.0);
-        let hd = |b: &Block, a: usize, c: usize| {
-            local(x, &b.vars, |i, v| {
-                HyperDual64::new(
-                    v,
-                    if i == a { 1.0 } else { 0.0 },
-                    if i == c { 1.0 } else { 0.0 },
-                    0.0,
-                )
-            })
-        };
+        values.fill(0.0);
         if obj_factor != 0.0 {
             for (e, b) in self.obj.iter().enumerate() {
-                let mut k = 0;
-                for a in 0..b.vars.len() {
-                    for c in 0..=a {
-                        let h = self.elements.objective_element(e, &hd(b, a, c)).eps1eps2;
-                        values[b.hess[k]] += obj_factor * h;
-                        k += 1;
-                    }
-                }
+                let p = Hess {
+                    el: &self.elements,
+                    e,
+                    b,
+                    x,
+                    weights: Ok(obj_factor),
+                    values: &mut *values,
+                };
+                dispatch(b.vars.len(), p);
             }
         }
         for (e, b) in self.con.iter().enumerate() {
             let (r0, nr) = b.rows;
-            if lambda[r0..r0 + nr].iter().all(|l| *l == 0.0) {
+            let l = &lambda[r0..r0 + nr];
+            if l.iter().all(|l| *l == 0.0) {
                 continue;
             }
-            let mut out = vec![HyperDual64::from(0.0); nr];
-            let mut k = 0;
-            for a in 0..b.vars.len() {
-                for c in 0..=a {
-                    out.iter_mut().for_each(|o| *o = HyperDual64::from(0.0));
-                    self.elements.constraint_element(e, &hd(b, a, c), &mut out);
-                    values[b.hess[k]] += (0..nr)
-                        .map(|r| lambda[r0 + r] * out[r].eps1eps2)
-                        .sum::<f64>();
-                    k += 1;
-                }
-            }
+            let p = Hess {
+                el: &self.elements,
+                e,
+                b,
+                x,
+                weights: Err(l),
+                values: &mut *values,
+            };
+            dispatch(b.vars.len(), p);
         }
         Ok(())
     }
