@@ -29,11 +29,17 @@ pub trait Elements {
     fn num_constraint_elements(&self) -> usize;
     /// The global variables constraint element `e` depends on.
     fn constraint_vars(&self, e: usize) -> Vec<usize>;
-    /// Its rows: (first global row, number of rows). Several elements may add to the same rows
-    /// (a constraint row is the sum of its elements' values): splitting a row block into terms
-    /// that each depend on fewer variables makes its Hessian cheaper. An element lists each
-    /// variable once.
-    fn constraint_rows(&self, e: usize) -> (usize, usize);
+    /// Its rows (global row indices, in the order of its values). Several elements may add to
+    /// the same rows (a constraint row is the sum of its elements' values): splitting a row
+    /// block into terms that each depend on fewer variables makes its Hessian cheaper. An
+    /// element lists each variable once.
+    fn constraint_rows(&self, e: usize) -> Vec<usize>;
+    /// Whether element `e` is linear in its variables: it then adds nothing to the Hessian of
+    /// the Lagrangian (neither values nor structure, which keeps the KKT matrix sparser).
+    fn constraint_is_linear(&self, e: usize) -> bool {
+        let _ = e;
+        false
+    }
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
     /// Its values at its variables `v`.
@@ -53,7 +59,7 @@ struct Block {
     jac: Vec<usize>,
     /// Global Hessian entry of every local lower-triangle pair (a ≥ b), in order.
     hess: Vec<usize>,
-    rows: (usize, usize),
+    rows: Vec<usize>,
 }
 
 /// An [`Elements`] problem as a sparse [`Nlp`].
@@ -99,7 +105,7 @@ impl<E: Elements> ElementNlp<E> {
                 vars,
                 jac: Vec::new(),
                 hess,
-                rows: (0, 0),
+                rows: Vec::new(),
             });
         }
         let mut jac_structure = Vec::new();
@@ -109,9 +115,9 @@ impl<E: Elements> ElementNlp<E> {
             let vars = elements.constraint_vars(e);
             let rows = elements.constraint_rows(e);
             let mut jac = Vec::new();
-            for r in 0..rows.1 {
+            for &r in &rows {
                 for &v in &vars {
-                    let key = (rows.0 + r, v);
+                    let key = (r, v);
                     let next = jac_structure.len();
                     let k = *jmap.entry(key).or_insert_with(|| {
                         jac_structure.push(key);
@@ -120,7 +126,11 @@ impl<E: Elements> ElementNlp<E> {
                     jac.push(k);
                 }
             }
-            let hess = hessian_index(&vars, &mut hmap, &mut hess_structure);
+            let hess = if elements.constraint_is_linear(e) {
+                Vec::new()
+            } else {
+                hessian_index(&vars, &mut hmap, &mut hess_structure)
+            };
             con.push(Block {
                 vars,
                 jac,
@@ -213,7 +223,7 @@ struct Jac<'a, E> {
 
 impl<E: Elements> PerSize for Jac<'_, E> {
     fn call<const N: usize>(self) {
-        let nr = self.b.rows.1;
+        let nr = self.b.rows.len();
         let mut out = vec![DualSVec64::<N>::from_re(0.0); nr];
         self.el
             .constraint_element(self.e, &duals::<N>(self.x, &self.b.vars), &mut out);
@@ -228,14 +238,14 @@ impl<E: Elements> PerSize for Jac<'_, E> {
     fn fallback(self) {
         let b = self.b;
         let nv = b.vars.len();
-        let mut out = vec![Dual64::from(0.0); b.rows.1];
+        let mut out = vec![Dual64::from(0.0); b.rows.len()];
         for j in 0..nv {
             let v = local(self.x, &b.vars, |i, v| {
                 Dual64::new(v, if i == j { 1.0 } else { 0.0 })
             });
             out.iter_mut().for_each(|o| *o = Dual64::from(0.0));
             self.el.constraint_element(self.e, &v, &mut out);
-            for r in 0..b.rows.1 {
+            for r in 0..b.rows.len() {
                 self.values[b.jac[r * nv + j]] += out[r].eps;
             }
         }
@@ -248,7 +258,7 @@ struct Hess<'a, E> {
     e: usize,
     b: &'a Block,
     x: &'a [f64],
-    /// `Ok(σ)`: an objective element with factor σ; `Err(λ)`: the block's multipliers.
+    /// `Ok(σ)`: an objective element with factor σ; `Err(λ)`: the multipliers of all rows.
     weights: Result<f64, &'a [f64]>,
     values: &'a mut [f64],
 }
@@ -270,9 +280,10 @@ impl<E: Elements> PerSize for Hess<'_, E> {
                 }
             }
             Err(lambda) => {
-                let mut out = vec![Dual2SVec64::<N>::from_re(0.0); self.b.rows.1];
+                let mut out = vec![Dual2SVec64::<N>::from_re(0.0); self.b.rows.len()];
                 self.el.constraint_element(self.e, &v, &mut out);
-                for (o, &l) in out.iter().zip(lambda) {
+                for (o, &r) in out.iter().zip(&self.b.rows) {
+                    let l = lambda[r];
                     if let (Some(m), true) = (&o.v2.0, l != 0.0) {
                         h += m * l;
                     }
@@ -300,7 +311,7 @@ impl<E: Elements> PerSize for Hess<'_, E> {
                 )
             })
         };
-        let mut out = vec![HyperDual64::from(0.0); b.rows.1];
+        let mut out = vec![HyperDual64::from(0.0); b.rows.len()];
         let mut k = 0;
         for a in 0..b.vars.len() {
             for c in 0..=a {
@@ -309,7 +320,10 @@ impl<E: Elements> PerSize for Hess<'_, E> {
                     Err(lambda) => {
                         out.iter_mut().for_each(|o| *o = HyperDual64::from(0.0));
                         self.el.constraint_element(self.e, &hd(a, c), &mut out);
-                        out.iter().zip(lambda).map(|(o, l)| l * o.eps1eps2).sum()
+                        out.iter()
+                            .zip(&b.rows)
+                            .map(|(o, &r)| lambda[r] * o.eps1eps2)
+                            .sum()
                     }
                 };
                 self.scatter(k, h);
@@ -329,10 +343,16 @@ impl<E: Elements> Nlp for ElementNlp<E> {
     fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
         let mut x0 = vec![0.0; x_l.len()];
         self.elements.variables(x_l, x_u, &mut x0);
+        let (mut lo, mut hi) = (Vec::new(), Vec::new());
         for (e, b) in self.con.iter().enumerate() {
-            let (r0, nr) = b.rows;
-            self.elements
-                .constraint_bounds(e, &mut g_l[r0..r0 + nr], &mut g_u[r0..r0 + nr]);
+            lo.clear();
+            lo.resize(b.rows.len(), 0.0);
+            hi.clear();
+            hi.resize(b.rows.len(), 0.0);
+            self.elements.constraint_bounds(e, &mut lo, &mut hi);
+            for (k, &r) in b.rows.iter().enumerate() {
+                (g_l[r], g_u[r]) = (lo[k], hi[k]);
+            }
         }
     }
     fn initial_point(&self, x: &mut [f64]) {
@@ -370,12 +390,11 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         for (e, b) in self.con.iter().enumerate() {
             v.clear();
             v.extend(b.vars.iter().map(|&i| x[i]));
-            let (r0, nr) = b.rows;
             out.clear();
-            out.resize(nr, 0.0);
+            out.resize(b.rows.len(), 0.0);
             self.elements.constraint_element(e, &v, &mut out);
-            for r in 0..nr {
-                g[r0 + r] += out[r];
+            for (o, &r) in out.iter().zip(&b.rows) {
+                g[r] += o;
             }
         }
         Ok(())
@@ -422,9 +441,7 @@ impl<E: Elements> Nlp for ElementNlp<E> {
             }
         }
         for (e, b) in self.con.iter().enumerate() {
-            let (r0, nr) = b.rows;
-            let l = &lambda[r0..r0 + nr];
-            if l.iter().all(|l| *l == 0.0) {
+            if b.hess.is_empty() || b.rows.iter().all(|&r| lambda[r] == 0.0) {
                 continue;
             }
             let p = Hess {
@@ -432,7 +449,7 @@ impl<E: Elements> Nlp for ElementNlp<E> {
                 e,
                 b,
                 x,
-                weights: Err(l),
+                weights: Err(lambda),
                 values: &mut *values,
             };
             dispatch(b.vars.len(), p);

@@ -261,9 +261,14 @@ impl<P: Ocp> Elements for Transcription<P> {
         }
     }
 
-    fn constraint_rows(&self, e: usize) -> (usize, usize) {
+    fn constraint_rows(&self, e: usize) -> Vec<usize> {
         let rows = self.stride() * self.ocp.nx();
-        (e / self.parts() * rows, rows)
+        let r0 = e / self.parts() * rows;
+        (r0..r0 + rows).collect()
+    }
+
+    fn constraint_is_linear(&self, e: usize) -> bool {
+        e % self.parts() == 0
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {
