@@ -11,8 +11,10 @@
 //! - [`problems`]: Hock–Schittkowski and other test problems with their known optima;
 //! - [`elements`]: NLPs assembled from small elements with exact derivatives by forward-mode AD;
 //! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal collocation so far);
+//! - [`single_shooting`]: RK4 single shooting (thesis 3.3.1) of an optimal-control problem;
 //! - [`nmpc`]: nonlinear model predictive control with shift-and-warm-start (thesis 3.4);
-//! - [`two_link`]: the two-link manipulator of thesis 3.6.
+//! - [`two_link`]: the two-link manipulator of thesis 3.6;
+//! - [`trot`]: the phase-based trajectory optimisation of the Argos trot (thesis 4.4).
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
@@ -23,6 +25,8 @@ pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
 pub mod problems;
+pub mod single_shooting;
+pub mod trot;
 pub mod two_link;
 
 pub use ipm::{IpmOptions, Solution, SolveError, Status, WarmStart, solve};

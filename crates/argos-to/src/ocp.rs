@@ -268,7 +268,7 @@ impl<P: Ocp> Elements for Transcription<P> {
     }
 
     fn constraint_is_linear(&self, e: usize) -> bool {
-        e % self.parts() == 0
+        e.is_multiple_of(self.parts())
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {

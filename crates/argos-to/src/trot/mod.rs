@@ -1,0 +1,1026 @@
+//! The phase-based trajectory optimisation of the Argos trot (thesis 4.4, Appendix F).
+//!
+//! Single-rigid-body dynamics (4-52)–(4-53) with the Euler-rate map (2-29), state (4-55)
+//! x = [r, ṙ, θ, ω] in argos axes (x forward, y left, z up; see docs/conventions.md), Hermite–
+//! Simpson collocation (4-56)–(4-59) (separated form, midpoints as variables) on segments of
+//! h. The feet are parameterised by phase (4.4.7), per leg and per phase of a
+//! [`ContactSchedule`]:
+//! - **stance**: one constant position, its height given by the terrain (4-62)–(4-63), so no
+//!   slip holds by construction; forces are variables at the stance's collocation points (zero
+//!   at its touch-down and lift-off points, as Appendix F sets them), interpolated by one
+//!   quadratic per segment (4-70);
+//! - **swing**: the interior collocation points' positions are variables; the swing is the
+//!   Lagrange polynomial through them and the adjacent stance positions (a quartic for a swing
+//!   of two segments, (4-73)–(4-82)); forces are zero (4-66).
+//!
+//! Constraints: the foot box around the nominal foot position (4-60)–(4-61) with Table 4-6's
+//! offsets, in the body frame (the body rotation included) or, as Appendix F did, without the
+//! rotation ([`TrotSetup::rotate_foot_box`]); unilateral normal force up to 3 m g (4-64); the
+//! friction pyramid (4-65); the swing feet above the terrain; |v_z| ≤ 0.3 m/s and the CoM
+//! height band of 4.4.12; the initial state fixed; v_x ≤ 0 at the end; optionally C¹ continuity
+//! of the force between the quadratic pieces of a stance (4.4.13's suggestion).
+//!
+//! Objective (4-50) with Q (4-85) and R (4-86) as Appendix F sets them, integrated with
+//! Simpson's rule. The initial guess is Appendix F's.
+//!
+//! The NLP is an [`Elements`] problem: every term depends on a handful of variables, so the
+//! derivatives are exact (forward-mode AD per term) and the KKT matrix is banded in time.
+
+mod plan;
+mod schedule;
+
+pub use plan::{Plan, PlanSample};
+pub use schedule::{ContactSchedule, LEG_NAMES, LEGS, Phase, PhaseSpan};
+
+use num_dual::DualNum;
+use serde::{Deserialize, Serialize};
+
+use crate::elements::{ElementNlp, Elements};
+use crate::ipm::{IpmOptions, SolveError, Status, solve};
+use crate::nlp::INF;
+
+/// Errors of the trajectory optimisation.
+#[derive(Debug, thiserror::Error)]
+pub enum TrotError {
+    /// The setup is inconsistent (message says what).
+    #[error("invalid trajectory-optimisation setup: {0}")]
+    InvalidSetup(String),
+    /// The solver could not start or run.
+    #[error("solver error: {0}")]
+    Solver(#[from] SolveError),
+    /// The solver stopped without an optimal (or acceptable) point.
+    #[error(
+        "the trajectory optimisation did not converge: {status:?} after {iterations} iterations; violated constraint groups: {violated}"
+    )]
+    NotConverged {
+        /// The solver's status.
+        status: Status,
+        /// Iterations taken.
+        iterations: usize,
+        /// The constraint groups violated at the last iterate, with their largest violation.
+        violated: String,
+        /// The last iterate's plan, for inspection.
+        plan: Box<Plan>,
+    },
+}
+
+/// A terrain height field z = h(x, y), smooth so that stance heights have derivatives.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Terrain {
+    /// z = 0.
+    Flat,
+    /// A step of `height` at x = `x` (positive: up), smoothed over `width` by a logistic
+    /// (z = height / (1 + exp(−(x − x_step)/width))).
+    Step {
+        /// Where the step is \[m\].
+        x: f64,
+        /// Its height \[m\].
+        height: f64,
+        /// Smoothing length \[m\].
+        width: f64,
+    },
+}
+
+impl Terrain {
+    /// The height at (x, y).
+    pub fn height<D: DualNum<Primitive = f64> + Copy>(&self, x: D, _y: D) -> D {
+        match *self {
+            Terrain::Flat => D::from(0.0),
+            Terrain::Step {
+                x: xs,
+                height,
+                width,
+            } => ((-(x - xs) / width).exp() + 1.0).recip() * height,
+        }
+    }
+
+    fn is_flat(&self) -> bool {
+        matches!(self, Terrain::Flat)
+    }
+}
+
+/// The trajectory-optimisation problem (thesis 4.4, Appendix F).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrotSetup {
+    /// Total mass m \[kg\] (Appendix F: 52.96).
+    pub mass: f64,
+    /// Inertia about the CoM, world-parallel axes, argos axes \[kg m²\] (Appendix F's, mapped
+    /// with docs/conventions.md).
+    pub inertia: [[f64; 3]; 3],
+    /// Gravity \[m/s²\].
+    pub gravity: f64,
+    /// The contact schedule (and h).
+    pub schedule: ContactSchedule,
+    /// Nominal foot positions relative to the CoM, body frame, legs FL, FR, RL, RR \[m\].
+    pub nominal_feet: [[f64; 3]; LEGS],
+    /// Foot box (4-60): lower offsets from the nominal position, per leg (x, y, z) \[m\].
+    pub box_lower: [[f64; 3]; LEGS],
+    /// Upper offsets.
+    pub box_upper: [[f64; 3]; LEGS],
+    /// Whether the box is in the body frame, ᴮR_I (p − r) (the thesis's (4-60)); Appendix F left
+    /// the rotation out (`false`).
+    pub rotate_foot_box: bool,
+    /// Friction coefficient μ (4-65).
+    pub friction: f64,
+    /// Largest normal force \[N\] (4.4.9: three times the body weight).
+    pub max_normal_force: f64,
+    /// Lower bound of the normal force of the legs in stance at the final point \[N\]
+    /// (Appendix F: 200).
+    pub final_normal_force: f64,
+    /// |v_z| bound \[m/s\] (Appendix F: 0.3).
+    pub max_vertical_speed: f64,
+    /// CoM height band around the nominal height \[m\] (4.4.12; Appendix F leaves it to the foot
+    /// box, which implies ±0.05 on flat ground).
+    pub height_band: f64,
+    /// Target mean forward velocity \[m/s\]: the reference x(t) = x₀ + v t and the initial
+    /// velocity.
+    pub vx: f64,
+    /// Nominal CoM height \[m\] (Appendix F: 0.9231, hip −36°, knee 72°).
+    pub com_height: f64,
+    /// State weights Q (4-85), diagonal, argos state order [r, ṙ, θ, ω].
+    pub q: [f64; 12],
+    /// Normal-force weight R (4-86).
+    pub r: f64,
+    /// C¹ continuity of the force between the quadratic pieces of a stance (4.4.13).
+    pub force_continuity: bool,
+    /// The terrain.
+    pub terrain: Terrain,
+}
+
+/// argos index of a state component.
+const VX: usize = 3;
+const VZ: usize = 5;
+const Z: usize = 2;
+
+impl TrotSetup {
+    /// Appendix F's problem for a target velocity `vx`: 4 steps of the trot, h = 0.3 s, the
+    /// robot's mass, inertia and nominal feet, Table 4-6's foot box (without the body rotation,
+    /// as Appendix F), μ = 0.8, Q with 1e-4 on the height and 0 on v_x, R = 1e-3.
+    pub fn appendix_f(vx: f64) -> TrotSetup {
+        let mass = 52.96;
+        let g = 9.81;
+        // Thesis [3.7223 0.6859 0; 0.6859 8.1901 0; 0 0 8.8015] (x, y up, z right) in argos
+        // axes: [Ixx −Ixz Ixy; · Izz −Iyz; · · Iyy].
+        let inertia = [
+            [3.7223, 0.0, 0.6859],
+            [0.0, 8.8015, 0.0],
+            [0.6859, 0.0, 8.1901],
+        ];
+        let h0 = 0.9231;
+        // Appendix F's p_nom (x, y up, z right) → argos (x, −z, y).
+        let nominal_feet = [
+            [0.42, 0.23, -h0],
+            [0.42, -0.23, -h0],
+            [-0.44, 0.23, -h0],
+            [-0.44, -0.23, -h0],
+        ];
+        // Table 4-6: x ±0.4, vertical ±0.05, lateral inner 0.03 / outer 0.2.
+        let left_lo = [-0.4, -0.03, -0.05];
+        let left_hi = [0.4, 0.2, 0.05];
+        let right_lo = [-0.4, -0.2, -0.05];
+        let right_hi = [0.4, 0.03, 0.05];
+        let mut q = [1.0; 12];
+        q[Z] = 1e-4;
+        q[VX] = 0.0;
+        TrotSetup {
+            mass,
+            inertia,
+            gravity: g,
+            schedule: ContactSchedule::trot(4, 0.3, 2, 1),
+            nominal_feet,
+            box_lower: [left_lo, right_lo, left_lo, right_lo],
+            box_upper: [left_hi, right_hi, left_hi, right_hi],
+            rotate_foot_box: false,
+            friction: 0.8,
+            max_normal_force: 3.0 * mass * g,
+            final_normal_force: 200.0,
+            max_vertical_speed: 0.3,
+            height_band: 0.05,
+            vx,
+            com_height: h0,
+            q,
+            r: 1e-3,
+            force_continuity: false,
+            terrain: Terrain::Flat,
+        }
+    }
+
+    /// The initial state: at the origin, nominal height, level, moving at `vx`.
+    pub fn initial_state(&self) -> [f64; 12] {
+        let mut x = [0.0; 12];
+        x[Z] = self.com_height;
+        x[VX] = self.vx;
+        x
+    }
+
+    /// Checks the numbers (finite, positive where they must be) and the schedule.
+    pub fn validate(&self) -> Result<(), TrotError> {
+        self.schedule.validate()?;
+        let bad = |what: &str, v: f64| {
+            Err(TrotError::InvalidSetup(format!(
+                "{what} must be finite and positive, got {v}"
+            )))
+        };
+        for (what, v) in [
+            ("mass", self.mass),
+            ("gravity", self.gravity),
+            ("friction", self.friction),
+            ("max_normal_force", self.max_normal_force),
+            ("max_vertical_speed", self.max_vertical_speed),
+            ("height_band", self.height_band),
+            ("com_height", self.com_height),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(what, v);
+            }
+        }
+        let all = self
+            .inertia
+            .iter()
+            .flatten()
+            .chain(self.nominal_feet.iter().flatten())
+            .chain(self.box_lower.iter().flatten())
+            .chain(self.box_upper.iter().flatten())
+            .chain(&self.q)
+            .chain([&self.r, &self.vx, &self.final_normal_force]);
+        if all.into_iter().any(|v| !v.is_finite()) {
+            return Err(TrotError::InvalidSetup(
+                "a number of the setup is NaN or infinite".into(),
+            ));
+        }
+        for leg in 0..LEGS {
+            for i in 0..3 {
+                if self.box_lower[leg][i] > self.box_upper[leg][i] {
+                    return Err(TrotError::InvalidSetup(format!(
+                        "foot box of leg {}: lower offset {} > upper {} on axis {i}",
+                        LEG_NAMES[leg], self.box_lower[leg][i], self.box_upper[leg][i]
+                    )));
+                }
+            }
+        }
+        if self.q.iter().any(|v| *v < 0.0) || self.r < 0.0 {
+            return Err(TrotError::InvalidSetup(
+                "the weights Q and R must be ≥ 0".into(),
+            ));
+        }
+        let i = nalgebra::Matrix3::from_fn(|r, c| self.inertia[r][c]);
+        if (i - i.transpose()).norm() > 1e-12 * i.norm()
+            || i.symmetric_eigenvalues().iter().any(|e| *e <= 0.0)
+        {
+            return Err(TrotError::InvalidSetup(
+                "the inertia must be symmetric positive definite".into(),
+            ));
+        }
+        if self.final_normal_force > self.max_normal_force {
+            return Err(TrotError::InvalidSetup(format!(
+                "final_normal_force {} exceeds max_normal_force {}",
+                self.final_normal_force, self.max_normal_force
+            )));
+        }
+        Ok(())
+    }
+
+    /// Builds the NLP.
+    pub fn problem(&self) -> Result<TrotProblem, TrotError> {
+        self.validate()?;
+        Ok(TrotProblem::new(self.clone()))
+    }
+
+    /// Builds and solves the NLP; an optimal point becomes a [`Plan`].
+    pub fn solve(&self, options: &IpmOptions) -> Result<TrotSolution, TrotError> {
+        let problem = self.problem()?;
+        let (n, m) = (problem.num_vars, problem.num_rows);
+        let mut nlp = ElementNlp::new(problem);
+        let sol = solve(&mut nlp, options)?;
+        let problem = &nlp.elements;
+        let plan = problem.plan(&sol.x);
+        let violations = problem.violations(&sol.x, &sol.constraints);
+        match sol.status {
+            Status::Optimal | Status::TargetReached => {}
+            status => {
+                let violated = violations
+                    .iter()
+                    .filter(|(_, v)| *v > 1e-6)
+                    .map(|(g, v)| format!("{g} ({v:.2e})"))
+                    .collect::<Vec<_>>();
+                return Err(TrotError::NotConverged {
+                    status,
+                    iterations: sol.iterations,
+                    violated: if violated.is_empty() {
+                        "none (the point is feasible but not optimal)".into()
+                    } else {
+                        violated.join(", ")
+                    },
+                    plan: Box::new(plan),
+                });
+            }
+        }
+        Ok(TrotSolution {
+            num_variables: n,
+            num_constraints: m,
+            mean_vx: plan.mean_velocity(1000)[0],
+            violations,
+            plan,
+            iterations: sol.iterations,
+            objective: sol.objective,
+            max_violation: sol.max_violation,
+            solve_time: sol.solve_time,
+            callback_time: sol.callback_time,
+            linear_solver_time: sol.linear_solver_time,
+            status: sol.status,
+        })
+    }
+}
+
+/// A solved trajectory optimisation.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrotSolution {
+    /// The plan.
+    pub plan: Plan,
+    /// Decision variables.
+    pub num_variables: usize,
+    /// Constraint rows.
+    pub num_constraints: usize,
+    /// Solver status.
+    pub status: Status,
+    /// Iterations.
+    pub iterations: usize,
+    /// Objective (4-50).
+    pub objective: f64,
+    /// Largest violation of a constraint or bound.
+    pub max_violation: f64,
+    /// Largest violation per constraint group.
+    pub violations: Vec<(String, f64)>,
+    /// Mean planned forward velocity: the mean of v_x of the state interpolant at 1000 uniform
+    /// samples, as Appendix F computes it \[m/s\].
+    pub mean_vx: f64,
+    /// Solve time \[s\].
+    pub solve_time: f64,
+    /// Of which in callbacks \[s\].
+    pub callback_time: f64,
+    /// Of which in the linear solver \[s\].
+    pub linear_solver_time: f64,
+}
+
+/// Where a foot's position at a collocation point comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum FootVars {
+    /// A stance position (x, y); z is the terrain's.
+    Stance([usize; 2]),
+    /// A free point (x, y, z) of a swing.
+    Free([usize; 3]),
+}
+
+impl FootVars {
+    fn vars(&self) -> Vec<usize> {
+        match self {
+            FootVars::Stance(v) => v.to_vec(),
+            FootVars::Free(v) => v.to_vec(),
+        }
+    }
+}
+
+/// A term of the NLP.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Term {
+    /// Per segment and state component: x_{k+1} − x_k (+ h g for v_z) and x_m − (x_k + x_{k+1})/2.
+    StateDiff { seg: usize, comp: usize },
+    /// Segment point q (0, 1, 2): the ṙ = v part of F.
+    Velocity { seg: usize, q: usize },
+    /// The force part Σf/m of v̇, one leg.
+    Force { seg: usize, q: usize, leg: usize },
+    /// θ̇ = E(θ) ω.
+    EulerRate { seg: usize, q: usize },
+    /// −I⁻¹ (ω × I ω).
+    Gyro { seg: usize, q: usize },
+    /// I⁻¹ (p − r) × f, one leg.
+    Torque { seg: usize, q: usize, leg: usize },
+    /// The foot box at a point (3 rows).
+    FootBox { point: usize, leg: usize },
+    /// The friction pyramid at a point (4 rows).
+    Friction { point: usize, leg: usize },
+    /// A swing point above non-flat terrain.
+    Clearance { point: usize, leg: usize },
+    /// C¹ force continuity at an inner stance node (3 rows).
+    ForceSlope { point: usize, leg: usize },
+}
+
+/// The transcribed problem: variable layout, terms and rows.
+pub struct TrotProblem {
+    /// The setup.
+    pub setup: TrotSetup,
+    n_seg: usize,
+    num_vars: usize,
+    num_rows: usize,
+    feet: Vec<[FootVars; LEGS]>,
+    forces: Vec<[Option<[usize; 3]>; LEGS]>,
+    terms: Vec<(Term, Vec<usize>, Vec<usize>)>,
+    inertia_inv: nalgebra::Matrix3<f64>,
+    /// Constraint groups: (name, rows).
+    groups: Vec<(String, Vec<usize>)>,
+}
+
+/// Quadrature and Hermite coefficients of F at segment point q in the rows A (4-58) and B (4-59).
+fn coefficients(q: usize) -> (f64, f64) {
+    match q {
+        0 => (-1.0 / 6.0, -1.0 / 8.0),
+        1 => (-4.0 / 6.0, 0.0),
+        _ => (-1.0 / 6.0, 1.0 / 8.0),
+    }
+}
+
+impl TrotProblem {
+    fn new(setup: TrotSetup) -> TrotProblem {
+        let n_seg = setup.schedule.segments();
+        let n_pts = 2 * n_seg + 1;
+        let mut next = 12 * n_pts;
+        let mut alloc = |k: usize| {
+            let v: Vec<usize> = (next..next + k).collect();
+            next += k;
+            v
+        };
+        let mut feet: Vec<[Option<FootVars>; LEGS]> = vec![[None; LEGS]; n_pts];
+        let mut forces: Vec<[Option<[usize; 3]>; LEGS]> = vec![[None; LEGS]; n_pts];
+        for leg in 0..LEGS {
+            for span in setup.schedule.spans(leg) {
+                let (a, b) = (2 * span.first, 2 * span.end);
+                if span.contact {
+                    let v = alloc(2);
+                    for p in a..=b {
+                        feet[p][leg] = Some(FootVars::Stance([v[0], v[1]]));
+                    }
+                    let lo = if span.first > 0 { a + 1 } else { a };
+                    let hi = if span.end < n_seg { b - 1 } else { b };
+                    for p in lo..=hi {
+                        let f = alloc(3);
+                        forces[p][leg] = Some([f[0], f[1], f[2]]);
+                    }
+                }
+            }
+            for p in 0..n_pts {
+                if feet[p][leg].is_none() {
+                    let v = alloc(3);
+                    feet[p][leg] = Some(FootVars::Free([v[0], v[1], v[2]]));
+                }
+            }
+        }
+        let feet: Vec<[FootVars; LEGS]> = feet
+            .into_iter()
+            .map(|f| f.map(|v| v.expect("every point has a foot")))
+            .collect();
+        let num_vars = next;
+        let sv = |p: usize, i: usize| 12 * p + i;
+        let mut terms = Vec::new();
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        // Dynamics rows: segment k has A rows 24k..24k+12 and B rows 24k+12..24k+24.
+        let rows_of = |k: usize, q: usize, comps: std::ops::Range<usize>| -> Vec<usize> {
+            let mut r: Vec<usize> = comps.clone().map(|i| 24 * k + i).collect();
+            if q != 1 {
+                r.extend(comps.map(|i| 24 * k + 12 + i));
+            }
+            r
+        };
+        for k in 0..n_seg {
+            let pts = [2 * k, 2 * k + 1, 2 * k + 2];
+            for comp in 0..12 {
+                terms.push((
+                    Term::StateDiff { seg: k, comp },
+                    pts.iter().map(|&p| sv(p, comp)).collect(),
+                    vec![24 * k + comp, 24 * k + 12 + comp],
+                ));
+            }
+            for (q, &p) in pts.iter().enumerate() {
+                terms.push((
+                    Term::Velocity { seg: k, q },
+                    (3..6).map(|i| sv(p, i)).collect(),
+                    rows_of(k, q, 0..3),
+                ));
+                terms.push((
+                    Term::EulerRate { seg: k, q },
+                    (6..12).map(|i| sv(p, i)).collect(),
+                    rows_of(k, q, 6..9),
+                ));
+                terms.push((
+                    Term::Gyro { seg: k, q },
+                    (9..12).map(|i| sv(p, i)).collect(),
+                    rows_of(k, q, 9..12),
+                ));
+                for leg in 0..LEGS {
+                    if let Some(f) = forces[p][leg] {
+                        terms.push((
+                            Term::Force { seg: k, q, leg },
+                            f.to_vec(),
+                            rows_of(k, q, 3..6),
+                        ));
+                        let mut v: Vec<usize> = (0..3).map(|i| sv(p, i)).collect();
+                        v.extend(feet[p][leg].vars());
+                        v.extend(f);
+                        terms.push((Term::Torque { seg: k, q, leg }, v, rows_of(k, q, 9..12)));
+                    }
+                }
+            }
+        }
+        groups.push(("dynamics (4-58)-(4-59)".into(), (0..24 * n_seg).collect()));
+        let mut row = 24 * n_seg;
+        let mut group = |name: &str, terms: &mut Vec<(Term, Vec<usize>, Vec<usize>)>,
+                         items: Vec<(Term, Vec<usize>)>,
+                         rows_per: usize| {
+            let first = row;
+            for (t, v) in items {
+                terms.push((t, v, (row..row + rows_per).collect()));
+                row += rows_per;
+            }
+            groups.push((name.to_string(), (first..row).collect()));
+        };
+        let mut boxes = Vec::new();
+        let mut friction = Vec::new();
+        let mut clearance = Vec::new();
+        let mut slopes = Vec::new();
+        for p in 0..n_pts {
+            for leg in 0..LEGS {
+                let mut v: Vec<usize> = Vec::new();
+                if setup.rotate_foot_box {
+                    v.extend((6..9).map(|i| sv(p, i)));
+                }
+                v.extend((0..3).map(|i| sv(p, i)));
+                v.extend(feet[p][leg].vars());
+                boxes.push((Term::FootBox { point: p, leg }, v));
+                if let Some(f) = forces[p][leg] {
+                    friction.push((Term::Friction { point: p, leg }, f.to_vec()));
+                }
+                if let (FootVars::Free(f), false) = (feet[p][leg], setup.terrain.is_flat()) {
+                    clearance.push((Term::Clearance { point: p, leg }, f.to_vec()));
+                }
+                // C¹ at an even (node) point inside a stance whose neighbours two points away
+                // are in the same stance.
+                if setup.force_continuity
+                    && p % 2 == 0
+                    && p >= 2
+                    && p + 2 < n_pts
+                    && forces[p][leg].is_some()
+                    && matches!((feet[p - 2][leg], feet[p + 2][leg]), (FootVars::Stance(a), FootVars::Stance(b)) if a == b && FootVars::Stance(a) == feet[p][leg])
+                {
+                    let v: Vec<usize> = (p - 2..=p + 2)
+                        .filter_map(|j| forces[j][leg])
+                        .flatten()
+                        .collect();
+                    slopes.push((Term::ForceSlope { point: p, leg }, v));
+                }
+            }
+        }
+        group("foot box (4-60)", &mut terms, boxes, 3);
+        group("friction pyramid (4-65)", &mut terms, friction, 4);
+        group("swing clearance", &mut terms, clearance, 1);
+        group("force continuity", &mut terms, slopes, 3);
+        let num_rows = row;
+        let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
+        TrotProblem {
+            inertia_inv: inertia.try_inverse().expect("validated positive definite"),
+            setup,
+            n_seg,
+            num_vars,
+            num_rows,
+            feet,
+            forces,
+            terms: terms
+                .into_iter()
+                .filter(|(_, _, r)| !r.is_empty())
+                .collect(),
+            groups,
+        }
+    }
+
+    /// Number of collocation points 2N + 1.
+    pub fn num_points(&self) -> usize {
+        2 * self.n_seg + 1
+    }
+
+    fn point_time(&self, p: usize) -> f64 {
+        p as f64 * self.setup.schedule.h / 2.0
+    }
+
+    /// The reference state at point p: x linear at v_x, nominal height, the rest 0.
+    fn reference(&self, p: usize) -> [f64; 12] {
+        let mut r = [0.0; 12];
+        r[0] = self.setup.vx * self.point_time(p);
+        r[Z] = self.setup.com_height;
+        r
+    }
+
+    /// Simpson weight of point p in ∫ (4-50) dt: h/6 · (1 | 4 | 2).
+    fn simpson_weight(&self, p: usize) -> f64 {
+        let h = self.setup.schedule.h;
+        let last = self.num_points() - 1;
+        h / 6.0
+            * if p == 0 || p == last {
+                1.0
+            } else if p % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            }
+    }
+
+    /// A foot's world position at a point from a solution vector.
+    fn foot_at(&self, z: &[f64], p: usize, leg: usize) -> [f64; 3] {
+        match self.feet[p][leg] {
+            FootVars::Stance([a, b]) => {
+                [z[a], z[b], self.setup.terrain.height(z[a], z[b])]
+            }
+            FootVars::Free([a, b, c]) => [z[a], z[b], z[c]],
+        }
+    }
+
+    fn force_at(&self, z: &[f64], p: usize, leg: usize) -> [f64; 3] {
+        self.forces[p][leg].map_or([0.0; 3], |f| [z[f[0]], z[f[1]], z[f[2]]])
+    }
+
+    /// The plan of a solution vector.
+    pub fn plan(&self, z: &[f64]) -> Plan {
+        let np = self.num_points();
+        let states: Vec<[f64; 12]> = (0..np)
+            .map(|p| std::array::from_fn(|i| z[12 * p + i]))
+            .collect();
+        let feet: Vec<[[f64; 3]; LEGS]> = (0..np)
+            .map(|p| std::array::from_fn(|leg| self.foot_at(z, p, leg)))
+            .collect();
+        let forces: Vec<[[f64; 3]; LEGS]> = (0..np)
+            .map(|p| std::array::from_fn(|leg| self.force_at(z, p, leg)))
+            .collect();
+        let derivatives = (0..np)
+            .map(|p| srbd_rhs(&self.setup, &self.inertia_inv, &states[p], &feet[p], &forces[p]))
+            .collect();
+        Plan {
+            schedule: self.setup.schedule.clone(),
+            states,
+            derivatives,
+            feet,
+            forces,
+        }
+    }
+
+    /// Largest violation per constraint group at a solution (constraint values `g`).
+    pub fn violations(&self, z: &[f64], g: &[f64]) -> Vec<(String, f64)> {
+        let n = self.num_vars;
+        let m = self.num_rows;
+        let (mut xl, mut xu, mut x0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        self.variables(&mut xl, &mut xu, &mut x0);
+        let (mut gl, mut gu) = (vec![0.0; m], vec![0.0; m]);
+        for (e, (_, _, rows)) in self.terms.iter().enumerate() {
+            let (mut lo, mut hi) = (vec![0.0; rows.len()], vec![0.0; rows.len()]);
+            self.constraint_bounds(e, &mut lo, &mut hi);
+            for (k, &r) in rows.iter().enumerate() {
+                (gl[r], gu[r]) = (lo[k], hi[k]);
+            }
+        }
+        let mut out: Vec<(String, f64)> = self
+            .groups
+            .iter()
+            .map(|(name, rows)| {
+                let v = rows
+                    .iter()
+                    .map(|&r| (gl[r] - g[r]).max(g[r] - gu[r]).max(0.0))
+                    .fold(0.0, f64::max);
+                (name.clone(), v)
+            })
+            .collect();
+        let bound = (0..n)
+            .map(|i| (xl[i] - z[i]).max(z[i] - xu[i]).max(0.0))
+            .fold(0.0, f64::max);
+        out.push(("variable bounds (forces, v_z, height, final v_x)".into(), bound));
+        out
+    }
+}
+
+/// The SRBD right-hand side (4-52)–(4-53), (2-29) in f64, for interpolation.
+fn srbd_rhs(
+    setup: &TrotSetup,
+    inertia_inv: &nalgebra::Matrix3<f64>,
+    x: &[f64; 12],
+    feet: &[[f64; 3]; LEGS],
+    forces: &[[f64; 3]; LEGS],
+) -> [f64; 12] {
+    use nalgebra::Vector3;
+    let r = Vector3::new(x[0], x[1], x[2]);
+    let w = Vector3::new(x[9], x[10], x[11]);
+    let inertia = nalgebra::Matrix3::from_fn(|a, b| setup.inertia[a][b]);
+    let mut f_sum = Vector3::zeros();
+    let mut tau = Vector3::zeros();
+    for leg in 0..LEGS {
+        let f = Vector3::from(forces[leg]);
+        f_sum += f;
+        tau += (Vector3::from(feet[leg]) - r).cross(&f);
+    }
+    let e = euler_rate(&[x[6], x[7], x[8]], &[x[9], x[10], x[11]]);
+    let wdot = inertia_inv * (tau - w.cross(&(inertia * w)));
+    let mut out = [0.0; 12];
+    out[..3].copy_from_slice(&x[3..6]);
+    out[3] = f_sum.x / setup.mass;
+    out[4] = f_sum.y / setup.mass;
+    out[5] = f_sum.z / setup.mass - setup.gravity;
+    out[6..9].copy_from_slice(&e);
+    out[9..12].copy_from_slice(wdot.as_slice());
+    out
+}
+
+/// θ̇ = E(θ) ω of (2-29), θ = [roll, pitch, yaw], ω in the world frame.
+fn euler_rate<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], w: &[D; 3]) -> [D; 3] {
+    let (sp, cp) = (th[1].sin(), th[1].cos());
+    let (sy, cy) = (th[2].sin(), th[2].cos());
+    let tp = sp / cp;
+    [
+        (cy * w[0] + sy * w[1]) / cp,
+        -sy * w[0] + cy * w[1],
+        (cy * w[0] + sy * w[1]) * tp + w[2],
+    ]
+}
+
+/// ᴮR_I v = R(θ)ᵀ v for ZYX angles θ = [roll, pitch, yaw] (R = Rz Ry Rx body → world).
+fn to_body<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], v: &[D; 3]) -> [D; 3] {
+    let (sr, cr) = (th[0].sin(), th[0].cos());
+    let (sp, cp) = (th[1].sin(), th[1].cos());
+    let (sy, cy) = (th[2].sin(), th[2].cos());
+    // Rows of Rᵀ are the columns of R.
+    let r = [
+        [cy * cp, sy * cp, -sp],
+        [cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr],
+        [cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr],
+    ];
+    std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
+}
+
+impl TrotProblem {
+    fn foot_local<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D]) -> [D; 3] {
+        if v.len() == 2 {
+            [v[0], v[1], self.setup.terrain.height(v[0], v[1])]
+        } else {
+            [v[0], v[1], v[2]]
+        }
+    }
+}
+
+impl Elements for TrotProblem {
+    fn num_variables(&self) -> usize {
+        self.num_vars
+    }
+
+    fn variables(&self, x_l: &mut [f64], x_u: &mut [f64], x0: &mut [f64]) {
+        let s = &self.setup;
+        let np = self.num_points();
+        x_l.fill(-INF);
+        x_u.fill(INF);
+        let init = s.initial_state();
+        for p in 0..np {
+            let o = 12 * p;
+            // Appendix F's guess: the initial state, x on the reference line.
+            x0[o..o + 12].copy_from_slice(&init);
+            x0[o] = self.reference(p)[0];
+            (x_l[o + VZ], x_u[o + VZ]) = (-s.max_vertical_speed, s.max_vertical_speed);
+            (x_l[o + Z], x_u[o + Z]) = (s.com_height - s.height_band, s.com_height + s.height_band);
+        }
+        x_l[..12].copy_from_slice(&init);
+        x_u[..12].copy_from_slice(&init);
+        x_u[12 * (np - 1) + VX] = 0.0;
+        let t_end = s.schedule.duration();
+        for leg in 0..LEGS {
+            let nom = s.nominal_feet[leg];
+            // Guess: the foot under its nominal position along the reference line.
+            let guess_x = |t: f64| s.vx * t + nom[0];
+            for span in s.schedule.spans(leg) {
+                let (a, b) = (2 * span.first, 2 * span.end);
+                if span.contact {
+                    if let FootVars::Stance([vx, vy]) = self.feet[a][leg] {
+                        let t_mid = 0.5 * (self.point_time(a) + self.point_time(b));
+                        x0[vx] = guess_x(t_mid);
+                        x0[vy] = nom[1];
+                    }
+                } else {
+                    for p in a..=b {
+                        if let FootVars::Free([fx, fy, fz]) = self.feet[p][leg] {
+                            x0[fx] = guess_x(self.point_time(p).min(t_end));
+                            x0[fy] = nom[1];
+                            // Appendix F's swing heights: 0.1, 0.2, 0.1 m over a swing
+                            // of two segments (a tent of 0.2 m).
+                            let u = (p - a) as f64 / (b - a) as f64;
+                            x0[fz] = 0.4 * u.min(1.0 - u);
+                            if s.terrain.is_flat() {
+                                x_l[fz] = 0.0;
+                            }
+                        }
+                    }
+                }
+            }
+            let last_contact_end: Vec<usize> = s
+                .schedule
+                .spans(leg)
+                .iter()
+                .filter(|sp| sp.contact && sp.end == self.n_seg)
+                .map(|sp| sp.end)
+                .collect();
+            for p in 0..np {
+                if let Some(f) = self.forces[p][leg] {
+                    (x_l[f[2]], x_u[f[2]]) = (0.0, s.max_normal_force);
+                    // Appendix F's guess: 200 N at the ends of a stance, 300 N inside.
+                    let inner = self.forces[p.saturating_sub(1)][leg].is_some()
+                        && p + 1 < np
+                        && self.forces[p + 1][leg].is_some();
+                    x0[f[2]] = if inner { 300.0 } else { 200.0 };
+                    x0[f[0]] = 0.0;
+                    x0[f[1]] = 0.0;
+                    if p == np - 1 && !last_contact_end.is_empty() {
+                        x_l[f[2]] = s.final_normal_force;
+                    }
+                }
+            }
+        }
+    }
+
+    fn num_objective_elements(&self) -> usize {
+        self.num_points() * (12 + LEGS)
+    }
+
+    fn objective_vars(&self, e: usize) -> Vec<usize> {
+        let (p, k) = (e / (12 + LEGS), e % (12 + LEGS));
+        if k < 12 {
+            vec![12 * p + k]
+        } else {
+            self.forces[p][k - 12].map_or(Vec::new(), |f| vec![f[2]])
+        }
+    }
+
+    fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+        let (p, k) = (e / (12 + LEGS), e % (12 + LEGS));
+        let w = self.simpson_weight(p);
+        if k < 12 {
+            let d = v[0] - self.reference(p)[k];
+            d * d * (w * self.setup.q[k])
+        } else if v.is_empty() {
+            D::from(0.0)
+        } else {
+            v[0] * v[0] * (w * self.setup.r)
+        }
+    }
+
+    fn num_constraint_elements(&self) -> usize {
+        self.terms.len()
+    }
+
+    fn constraint_vars(&self, e: usize) -> Vec<usize> {
+        self.terms[e].1.clone()
+    }
+
+    fn constraint_rows(&self, e: usize) -> Vec<usize> {
+        self.terms[e].2.clone()
+    }
+
+    fn constraint_is_linear(&self, e: usize) -> bool {
+        match self.terms[e].0 {
+            Term::StateDiff { .. }
+            | Term::Velocity { .. }
+            | Term::Force { .. }
+            | Term::Friction { .. }
+            | Term::ForceSlope { .. } => true,
+            Term::FootBox { .. } => !self.setup.rotate_foot_box && self.setup.terrain.is_flat(),
+            _ => false,
+        }
+    }
+
+    fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]) {
+        match self.terms[e].0 {
+            Term::FootBox { leg, .. } => {
+                let s = &self.setup;
+                for i in 0..3 {
+                    lo[i] = s.nominal_feet[leg][i] + s.box_lower[leg][i];
+                    hi[i] = s.nominal_feet[leg][i] + s.box_upper[leg][i];
+                }
+            }
+            Term::Friction { .. } => {
+                lo.fill(-INF);
+                hi.fill(0.0);
+            }
+            Term::Clearance { .. } => {
+                lo.fill(0.0);
+                hi.fill(INF);
+            }
+            _ => {
+                lo.fill(0.0);
+                hi.fill(0.0);
+            }
+        }
+    }
+
+    fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        e: usize,
+        v: &[D],
+        out: &mut [D],
+    ) {
+        let s = &self.setup;
+        let h = s.schedule.h;
+        // Writes a 3-vector term c·h·F into the A rows and, off the midpoint, the B rows.
+        let put = |out: &mut [D], q: usize, f: [D; 3]| {
+            let (ca, cb) = coefficients(q);
+            for i in 0..3 {
+                out[i] = f[i] * (ca * h);
+                if q != 1 {
+                    out[3 + i] = f[i] * (cb * h);
+                }
+            }
+        };
+        match self.terms[e].0 {
+            Term::StateDiff { comp, .. } => {
+                out[0] = v[2] - v[0];
+                if comp == VZ {
+                    // −h/6 (1 + 4 + 1)(−g): gravity's share of (4-58).
+                    out[0] += h * s.gravity;
+                }
+                out[1] = v[1] - (v[0] + v[2]) * 0.5;
+            }
+            Term::Velocity { q, .. } => put(out, q, [v[0], v[1], v[2]]),
+            Term::Force { q, .. } => {
+                let m = s.mass;
+                put(out, q, [v[0] / m, v[1] / m, v[2] / m]);
+            }
+            Term::EulerRate { q, .. } => {
+                put(out, q, euler_rate(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]))
+            }
+            Term::Gyro { q, .. } => {
+                let w = [v[0], v[1], v[2]];
+                let i = &s.inertia;
+                let iw: [D; 3] =
+                    std::array::from_fn(|a| w[0] * i[a][0] + w[1] * i[a][1] + w[2] * i[a][2]);
+                let c = cross(&w, &iw);
+                put(out, q, self.apply_inv(&c).map(|x| -x));
+            }
+            Term::Torque { q, .. } => {
+                let n = v.len();
+                let r = [v[0], v[1], v[2]];
+                let p = self.foot_local(&v[3..n - 3]);
+                let f = [v[n - 3], v[n - 2], v[n - 1]];
+                let d = [p[0] - r[0], p[1] - r[1], p[2] - r[2]];
+                put(out, q, self.apply_inv(&cross(&d, &f)));
+            }
+            Term::FootBox { .. } => {
+                let (th, rest) = if s.rotate_foot_box {
+                    (Some([v[0], v[1], v[2]]), &v[3..])
+                } else {
+                    (None, v)
+                };
+                let r = [rest[0], rest[1], rest[2]];
+                let p = self.foot_local(&rest[3..]);
+                let d = [p[0] - r[0], p[1] - r[1], p[2] - r[2]];
+                let b = match th {
+                    Some(th) => to_body(&th, &d),
+                    None => d,
+                };
+                out.copy_from_slice(&b);
+            }
+            Term::Friction { .. } => {
+                let mu = s.friction;
+                out[0] = v[0] - v[2] * mu;
+                out[1] = -v[0] - v[2] * mu;
+                out[2] = v[1] - v[2] * mu;
+                out[3] = -v[1] - v[2] * mu;
+            }
+            Term::Clearance { .. } => {
+                out[0] = v[2] - s.terrain.height(v[0], v[1]);
+            }
+            Term::ForceSlope { point, leg } => {
+                // Slope at the end of the left piece = slope at the start of the right one:
+                // (f_{p−2} − 4 f_{p−1} + 3 f_p) − (−3 f_p + 4 f_{p+1} − f_{p+2}) = 0, with a
+                // zero force where the point has none (touch-down / lift-off).
+                let mut k = 0;
+                let mut f = [[D::from(0.0); 3]; 5];
+                for (j, fj) in f.iter_mut().enumerate() {
+                    if self.forces[point - 2 + j][leg].is_some() {
+                        *fj = [v[k], v[k + 1], v[k + 2]];
+                        k += 3;
+                    }
+                }
+                for i in 0..3 {
+                    out[i] = f[0][i] - f[1][i] * 4.0 + f[2][i] * 6.0 - f[3][i] * 4.0 + f[4][i];
+                }
+            }
+        }
+    }
+
+    fn num_constraints(&self) -> usize {
+        self.num_rows
+    }
+}
+
+fn cross<D: DualNum<Primitive = f64> + Copy>(a: &[D; 3], b: &[D; 3]) -> [D; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+impl TrotProblem {
+    fn apply_inv<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 3]) -> [D; 3] {
+        let m = &self.inertia_inv;
+        std::array::from_fn(|a| v[0] * m[(a, 0)] + v[1] * m[(a, 1)] + v[2] * m[(a, 2)])
+    }
+}

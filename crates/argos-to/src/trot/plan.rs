@@ -1,0 +1,150 @@
+//! A solved trajectory as continuous functions of time: the base state by the cubic Hermite
+//! interpolant of Hermite–Simpson collocation (4-72), the feet by their phase polynomials
+//! (constant in stance, the Lagrange polynomial through a swing's points, (4-73)–(4-82)), the
+//! forces by one quadratic per segment (4-70).
+
+use serde::{Deserialize, Serialize};
+
+use super::schedule::{ContactSchedule, LEGS};
+
+/// A plan: the values at the collocation points (every h/2) and the schedule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The contact schedule (and h).
+    pub schedule: ContactSchedule,
+    /// States [r, ṙ, θ, ω] at the points.
+    pub states: Vec<[f64; 12]>,
+    /// Their derivatives F(x, p, f) (SRBD right-hand side) at the points.
+    pub derivatives: Vec<[f64; 12]>,
+    /// World foot positions at the points, legs FL, FR, RL, RR \[m\].
+    pub feet: Vec<[[f64; 3]; LEGS]>,
+    /// Foot forces (ground on robot, world frame) at the points \[N\].
+    pub forces: Vec<[[f64; 3]; LEGS]>,
+}
+
+/// The plan at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanSample {
+    /// Time \[s\].
+    pub t: f64,
+    /// Base state [r, ṙ, θ, ω].
+    pub state: [f64; 12],
+    /// Foot positions \[m\].
+    pub feet: [[f64; 3]; LEGS],
+    /// Foot forces \[N\].
+    pub forces: [[f64; 3]; LEGS],
+    /// Which feet are in stance.
+    pub contact: [bool; LEGS],
+}
+
+impl Plan {
+    /// Horizon T \[s\].
+    pub fn duration(&self) -> f64 {
+        self.schedule.duration()
+    }
+
+    /// Segment index and local time τ ∈ [0, h] of t (clamped to the horizon).
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let h = self.schedule.h;
+        let n = self.schedule.segments();
+        let t = t.clamp(0.0, n as f64 * h);
+        let k = ((t / h).floor() as usize).min(n - 1);
+        (k, t - k as f64 * h)
+    }
+
+    /// The base state at t by the cubic Hermite interpolant (4-72) on the segment's nodes.
+    pub fn state(&self, t: f64) -> [f64; 12] {
+        let h = self.schedule.h;
+        let (k, tau) = self.locate(t);
+        let (x0, f0) = (&self.states[2 * k], &self.derivatives[2 * k]);
+        let (x1, f1) = (&self.states[2 * k + 2], &self.derivatives[2 * k + 2]);
+        std::array::from_fn(|i| {
+            let a = (2.0 * (x0[i] - x1[i]) + h * (f0[i] + f1[i])) / h.powi(3);
+            let b = -(3.0 * (x0[i] - x1[i]) + h * (2.0 * f0[i] + f1[i])) / (h * h);
+            x0[i] + tau * (f0[i] + tau * (b + tau * a))
+        })
+    }
+
+    /// The force of `leg` at t: the quadratic (4-70) through the segment's three points.
+    pub fn force(&self, leg: usize, t: f64) -> [f64; 3] {
+        let h = self.schedule.h;
+        let (k, tau) = self.locate(t);
+        let s = tau / h;
+        let (a, b, c) = (
+            self.forces[2 * k][leg],
+            self.forces[2 * k + 1][leg],
+            self.forces[2 * k + 2][leg],
+        );
+        std::array::from_fn(|i| {
+            (2.0 * a[i] - 4.0 * b[i] + 2.0 * c[i]) * s * s + (-3.0 * a[i] + 4.0 * b[i] - c[i]) * s + a[i]
+        })
+    }
+
+    /// The position of `leg`'s foot at t: constant in stance, the Lagrange polynomial through
+    /// the swing's points (degree 2 × segments: a quartic for two segments) in swing.
+    pub fn foot(&self, leg: usize, t: f64) -> [f64; 3] {
+        let h = self.schedule.h;
+        let n = self.schedule.segments();
+        let t = t.clamp(0.0, n as f64 * h);
+        let s = t / h;
+        for span in self.schedule.spans(leg) {
+            if s < span.first as f64 || s > span.end as f64 {
+                continue;
+            }
+            let (a, b) = (2 * span.first, 2 * span.end);
+            if span.contact {
+                return self.feet[a][leg];
+            }
+            // Lagrange basis on the equally spaced points a..=b (spacing h/2).
+            let u = (t - a as f64 * h / 2.0) / (h / 2.0);
+            let m = b - a;
+            let mut out = [0.0; 3];
+            for j in 0..=m {
+                let mut l = 1.0;
+                for q in 0..=m {
+                    if q != j {
+                        l *= (u - q as f64) / (j as f64 - q as f64);
+                    }
+                }
+                for i in 0..3 {
+                    out[i] += l * self.feet[a + j][leg][i];
+                }
+            }
+            return out;
+        }
+        self.feet[2 * n][leg]
+    }
+
+    /// Everything at t.
+    pub fn sample(&self, t: f64) -> PlanSample {
+        PlanSample {
+            t,
+            state: self.state(t),
+            feet: std::array::from_fn(|l| self.foot(l, t)),
+            forces: std::array::from_fn(|l| self.force(l, t)),
+            contact: std::array::from_fn(|l| self.schedule.in_contact(l, t)),
+        }
+    }
+
+    /// Samples every `dt` from 0 to T (T included).
+    pub fn samples(&self, dt: f64) -> Vec<PlanSample> {
+        let n = (self.duration() / dt).round() as usize;
+        (0..=n)
+            .map(|k| self.sample((k as f64 * dt).min(self.duration())))
+            .collect()
+    }
+
+    /// Mean base velocity over `samples` uniform instants from 0 to T (Appendix F: the mean of
+    /// v_x of the interpolant at 1000 instants of linspace(0, T)).
+    pub fn mean_velocity(&self, samples: usize) -> [f64; 3] {
+        let t_end = self.duration();
+        let mut v = [0.0; 3];
+        for k in 0..samples {
+            let x = self.state(t_end * k as f64 / (samples - 1) as f64);
+            for i in 0..3 {
+                v[i] += x[3 + i] / samples as f64;
+            }
+        }
+        v
+    }
+}
