@@ -404,6 +404,8 @@ enum Term {
     Clearance { point: usize, leg: usize },
     /// C¹ force continuity at an inner stance node (3 rows).
     ForceSlope { point: usize, leg: usize },
+    /// The CoM height above the terrain under it, on non-flat terrain (1 row).
+    HeightBand { point: usize },
 }
 
 /// The transcribed problem: variable layout, terms and rows.
@@ -537,7 +539,11 @@ impl TrotProblem {
         let mut friction = Vec::new();
         let mut clearance = Vec::new();
         let mut slopes = Vec::new();
+        let mut heights = Vec::new();
         for p in 0..n_pts {
+            if !setup.terrain.is_flat() {
+                heights.push((Term::HeightBand { point: p }, (0..3).map(|i| sv(p, i)).collect()));
+            }
             for leg in 0..LEGS {
                 let mut v: Vec<usize> = Vec::new();
                 if setup.rotate_foot_box {
@@ -573,6 +579,7 @@ impl TrotProblem {
         group("friction pyramid (4-65)", &mut terms, friction, 4);
         group("swing clearance", &mut terms, clearance, 1);
         group("force continuity", &mut terms, slopes, 3);
+        group("CoM height above the terrain", &mut terms, heights, 1);
         let num_rows = row;
         let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
         TrotProblem {
@@ -600,11 +607,12 @@ impl TrotProblem {
         p as f64 * self.setup.schedule.h / 2.0
     }
 
-    /// The reference state at point p: x linear at v_x, nominal height, the rest 0.
+    /// The reference state at point p: x linear at v_x, the nominal height above the terrain
+    /// there, the rest 0.
     fn reference(&self, p: usize) -> [f64; 12] {
         let mut r = [0.0; 12];
         r[0] = self.setup.vx * self.point_time(p);
-        r[Z] = self.setup.com_height;
+        r[Z] = self.setup.com_height + self.setup.terrain.height(r[0], 0.0);
         r
     }
 
@@ -777,7 +785,11 @@ impl Elements for TrotProblem {
             x0[o..o + 12].copy_from_slice(&init);
             x0[o] = self.reference(p)[0];
             (x_l[o + VZ], x_u[o + VZ]) = (-s.max_vertical_speed, s.max_vertical_speed);
-            (x_l[o + Z], x_u[o + Z]) = (s.com_height - s.height_band, s.com_height + s.height_band);
+            x0[o + Z] = self.reference(p)[Z];
+            if s.terrain.is_flat() {
+                (x_l[o + Z], x_u[o + Z]) =
+                    (s.com_height - s.height_band, s.com_height + s.height_band);
+            }
         }
         x_l[..12].copy_from_slice(&init);
         x_u[..12].copy_from_slice(&init);
@@ -903,6 +915,11 @@ impl Elements for TrotProblem {
                 lo.fill(0.0);
                 hi.fill(INF);
             }
+            Term::HeightBand { .. } => {
+                let s = &self.setup;
+                lo[0] = s.com_height - s.height_band;
+                hi[0] = s.com_height + s.height_band;
+            }
             _ => {
                 lo.fill(0.0);
                 hi.fill(0.0);
@@ -983,7 +1000,7 @@ impl Elements for TrotProblem {
                 out[2] = v[1] - v[2] * mu;
                 out[3] = -v[1] - v[2] * mu;
             }
-            Term::Clearance { .. } => {
+            Term::Clearance { .. } | Term::HeightBand { .. } => {
                 out[0] = v[2] - s.terrain.height(v[0], v[1]);
             }
             Term::ForceSlope { point, leg } => {
