@@ -25,7 +25,6 @@ pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
 pub mod problems;
-pub mod single_shooting;
 pub mod trot;
 pub mod two_link;
 
