@@ -285,6 +285,53 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The trajectory optimisation of the Argos trot (thesis 4.4, Appendix F) by argos's own
+    /// interior point: prints the decision variables, constraints, iterations, solve time,
+    /// objective, largest violation and mean planned v_x; with --track the simulated robot
+    /// follows the plan (argos_ctrl::PlanTracker) and the final CoM error is printed too.
+    Optimize {
+        /// Target mean forward velocity [m/s] (Table 4-7: 0.2, 0.4, 0.6).
+        #[arg(long, default_value_t = 0.4, allow_hyphen_values = true)]
+        vx: f64,
+        /// Gait cycles of the trot (Appendix F: 4).
+        #[arg(long, default_value_t = 4)]
+        steps: usize,
+        /// Segment duration h [s] (Appendix F: 0.3).
+        #[arg(long, default_value_t = 0.3)]
+        h: f64,
+        /// The thesis's numbers (Appendix F's mass, inertia, nominal feet and height) instead
+        /// of the robot model's; --track always uses the model's.
+        #[arg(long)]
+        thesis: bool,
+        /// The foot box in the body frame, with the body rotation (the thesis's (4-60));
+        /// Appendix F left it out.
+        #[arg(long)]
+        rotate_foot_box: bool,
+        /// C¹ continuity of the stance forces between their quadratic pieces (4.4.13).
+        #[arg(long)]
+        force_continuity: bool,
+        /// A step in the terrain at x = 1.2 m of this height [m] (0: flat).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        step_height: f64,
+        /// Track the plan in the simulator.
+        #[arg(long)]
+        track: bool,
+        /// Seconds the tracked robot stands after the plan ends.
+        #[arg(long, default_value_t = 1.0)]
+        hold: f64,
+        /// Write the plan as JSON.
+        #[arg(long, value_name = "FILE")]
+        plan_json: Option<PathBuf>,
+        /// Record the plan (and with --track the simulated run beside it) to MCAP.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Print the solver's iterations.
+        #[arg(long)]
+        verbose: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Summary of the robot model: masses, lengths, limits.
     Model {
         /// Print JSON.
@@ -314,6 +361,9 @@ pub enum CliError {
     /// The NLP solver could not start (an invalid problem).
     #[error("NLP: {0}")]
     Nlp(String),
+    /// The trajectory optimisation failed.
+    #[error(transparent)]
+    Optimize(#[from] argos_to::trot::TrotError),
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -402,6 +452,34 @@ fn run_scenario(
         return Err(e.into());
     }
     Ok(summary)
+}
+
+/// Runs `f` with a progress callback that shows a bar of `duration` simulated seconds and
+/// stops on Ctrl-C.
+pub(crate) fn with_progress<R>(duration: f64, f: impl FnOnce(crate::walk::Progress) -> R) -> R {
+    let flag = interrupted().clone();
+    let bar = ProgressBar::new((duration * 1000.0).round() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("valid template"),
+    );
+    let mut k = 0u64;
+    let mut progress = |t: f64| {
+        k += 1;
+        if k.is_multiple_of(100) {
+            bar.set_position((t * 1000.0).round() as u64);
+        }
+        if flag.load(Ordering::SeqCst) {
+            Flow::Stop("interrupted".into())
+        } else {
+            Flow::Continue
+        }
+    };
+    let r = f(&mut progress);
+    bar.finish_and_clear();
+    r
 }
 
 /// [`crate::walk::walk`] with a progress bar and Ctrl-C handling.
@@ -860,6 +938,39 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 sol.constraints.len()
             ))
         }
+        Command::Optimize {
+            vx,
+            steps,
+            h,
+            thesis,
+            rotate_foot_box,
+            force_continuity,
+            step_height,
+            track,
+            hold,
+            plan_json,
+            out,
+            verbose,
+            json,
+        } => crate::optimize::command(
+            &model,
+            &crate::optimize::OptimizeArgs {
+                vx: *vx,
+                steps: *steps,
+                h: *h,
+                thesis: *thesis,
+                rotate_foot_box: *rotate_foot_box,
+                force_continuity: *force_continuity,
+                step_height: *step_height,
+                track: *track,
+                hold: *hold,
+                plan_json: plan_json.clone(),
+                out: out.clone(),
+                verbose: *verbose,
+                json: *json,
+            },
+            &urdf_text(&cli.urdf)?,
+        ),
         Command::Model { json } => {
             if *json {
                 Ok(serde_json::to_string_pretty(&model)? + "\n")

@@ -19,6 +19,7 @@ pub use argos_sim as sim;
 pub use argos_to as to;
 
 pub mod cli;
+pub mod optimize;
 pub mod output;
 pub mod record;
 pub mod scenario;

@@ -177,7 +177,69 @@ pub fn schemas() -> Vec<(&'static str, Value)> {
             json!({"title": "argos.FootStates", "type": "object", "properties": foot_props, "required": foot_req}),
         ),
         ("argos.ControllerState", controller_schema()),
+        ("argos.PlanState", plan_schema()),
     ]
+}
+
+fn plan_schema() -> Value {
+    let legs_v3 = per_leg_schema(vec3_schema());
+    json!({"title": "argos.PlanState", "type": "object", "properties": {
+        "timestamp": time_schema(), "t": {"type": "number"},
+        "com": vec3_schema(), "velocity": vec3_schema(),
+        "euler": {"type": "object", "properties": {"roll": {"type": "number"}, "pitch": {"type": "number"}, "yaw": {"type": "number"}}, "required": ["roll", "pitch", "yaw"]},
+        "angular_velocity": vec3_schema(), "feet": legs_v3, "forces": legs_v3,
+        "contact": per_leg_schema(json!({"type": "boolean"}))
+    }, "required": ["timestamp", "t", "com", "velocity", "euler", "angular_velocity", "feet", "forces", "contact"]})
+}
+
+/// The `/plan` message (`argos.PlanState`) and the `/plan_scene` update of a plan at time `t`
+/// (clamped to its horizon), shifted by `offset` \[m\]: the planned CoM and its whole path, the
+/// planned footholds, the planned forces as arrows at the planned feet.
+pub fn plan_messages(
+    plan: &argos_to::trot::Plan,
+    offset: &Vector3<f64>,
+    t: f64,
+) -> (Value, Value) {
+    let s = plan.sample(t.clamp(0.0, plan.duration()));
+    let x = &s.state;
+    let at = |p: [f64; 3]| Vector3::from(p) + offset;
+    let com = Vector3::new(x[0], x[1], x[2]) + offset;
+    let mut feet = json!({});
+    let mut forces = json!({});
+    let mut contact = json!({});
+    let mut arrows = Vec::new();
+    for (i, leg) in LegId::ALL.iter().enumerate() {
+        feet[leg.name()] = v3(&at(s.feet[i]));
+        forces[leg.name()] = v3(&Vector3::from(s.forces[i]));
+        contact[leg.name()] = json!(s.contact[i]);
+        let f = Vector3::from(s.forces[i]);
+        if f.norm() > 1e-6 {
+            arrows.push(arrow(&at(s.feet[i]), &f, json!({"r": 1.0, "g": 0.5, "b": 0.0, "a": 0.9})));
+        }
+    }
+    let msg = json!({"timestamp": time(t), "t": t, "com": v3(&com), "velocity": {"x": x[3], "y": x[4], "z": x[5]},
+        "euler": {"roll": x[6], "pitch": x[7], "yaw": x[8]}, "angular_velocity": {"x": x[9], "y": x[10], "z": x[11]},
+        "feet": feet, "forces": forces, "contact": contact});
+    let sphere = |p: &Vector3<f64>, d: f64, color: Value| {
+        json!({"pose": {"position": v3(p), "orientation": quat(&UnitQuaternion::identity())},
+            "size": {"x": d, "y": d, "z": d}, "color": color})
+    };
+    let mut spheres = vec![sphere(&com, 0.06, json!({"r": 0.9, "g": 0.1, "b": 0.9, "a": 0.9}))];
+    for p in &plan.feet {
+        for f in p {
+            spheres.push(sphere(&at(*f), 0.03, json!({"r": 0.9, "g": 0.6, "b": 0.1, "a": 0.6})));
+        }
+    }
+    let path: Vec<Value> = plan
+        .samples(0.05)
+        .iter()
+        .map(|s| v3(&(Vector3::new(s.state[0], s.state[1], s.state[2]) + offset)))
+        .collect();
+    let mut sc = scene(t, "plan", arrows, spheres);
+    sc["entities"][0]["lines"] = json!([{"type": 0, "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": quat(&UnitQuaternion::identity())},
+        "thickness": 0.01, "scale_invariant": false, "points": path, "color": {"r": 0.9, "g": 0.1, "b": 0.9, "a": 0.8},
+        "colors": [], "indices": []}]);
+    (msg, sc)
 }
 
 fn per_leg_schema(item: Value) -> Value {
@@ -237,7 +299,7 @@ fn scene(t: f64, id: &str, arrows: Vec<Value>, spheres: Vec<Value>) -> Value {
 }
 
 /// Topic → schema name of every channel argos writes.
-pub const CHANNELS: [(&str, &str); 9] = [
+pub const CHANNELS: [(&str, &str); 11] = [
     ("/tf", "foxglove.FrameTransforms"),
     ("/robot", "foxglove.SceneUpdate"),
     ("/contact_forces", "foxglove.SceneUpdate"),
@@ -247,6 +309,8 @@ pub const CHANNELS: [(&str, &str); 9] = [
     ("/feet", "argos.FootStates"),
     ("/controller", "argos.ControllerState"),
     ("/controller_scene", "foxglove.SceneUpdate"),
+    ("/plan", "argos.PlanState"),
+    ("/plan_scene", "foxglove.SceneUpdate"),
 ];
 
 fn visual_entities(visuals: &[LinkVisual], t: f64) -> Value {
@@ -294,6 +358,7 @@ pub struct Recorder<W: Write + Seek> {
     model: RobotModel,
     urdf_sent: bool,
     urdf: String,
+    plan: Option<(argos_to::trot::Plan, Vector3<f64>)>,
 }
 
 impl Recorder<BufWriter<File>> {
@@ -374,7 +439,25 @@ impl<W: Write + Seek> Recorder<W> {
             model: sim.model().clone(),
             urdf_sent: false,
             urdf: urdf.to_string(),
+            plan: None,
         })
+    }
+
+    /// Also records `plan` (shifted by `offset`) at the recording rate on `/plan` and
+    /// `/plan_scene`, beside the simulated run.
+    pub fn set_plan(&mut self, plan: argos_to::trot::Plan, offset: Vector3<f64>) {
+        self.plan = Some((plan, offset));
+    }
+
+    /// Writes the plan at `t` on `/plan` and `/plan_scene` (what [`Recorder::record`] does each
+    /// recorded tick when a plan is set).
+    pub fn record_plan(&mut self, t: f64) -> Result<(), RecordError> {
+        if let Some((plan, offset)) = &self.plan {
+            let (msg, sc) = plan_messages(plan, offset, t);
+            self.put("/plan", t, &msg)?;
+            self.put("/plan_scene", t, &sc)?;
+        }
+        Ok(())
     }
 
     fn put(&mut self, topic: &str, t: f64, msg: &Value) -> Result<(), RecordError> {
@@ -459,6 +542,7 @@ impl<W: Write + Seek> Recorder<W> {
             t,
             &scene(t, "contact_forces", arrows, vec![]),
         )?;
+        self.record_plan(t)?;
         Ok(())
     }
 

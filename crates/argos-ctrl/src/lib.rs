@@ -14,6 +14,9 @@
 //! torques (4-44) are `argos_kin::LegModel::stance_torques`. [`ForceDistributionController`]
 //! assembles them into framework 2, commanded by a [`WalkCommand`] (v_x, v_y, ψ̇) and reporting
 //! its internals as [`Telemetry`].
+//!
+//! [`PlanTracker`] follows a plan of the trajectory optimisation of 4.4 (`argos_to::trot`): the
+//! plan's forces plus a base PD through the same force QP, swing feet on the plan's splines.
 #![warn(missing_docs)]
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]
@@ -28,6 +31,7 @@ pub mod stand;
 pub mod swing;
 pub mod telemetry;
 pub mod toe;
+pub mod tracker;
 pub mod vmc;
 
 pub use ellipse::EllipseSwing;
@@ -38,6 +42,7 @@ pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
 pub use toe::{ToeTrajectoryController, ToeTrajectoryParams};
+pub use tracker::{PlanTracker, PlanTrackerParams};
 pub use vmc::{VmcGains, kff_x, virtual_wrench};
 
 use argos_kin::{JointCommand, Observation};

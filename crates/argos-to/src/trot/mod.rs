@@ -144,8 +144,31 @@ pub struct TrotSetup {
     pub r: f64,
     /// C¹ continuity of the force between the quadratic pieces of a stance (4.4.13).
     pub force_continuity: bool,
+    /// Weight of the tangential forces f_x² + f_y² in the objective (Appendix F: 0). Appendix
+    /// F's objective leaves them undetermined: +c at a stance's nodes and −c/2 at its
+    /// midpoints changes no collocation row, so two solvers return the same J with tangential
+    /// forces 100 N apart. A small weight makes them unique.
+    pub tangential_force_weight: f64,
+    /// Shaping of the swings (Appendix F: none, its swing points are undetermined apart from
+    /// the foot box and z ≥ 0, so an interior-point solver leaves them at the centre of their
+    /// box).
+    pub swing: Option<SwingShaping>,
     /// The terrain.
     pub terrain: Terrain,
+}
+
+/// A reference for the swing points: the straight line from lift-off to touch-down raised by
+/// `height` · 4u(1 − u) (u the swing's progress), weighted by `weight`; and the vertical box
+/// top of a swing foot (how much closer to the hip than nominal it may come).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SwingShaping {
+    /// Apex height of the reference above the line \[m\].
+    pub height: f64,
+    /// Weight of ‖p − p_ref‖² \[1/m²\] (Simpson-weighted like the rest of (4-50)).
+    pub weight: f64,
+    /// Vertical box top of swing feet above the nominal foot height \[m\] (Table 4-6's 0.05 m
+    /// leaves a swing only 3 cm of clearance).
+    pub retraction: f64,
 }
 
 /// argos index of a state component.
@@ -202,8 +225,39 @@ impl TrotSetup {
             q,
             r: 1e-3,
             force_continuity: false,
+            tangential_force_weight: 0.0,
+            swing: None,
             terrain: Terrain::Flat,
         }
+    }
+
+    /// Appendix F's problem with the robot's own numbers instead of the thesis's: total mass,
+    /// composite inertia and CoM at the nominal stance (hip −36°, knee 72°, Table 4-3), and the
+    /// nominal feet as the contact points (foot centre minus the foot radius) relative to that
+    /// CoM. This is the plan a simulated or real robot can track: its CoM height and footholds
+    /// are the robot's.
+    pub fn for_robot(model: &argos_kin::RobotModel, vx: f64) -> TrotSetup {
+        let q = argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let c = model.composite_inertial(&q);
+        let feet = model.foot_positions_body(&q);
+        let mut setup = TrotSetup::appendix_f(vx);
+        setup.mass = c.mass;
+        setup.inertia = std::array::from_fn(|r| std::array::from_fn(|k| c.inertia[(r, k)]));
+        setup.nominal_feet = std::array::from_fn(|leg| {
+            let p = feet[leg] - c.com - nalgebra::Vector3::new(0.0, 0.0, model.legs[leg].foot_radius);
+            [p.x, p.y, p.z]
+        });
+        setup.com_height = -setup.nominal_feet.iter().map(|f| f[2]).sum::<f64>() / LEGS as f64;
+        setup.max_normal_force = 3.0 * c.mass * setup.gravity;
+        // A plan to be tracked needs definite forces and swings: framework 2's 8 cm swing
+        // apex (4.3.10) with room for it in the box, and tangential forces made unique.
+        setup.tangential_force_weight = 1e-5;
+        setup.swing = Some(SwingShaping {
+            height: 0.08,
+            weight: 100.0,
+            retraction: 0.15,
+        });
+        setup
     }
 
     /// The initial state: at the origin, nominal height, level, moving at `vx`.
@@ -243,7 +297,12 @@ impl TrotSetup {
             .chain(self.box_lower.iter().flatten())
             .chain(self.box_upper.iter().flatten())
             .chain(&self.q)
-            .chain([&self.r, &self.vx, &self.final_normal_force]);
+            .chain([
+                &self.r,
+                &self.vx,
+                &self.final_normal_force,
+                &self.tangential_force_weight,
+            ]);
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err(TrotError::InvalidSetup(
                 "a number of the setup is NaN or infinite".into(),
@@ -259,7 +318,24 @@ impl TrotSetup {
                 }
             }
         }
-        if self.q.iter().any(|v| *v < 0.0) || self.r < 0.0 {
+        if let Some(sw) = &self.swing {
+            if ![sw.height, sw.weight, sw.retraction]
+                .iter()
+                .all(|v| v.is_finite() && *v >= 0.0)
+            {
+                return Err(TrotError::InvalidSetup(
+                    "swing shaping: height, weight and retraction must be finite and ≥ 0".into(),
+                ));
+            }
+        }
+        if let Terrain::Step { x, height, width } = self.terrain {
+            if !(x.is_finite() && height.is_finite() && width.is_finite() && width > 0.0) {
+                return Err(TrotError::InvalidSetup(format!(
+                    "step terrain: x, height must be finite and width positive, got {x}, {height}, {width}"
+                )));
+            }
+        }
+        if self.q.iter().any(|v| *v < 0.0) || self.r < 0.0 || self.tangential_force_weight < 0.0 {
             return Err(TrotError::InvalidSetup(
                 "the weights Q and R must be ≥ 0".into(),
             ));
@@ -408,6 +484,20 @@ enum Term {
     HeightBand { point: usize },
 }
 
+/// A term of the objective.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ObjTerm {
+    /// Q_ii (x_i − x_ref,i)² at a point.
+    State { point: usize, comp: usize },
+    /// R f_z² of one leg at a point.
+    NormalForce { point: usize },
+    /// The tangential-force weight times f_x² + f_y².
+    TangentialForce { point: usize },
+    /// The swing reference at a swing point with progress u; the variables are the point's,
+    /// then the lift-off and the touch-down point's (2 for a stance position, 3 for a free one).
+    Swing { point: usize, u: f64, n_lift: usize },
+}
+
 /// The transcribed problem: variable layout, terms and rows.
 pub struct TrotProblem {
     /// The setup.
@@ -418,6 +508,7 @@ pub struct TrotProblem {
     feet: Vec<[FootVars; LEGS]>,
     forces: Vec<[Option<[usize; 3]>; LEGS]>,
     terms: Vec<(Term, Vec<usize>, Vec<usize>)>,
+    objective_terms: Vec<(ObjTerm, Vec<usize>)>,
     inertia_inv: nalgebra::Matrix3<f64>,
     /// Constraint groups: (name, rows).
     groups: Vec<(String, Vec<usize>)>,
@@ -581,6 +672,41 @@ impl TrotProblem {
         group("force continuity", &mut terms, slopes, 3);
         group("CoM height above the terrain", &mut terms, heights, 1);
         let num_rows = row;
+        let mut objective_terms = Vec::new();
+        for p in 0..n_pts {
+            for comp in 0..12 {
+                if setup.q[comp] != 0.0 {
+                    objective_terms.push((ObjTerm::State { point: p, comp }, vec![sv(p, comp)]));
+                }
+            }
+            for leg in 0..LEGS {
+                if let Some(f) = forces[p][leg] {
+                    objective_terms.push((ObjTerm::NormalForce { point: p }, vec![f[2]]));
+                    if setup.tangential_force_weight > 0.0 {
+                        objective_terms
+                            .push((ObjTerm::TangentialForce { point: p }, vec![f[0], f[1]]));
+                    }
+                }
+            }
+        }
+        if let Some(sw) = &setup.swing {
+            if sw.weight > 0.0 {
+                for leg in 0..LEGS {
+                    for span in setup.schedule.spans(leg).iter().filter(|s| !s.contact) {
+                        let (a, b) = (2 * span.first, 2 * span.end);
+                        for p in a + 1..b {
+                            let lift = feet[a][leg].vars();
+                            let mut v = feet[p][leg].vars();
+                            let n_lift = lift.len();
+                            v.extend(lift);
+                            v.extend(feet[b][leg].vars());
+                            let u = (p - a) as f64 / (b - a) as f64;
+                            objective_terms.push((ObjTerm::Swing { point: p, u, n_lift }, v));
+                        }
+                    }
+                }
+            }
+        }
         let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
         TrotProblem {
             inertia_inv: inertia.try_inverse().expect("validated positive definite"),
@@ -595,6 +721,7 @@ impl TrotProblem {
                 .filter(|(_, _, r)| !r.is_empty())
                 .collect(),
             groups,
+            objective_terms,
         }
     }
 
@@ -849,28 +976,40 @@ impl Elements for TrotProblem {
     }
 
     fn num_objective_elements(&self) -> usize {
-        self.num_points() * (12 + LEGS)
+        self.objective_terms.len()
     }
 
     fn objective_vars(&self, e: usize) -> Vec<usize> {
-        let (p, k) = (e / (12 + LEGS), e % (12 + LEGS));
-        if k < 12 {
-            vec![12 * p + k]
-        } else {
-            self.forces[p][k - 12].map_or(Vec::new(), |f| vec![f[2]])
-        }
+        self.objective_terms[e].1.clone()
     }
 
     fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
-        let (p, k) = (e / (12 + LEGS), e % (12 + LEGS));
-        let w = self.simpson_weight(p);
-        if k < 12 {
-            let d = v[0] - self.reference(p)[k];
-            d * d * (w * self.setup.q[k])
-        } else if v.is_empty() {
-            D::from(0.0)
-        } else {
-            v[0] * v[0] * (w * self.setup.r)
+        let s = &self.setup;
+        match self.objective_terms[e].0 {
+            ObjTerm::State { point, comp } => {
+                let d = v[0] - self.reference(point)[comp];
+                d * d * (self.simpson_weight(point) * s.q[comp])
+            }
+            ObjTerm::NormalForce { point } => v[0] * v[0] * (self.simpson_weight(point) * s.r),
+            ObjTerm::TangentialForce { point } => {
+                (v[0] * v[0] + v[1] * v[1]) * (self.simpson_weight(point) * s.tangential_force_weight)
+            }
+            ObjTerm::Swing { point, u, n_lift } => {
+                let sw = s.swing.expect("swing terms only with shaping");
+                let p = self.foot_local(&v[..3]);
+                let a = self.foot_local(&v[3..3 + n_lift]);
+                let b = self.foot_local(&v[3 + n_lift..]);
+                let mut sum = D::from(0.0);
+                for i in 0..3 {
+                    let mut r = a[i] * (1.0 - u) + b[i] * u;
+                    if i == 2 {
+                        r += 4.0 * sw.height * u * (1.0 - u);
+                    }
+                    let d = p[i] - r;
+                    sum += d * d;
+                }
+                sum * (self.simpson_weight(point) * sw.weight)
+            }
         }
     }
 
@@ -900,11 +1039,14 @@ impl Elements for TrotProblem {
 
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]) {
         match self.terms[e].0 {
-            Term::FootBox { leg, .. } => {
+            Term::FootBox { leg, point } => {
                 let s = &self.setup;
                 for i in 0..3 {
                     lo[i] = s.nominal_feet[leg][i] + s.box_lower[leg][i];
                     hi[i] = s.nominal_feet[leg][i] + s.box_upper[leg][i];
+                }
+                if let (Some(sw), FootVars::Free(_)) = (&s.swing, self.feet[point][leg]) {
+                    hi[2] = hi[2].max(s.nominal_feet[leg][2] + sw.retraction);
                 }
             }
             Term::Friction { .. } => {

@@ -1,0 +1,421 @@
+//! Tracking an optimised plan (thesis 4.4.13 and 5.2's future work): the trajectory
+//! optimisation of 4.4 gives a base trajectory, footholds, swing splines and contact forces for
+//! a single rigid body; this controller makes the full robot follow it.
+//!
+//! - **Stance legs** (by the plan's schedule): the plan's wrench on the CoM, Σ fᵢ and
+//!   Σ (pᵢ − r) × fᵢ, plus a PD on the base error (position, velocity, Euler angles, angular
+//!   velocity against the plan's), is distributed over the feet in contact by framework 2's
+//!   force QP (4-40)–(4-43), and mapped to joint torques by (4-44). With zero error the QP
+//!   returns the plan's forces (they satisfy its friction pyramid), so the plan is the
+//!   feed-forward and the PD corrects what the single-rigid-body model leaves out.
+//! - **Swing legs**: the foot follows the plan's swing polynomial (4-82) by inverse kinematics
+//!   and the joint PD of framework 2 with gravity compensation. The first swing of each leg
+//!   starts where the foot really is: the offset to the plan's lift-off point fades out over
+//!   the swing. A swing foot that senses ground after 60 % of its swing is force-controlled.
+//! - After the plan's end all feet stand, holding the final pose.
+
+use argos_kin::{
+    GRAVITY, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
+    gravity_world, leg_joints, same_on_all_legs,
+};
+use argos_to::trot::Plan;
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::force_qp::{ForceDistribution, ForceQpParams};
+use crate::telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
+use crate::{Controller, CtrlError};
+
+/// Gains of the plan tracker.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanTrackerParams {
+    /// Base PD, proportional (x, y, z \[N/m\], roll, pitch, yaw \[N m/rad\]). Table 4-4's
+    /// framework-2 gains for z and the angles; x and y track a trajectory here (framework 2
+    /// tracks a velocity and has no x term): 1000 N/m with 300 N s/m gives the 53 kg trunk
+    /// 4.3 rad/s at a damping ratio of 0.65. With Table 4-4's lateral 350/100 the trunk drifted
+    /// ±10 cm sideways over the 7.2 s plan (measured).
+    pub kp: [f64; 6],
+    /// Base PD, derivative (x, y, z \[N s/m\], roll, pitch, yaw \[N m s/rad\]).
+    pub kd: [f64; 6],
+    /// Swing PD K_P (abad, hip, knee) \[N m/rad\] (framework 2's defaults).
+    pub swing_kp: [f64; 3],
+    /// Swing PD K_D \[N m s/rad\].
+    pub swing_kd: [f64; 3],
+    /// The force QP (framework 2's, Table 4-4).
+    pub qp: ForceQpParams,
+    /// Fraction of a swing after which sensed ground ends it early.
+    pub early_touchdown: f64,
+    /// Normal force above which a foot senses ground \[N\].
+    pub contact_threshold: f64,
+}
+
+impl Default for PlanTrackerParams {
+    fn default() -> Self {
+        PlanTrackerParams {
+            kp: [1000.0, 1000.0, 600.0, 400.0, 400.0, 400.0],
+            kd: [300.0, 300.0, 120.0, 40.0, 40.0, 20.0],
+            swing_kp: [1000.0, 1000.0, 800.0],
+            swing_kd: [90.0, 40.0, 30.0],
+            qp: ForceQpParams::default(),
+            early_touchdown: 0.6,
+            contact_threshold: 5.0,
+        }
+    }
+}
+
+impl PlanTrackerParams {
+    /// Rejects negative or non-finite gains and a touch-down fraction outside [0, 1].
+    pub fn validate(&self) -> Result<(), CtrlError> {
+        let all = self
+            .kp
+            .iter()
+            .chain(&self.kd)
+            .chain(&self.swing_kp)
+            .chain(&self.swing_kd)
+            .chain([&self.contact_threshold]);
+        if all.into_iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(CtrlError::Parameter(
+                "plan tracker gains and threshold must be finite and ≥ 0".into(),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.early_touchdown) {
+            return Err(CtrlError::Parameter(format!(
+                "early_touchdown must be in [0, 1], got {}",
+                self.early_touchdown
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The plan-tracking controller.
+pub struct PlanTracker {
+    params: PlanTrackerParams,
+    model: RobotModel,
+    plan: Plan,
+    qp: ForceDistribution,
+    t0: Option<f64>,
+    /// World offset of the plan (the robot's initial CoM minus the plan's, in x and y).
+    offset: Vector3<f64>,
+    /// Per leg: the offset of the real lift-off point from the planned one, and whether the
+    /// current swing ended early.
+    liftoff_offset: [Vector3<f64>; NUM_LEGS],
+    swing_index: [Option<usize>; NUM_LEGS],
+    landed: [bool; NUM_LEGS],
+    last_q: [Vector3<f64>; NUM_LEGS],
+    telemetry: Telemetry,
+    faults: FaultCounts,
+}
+
+fn rot_of(obs: &Observation) -> Matrix3<f64> {
+    *obs.base_orientation.to_rotation_matrix().matrix()
+}
+
+impl PlanTracker {
+    /// A tracker of `plan` for `model`.
+    pub fn new(
+        model: RobotModel,
+        plan: Plan,
+        params: PlanTrackerParams,
+    ) -> Result<PlanTracker, CtrlError> {
+        params.validate()?;
+        if plan.states.is_empty() || plan.states.len() != 2 * plan.schedule.segments() + 1 {
+            return Err(CtrlError::Parameter(
+                "the plan's points do not match its schedule".into(),
+            ));
+        }
+        let qp = ForceDistribution::new(&model, params.qp)?;
+        let q0 = same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        Ok(PlanTracker {
+            params,
+            qp,
+            plan,
+            t0: None,
+            offset: Vector3::zeros(),
+            liftoff_offset: [Vector3::zeros(); NUM_LEGS],
+            swing_index: [None; NUM_LEGS],
+            landed: [false; NUM_LEGS],
+            last_q: std::array::from_fn(|i| leg_joints(&q0, LegId::ALL[i])),
+            telemetry: Telemetry::default(),
+            faults: FaultCounts::default(),
+            model,
+        })
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The world offset the plan is tracked at (set at reset).
+    pub fn offset(&self) -> Vector3<f64> {
+        self.offset
+    }
+
+    /// The joint angles whose feet stand on the plan's initial footholds with the trunk level
+    /// at the plan's initial CoM (hip −36°, knee 72° where IK has no answer).
+    pub fn initial_joint_angles(&self) -> [f64; NUM_JOINTS] {
+        let mut q = same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let com_body = self.model.com_body(&q);
+        let x0 = &self.plan.states[0];
+        let r0 = Vector3::new(x0[0], x0[1], x0[2]);
+        for (i, lm) in self.model.legs.iter().enumerate() {
+            let foot = Vector3::from(self.plan.feet[0][i]) + Vector3::new(0.0, 0.0, lm.foot_radius);
+            let target = foot - (r0 - com_body) - lm.hip_position;
+            if let Ok(qi) = lm.inverse_kinematics(&target) {
+                q[3 * i..3 * i + 3].copy_from_slice(qi.as_slice());
+            }
+        }
+        q
+    }
+
+    /// Index of the swing span of `leg` at plan time `s` (in segments), if it swings then.
+    fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
+        let h = self.plan.schedule.h;
+        let s = t / h;
+        self.plan
+            .schedule
+            .spans(leg)
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !p.contact && s >= p.first as f64 && s < p.end as f64)
+            .map(|(k, p)| (k, (s - p.first as f64) / (p.end - p.first) as f64))
+    }
+}
+
+impl Controller for PlanTracker {
+    fn name(&self) -> &str {
+        "plan_tracker"
+    }
+
+    fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        self.t0 = Some(obs.t);
+        let com = obs.base_position + rot_of(obs) * self.model.com_body(&obs.q);
+        let r0 = &self.plan.states[0];
+        self.offset = Vector3::new(com.x - r0[0], com.y - r0[1], 0.0);
+        self.swing_index = [None; NUM_LEGS];
+        self.landed = [false; NUM_LEGS];
+        for i in 0..NUM_LEGS {
+            self.last_q[i] = leg_joints(&obs.q, LegId::ALL[i]);
+        }
+        Ok(())
+    }
+
+    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
+        if !t.is_finite() {
+            return Err(CtrlError::Observation("time is not finite".into()));
+        }
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        if self.t0.is_none() {
+            self.reset(obs)?;
+        }
+        let t_rel = t - self.t0.expect("set above");
+        let t_end = self.plan.duration();
+        let tp = t_rel.min(t_end);
+        let p = self.params.clone();
+        let rot = rot_of(obs);
+        let g_body = rot.transpose() * gravity_world();
+        let euler = obs.base_euler();
+        let com_body = rot * self.model.com_body(&obs.q);
+        let com = obs.base_position + com_body;
+        let w = obs.base_angular_velocity;
+        let v = obs.base_linear_velocity + w.cross(&com_body);
+
+        // The plan now, shifted to where the robot started.
+        let x_des = self.plan.state(tp);
+        let r_des = Vector3::new(x_des[0], x_des[1], x_des[2]) + self.offset;
+        let v_des = if t_rel < t_end {
+            Vector3::new(x_des[3], x_des[4], x_des[5])
+        } else {
+            Vector3::zeros()
+        };
+        let euler_des = Vector3::new(x_des[6], x_des[7], x_des[8]);
+        let w_des = if t_rel < t_end {
+            Vector3::new(x_des[9], x_des[10], x_des[11])
+        } else {
+            Vector3::zeros()
+        };
+
+        // Feet and modes.
+        let mut feet_w = [Vector3::zeros(); NUM_LEGS];
+        let mut mode = [LegMode::Stance; NUM_LEGS];
+        let mut swing_s = [0.0; NUM_LEGS];
+        for i in 0..NUM_LEGS {
+            let lm = &self.model.legs[i];
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            feet_w[i] = obs.base_position + rot * lm.foot_position_body(&q);
+            let swing = if t_rel < t_end {
+                self.swing_at(i, tp)
+            } else if !self.plan.schedule.in_contact(i, t_end) && !self.landed[i] {
+                // The plan ended in this leg's swing: keep it at the touch-down point until it
+                // senses the ground.
+                Some((usize::MAX, 1.0))
+            } else {
+                None
+            };
+            match swing {
+                Some((k, s)) => {
+                    if self.swing_index[i] != Some(k) {
+                        // Lift-off: remember how far the real foot is from the plan's.
+                        self.swing_index[i] = Some(k);
+                        self.landed[i] = false;
+                        let planned = Vector3::from(self.plan.foot(i, tp)) + self.offset;
+                        let contact = feet_w[i] - Vector3::new(0.0, 0.0, lm.foot_radius);
+                        self.liftoff_offset[i] = contact - planned;
+                    }
+                    if s >= p.early_touchdown && obs.foot_forces[i].z > p.contact_threshold {
+                        self.landed[i] = true;
+                    }
+                    swing_s[i] = s;
+                    if !self.landed[i] {
+                        mode[i] = LegMode::Swing;
+                    }
+                }
+                None => self.swing_index[i] = None,
+            }
+        }
+        let stance: [bool; NUM_LEGS] = std::array::from_fn(|i| mode[i] == LegMode::Stance);
+
+        // The plan's wrench on the CoM (its forces at the planned feet), plus the base PD.
+        let mut f_plan = Vector3::zeros();
+        let mut t_plan = Vector3::zeros();
+        let r_plan = Vector3::new(x_des[0], x_des[1], x_des[2]);
+        for i in 0..NUM_LEGS {
+            let f = if t_rel < t_end {
+                Vector3::from(self.plan.force(i, tp))
+            } else {
+                Vector3::zeros()
+            };
+            f_plan += f;
+            t_plan += (Vector3::from(self.plan.foot(i, tp)) - r_plan).cross(&f);
+        }
+        if t_rel >= t_end {
+            f_plan = Vector3::new(0.0, 0.0, self.model.total_mass() * GRAVITY);
+        }
+        let e_p = r_des - com;
+        let e_v = v_des - v;
+        let e_th = euler_des - euler;
+        let e_w = w_des - w;
+        let fb_f = Vector3::from_fn(|k, _| p.kp[k] * e_p[k] + p.kd[k] * e_v[k]);
+        let fb_t = Vector3::from_fn(|k, _| p.kp[3 + k] * e_th[k] + p.kd[3 + k] * e_w[k]);
+        let f_w = f_plan + fb_f;
+        let t_w = t_plan + fb_t;
+        let wrench = [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z];
+
+        let r: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
+            feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius) - com
+        });
+        let (forces, qp_tick) = if stance.iter().any(|s| *s) {
+            let start = std::time::Instant::now();
+            let sol = self.qp.solve(stance, &r, &wrench);
+            if !sol.solved {
+                self.faults.qp_failures += 1;
+            }
+            (
+                sol.forces,
+                Some(QpTick {
+                    solved: sol.solved,
+                    iterations: sol.iterations,
+                    solve_time: start.elapsed().as_secs_f64(),
+                }),
+            )
+        } else {
+            ([Vector3::zeros(); NUM_LEGS], None)
+        };
+
+        let mut out = JointCommand::zero();
+        let mut desired_feet = feet_w;
+        let mut footholds = feet_w;
+        for i in 0..NUM_LEGS {
+            let lm = &self.model.legs[i];
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            let targets: [JointTarget; 3] = if stance[i] {
+                let tau = lm.stance_torques(&q, &g_body, &(rot.transpose() * forces[i]));
+                std::array::from_fn(|j| JointTarget::torque(tau[j]))
+            } else {
+                let lift = self.liftoff_offset[i] * (1.0 - swing_s[i]);
+                let radius = Vector3::new(0.0, 0.0, lm.foot_radius);
+                let at = |t: f64| Vector3::from(self.plan.foot(i, t)) + self.offset + radius;
+                let dt = 1e-3;
+                // After the plan, press 2 cm into the ground so that the foot finds it.
+                let press = if t_rel >= t_end { 0.02 } else { 0.0 };
+                let p_w = at(tp) + lift - Vector3::new(0.0, 0.0, press);
+                let v_w = (at((tp + dt).min(t_end)) - at((tp - dt).max(0.0)))
+                    / (2.0 * dt).max(1e-9);
+                desired_feet[i] = p_w;
+                footholds[i] = at(self.plan.schedule.h * {
+                    let s = tp / self.plan.schedule.h;
+                    self.plan
+                        .schedule
+                        .spans(i)
+                        .iter()
+                        .find(|sp| !sp.contact && s >= sp.first as f64 && s < sp.end as f64)
+                        .map_or(s, |sp| sp.end as f64)
+                });
+                // Relative to the hip, trunk axes; the velocity relative to the moving hip.
+                let hip_w = obs.base_position + rot * lm.hip_position;
+                let target = rot.transpose() * (p_w - hip_w);
+                let v_hip = obs.base_linear_velocity + w.cross(&(rot * lm.hip_position));
+                let v_rel = rot.transpose() * (v_w - v_hip) - (rot.transpose() * w).cross(&target);
+                let qd_des = match lm.inverse_kinematics(&target) {
+                    Ok(qt) => {
+                        self.last_q[i] = qt;
+                        lm.jacobian(&qt)
+                            .try_inverse()
+                            .map(|ji| ji * v_rel)
+                            .unwrap_or_else(Vector3::zeros)
+                    }
+                    Err(_) => {
+                        self.faults.ik += 1;
+                        Vector3::zeros()
+                    }
+                };
+                let g = lm.gravity_torques(&q, &g_body);
+                let q_des = self.last_q[i];
+                std::array::from_fn(|j| JointTarget {
+                    q_des: q_des[j],
+                    qd_des: qd_des[j],
+                    kp: p.swing_kp[j],
+                    kd: p.swing_kd[j],
+                    tau_ff: g[j],
+                })
+            };
+            out.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
+        }
+
+        let xy: [nalgebra::Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet_w[i].xy());
+        self.telemetry = Telemetry {
+            t,
+            // The tracker's phase is each leg's swing progress (0 in stance).
+            stride_phase: swing_s,
+            leg_mode: mode,
+            desired_com: r_des,
+            com,
+            desired_euler: euler_des,
+            desired_velocity: v_des,
+            wrench,
+            qp_forces: forces,
+            measured_forces: obs.foot_forces,
+            footholds,
+            desired_feet,
+            qp: qp_tick,
+            support_margin: {
+                let (poly, n) = crate::gait::support_polygon(&xy, &stance);
+                crate::gait::stability_margin(&poly[..n], &com.xy())
+            },
+        };
+        Ok(out)
+    }
+
+    fn telemetry(&self) -> Option<&Telemetry> {
+        Some(&self.telemetry)
+    }
+
+    fn faults(&self) -> FaultCounts {
+        self.faults
+    }
+}
