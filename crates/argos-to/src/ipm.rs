@@ -3,18 +3,61 @@
 //! slacks for the inequality rows, a log barrier on every finite bound with a monotone
 //! (Fiacco–McCormick) barrier update, the fraction-to-boundary rule, a filter line search with
 //! the switching condition, the Armijo rule and second-order corrections, and inertia
-//! correction of the KKT matrix factored by sparse LDLᵀ ([`crate::kkt`]).
+//! correction of the KKT matrix factored by sparse LDLᵀ ([`crate::kkt`]), a feasibility
+//! restoration phase and warm starts.
 //!
-//! Not yet: the feasibility-restoration phase (a line search that fails reports
-//! [`Status::LocallyInfeasible`] at a stationary point of the infeasibility, else
-//! [`Status::RestorationFailed`]), scaling, warm starts, quasi-Newton Hessians.
+//! The Hessian of the Lagrangian is the problem's ([`Hessian::Exact`]) or, when the problem has
+//! none ([`Nlp::has_hessian`]) or the options ask for it, a limited-memory BFGS approximation
+//! ([`Hessian::LimitedMemory`], IPOPT's `hessian_approximation=limited-memory`) in the compact
+//! representation of Byrd, Nocedal & Schnabel (1994):
+//!
+//! ```text
+//! B = ξ I − V M⁻¹ Vᵀ,   V = [ξ S, Y],   M = [ξ SᵀS  L; Lᵀ  −D]
+//! ```
+//!
+//! over the last `memory` pairs s = x₊ − x, y = ∇ₓL(x₊, λ₊) − ∇ₓL(x, λ₊) (S, Y their columns,
+//! L the strictly lower part of SᵀY, D its diagonal), ξ = sᵀy / sᵀs of the newest pair (IPOPT's
+//! `scalar1`, clamped to [1e-8, 1e8]). Powell's damping (y ← θ y + (1 − θ) B s when
+//! sᵀy < 0.2 sᵀBs) keeps every pair's sᵀy > 0, so B stays positive definite; steps with
+//! ‖s‖ ≈ 0 are skipped. The KKT matrix K = K₀ + U C Uᵀ, with K₀ the sparse matrix with W = ξ I
+//! (factored by LDLᵀ as for an exact Hessian), U = [V; 0] and C = −M⁻¹, is never formed: its
+//! systems are solved by the Sherman–Morrison–Woodbury formula
+//!
+//! ```text
+//! K⁻¹ r = K₀⁻¹ r − Z (Vᵀ Zₓ − M)⁻¹ Vᵀ (K₀⁻¹ r)ₓ,   Z = K₀⁻¹ U   (2·memory extra solves),
+//! ```
+//!
+//! and its inertia follows from Sylvester's law on the bordered matrix [K₀ U; Uᵀ M]:
+//! pos(K) = pos(K₀) + neg(Vᵀ Zₓ − M) − pos(M), so the inertia correction works as with an
+//! exact Hessian (δ_w is added to B).
 
+use std::collections::VecDeque;
 use std::time::Instant;
 
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::kkt::Kkt;
 use crate::nlp::{EvalError, INF, Nlp, ProblemError, check};
+
+/// How the interior point obtains the Hessian of the Lagrangian.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Hessian {
+    /// The problem's own ([`Nlp::hessian_values`]); for a problem without one
+    /// ([`Nlp::has_hessian`] false) the solver uses `LimitedMemory { memory: 6 }`.
+    Exact,
+    /// Limited-memory BFGS from the last `memory` steps (IPOPT's `limited_memory_max_history`,
+    /// default 6), even if the problem has a Hessian.
+    LimitedMemory {
+        /// Number of stored pairs (s, y), at least 1.
+        memory: usize,
+    },
+}
+
+/// The memory of [`Hessian::LimitedMemory`] used when a problem has no Hessian (IPOPT's
+/// `limited_memory_max_history`).
+pub const DEFAULT_MEMORY: usize = 6;
 
 /// Options; defaults follow IPOPT's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -35,6 +78,9 @@ pub struct IpmOptions {
     /// ([`Status::TargetReached`]); the restoration phase uses it to stop once the
     /// infeasibility has dropped enough, as IPOPT's does, instead of minimising it to the end.
     pub objective_target: Option<f64>,
+    /// Exact Hessian or limited-memory BFGS (default [`Hessian::Exact`]; a problem without a
+    /// Hessian always gets L-BFGS).
+    pub hessian: Hessian,
 }
 
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
@@ -60,6 +106,7 @@ impl Default for IpmOptions {
             verbose: false,
             warm_start: None,
             objective_target: None,
+            hessian: Hessian::Exact,
         }
     }
 }
@@ -252,6 +299,9 @@ pub enum SolveError {
     /// A callback failed or returned NaN at the starting point.
     #[error("at the starting point: {0}")]
     Start(String),
+    /// The options are invalid (e.g. an L-BFGS memory of 0).
+    #[error("invalid options: {0}")]
+    Options(String),
 }
 
 /// Solves `nlp` from its initial point.
@@ -259,6 +309,26 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let start = Instant::now();
     let c = check(nlp)?;
     let (n, m) = (c.n, c.m);
+    let memory = match options.hessian {
+        Hessian::LimitedMemory { memory: 0 } => {
+            return Err(SolveError::Options(
+                "the L-BFGS memory must be at least 1".into(),
+            ));
+        }
+        Hessian::LimitedMemory { memory } => Some(memory),
+        Hessian::Exact if !nlp.has_hessian() => Some(DEFAULT_MEMORY),
+        Hessian::Exact => None,
+    };
+    let mut lbfgs = memory.map(Lbfgs::new);
+    // With L-BFGS the sparse part of W is ξ I: the KKT pattern has the x diagonal only.
+    let diagonal: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+    let hess_pattern: &[(usize, usize)] = if lbfgs.is_some() {
+        &diagonal
+    } else {
+        &c.hess
+    };
+    // The restoration phase uses the problem's Hessian terms only when the solve does.
+    let resto_hess: &[(usize, usize)] = if lbfgs.is_some() { &[] } else { &c.hess };
     // Fixed variables (x_L = x_U) stay at their value: bounds l = u are handled by keeping the
     // variable's step zero (huge diagonal); simplest exact treatment.
     let mut ineq = Vec::new();
@@ -344,7 +414,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             .collect::<Vec<_>>(),
     );
 
-    let (mut kkt, layout) = Kkt::new(n, ns, m, &c.hess, &c.jac, &ineq);
+    let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq);
     let n_in = layout.hess + layout.jac + ns;
     let mut input = vec![0.0; n_in];
     for v in &mut input[layout.hess + layout.jac..] {
@@ -429,11 +499,30 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut iter = 0;
     let mut grad_l = vec![0.0; nz];
     let mut restorations = 0usize;
+    // The last iterate's x, ∇f and Jacobian, for the L-BFGS pair of the step from it.
+    let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     loop {
         // Derivatives at the iterate.
         if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals) {
             status = Status::InvalidNumber(e);
             break;
+        }
+        if let Some(lb) = lbfgs.as_mut() {
+            if let Some((x_old, g_old, j_old)) = previous.take() {
+                // s = x₊ − x, y = ∇ₓL(x₊, λ₊) − ∇ₓL(x, λ₊); fixed variables take no part.
+                let mut s: Vec<f64> = (0..n).map(|i| z[i] - x_old[i]).collect();
+                let mut y: Vec<f64> = (0..n).map(|i| p.grad[i] - g_old[i]).collect();
+                for (k, &(r, col)) in c.jac.iter().enumerate() {
+                    y[col] += (jac_vals[k] - j_old[k]) * lambda[r];
+                }
+                for i in 0..n {
+                    if fixed[i] {
+                        (s[i], y[i]) = (0.0, 0.0);
+                    }
+                }
+                lb.update(&s, &y);
+            }
+            previous = Some((z[..n].to_vec(), p.grad.clone(), jac_vals.clone()));
         }
         jt_times(&jac_vals, &lambda, &mut grad_l);
         for i in 0..n {
@@ -504,7 +593,9 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         // KKT values.
         let obj_factor = 1.0;
         let lam_g: Vec<f64> = lambda.clone();
-        {
+        if let Some(lb) = &lbfgs {
+            hess_vals.iter_mut().for_each(|v| *v = lb.xi);
+        } else {
             let tc = Instant::now();
             let r = prob
                 .nlp
@@ -541,7 +632,16 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         // Inertia correction (IPOPT Algorithm IC).
         let delta_c = 1e-9;
         let mut delta_w = 0.0;
-        let mut ok = matches!(kkt.factor(&sigma, 0.0, delta_c), Some(pos) if pos == nz);
+        let mut low_rank: Option<LowRank> = None;
+        let mut ok = factor_kkt(
+            &mut kkt,
+            lbfgs.as_mut(),
+            &sigma,
+            0.0,
+            delta_c,
+            n,
+            &mut low_rank,
+        );
         if !ok {
             delta_w = if delta_w_last == 0.0 {
                 1e-4
@@ -549,7 +649,15 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 (delta_w_last / 3.0).max(1e-20)
             };
             loop {
-                if matches!(kkt.factor(&sigma, delta_w, delta_c), Some(pos) if pos == nz) {
+                if factor_kkt(
+                    &mut kkt,
+                    lbfgs.as_mut(),
+                    &sigma,
+                    delta_w,
+                    delta_c,
+                    n,
+                    &mut low_rank,
+                ) {
                     ok = true;
                     delta_w_last = delta_w;
                     break;
@@ -591,7 +699,15 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         for i in 0..m {
             rhs[nz + i] = -cz[i];
         }
-        kkt.solve(&sigma, delta_w, &mut rhs);
+        solve_kkt(
+            &mut kkt,
+            lbfgs.as_ref(),
+            low_rank.as_ref(),
+            &sigma,
+            delta_w,
+            n,
+            &mut rhs,
+        );
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
         let (mut dz, dlam) = (dz.to_vec(), dlam.to_vec());
@@ -710,7 +826,15 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                         for i in 0..m {
                             r[nz + i] = -c_soc[i];
                         }
-                        kkt.solve(&sigma, delta_w, &mut r);
+                        solve_kkt(
+                            &mut kkt,
+                            lbfgs.as_ref(),
+                            low_rank.as_ref(),
+                            &sigma,
+                            delta_w,
+                            n,
+                            &mut r,
+                        );
                         for i in 0..nz {
                             if fixed[i] {
                                 r[i] = 0.0;
@@ -747,7 +871,12 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             // infeasibility from here; a minimum with ‖c‖ > 0 is a locally infeasible point.
             restorations += 1;
             let theta_here = theta;
-            let resto = restore(&mut prob, &z, &c.jac, &c.hess, mu, options);
+            let resto = restore(&mut prob, &z, &c.jac, resto_hess, mu, options);
+            // The restoration's jump is no quasi-Newton step: start the memory afresh.
+            previous = None;
+            if let Some(lb) = lbfgs.as_mut() {
+                lb.reset();
+            }
             match resto {
                 Some((zr, theta_r)) if theta_r < 0.9 * theta_here && restorations <= 20 => {
                     let Ok(pr) = prob.eval(&zr) else {
@@ -1031,8 +1160,11 @@ impl Nlp for Restoration<'_, '_> {
             values[self.index[&(i, i)]] += self.zeta * self.d2[i];
         }
         // Σ cᵢ ∇²gᵢ: the problem's Hessian with σ = 0 and λ = c.
+        // (Without the problem's Hessian, i.e. under L-BFGS, the Gauss–Newton part alone.)
         let mut hv = vec![0.0; self.hess.len()];
-        self.prob.nlp.hessian_values(&z[..n], 0.0, &c, &mut hv)?;
+        if !self.hess.is_empty() {
+            self.prob.nlp.hessian_values(&z[..n], 0.0, &c, &mut hv)?;
+        }
         for (k, &(r, col)) in self.hess.iter().enumerate() {
             values[self.index[&(r.max(col), r.min(col))]] += hv[k];
         }
@@ -1080,6 +1212,7 @@ fn restore(
         warm_start: None,
         objective_target: Some(0.5 * 0.01 * start),
         max_iter: 500,
+        hessian: Hessian::Exact,
         ..options.clone()
     };
     let sol = solve(&mut r, &opts).ok()?;
@@ -1093,4 +1226,238 @@ fn restore(
     let p = prob.eval(&zr).ok()?;
     let theta = norm1(&prob.residual(&p, &zr));
     Some((zr, theta))
+}
+
+/// The limited-memory BFGS approximation of the Hessian of the Lagrangian in compact form (see
+/// the module documentation): B = ξ I − V M⁻¹ Vᵀ.
+struct Lbfgs {
+    memory: usize,
+    s: VecDeque<Vec<f64>>,
+    y: VecDeque<Vec<f64>>,
+    /// The scaling ξ of the initial matrix ξ I.
+    xi: f64,
+    /// V = [ξ S, Y] (n × 2k).
+    v: DMatrix<f64>,
+    /// M = [ξ SᵀS, L; Lᵀ, −D] (2k × 2k).
+    m: DMatrix<f64>,
+    /// M⁻¹.
+    m_inv: DMatrix<f64>,
+    /// Positive eigenvalues of M (k for well-posed pairs).
+    m_positive: usize,
+}
+
+impl Lbfgs {
+    fn new(memory: usize) -> Self {
+        Lbfgs {
+            memory,
+            s: VecDeque::new(),
+            y: VecDeque::new(),
+            // IPOPT's limited_memory_init_val.
+            xi: 1.0,
+            v: DMatrix::zeros(0, 0),
+            m: DMatrix::zeros(0, 0),
+            m_inv: DMatrix::zeros(0, 0),
+            m_positive: 0,
+        }
+    }
+
+    /// Number of stored pairs.
+    fn pairs(&self) -> usize {
+        self.s.len()
+    }
+
+    /// Forgets the pairs (ξ stays).
+    fn reset(&mut self) {
+        self.s.clear();
+        self.y.clear();
+        self.v = DMatrix::zeros(0, 0);
+        self.m = DMatrix::zeros(0, 0);
+        self.m_inv = DMatrix::zeros(0, 0);
+        self.m_positive = 0;
+    }
+
+    /// B x.
+    fn times(&self, x: &[f64]) -> Vec<f64> {
+        let mut out: Vec<f64> = x.iter().map(|v| self.xi * v).collect();
+        if self.pairs() > 0 {
+            let vt_x = self.v.tr_mul(&DVector::from_column_slice(x));
+            let w = &self.v * (&self.m_inv * vt_x);
+            for i in 0..out.len() {
+                out[i] -= w[i];
+            }
+        }
+        out
+    }
+
+    /// Adds the pair (s, y), damped (Powell) so that sᵀy ≥ 0.2 sᵀBs, or skips it if the step
+    /// is negligible.
+    fn update(&mut self, s: &[f64], y: &[f64]) {
+        let ss: f64 = s.iter().map(|v| v * v).sum();
+        let s_norm = s.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if ss.is_nan() || ss <= 0.0 || s_norm < 1e-14 {
+            return;
+        }
+        let bs = self.times(s);
+        let sbs: f64 = s.iter().zip(&bs).map(|(a, b)| a * b).sum();
+        let sy: f64 = s.iter().zip(y).map(|(a, b)| a * b).sum();
+        let y: Vec<f64> = if sy < 0.2 * sbs {
+            let theta = 0.8 * sbs / (sbs - sy);
+            (0..y.len())
+                .map(|i| theta * y[i] + (1.0 - theta) * bs[i])
+                .collect()
+        } else {
+            y.to_vec()
+        };
+        let sy: f64 = s.iter().zip(&y).map(|(a, b)| a * b).sum();
+        if sy.is_nan() || sy <= 1e-16 * ss || !finite(&y) {
+            return;
+        }
+        self.s.push_back(s.to_vec());
+        self.y.push_back(y);
+        if self.s.len() > self.memory {
+            self.s.pop_front();
+            self.y.pop_front();
+        }
+        self.xi = (sy / ss).clamp(1e-8, 1e8);
+        if !self.rebuild() {
+            // Numerically dependent pairs: keep only the newest.
+            let (s, y) = (self.s.pop_back(), self.y.pop_back());
+            self.reset();
+            if let (Some(s), Some(y)) = (s, y) {
+                self.s.push_back(s);
+                self.y.push_back(y);
+                if !self.rebuild() {
+                    self.reset();
+                }
+            }
+        }
+    }
+
+    /// Recomputes V, M and M⁻¹; false if M is numerically singular.
+    fn rebuild(&mut self) -> bool {
+        let (k, n) = (self.pairs(), self.s[0].len());
+        let mut v = DMatrix::zeros(n, 2 * k);
+        for j in 0..k {
+            for i in 0..n {
+                v[(i, j)] = self.xi * self.s[j][i];
+                v[(i, k + j)] = self.y[j][i];
+            }
+        }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut m = DMatrix::zeros(2 * k, 2 * k);
+        for i in 0..k {
+            for j in 0..k {
+                m[(i, j)] = self.xi * dot(&self.s[i], &self.s[j]);
+            }
+            for j in 0..i {
+                // L = strictly lower part of SᵀY.
+                let l = dot(&self.s[i], &self.y[j]);
+                m[(i, k + j)] = l;
+                m[(k + j, i)] = l;
+            }
+            m[(k + i, k + i)] = -dot(&self.s[i], &self.y[i]);
+        }
+        let eig = m.clone().symmetric_eigen();
+        let scale = eig.eigenvalues.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !(scale.is_finite() && scale > 0.0)
+            || eig.eigenvalues.iter().any(|l| l.abs() <= 1e-13 * scale)
+        {
+            return false;
+        }
+        let Some(m_inv) = m.clone().try_inverse() else {
+            return false;
+        };
+        self.m_positive = eig.eigenvalues.iter().filter(|l| **l > 0.0).count();
+        self.v = v;
+        self.m = m;
+        self.m_inv = m_inv;
+        true
+    }
+}
+
+/// The Sherman–Morrison–Woodbury correction of the factored K₀ for the low-rank part of an
+/// L-BFGS Hessian.
+struct LowRank {
+    /// Z = K₀⁻¹ U, U = [V; 0] ((n_z + m) × 2k).
+    z: DMatrix<f64>,
+    /// (Vᵀ Zₓ − M)⁻¹.
+    cap_inv: DMatrix<f64>,
+}
+
+/// Factors the KKT matrix with Hessian regularisation δ_w and, under L-BFGS, forms the
+/// low-rank correction into `low_rank`; true if the whole matrix (with B) has the inertia
+/// (n_z, m, 0) that the step needs.
+fn factor_kkt(
+    kkt: &mut Kkt,
+    lbfgs: Option<&mut Lbfgs>,
+    sigma: &[f64],
+    delta_w: f64,
+    delta_c: f64,
+    n: usize,
+    low_rank: &mut Option<LowRank>,
+) -> bool {
+    *low_rank = None;
+    let nz = kkt.n_z;
+    let Some(pos) = kkt.factor(sigma, delta_w, delta_c) else {
+        return false;
+    };
+    let Some(lb) = lbfgs else {
+        return pos == nz;
+    };
+    if lb.pairs() == 0 {
+        return pos == nz;
+    }
+    let cols = lb.v.ncols();
+    let dim = nz + kkt.m;
+    let mut z = DMatrix::zeros(dim, cols);
+    let mut col = vec![0.0; dim];
+    for j in 0..cols {
+        col.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..n {
+            col[i] = lb.v[(i, j)];
+        }
+        kkt.solve(sigma, delta_w, &mut col);
+        if !finite(&col) {
+            return false;
+        }
+        z.column_mut(j).copy_from_slice(&col);
+    }
+    let mut cap = lb.v.tr_mul(&z.rows(0, n)) - &lb.m;
+    cap = (&cap + cap.transpose()) * 0.5;
+    let eig = cap.clone().symmetric_eigen();
+    let scale = eig.eigenvalues.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let singular = !(scale.is_finite() && scale > 0.0)
+        || eig.eigenvalues.iter().any(|l| l.abs() <= 1e-13 * scale);
+    let cap_inv = if singular { None } else { cap.try_inverse() };
+    let Some(cap_inv) = cap_inv else {
+        // The correction cannot be applied reliably: drop the memory, W = ξ I.
+        lb.reset();
+        return pos == nz;
+    };
+    let negative = eig.eigenvalues.iter().filter(|l| **l < 0.0).count();
+    // Sylvester's law on [K₀ U; Uᵀ M]: In(K₀) + In(−Cap) = In(M) + In(K).
+    let positive = (pos + negative).checked_sub(lb.m_positive);
+    *low_rank = Some(LowRank { z, cap_inv });
+    positive == Some(nz)
+}
+
+/// Solves K d = rhs in place: the sparse factorisation and, under L-BFGS, the
+/// Sherman–Morrison–Woodbury correction.
+fn solve_kkt(
+    kkt: &mut Kkt,
+    lbfgs: Option<&Lbfgs>,
+    low_rank: Option<&LowRank>,
+    sigma: &[f64],
+    delta_w: f64,
+    n: usize,
+    rhs: &mut [f64],
+) {
+    kkt.solve(sigma, delta_w, rhs);
+    if let (Some(lb), Some(lr)) = (lbfgs, low_rank) {
+        let vt_y = lb.v.tr_mul(&DVector::from_column_slice(&rhs[..n]));
+        let w = &lr.z * (&lr.cap_inv * vt_y);
+        for i in 0..rhs.len() {
+            rhs[i] -= w[i];
+        }
+    }
 }

@@ -37,6 +37,23 @@ pub struct Kkt {
     diag_c: Vec<usize>,
     factor: Option<QDLDLFactorisation<f64>>,
     all: Vec<usize>,
+    /// Work space of [`Kkt::factor`] and [`Kkt::solve`], kept so that refactorisations and
+    /// solves allocate nothing after the first call.
+    work: Work,
+    /// Symbolic (AMD ordering + elimination tree) and numeric factorisations so far.
+    counts: (usize, usize),
+}
+
+/// Scratch vectors of the factorisation and of the iterative refinement.
+#[derive(Default)]
+struct Work {
+    /// Values with the diagonals of the factored matrix.
+    factored: Vec<f64>,
+    /// Values with the diagonals of the matrix the refinement targets.
+    exact: Vec<f64>,
+    target: Vec<f64>,
+    residual: Vec<f64>,
+    product: Vec<f64>,
 }
 
 /// Triplet layout of the KKT values: Hessian entries first, then the Jacobian entries, then
@@ -100,6 +117,8 @@ impl Kkt {
                 diag_c,
                 factor: None,
                 all: (0..nnz).collect(),
+                work: Work::default(),
+                counts: (0, 0),
             },
             Layout {
                 hess: hess.len(),
@@ -117,15 +136,28 @@ impl Kkt {
         }
     }
 
-    fn with_diagonals(&self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Vec<f64> {
-        let mut v = self.values.clone();
+    /// The values with Σ + δ_w on the primal diagonal and −δ_c on the constraint diagonal, into
+    /// `out` (resized once).
+    fn with_diagonals_into(&self, sigma: &[f64], delta_w: f64, delta_c: f64, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(&self.values);
         for i in 0..self.n_z {
-            v[self.diag_z[i]] += sigma[i] + delta_w;
+            out[self.diag_z[i]] += sigma[i] + delta_w;
         }
         for i in 0..self.m {
-            v[self.diag_c[i]] -= delta_c;
+            out[self.diag_c[i]] -= delta_c;
         }
-        v
+    }
+
+    /// How many symbolic factorisations (ordering and elimination tree: once per pattern) and
+    /// numeric factorisations this matrix has had.
+    pub fn factorisation_counts(&self) -> (usize, usize) {
+        self.counts
+    }
+
+    /// The dimension n_z + m of the matrix.
+    pub fn dim(&self) -> usize {
+        self.n_z + self.m
     }
 
     /// Factors with Σ, δ_w, δ_c on the diagonals; returns the number of positive pivots, or
@@ -135,21 +167,40 @@ impl Kkt {
         // semi-definite W + Σ with a zero on its diagonal (a free variable the objective is
         // linear in) would give a zero pivot and a needless inertia correction. Iterative
         // refinement in `solve` removes both static shifts from the step.
-        let v = self.with_diagonals(sigma, delta_w + STATIC_PRIMAL, delta_c);
+        let mut v = std::mem::take(&mut self.work.factored);
+        self.with_diagonals_into(sigma, delta_w + STATIC_PRIMAL, delta_c, &mut v);
         let dim = self.n_z + self.m;
-        match self.factor.as_mut() {
+        self.counts.1 += 1;
+        let ok = match self.factor.as_mut() {
             Some(f) => {
                 f.update_values(&self.all, &v);
-                f.refactor().ok()?;
+                f.refactor().is_ok()
             }
             None => {
-                let a = CscMatrix::new(dim, dim, self.colptr.clone(), self.rowval.clone(), v);
+                let a = CscMatrix::new(
+                    dim,
+                    dim,
+                    self.colptr.clone(),
+                    self.rowval.clone(),
+                    v.clone(),
+                );
                 let settings = QDLDLSettings {
                     regularize_enable: false,
                     ..Default::default()
                 };
-                self.factor = Some(QDLDLFactorisation::new(&a, Some(settings)).ok()?);
+                self.counts.0 += 1;
+                match QDLDLFactorisation::new(&a, Some(settings)) {
+                    Ok(f) => {
+                        self.factor = Some(f);
+                        true
+                    }
+                    Err(_) => false,
+                }
             }
+        };
+        self.work.factored = v;
+        if !ok {
+            return None;
         }
         let f = self.factor.as_ref().expect("factored");
         if f.D.iter().any(|d| !d.is_finite() || *d == 0.0) {
@@ -176,28 +227,32 @@ impl Kkt {
     /// matrix with δ_c = 0 (the regularisation of the constraint block is not part of the
     /// Newton step).
     pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) {
-        let target = rhs.to_vec();
+        let mut w = std::mem::take(&mut self.work);
+        w.target.clear();
+        w.target.extend_from_slice(rhs);
         let f = self.factor.as_mut().expect("factor before solve");
         f.solve(rhs);
-        let exact = self.with_diagonals(sigma, delta_w, 0.0);
-        let mut r = vec![0.0; rhs.len()];
+        self.with_diagonals_into(sigma, delta_w, 0.0, &mut w.exact);
+        let dim = rhs.len();
+        w.residual.resize(dim, 0.0);
+        w.product.resize(dim, 0.0);
+        let scale = w.target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
         for _ in 0..3 {
-            let mut kx = vec![0.0; rhs.len()];
-            self.multiply(&exact, rhs, &mut kx);
+            self.multiply(&w.exact, rhs, &mut w.product);
             let mut norm = 0.0f64;
-            for i in 0..rhs.len() {
-                r[i] = target[i] - kx[i];
-                norm = norm.max(r[i].abs());
+            for i in 0..dim {
+                w.residual[i] = w.target[i] - w.product[i];
+                norm = norm.max(w.residual[i].abs());
             }
-            let scale = target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
             if norm <= 1e-14 * scale {
                 break;
             }
             let f = self.factor.as_mut().expect("factored");
-            f.solve(&mut r);
-            for i in 0..rhs.len() {
-                rhs[i] += r[i];
+            f.solve(&mut w.residual);
+            for i in 0..dim {
+                rhs[i] += w.residual[i];
             }
         }
+        self.work = w;
     }
 }

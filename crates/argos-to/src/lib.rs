@@ -25,6 +25,8 @@ pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
 pub mod problems;
+pub mod sqp;
+pub mod single_shooting;
 pub mod trot;
 pub mod two_link;
 

@@ -39,17 +39,34 @@ pub trait Nlp {
     fn jacobian_structure(&self) -> Vec<(usize, usize)>;
     /// The Jacobian entries at x, in the order of the structure.
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError>;
+    /// Whether the problem gives the Hessian of the Lagrangian ([`Nlp::hessian_structure`],
+    /// [`Nlp::hessian_values`]). A problem that returns false need not implement those two:
+    /// the interior point then approximates the Hessian by limited-memory BFGS
+    /// ([`crate::ipm::Hessian::LimitedMemory`]), as IPOPT's
+    /// `hessian_approximation=limited-memory`.
+    fn has_hessian(&self) -> bool {
+        true
+    }
     /// (row, column) with row ≥ column of every entry of the lower triangle of the Hessian of
-    /// the Lagrangian σ ∇²f + Σ λ_i ∇²g_i; duplicates are summed.
-    fn hessian_structure(&self) -> Vec<(usize, usize)>;
-    /// The Hessian entries at (x, σ = `obj_factor`, λ), in the order of the structure.
+    /// the Lagrangian σ ∇²f + Σ λ_i ∇²g_i; duplicates are summed. Empty by default (no
+    /// Hessian, see [`Nlp::has_hessian`]).
+    fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        Vec::new()
+    }
+    /// The Hessian entries at (x, σ = `obj_factor`, λ), in the order of the structure. By
+    /// default an error: a problem without a Hessian says so by [`Nlp::has_hessian`].
     fn hessian_values(
         &mut self,
         x: &[f64],
         obj_factor: f64,
         lambda: &[f64],
         values: &mut [f64],
-    ) -> Result<(), EvalError>;
+    ) -> Result<(), EvalError> {
+        let _ = (x, obj_factor, lambda, values);
+        Err(EvalError(
+            "the problem has no Hessian (its has_hessian() should return false)".into(),
+        ))
+    }
 }
 
 /// A problem's description checked once: sizes, bounds, structures.
@@ -106,7 +123,11 @@ pub(crate) fn check(nlp: &dyn Nlp) -> Result<Checked, ProblemError> {
             "Jacobian entry ({r}, {c}) outside {m} × {n}"
         )));
     }
-    let hess = nlp.hessian_structure();
+    let hess = if nlp.has_hessian() {
+        nlp.hessian_structure()
+    } else {
+        Vec::new()
+    };
     if let Some(&(r, c)) = hess.iter().find(|(r, c)| *r >= n || *c >= n || r < c) {
         return Err(ProblemError::Structure(format!(
             "Hessian entry ({r}, {c}) is outside the lower triangle of {n} × {n}"
