@@ -21,6 +21,7 @@
 use std::path::PathBuf;
 
 mod nlp;
+mod optimize;
 
 use argos::scenario::{self, Flow, RunSummary, StopReason};
 use argos::walk::{TerrainKind, WalkController, WalkSetup};
@@ -114,7 +115,7 @@ create_exception!(
     argos,
     NlpError,
     ArgosError,
-    "argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a missing Hessian) raises InvalidInputError instead."
+    "argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a Hessian structure without a Hessian) raises InvalidInputError instead."
 );
 
 fn record_to_py_err(e: argos::record::RecordError) -> PyErr {
@@ -159,6 +160,7 @@ fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
         e @ CliError::Io { .. } => RecordError::new_err(e.to_string()),
         e @ CliError::Json(_) => ArgosError::new_err(e.to_string()),
         e @ CliError::Nlp(_) => NlpError::new_err(e.to_string()),
+        CliError::Optimize(t) => optimize::trot_to_py_err(t),
     }
 }
 
@@ -3134,6 +3136,9 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nlp::nlp_solve_test_problem, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_test_problem_names, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_two_link, m)?)?;
+    m.add("OptimizeError", py.get_type::<optimize::OptimizeError>())?;
+    m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
+    m.add_class::<optimize::PyTrotPlan>()?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_class::<PyRobotModel>()?;

@@ -8,7 +8,8 @@
 //! start) is the solver's own, with its message: a [`SolveError::Problem`] raises
 //! `argos.InvalidInputError`. The binding itself checks what the solver cannot see: that the
 //! callbacks are callable, the lengths of the bound vectors, that a structure is two index
-//! sequences of one length without negative entries, and that a Hessian is given; those raise
+//! sequences of one length without negative entries, and that a Hessian structure comes with a Hessian (without a Hessian callback the solver uses
+//! L-BFGS); those raise
 //! `InvalidInputError` (or `TypeError` for a value of the wrong type) too.
 //!
 //! Callbacks: a callback that raises, or returns a value of the wrong type or length, is a
@@ -63,7 +64,8 @@ struct PyNlp<'py> {
     gradient: Bound<'py, PyAny>,
     constraints: Option<Bound<'py, PyAny>>,
     jacobian: Option<Bound<'py, PyAny>>,
-    hessian: Bound<'py, PyAny>,
+    /// None: the solver approximates the Hessian by L-BFGS.
+    hessian: Option<Bound<'py, PyAny>>,
     x0: Vec<f64>,
     x_l: Vec<f64>,
     x_u: Vec<f64>,
@@ -218,6 +220,9 @@ impl Nlp for PyNlp<'_> {
             None => Ok(()),
         })
     }
+    fn has_hessian(&self) -> bool {
+        self.hessian.is_some()
+    }
     fn hessian_structure(&self) -> Vec<(usize, usize)> {
         self.hess.clone()
     }
@@ -231,9 +236,14 @@ impl Nlp for PyNlp<'_> {
         if values.is_empty() {
             return Ok(());
         }
-        self.guard("hessian", |s| {
-            let r = s.hessian.call1((s.x(x), arr1(s.py, lambda), obj_factor))?;
-            read_values(&r, values)
+        self.guard("hessian", |s| match &s.hessian {
+            Some(h) => {
+                let r = h.call1((s.x(x), arr1(s.py, lambda), obj_factor))?;
+                read_values(&r, values)
+            }
+            None => Err(CallbackError::Malformed(
+                "no hessian callback (the solver uses L-BFGS)".into(),
+            )),
         })
     }
 }
@@ -459,14 +469,13 @@ pub(crate) fn nlp_solve<'py>(
     let gradient = callable(gradient, "gradient")?;
     let constraints = opt_callable(constraints, "constraints")?;
     let jacobian = opt_callable(jacobian, "jacobian")?;
-    let Some(hessian) = opt_callable(hessian, "hessian")? else {
+    // Without a Hessian the interior point approximates it by limited-memory BFGS.
+    let hessian = opt_callable(hessian, "hessian")?;
+    if hessian.is_none() && hessian_structure.as_ref().is_some_and(|h| !h.is_none()) {
         return Err(invalid(
-            "hessian is required: argos's interior point has no quasi-Newton approximation yet; \
-             pass hessian(x, lagrange, obj_factor) returning the lower triangle of \
-             obj_factor * ∇²f(x) + Σ lagrange[i] * ∇²g_i(x) at hessian_structure"
-                .into(),
+            "hessian_structure needs hessian (without hessian the solver uses L-BFGS)".into(),
         ));
-    };
+    }
     let x0 = floats(&x0, "x0")?;
     let n = x0.len();
     let x_l = bound_vector(lb, "lb", n, -INF)?;
@@ -513,9 +522,13 @@ pub(crate) fn nlp_solve<'py>(
             (0..m).flat_map(|r| (0..n).map(move |c| (r, c))).collect()
         })?
     };
-    let hess = structure(hessian_structure, "hessian_structure", || {
-        (0..n).flat_map(|r| (0..=r).map(move |c| (r, c))).collect()
-    })?;
+    let hess = if hessian.is_none() {
+        Vec::new()
+    } else {
+        structure(hessian_structure, "hessian_structure", || {
+            (0..n).flat_map(|r| (0..=r).map(move |c| (r, c))).collect()
+        })?
+    };
     let mut nlp = PyNlp {
         py,
         objective,
@@ -535,7 +548,7 @@ pub(crate) fn nlp_solve<'py>(
     let result = to::solve(&mut nlp, &opts);
     let failure = nlp.failure.take();
     match result {
-        Err(e @ SolveError::Problem(_)) => Err(invalid(e.to_string())),
+        Err(e @ (SolveError::Problem(_) | SolveError::Options(_))) => Err(invalid(e.to_string())),
         Err(e @ SolveError::Start(_)) => Err(failure_error(
             py,
             e.to_string(),
@@ -610,7 +623,7 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     };
     let result = py.detach(|| to::solve(&mut AdNlp(problem), &opts));
     let sol = result.map_err(|e| match e {
-        SolveError::Problem(_) => invalid(e.to_string()),
+        SolveError::Problem(_) | SolveError::Options(_) => invalid(e.to_string()),
         SolveError::Start(_) => NlpError::new_err(e.to_string()),
     })?;
     let d = solution_dict(py, &sol)?;
@@ -721,6 +734,9 @@ impl<N: Nlp> Nlp for StartAt<N> {
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         self.nlp.jacobian_values(x, values)
     }
+    fn has_hessian(&self) -> bool {
+        self.nlp.has_hessian()
+    }
     fn hessian_structure(&self) -> Vec<(usize, usize)> {
         self.nlp.hessian_structure()
     }
@@ -819,7 +835,7 @@ pub(crate) fn nlp_two_link<'py>(
         Some(z0) => solve_swing_up_from(&s, z0, &opts),
     });
     let (sol, t, x, u) = result.map_err(|e| match e {
-        SolveError::Problem(_) => invalid(e.to_string()),
+        SolveError::Problem(_) | SolveError::Options(_) => invalid(e.to_string()),
         SolveError::Start(_) => NlpError::new_err(e.to_string()),
     })?;
     let d = solution_dict(py, &sol)?;

@@ -396,8 +396,19 @@ def test_structure_arrays_of_wrong_length_or_out_of_range():
         solve_kw(hs071(gradient=lambda x: hs071_gradient(x)[:3]))
 
 
-def test_missing_hessian_says_it_is_required():
-    with pytest.raises(argos.InvalidInputError, match="hessian is required.*quasi-Newton"):
+def test_hs071_without_a_hessian_uses_lbfgs_and_matches_ipopt():
+    # No Hessian callback: limited-memory BFGS (10 iterations in Rust against 8 exact).
+    res = solve_kw(hs071(hessian=None, hessian_structure=None))
+    assert res["status"] == "optimal" and res["success"], res["status_message"]
+    np.testing.assert_allclose(res["x"], HS071_X, atol=1e-6)
+    assert res["objective"] == pytest.approx(HS071_F, abs=1e-6)
+    np.testing.assert_allclose(res["lambda"], HS071_LAMBDA, atol=1e-5)
+    assert res["max_violation"] <= 1e-7
+    assert 1 <= res["iterations"] <= 40
+
+
+def test_a_hessian_structure_without_a_hessian_is_invalid():
+    with pytest.raises(argos.InvalidInputError, match="hessian_structure needs hessian"):
         solve_kw(hs071(hessian=None))
 
 

@@ -20,7 +20,10 @@ walking experiment (``argos walk``) and returns it as arrays; :class:`ForceDistr
 framework 2's force-distribution QP on its own. :mod:`argos.nlp` is argos's own NLP solver (an
 interior point, IPOPT's algorithm) for problems given as Python callbacks in cyipopt's style,
 its built-in test problems and the two-link swing-up of thesis 3.6 (:func:`argos.nlp.two_link`);
-it raises :class:`NlpError` when a callback fails.
+it raises :class:`NlpError` when a callback fails. :func:`optimize` is the trajectory
+optimisation of the Argos trot of thesis 4.4 (Appendix F), solved in Rust by the same solver; it
+returns a :class:`TrotPlan` (arrays at the collocation points, interpolating evaluators and the
+solver's statistics) and raises :class:`OptimizeError` when the solve does not converge.
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -35,6 +38,8 @@ it raises :class:`NlpError` when a callback fails.
 >>> run["summary"]["steady_mean_base_velocity"], run["qp_forces"].shape
 >>> argos.nlp.solve_test_problem("Hs071")["x"]  # [1.0, 4.743, 3.821, 1.379]
 >>> argos.nlp.two_link("trapezoidal", final_time=4.0)["objective"]  # 4.5148
+>>> plan = argos.optimize(0.4)  # thesis 4.4: the trot planned at 0.4 m/s
+>>> plan.mean_vx, plan.state(1.5), plan.foot("FL", 1.5)  # 0.3878 m/s (Table 4-7: 0.39)
 """
 
 from ._argos import (
@@ -51,6 +56,7 @@ from ._argos import (
     Leg,
     Lipm,
     NlpError,
+    OptimizeError,
     RecordError,
     RobotModel,
     Sim,
@@ -60,11 +66,13 @@ from ._argos import (
     Srbd,
     StaticsError,
     ToeTrajectoryController,
+    TrotPlan,
     UnreachableError,
     UrdfError,
     __version__,
     euler_from_rotation,
     euler_rate_map,
+    optimize,
     read_run,
     rotation_from_euler,
     thesis_stance,
@@ -86,6 +94,7 @@ __all__ = [
     "Leg",
     "Lipm",
     "NlpError",
+    "OptimizeError",
     "RecordError",
     "RobotModel",
     "Sim",
@@ -95,11 +104,13 @@ __all__ = [
     "Srbd",
     "StaticsError",
     "ToeTrajectoryController",
+    "TrotPlan",
     "UnreachableError",
     "UrdfError",
     "__version__",
     "euler_from_rotation",
     "euler_rate_map",
+    "optimize",
     "read_run",
     "rotation_from_euler",
     "thesis_stance",

@@ -27,6 +27,7 @@ __all__ = [
     "Leg",
     "Lipm",
     "NlpError",
+    "OptimizeError",
     "RobotModel",
     "Sim",
     "SimConfig",
@@ -36,11 +37,13 @@ __all__ = [
     "Srbd",
     "StaticsError",
     "ToeTrajectoryController",
+    "TrotPlan",
     "UnreachableError",
     "UrdfError",
     "__version__",
     "euler_from_rotation",
     "euler_rate_map",
+    "optimize",
     "read_run",
     "rotation_from_euler",
     "thesis_stance",
@@ -86,9 +89,16 @@ class ControllerError(ArgosError):
     """A controller rejected a parameter or an observation (NaN, infinity), or failed during a run."""
 
 class NlpError(ArgosError):
-    """argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a missing Hessian) raises InvalidInputError instead."""
+    """argos.nlp.solve could not start (a callback failed or returned NaN or infinity at the starting point) or a callback failed during the solve: it raised (the exception is chained as __cause__) or returned a value of the wrong type or length. One raised during the iterations (not at the start) carries the result dict of the solve, at its last iterate, as ``result``. An invalid problem description (lengths, bounds, sparsity structures, a Hessian structure without a Hessian) raises InvalidInputError instead."""
 
     result: dict[str, Any]
+
+class OptimizeError(ArgosError):
+    """argos.optimize did not find an optimal plan: the interior point stopped without converging (the iteration limit, a failed line search or restoration, a singular KKT system) or could not start. The message names the solver's status, the iterations and the constraint groups violated at the last iterate; the exception carries ``status`` (str), ``iterations`` (int) and, where the solver ran, ``plan``: the last iterate as a dict of arrays (``t``, ``states``, ``feet``, ``forces``, ``contact``), for inspection."""
+
+    status: str
+    iterations: int
+    plan: _TrotPoints
 
 class _JointTorques(TypedDict):
     abad: float
@@ -1130,6 +1140,174 @@ def euler_rate_map(euler: ArrayLike) -> _Array:
     the angular velocity in the world frame [rad/s], for ``euler`` = [roll, pitch, yaw] [rad].
     Raises SingularityError at pitch = +-90 deg.
     """
+
+class _TrotTerrain(TypedDict):
+    kind: Literal["flat", "step"]
+    x: NotRequired[float]
+    height: NotRequired[float]
+    width: NotRequired[float]
+
+class _TrotPoints(TypedDict):
+    t: _Array
+    states: _Array
+    feet: _Array
+    forces: _Array
+    contact: _BoolArray
+
+def optimize(
+    vx: float = 0.4,
+    *,
+    steps: int = 4,
+    h: float = 0.3,
+    swing_segments: int = 2,
+    double_support_segments: int = 1,
+    rotate_foot_box: bool = False,
+    force_continuity: bool = False,
+    terrain: Literal["flat"] | _TrotTerrain | None = None,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+) -> TrotPlan:
+    """The trajectory optimisation of the Argos trot (thesis 4.4, Appendix F), solved by argos's
+    interior point in Rust (``argos::to::trot``, the GIL released): single-rigid-body dynamics
+    by Hermite-Simpson collocation on segments of ``h`` [s], the feet parameterised by phase
+    (one constant position per stance on the terrain, the swing points as variables), the foot
+    box of Table 4-6, the friction pyramid, Appendix F's bounds, objective (4-50) and initial
+    guess. Axes are argos's (x forward, y left, z up); the state is [r, rdot, theta, omega]
+    (12): position, velocity, Euler ZYX [roll, pitch, yaw], world angular velocity.
+
+    ``vx``: the target mean forward velocity [m/s] (the reference x(t) = vx t and the initial
+    velocity). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
+    double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
+    ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
+    it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
+    between the quadratic pieces of a stance (4.4.13). ``terrain``: None or "flat", or
+    ``{"kind": "step", "x": x_step, "height": height, "width": width}`` [m], a step smoothed by a
+    logistic of length ``width``. ``tol``, ``max_iter``, ``verbose``: the interior point's
+    tolerance, iteration limit and per-iteration log (stderr).
+
+    Returns the ``TrotPlan``. Raises ValueError for an invalid setup (NaN or infinite ``vx``,
+    ``h`` <= 0, ``steps`` = 0, a swing of zero segments, a negative count, an unknown or invalid
+    terrain, ``tol`` <= 0) and OptimizeError when the solver stops without an optimal point.
+
+    >>> plan = argos.optimize(0.4)
+    >>> plan.objective, plan.iterations, plan.mean_vx  # 799.28, 41, 0.3878
+    >>> plan.state(1.5)[3]  # planned v_x at t = 1.5 s
+    """
+
+@final
+class TrotPlan:
+    """A solved trot of ``argos.optimize``: the plan at its 2N + 1 collocation points (every h/2)
+    as NumPy arrays, its interpolants as evaluators, and the solver's statistics.
+
+    Evaluators take a time ``t`` [s] as a number (result shape ``(k,)``) or an array of any
+    shape ``S`` (result shape ``S + (k,)``), clamped to the horizon [0, T]: ``state`` by the
+    cubic Hermite interpolant of the collocation (4-72), ``foot`` constant in stance and the
+    Lagrange polynomial through a swing's points (4-82), ``force`` by one quadratic per segment
+    (4-70). Legs are ``"FL"``, ``"FR"``, ``"RL"``, ``"RR"`` or their indices 0-3.
+    """
+
+    @property
+    def t(self) -> _Array:
+        """Times of the collocation points [s], shape (2N + 1,): 0, h/2, h, ..., T."""
+    @property
+    def states(self) -> _Array:
+        """States [x, y, z, vx, vy, vz, roll, pitch, yaw, wx, wy, wz] at the points, shape
+        (2N + 1, 12) [m, m/s, rad, rad/s].
+        """
+    @property
+    def derivatives(self) -> _Array:
+        """The state derivatives (the SRBD right-hand side) at the points, shape (2N + 1, 12)."""
+    @property
+    def feet(self) -> _Array:
+        """World foot positions at the points, shape (2N + 1, 4, 3) [m], legs FL, FR, RL, RR."""
+    @property
+    def forces(self) -> _Array:
+        """Foot forces (ground on robot, world frame) at the points, shape (2N + 1, 4, 3) [N]; zero
+        in swing and at touch-down and lift-off.
+        """
+    @property
+    def contact(self) -> _BoolArray:
+        """Whether each foot is in stance at the points, shape (2N + 1, 4) (a touch-down or
+        lift-off point counts as stance).
+        """
+    @property
+    def schedule(self) -> dict[str, Any]:
+        """The contact schedule: ``{"h": h, "legs": [[{"contact": bool, "segments": n}, ...] x 4]}``,
+        the phases of each leg (FL, FR, RL, RR) in time order.
+        """
+    @property
+    def setup(self) -> dict[str, Any]:
+        """The whole setup of the problem as a dict (mass, inertia, nominal feet, foot box,
+        friction, force bounds, weights, schedule, terrain, ...), argos axes, SI units.
+        """
+    @property
+    def h(self) -> float:
+        """Segment duration h [s]."""
+    @property
+    def num_segments(self) -> int:
+        """Number of segments N."""
+    @property
+    def duration(self) -> float:
+        """Horizon T = N h [s]."""
+    @property
+    def vx(self) -> float:
+        """The target forward velocity vx [m/s] the plan was optimised for."""
+    @property
+    def status(self) -> Literal["optimal", "target_reached"]:
+        """The solver's status: "optimal" (or "target_reached")."""
+    @property
+    def iterations(self) -> int:
+        """Interior-point iterations."""
+    @property
+    def objective(self) -> float:
+        """The objective (4-50) at the solution."""
+    @property
+    def max_violation(self) -> float:
+        """Largest violation of a constraint or bound at the solution."""
+    @property
+    def violations(self) -> dict[str, float]:
+        """The largest violation per constraint group, ``{group name: violation}``."""
+    @property
+    def mean_vx(self) -> float:
+        """Mean planned forward velocity [m/s]: the mean of v_x of the state interpolant at 1000
+        uniform instants of [0, T], as Appendix F computes it (Table 4-7).
+        """
+    @property
+    def num_variables(self) -> int:
+        """Decision variables of the NLP."""
+    @property
+    def num_constraints(self) -> int:
+        """Constraint rows of the NLP."""
+    @property
+    def solve_time(self) -> float:
+        """Wall-clock time of the solve [s] (building the NLP excluded)."""
+    @property
+    def callback_time(self) -> float:
+        """Of the solve time, the time in the callbacks (the derivatives) [s]."""
+    @property
+    def linear_solver_time(self) -> float:
+        """Of the solve time, the time in KKT factorisations and solves [s]."""
+    def state(self, t: ArrayLike) -> _Array:
+        """The base state at ``t`` [s]: shape (12,), or ``t.shape + (12,)`` for an array."""
+    def foot(self, leg: str | int, t: ArrayLike) -> _Array:
+        """The world position of ``leg``'s foot at ``t`` [s]: shape (3,), or ``t.shape + (3,)``."""
+    def force(self, leg: str | int, t: ArrayLike) -> _Array:
+        """The force of ``leg``'s foot at ``t`` [s] [N]: shape (3,), or ``t.shape + (3,)``."""
+    def samples(self, dt: float) -> _TrotPoints:
+        """The plan every ``dt`` [s] from 0 to T (T included): a dict of arrays ``t`` (n,),
+        ``states`` (n, 12), ``feet`` (n, 4, 3), ``forces`` (n, 4, 3) and ``contact`` (n, 4).
+        Raises ValueError unless ``dt`` is positive and finite (and gives at most 1e7 samples).
+        """
+    def mean_velocity(self, samples: int = 1000) -> _Array:
+        """Mean base velocity [vx, vy, vz] [m/s] of the state interpolant over ``samples`` uniform
+        instants of [0, T] (ends included), shape (3,). Raises ValueError for ``samples`` < 2.
+        """
+    def to_json(self) -> str:
+        """The setup and the solution (plan, statistics, violations) as a JSON string:
+        ``{"setup": {...}, "plan": {"schedule", "states", "derivatives", "feet", "forces"},
+        "status", "iterations", "objective", ...}``.
+        """
 
 # The native side of ``argos.nlp`` (the Python module documents the API and its types).
 

@@ -176,8 +176,9 @@ def solve(
     - ``hessian(x, lagrange, obj_factor) -> array (nnz_h,)``: the entries of the lower triangle
       (rows[k] >= cols[k]) of obj_factor * Hess f(x) + sum_i lagrange[i] * Hess g_i(x) in the
       order of ``hessian_structure = (rows, cols)`` (default: the dense lower triangle row by
-      row, the order of ``numpy.tril_indices(n)``). Duplicate entries are summed. The Hessian is
-      required: the solver has no quasi-Newton approximation yet.
+      row, the order of ``numpy.tril_indices(n)``). Duplicate entries are summed. Optional:
+      without it the solver approximates the Hessian by limited-memory BFGS (IPOPT's
+      ``hessian_approximation="limited-memory"``, memory 6), usually with more iterations.
 
     A structure is ``(rows, cols)`` (two integer sequences of one length, e.g. the result of
     ``numpy.nonzero``) or a callable returning it (cyipopt's ``jacobianstructure``).
@@ -203,7 +204,7 @@ def solve(
     Raises InvalidInputError for an invalid description: lengths of ``lb``, ``ub``, ``cl``,
     ``cu`` that do not match, bounds with lower > upper or NaN, a structure whose ``rows`` and
     ``cols`` differ in length, with a negative or out-of-range index or (Hessian) an entry above
-    the diagonal, a non-finite ``x0``, a missing ``hessian``, ``constraints`` without
+    the diagonal, a non-finite ``x0``, a ``hessian_structure`` without ``hessian``, ``constraints`` without
     ``jacobian`` or bounds, or a non-positive ``tol``; TypeError for a callback that is not
     callable. Raises NlpError if the solve cannot start (a callback returns NaN or infinity at
     the starting point) or a callback fails: it raises (the NlpError names the callback, carries
