@@ -297,7 +297,7 @@ pub enum Command {
         #[arg(long, default_value_t = 4)]
         steps: usize,
         /// Segment duration h [s] (Appendix F: 0.3).
-        #[arg(long, default_value_t = 0.3)]
+        #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
         h: f64,
         /// The thesis's numbers (Appendix F's mass, inertia, nominal feet and height) instead
         /// of the robot model's; --track always uses the model's.

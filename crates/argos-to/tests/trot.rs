@@ -1,6 +1,7 @@
 //! The trajectory optimisation of the Argos trot (thesis 4.4, Appendix F): Table 4-7, the
 //! orientation of Fig. 4-36, the constraints of the plan, exact derivatives, a step terrain,
 //! and the errors.
+#![allow(clippy::needless_range_loop)]
 
 use argos_to::elements::ElementNlp;
 use argos_to::trot::{ContactSchedule, LEGS, Phase, Terrain, TrotError, TrotSetup};
@@ -294,7 +295,7 @@ fn an_unreachable_target_is_reported_as_infeasible() {
             assert!(
                 matches!(
                     status,
-                    Status::LocallyInfeasible | Status::RestorationFailed { .. }
+                    Status::LocallyInfeasible | Status::RestorationFailed
                 ),
                 "{status:?}"
             );

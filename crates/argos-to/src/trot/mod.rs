@@ -318,8 +318,8 @@ impl TrotSetup {
                 }
             }
         }
-        if let Some(sw) = &self.swing {
-            if ![sw.height, sw.weight, sw.retraction]
+        if let Some(sw) = &self.swing
+            && ![sw.height, sw.weight, sw.retraction]
                 .iter()
                 .all(|v| v.is_finite() && *v >= 0.0)
             {
@@ -327,14 +327,12 @@ impl TrotSetup {
                     "swing shaping: height, weight and retraction must be finite and ≥ 0".into(),
                 ));
             }
-        }
-        if let Terrain::Step { x, height, width } = self.terrain {
-            if !(x.is_finite() && height.is_finite() && width.is_finite() && width > 0.0) {
+        if let Terrain::Step { x, height, width } = self.terrain
+            && !(x.is_finite() && height.is_finite() && width.is_finite() && width > 0.0) {
                 return Err(TrotError::InvalidSetup(format!(
                     "step terrain: x, height must be finite and width positive, got {x}, {height}, {width}"
                 )));
             }
-        }
         if self.q.iter().any(|v| *v < 0.0) || self.r < 0.0 || self.tangential_force_weight < 0.0 {
             return Err(TrotError::InvalidSetup(
                 "the weights Q and R must be ≥ 0".into(),
@@ -689,8 +687,8 @@ impl TrotProblem {
                 }
             }
         }
-        if let Some(sw) = &setup.swing {
-            if sw.weight > 0.0 {
+        if let Some(sw) = &setup.swing
+            && sw.weight > 0.0 {
                 for leg in 0..LEGS {
                     for span in setup.schedule.spans(leg).iter().filter(|s| !s.contact) {
                         let (a, b) = (2 * span.first, 2 * span.end);
@@ -706,7 +704,6 @@ impl TrotProblem {
                     }
                 }
             }
-        }
         let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
         TrotProblem {
             inertia_inv: inertia.try_inverse().expect("validated positive definite"),

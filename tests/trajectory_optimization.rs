@@ -1,0 +1,96 @@
+//! `argos optimize`: the trajectory optimisation of thesis 4.4 from the command line, and the
+//! plan tracked by the simulated robot (4.4.13's future work).
+
+use std::process::Command;
+
+fn argos(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The 0.4 m/s plan of Table 4-7 is solved, printed and written as JSON and MCAP; the robot
+/// follows it in the simulator to within 5 cm of the planned final CoM without falling.
+#[test]
+fn optimize_and_track_at_0_4_m_per_s() {
+    let dir = std::env::temp_dir().join(format!("argos-optimize-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (plan_json, mcap) = (dir.join("plan.json"), dir.join("track.mcap"));
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(["optimize", "--vx", "0.4", "--track", "--json"])
+        .arg("--plan-json")
+        .arg(&plan_json)
+        .arg("--out")
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"]["kind"], "optimal", "{v}");
+    assert!(v["max_constraint_violation"].as_f64().unwrap() < 1e-6);
+    // With the robot's own numbers and the swing shaping the plan is not Appendix F's, but its
+    // mean velocity is Table 4-7's to within its 0.02.
+    let vx = v["mean_planned_vx"].as_f64().unwrap();
+    assert!((vx - 0.39).abs() < 0.02, "planned {vx}");
+    let track = &v["track"];
+    assert_eq!(track["fell"], false, "{track}");
+    let err = track["final_position_error"].as_f64().unwrap();
+    assert!(err < 0.05, "final CoM error {err} m");
+    let tracked_vx = track["mean_vx"].as_f64().unwrap();
+    assert!((tracked_vx - vx).abs() < 0.03, "tracked {tracked_vx} vs planned {vx}");
+    assert_eq!(track["qp"]["failures"], 0);
+    // The plan as JSON: 49 points, a contact schedule of four legs.
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan_json).unwrap()).unwrap();
+    assert_eq!(plan["states"].as_array().unwrap().len(), 49);
+    assert_eq!(plan["schedule"]["legs"].as_array().unwrap().len(), 4);
+    // The MCAP has the simulated run and the plan beside it.
+    let bytes = std::fs::read(&mcap).unwrap();
+    let mut counts = std::collections::BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        *counts.entry(m.channel.topic.clone()).or_insert(0usize) += 1;
+    }
+    for topic in ["/plan", "/plan_scene", "/base", "/controller"] {
+        assert!(counts.get(topic).copied().unwrap_or(0) > 100, "{topic}: {counts:?}");
+    }
+}
+
+/// Without --track, --out writes the plan alone; the thesis's own numbers reproduce its
+/// Table 4-7 entry.
+#[test]
+fn optimize_writes_the_plan_to_mcap() {
+    let path = std::env::temp_dir().join(format!("argos-plan-{}.mcap", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(["optimize", "--vx", "0.2", "--thesis", "--json", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let vx = v["mean_planned_vx"].as_f64().unwrap();
+    assert!((vx - 0.19).abs() < 0.02, "planned {vx}");
+    assert!(v["max_abs_roll"].as_f64().unwrap() < 1e-3);
+    assert!(v["max_abs_yaw"].as_f64().unwrap() < 1e-3);
+    let bytes = std::fs::read(&path).unwrap();
+    let n = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .filter(|m| m.as_ref().unwrap().channel.topic == "/plan")
+        .count();
+    assert_eq!(n, 721, "a message every 10 ms over 7.2 s");
+}
+
+#[test]
+fn bad_optimize_arguments_are_errors() {
+    for args in [
+        &["optimize", "--vx", "nan"][..],
+        &["optimize", "--steps", "0"],
+        &["optimize", "--h", "-0.3"],
+    ] {
+        let out = argos(args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("invalid trajectory-optimisation setup"), "{args:?}: {err}");
+    }
+}
