@@ -32,10 +32,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         250.0,
         &mut progress,
     )?;
-    for row in r.trace.iter().step_by(25) {
+    for s in r.trace.iter().step_by(250) {
         println!(
-            "t {:5.2}  planned ({:6.3} {:6.3} {:6.3})  simulated ({:6.3} {:6.3} {:6.3})",
-            row[0], row[1], row[2], row[3], row[4], row[5], row[6]
+            "t {:5.2}  planned CoM ({:6.3} {:6.3} {:6.3})  simulated ({:6.3} {:6.3} {:6.3})",
+            s.t, s.planned[0], s.planned[1], s.planned[2], s.com[0], s.com[1], s.com[2]
         );
     }
     println!(

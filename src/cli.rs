@@ -325,6 +325,10 @@ pub enum Command {
         /// Record the plan (and with --track the simulated run beside it) to MCAP.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// Write the thesis's figures (Fig. 4-35 to 4-40) of the plan, with the simulated run
+        /// beside it under --track, as PNGs into this directory.
+        #[arg(long, value_name = "DIR")]
+        plots: Option<PathBuf>,
         /// Print the solver's iterations.
         #[arg(long)]
         verbose: bool,
@@ -364,6 +368,9 @@ pub enum CliError {
     /// The trajectory optimisation failed.
     #[error(transparent)]
     Optimize(#[from] argos_to::trot::TrotError),
+    /// A plot could not be written.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -950,6 +957,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             hold,
             plan_json,
             out,
+            plots,
             verbose,
             json,
         } => crate::optimize::command(
@@ -966,6 +974,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 hold: *hold,
                 plan_json: plan_json.clone(),
                 out: out.clone(),
+                plots: plots.clone(),
                 verbose: *verbose,
                 json: *json,
             },

@@ -21,6 +21,7 @@ pub use argos_to as to;
 pub mod cli;
 pub mod optimize;
 pub mod output;
+pub mod plot;
 pub mod record;
 pub mod scenario;
 pub mod two_link;

@@ -133,8 +133,29 @@ pub struct TrackResult {
     pub mean_vx: f64,
     /// Faults the tracker survived.
     pub faults: FaultCounts,
-    /// Time series for plots: t, planned and simulated CoM (x, y, z).
-    pub trace: Vec<[f64; 7]>,
+    /// The run beside the plan, every control period of the plan's horizon.
+    pub trace: Vec<TrackSample>,
+}
+
+/// The simulated robot beside the plan at one control tick.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TrackSample {
+    /// Time from the plan's start \[s\].
+    pub t: f64,
+    /// The plan's state [r, ṙ, θ, ω] at t, r shifted to the robot's start.
+    pub planned: [f64; 12],
+    /// Simulated CoM \[m\].
+    pub com: [f64; 3],
+    /// Simulated trunk Euler angles \[rad\].
+    pub euler: [f64; 3],
+    /// Simulated CoM velocity (trunk-origin velocity) \[m/s\].
+    pub velocity: [f64; 3],
+    /// Simulated contact points (foot centres minus the radius) \[m\].
+    pub feet: [[f64; 3]; 4],
+    /// Measured foot forces \[N\].
+    pub forces: [[f64; 3]; 4],
+    /// Measured joint torques \[N m\].
+    pub tau: [f64; 12],
 }
 
 /// Runs the simulator with a [`PlanTracker`] following `plan` for its horizon plus `hold`
@@ -200,13 +221,33 @@ pub fn track(
         if let Some(tel) = tel {
             // The controller's tick time, from the plan's start.
             let t_plan = tel.t - *t_start.get_or_insert(tel.t);
-            let planned = plan.state(t_plan.min(t_end));
-            let p = Vector3::new(planned[0], planned[1], planned[2]) + offset;
+            let mut planned = plan.state(t_plan.min(t_end));
+            planned[0] += offset.x;
+            planned[1] += offset.y;
+            let p = Vector3::new(planned[0], planned[1], planned[2]);
             let c = tel.com;
             if t_plan <= t_end {
                 max_error = max_error.max((p - c).xy().norm());
                 vx_sum = (vx_sum.0 + obs.base_linear_velocity.x, vx_sum.1 + 1);
-                trace.push([t_plan, p.x, p.y, p.z, c.x, c.y, c.z]);
+                let e = obs.base_euler();
+                let v = obs.base_linear_velocity;
+                let feet = sim.foot_positions();
+                trace.push(TrackSample {
+                    t: t_plan,
+                    planned,
+                    com: [c.x, c.y, c.z],
+                    euler: [e.x, e.y, e.z],
+                    velocity: [v.x, v.y, v.z],
+                    feet: std::array::from_fn(|i| {
+                        let r = model.legs[i].foot_radius;
+                        [feet[i].x, feet[i].y, feet[i].z - r]
+                    }),
+                    forces: std::array::from_fn(|i| {
+                        let f = obs.foot_forces[i];
+                        [f.x, f.y, f.z]
+                    }),
+                    tau: obs.tau,
+                });
             }
             if t_plan >= t_end && final_actual.is_none() {
                 final_actual = Some((p, c));
@@ -230,11 +271,12 @@ pub fn track(
         return Err(e.into());
     }
     let (p, c) = final_actual.unwrap_or_else(|| {
-        let last = trace.last().copied().unwrap_or([0.0; 7]);
-        (
-            Vector3::new(last[1], last[2], last[3]),
-            Vector3::new(last[4], last[5], last[6]),
-        )
+        trace.last().map_or((Vector3::zeros(), Vector3::zeros()), |s| {
+            (
+                Vector3::new(s.planned[0], s.planned[1], s.planned[2]),
+                Vector3::from(s.com),
+            )
+        })
     });
     Ok(TrackResult {
         final_planned: [p.x, p.y, p.z],
@@ -277,6 +319,8 @@ pub struct OptimizeArgs {
     pub plan_json: Option<std::path::PathBuf>,
     /// MCAP output.
     pub out: Option<std::path::PathBuf>,
+    /// Directory for the PNG figures.
+    pub plots: Option<std::path::PathBuf>,
     /// Print the iterations.
     pub verbose: bool,
     /// Print JSON.
@@ -349,6 +393,17 @@ pub fn command(
         sol.max_violation,
         sol.mean_vx
     );
+    let (_, torque_ratio, unreachable) = sol.plan.joint_trajectory(model, 0.01);
+    summary["max_torque_ratio"] = json!(torque_ratio);
+    summary["unreachable_instants"] = json!(unreachable.len());
+    text.push_str(&format!(
+        "joint torques of the plan (4-88): at most {:.0} % of the motors' limits; {} of {} instants (every 10 ms) with a foot out of reach\n",
+        100.0 * torque_ratio,
+        unreachable.len(),
+        (sol.plan.duration() / 0.01).round() as usize + 1
+    ));
+    let title = format!("argos optimize --vx {}", setup.vx);
+    let mut tracked = None;
     if args.track {
         let sim_config = SimConfig::default();
         let r = crate::cli::with_progress(sol.plan.duration() + args.hold, |progress| {
@@ -378,11 +433,168 @@ pub fn command(
             r.mean_vx,
             if r.summary.fell { "FELL" } else { "did not fall" }
         ));
+        tracked = Some(r);
     } else if let Some(p) = &args.out {
         write_plan_mcap(&sol.plan, &summary, p)?;
+    }
+    if let Some(dir) = &args.plots {
+        let files = write_plots(dir, &title, model, &sol.plan, tracked.as_ref())?;
+        text.push_str(&format!("{} figures in {}\n", files.len(), dir.display()));
+        summary["plots"] = json!(files);
     }
     if args.json {
         return Ok(serde_json::to_string_pretty(&summary)? + "\n");
     }
     Ok(text)
+}
+
+/// Writes the thesis's figures of a plan (Fig. 4-35 to 4-40) as PNGs into `dir`, with the
+/// simulated run beside the plan when `track` is given: base position, orientation and
+/// velocity, the rear-left foot's trajectory and force, and the rear-left joint torques (the
+/// plan's by (4-88) through the robot's leg Jacobians). Returns the files written.
+pub fn write_plots(
+    dir: &Path,
+    title: &str,
+    model: &RobotModel,
+    plan: &Plan,
+    track: Option<&TrackResult>,
+) -> Result<Vec<std::path::PathBuf>, CliError> {
+    use crate::plot::{OTHER, PLANNED, Panel, SIMULATED, Series, write_panels};
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let dt = 0.01;
+    let samples = plan.samples(dt);
+    // The plan in the simulated run's frame.
+    let off = track.map_or([0.0; 2], |r| {
+        r.trace.first().map_or([0.0; 2], |s| {
+            let x0 = plan.state(0.0);
+            [s.planned[0] - x0[0], s.planned[1] - x0[1]]
+        })
+    });
+    let planned = |f: &dyn Fn(&argos_to::trot::PlanSample) -> f64| -> Series {
+        Series {
+            name: "planned".into(),
+            points: samples.iter().map(|s| (s.t, f(s))).collect(),
+            color: PLANNED,
+        }
+    };
+    let simulated = |f: &dyn Fn(&TrackSample) -> f64| -> Option<Series> {
+        track.map(|r| Series {
+            name: "simulated".into(),
+            points: r.trace.iter().step_by(5).map(|s| (s.t, f(s))).collect(),
+            color: SIMULATED,
+        })
+    };
+    let panel = |y: &str, p: Series, s: Option<Series>| Panel {
+        y_label: y.into(),
+        series: std::iter::once(p).chain(s).collect(),
+    };
+    let mut files = Vec::new();
+    let mut write = |name: &str, what: &str, panels: Vec<Panel>| -> Result<(), CliError> {
+        let path = dir.join(name);
+        write_panels(&path, &format!("{title}: {what}"), "t [s]", &panels)?;
+        files.push(path);
+        Ok(())
+    };
+    let axes = ["x", "y", "z"];
+    write(
+        "base_position.png",
+        "CoM position (Fig. 4-35)",
+        (0..3)
+            .map(|i| {
+                let o = if i < 2 { off[i] } else { 0.0 };
+                panel(
+                    &format!("CoM {} [m]", axes[i]),
+                    planned(&|s| s.state[i] + o),
+                    simulated(&|s| s.com[i]),
+                )
+            })
+            .collect(),
+    )?;
+    let angles = ["roll", "pitch", "yaw"];
+    write(
+        "base_orientation.png",
+        "trunk orientation (Fig. 4-36)",
+        (0..3)
+            .map(|i| {
+                panel(
+                    &format!("{} [rad]", angles[i]),
+                    planned(&|s| s.state[6 + i]),
+                    simulated(&|s| s.euler[i]),
+                )
+            })
+            .collect(),
+    )?;
+    write(
+        "base_velocity.png",
+        "CoM velocity (Fig. 4-37)",
+        (0..3)
+            .map(|i| {
+                panel(
+                    &format!("v_{} [m/s]", axes[i]),
+                    planned(&|s| s.state[3 + i]),
+                    simulated(&|s| s.velocity[i]),
+                )
+            })
+            .collect(),
+    )?;
+    let rl = 2;
+    write(
+        "foot_RL.png",
+        "rear-left foot (Fig. 4-38)",
+        [0usize, 2]
+            .iter()
+            .map(|&i| {
+                let o = if i < 2 { off[i] } else { 0.0 };
+                panel(
+                    &format!("foot {} [m]", axes[i]),
+                    planned(&|s| s.feet[rl][i] + o),
+                    simulated(&|s| s.feet[rl][i]),
+                )
+            })
+            .collect(),
+    )?;
+    write(
+        "forces_RL.png",
+        "rear-left foot force (Fig. 4-39)",
+        (0..3)
+            .map(|i| {
+                panel(
+                    &format!("F_{} [N]", axes[i]),
+                    planned(&|s| s.forces[rl][i]),
+                    simulated(&|s| s.forces[rl][i]),
+                )
+            })
+            .collect(),
+    )?;
+    let (joints, _, _) = plan.joint_trajectory(model, dt);
+    let names = ["abad", "hip", "knee"];
+    write(
+        "torques_RL.png",
+        "rear-left joint torques (Fig. 4-40; planned: (4-88) −JᵀF)",
+        (0..3)
+            .map(|j| Panel {
+                y_label: format!("{} torque [N m]", names[j]),
+                series: std::iter::once(Series {
+                    name: "planned (4-88)".into(),
+                    points: joints.iter().map(|p| (p.t, p.tau[3 * rl + j])).collect(),
+                    color: PLANNED,
+                })
+                .chain(track.map(|r| Series {
+                    name: "simulated".into(),
+                    points: r
+                        .trace
+                        .iter()
+                        .step_by(5)
+                        .map(|s| (s.t, s.tau[3 * rl + j]))
+                        .collect(),
+                    color: OTHER,
+                }))
+                .collect(),
+            })
+            .collect(),
+    )?;
+    Ok(files)
 }

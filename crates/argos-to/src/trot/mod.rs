@@ -29,7 +29,7 @@
 mod plan;
 mod schedule;
 
-pub use plan::{Plan, PlanSample};
+pub use plan::{Plan, PlanJoints, PlanSample};
 pub use schedule::{ContactSchedule, LEG_NAMES, LEGS, Phase, PhaseSpan};
 
 use num_dual::DualNum;

@@ -148,3 +148,82 @@ impl Plan {
         v
     }
 }
+
+/// Joint angles and torques of a plan at one instant for a robot model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanJoints {
+    /// Time \[s\].
+    pub t: f64,
+    /// Joint angles by inverse kinematics of the planned feet from the planned trunk pose
+    /// \[rad\], index 3 leg + joint.
+    pub q: [f64; 12],
+    /// (4-88): τ = −Jᵀ F of the planned foot forces (ground on robot, in the trunk frame)
+    /// \[N m\]; zero for swing legs.
+    pub tau: [f64; 12],
+}
+
+impl Plan {
+    /// The joints of the plan at `t` for `model` (4-88): the trunk placed so that the
+    /// whole-robot CoM at the nominal stance is the planned CoM, rotated by the planned Euler
+    /// angles; each foot centre one foot radius above its planned contact point. A foot out of
+    /// the leg's reach is the IK's typed error.
+    pub fn joints(
+        &self,
+        model: &argos_kin::RobotModel,
+        t: f64,
+    ) -> Result<PlanJoints, argos_kin::KinError> {
+        use nalgebra::Vector3;
+        let s = self.sample(t);
+        let x = &s.state;
+        let rot = argos_kin::frames::rotation_from_euler(&Vector3::new(x[6], x[7], x[8]));
+        let q_nom = argos_kin::robot::same_on_all_legs(
+            0.0,
+            (-36.0f64).to_radians(),
+            72.0f64.to_radians(),
+        );
+        let origin = Vector3::new(x[0], x[1], x[2]) - rot * model.com_body(&q_nom);
+        let mut out = PlanJoints {
+            t,
+            q: [0.0; 12],
+            tau: [0.0; 12],
+        };
+        for (i, lm) in model.legs.iter().enumerate() {
+            let foot = Vector3::from(s.feet[i]) + Vector3::new(0.0, 0.0, lm.foot_radius);
+            let target = rot.transpose() * (foot - origin) - lm.hip_position;
+            let q = lm.inverse_kinematics(&target)?;
+            let tau = -lm.jacobian(&q).transpose() * (rot.transpose() * Vector3::from(s.forces[i]));
+            out.q[3 * i..3 * i + 3].copy_from_slice(q.as_slice());
+            out.tau[3 * i..3 * i + 3].copy_from_slice(tau.as_slice());
+        }
+        Ok(out)
+    }
+
+    /// The joints every `dt` over the plan, the largest |τ| / effort limit over them (> 1: the
+    /// plan asks for more torque than the motors have), and the instants at which a planned
+    /// foot is out of its leg's reach (the foot box of (4-60) is only an approximation of the
+    /// workspace; those instants are left out).
+    pub fn joint_trajectory(
+        &self,
+        model: &argos_kin::RobotModel,
+        dt: f64,
+    ) -> (Vec<PlanJoints>, f64, Vec<f64>) {
+        let limits = model.joint_limits();
+        let n = (self.duration() / dt).round() as usize;
+        let mut worst: f64 = 0.0;
+        let mut out = Vec::with_capacity(n + 1);
+        let mut unreachable = Vec::new();
+        for k in 0..=n {
+            let t = (k as f64 * dt).min(self.duration());
+            match self.joints(model, t) {
+                Ok(j) => {
+                    for (tau, lim) in j.tau.iter().zip(&limits) {
+                        worst = worst.max(tau.abs() / lim.effort);
+                    }
+                    out.push(j);
+                }
+                Err(_) => unreachable.push(t),
+            }
+        }
+        (out, worst, unreachable)
+    }
+}
