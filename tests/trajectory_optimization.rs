@@ -16,13 +16,15 @@ fn argos(args: &[&str]) -> std::process::Output {
 fn optimize_and_track_at_0_4_m_per_s() {
     let dir = std::env::temp_dir().join(format!("argos-optimize-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let (plan_json, mcap) = (dir.join("plan.json"), dir.join("track.mcap"));
+    let (plan_json, mcap, plots) = (dir.join("plan.json"), dir.join("track.mcap"), dir.join("plots"));
     let out = Command::new(env!("CARGO_BIN_EXE_argos"))
         .args(["optimize", "--vx", "0.4", "--track", "--json"])
         .arg("--plan-json")
         .arg(&plan_json)
         .arg("--out")
         .arg(&mcap)
+        .arg("--plots")
+        .arg(&plots)
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -40,6 +42,22 @@ fn optimize_and_track_at_0_4_m_per_s() {
     let tracked_vx = track["mean_vx"].as_f64().unwrap();
     assert!((tracked_vx - vx).abs() < 0.03, "tracked {tracked_vx} vs planned {vx}");
     assert_eq!(track["qp"]["failures"], 0);
+    // The plan's torques (4-88) stay within the motors' limits.
+    let ratio = v["max_torque_ratio"].as_f64().unwrap();
+    assert!(ratio > 0.1 && ratio < 1.0, "torque ratio {ratio}");
+    // Six figures, PNGs with content (a blank 900 × 840 PNG compresses to a few kB).
+    for name in [
+        "base_position.png",
+        "base_orientation.png",
+        "base_velocity.png",
+        "foot_RL.png",
+        "forces_RL.png",
+        "torques_RL.png",
+    ] {
+        let bytes = std::fs::read(plots.join(name)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{name}");
+        assert!(bytes.len() > 20_000, "{name} is {} bytes", bytes.len());
+    }
     // The plan as JSON: 49 points, a contact schedule of four legs.
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&plan_json).unwrap()).unwrap();
