@@ -276,12 +276,14 @@ fn a_step_terrain_is_walked_onto() {
     }
 }
 
-/// 3 m/s over the 7.2 s horizon needs steps far beyond the foot box: the solver reports that
-/// the problem is infeasible and which constraint groups are violated.
+/// A target too far for the horizon: the CoM must end 10 m ahead after one 1.8 s gait cycle,
+/// while the foot box lets the trunk move at most about 0.8 m over a stance. The solver reports
+/// the problem as infeasible, and which constraint groups are violated.
 #[test]
 fn an_unreachable_target_is_reported_as_infeasible() {
-    let mut setup = TrotSetup::appendix_f(3.0);
+    let mut setup = TrotSetup::appendix_f(0.4);
     setup.schedule = ContactSchedule::trot(1, 0.3, 2, 1);
+    setup.final_x_min = Some(10.0);
     let err = setup
         .solve(&IpmOptions {
             max_iter: 500,
@@ -295,11 +297,12 @@ fn an_unreachable_target_is_reported_as_infeasible() {
             assert!(
                 matches!(
                     status,
-                    Status::LocallyInfeasible | Status::RestorationFailed
+                    Status::LocallyInfeasible | Status::RestorationFailed { .. }
                 ),
                 "{status:?}"
             );
             assert!(!violated.starts_with("none"), "{violated}");
+            eprintln!("{status:?}: {violated}");
         }
         other => panic!("expected NotConverged, got {other}"),
     }

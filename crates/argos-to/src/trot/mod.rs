@@ -155,6 +155,9 @@ pub struct TrotSetup {
     pub swing: Option<SwingShaping>,
     /// The terrain.
     pub terrain: Terrain,
+    /// The CoM must end at or beyond this x \[m\] (a hard target; Appendix F has the target
+    /// only in the objective's reference, which can always be met by lagging behind it).
+    pub final_x_min: Option<f64>,
 }
 
 /// A reference for the swing points: the straight line from lift-off to touch-down raised by
@@ -228,6 +231,7 @@ impl TrotSetup {
             tangential_force_weight: 0.0,
             swing: None,
             terrain: Terrain::Flat,
+            final_x_min: None,
         }
     }
 
@@ -302,7 +306,8 @@ impl TrotSetup {
                 &self.vx,
                 &self.final_normal_force,
                 &self.tangential_force_weight,
-            ]);
+            ])
+            .chain(self.final_x_min.as_ref());
         if all.into_iter().any(|v| !v.is_finite()) {
             return Err(TrotError::InvalidSetup(
                 "a number of the setup is NaN or infinite".into(),
@@ -918,6 +923,9 @@ impl Elements for TrotProblem {
         x_l[..12].copy_from_slice(&init);
         x_u[..12].copy_from_slice(&init);
         x_u[12 * (np - 1) + VX] = 0.0;
+        if let Some(x) = s.final_x_min {
+            x_l[12 * (np - 1)] = x;
+        }
         let t_end = s.schedule.duration();
         for leg in 0..LEGS {
             let nom = s.nominal_feet[leg];
