@@ -70,6 +70,7 @@ pub struct ElementNlp<E> {
     con: Vec<Block>,
     jac_structure: Vec<(usize, usize)>,
     hess_structure: Vec<(usize, usize)>,
+    start: Option<Vec<f64>>,
 }
 
 fn hessian_index(
@@ -93,6 +94,20 @@ fn hessian_index(
 }
 
 impl<E: Elements> ElementNlp<E> {
+    /// Starts the solver at `x` instead of the problem's own guess (e.g. an interpolated
+    /// coarser solution, or a piecewise-linear guess); `x` must have one entry per variable.
+    pub fn with_initial_point(mut self, x: Vec<f64>) -> Result<Self, crate::nlp::ProblemError> {
+        if x.len() != self.elements.num_variables() {
+            return Err(crate::nlp::ProblemError::Start(format!(
+                "{} values for {} variables",
+                x.len(),
+                self.elements.num_variables()
+            )));
+        }
+        self.start = Some(x);
+        Ok(self)
+    }
+
     /// Computes the structures once.
     pub fn new(elements: E) -> Self {
         let mut hmap = HashMap::new();
@@ -144,6 +159,7 @@ impl<E: Elements> ElementNlp<E> {
             con,
             jac_structure,
             hess_structure,
+            start: None,
         }
     }
 }
@@ -359,6 +375,9 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         let n = x.len();
         let (mut l, mut u) = (vec![0.0; n], vec![0.0; n]);
         self.elements.variables(&mut l, &mut u, x);
+        if let Some(s) = &self.start {
+            x.copy_from_slice(s);
+        }
     }
     fn objective(&mut self, x: &[f64]) -> Result<f64, EvalError> {
         let mut sum = 0.0;

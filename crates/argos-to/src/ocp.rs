@@ -350,3 +350,134 @@ impl<P: Ocp> Elements for Transcription<P> {
 pub fn unbounded(n: usize) -> (Vec<f64>, Vec<f64>) {
     (vec![-INF; n], vec![INF; n])
 }
+
+impl<P: Ocp + Clone> Transcription<P> {
+    /// The state and control of a solution `z` at time `t` by the method's own interpolant
+    /// (Kelly 2017, the thesis's refs. for 3.3):
+    /// - trapezoidal: controls linear, states quadratic, x(τ) = x_k + f_k τ + (f_{k+1} − f_k) τ²/(2h);
+    /// - Hermite–Simpson: controls quadratic through (u_k, u_{k+½}, u_{k+1}), states cubic,
+    ///   x(τ) = x_k + f_k τ + (−3f_k + 4f_{k+½} − f_{k+1}) τ²/(2h) + (2f_k − 4f_{k+½} + 2f_{k+1}) τ³/(3h²);
+    /// - multiple shooting: controls constant, states by one RK4 step of length τ from x_k.
+    ///
+    /// `t` is clamped to [0, T].
+    pub fn interpolate(&self, z: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
+        let (nx, nn, s) = (self.ocp.nx(), self.node(), self.stride());
+        let t_f = self.final_time_of(z);
+        let n = self.segments;
+        let h = t_f / n as f64;
+        let t = t.clamp(0.0, t_f);
+        // A node time computed as T·p/N may land a rounding error below its node.
+        let k = ((t / h + 1e-9).floor() as usize).min(n - 1);
+        let tau = (t - k as f64 * h).max(0.0);
+        let point = |p: usize| (&z[p * nn..p * nn + nx], &z[p * nn + nx..p * nn + nn]);
+        let f = |x: &[f64], u: &[f64]| {
+            let mut d = vec![0.0; nx];
+            self.ocp.dynamics(x, u, &mut d);
+            d
+        };
+        let (x0, u0) = point(s * k);
+        let (x1, u1) = point(s * k + s);
+        match self.method {
+            Method::Trapezoidal => {
+                let (f0, f1) = (f(x0, u0), f(x1, u1));
+                let x = (0..nx)
+                    .map(|i| x0[i] + f0[i] * tau + (f1[i] - f0[i]) * tau * tau / (2.0 * h))
+                    .collect();
+                let u = (0..u0.len())
+                    .map(|i| u0[i] + (u1[i] - u0[i]) * tau / h)
+                    .collect();
+                (x, u)
+            }
+            Method::HermiteSimpson => {
+                let (xm, um) = point(2 * k + 1);
+                let (f0, fm, f1) = (f(x0, u0), f(xm, um), f(x1, u1));
+                let x = (0..nx)
+                    .map(|i| {
+                        x0[i]
+                            + f0[i] * tau
+                            + (-3.0 * f0[i] + 4.0 * fm[i] - f1[i]) * tau * tau / (2.0 * h)
+                            + (2.0 * f0[i] - 4.0 * fm[i] + 2.0 * f1[i]) * tau.powi(3) / (3.0 * h * h)
+                    })
+                    .collect();
+                let r = tau / h;
+                let u = (0..u0.len())
+                    .map(|i| {
+                        (2.0 * u0[i] - 4.0 * um[i] + 2.0 * u1[i]) * r * r
+                            + (-3.0 * u0[i] + 4.0 * um[i] - u1[i]) * r
+                            + u0[i]
+                    })
+                    .collect();
+                (x, u)
+            }
+            Method::MultipleShooting => (crate::nmpc::rk4_step(&self.ocp, x0, u0, tau), u0.to_vec()),
+        }
+    }
+
+    /// A start for `self` from waypoints of the state: (time fraction in [0, 1], state), the
+    /// initial and final states included implicitly, interpolated linearly between them, controls
+    /// 0 ((3-47)–(3-48): a piecewise-linear guess through intermediate states, e.g. the
+    /// pendulum passing horizontal). Waypoint fractions must increase strictly inside (0, 1).
+    pub fn piecewise_linear_guess(
+        &self,
+        waypoints: &[(f64, Vec<f64>)],
+    ) -> Result<Vec<f64>, crate::nlp::ProblemError> {
+        let nx = self.ocp.nx();
+        let xi = self.ocp.initial_state();
+        let xf = self.ocp.final_state().unwrap_or_else(|| xi.clone());
+        let mut pts = vec![(0.0, xi)];
+        for (s, x) in waypoints {
+            if !(s.is_finite() && *s > pts.last().expect("one").0 && *s < 1.0) || x.len() != nx {
+                return Err(crate::nlp::ProblemError::Start(format!(
+                    "waypoint at {s}: fractions must increase strictly inside (0, 1) and states have {nx} entries"
+                )));
+            }
+            pts.push((*s, x.clone()));
+        }
+        pts.push((1.0, xf));
+        let nlp_vars = self.num_variables();
+        let (mut l, mut u, mut z) = (vec![0.0; nlp_vars], vec![0.0; nlp_vars], vec![0.0; nlp_vars]);
+        self.variables(&mut l, &mut u, &mut z);
+        let np = self.num_points();
+        for p in 0..np {
+            let s = p as f64 / (np - 1) as f64;
+            let j = pts.windows(2).position(|w| s <= w[1].0).unwrap_or(pts.len() - 2);
+            let (a, b) = (&pts[j], &pts[j + 1]);
+            let r = (s - a.0) / (b.0 - a.0);
+            for i in 0..nx {
+                z[p * self.node() + i] = a.1[i] + r * (b.1[i] - a.1[i]);
+            }
+        }
+        Ok(z)
+    }
+
+    /// Mesh refinement: the same problem on `factor` times as many segments, and the start for
+    /// it interpolated from the solution `z` of `self` by [`Transcription::interpolate`] (the
+    /// final time carried over when free). Solve the returned transcription from the returned
+    /// point, e.g. `t.nlp().with_initial_point(z0)`.
+    pub fn refine(&self, z: &[f64], factor: usize) -> (Transcription<P>, Vec<f64>) {
+        let fine = Transcription {
+            ocp: self.ocp.clone(),
+            method: self.method,
+            segments: self.segments * factor.max(1),
+            final_time: self.final_time,
+            objective: self.objective,
+        };
+        let n = fine.num_variables();
+        let (mut l, mut u, mut z0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        fine.variables(&mut l, &mut u, &mut z0);
+        let t_f = self.final_time_of(z);
+        if let Some(i) = fine.time_var() {
+            z0[i] = t_f;
+        }
+        let np = fine.num_points();
+        let nx = self.ocp.nx();
+        for p in 0..np {
+            let t = t_f * p as f64 / (np - 1) as f64;
+            let (x, uu) = self.interpolate(z, t);
+            let o = p * fine.node();
+            z0[o..o + nx].copy_from_slice(&x);
+            z0[o + nx..o + fine.node()].copy_from_slice(&uu);
+        }
+        (fine, z0)
+    }
+}

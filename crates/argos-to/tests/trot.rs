@@ -297,7 +297,7 @@ fn an_unreachable_target_is_reported_as_infeasible() {
             assert!(
                 matches!(
                     status,
-                    Status::LocallyInfeasible | Status::RestorationFailed { .. }
+                    Status::LocallyInfeasible | Status::RestorationFailed
                 ),
                 "{status:?}"
             );
