@@ -81,6 +81,14 @@ pub struct IpmOptions {
     /// Exact Hessian or limited-memory BFGS (default [`Hessian::Exact`]; a problem without a
     /// Hessian always gets L-BFGS).
     pub hessian: Hessian,
+    /// The "acceptable" tolerance on the scaled optimality error (IPOPT `acceptable_tol`:
+    /// 1e-6), with IPOPT's acceptable bounds on the unscaled infeasibility (1e-2) and
+    /// complementarity (1e-2): after `acceptable_iter` consecutive acceptable iterates the
+    /// solver stops with [`Status::Acceptable`].
+    pub acceptable_tol: f64,
+    /// Consecutive acceptable iterates before [`Status::Acceptable`] (IPOPT `acceptable_iter`
+    /// is 15; here the default is 0, the test off, until every caller accepts the status).
+    pub acceptable_iter: usize,
 }
 
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
@@ -107,6 +115,8 @@ impl Default for IpmOptions {
             warm_start: None,
             objective_target: None,
             hessian: Hessian::Exact,
+            acceptable_tol: 1e-6,
+            acceptable_iter: 0,
         }
     }
 }
@@ -119,6 +129,9 @@ pub enum Status {
     Optimal,
     /// A feasible iterate reached `IpmOptions::objective_target`.
     TargetReached,
+    /// `IpmOptions::acceptable_iter` consecutive iterates met `IpmOptions::acceptable_tol` but
+    /// not `tol` (IPOPT's Solved_To_Acceptable_Level); the last one is returned.
+    Acceptable,
     /// The iteration limit was reached.
     MaxIterations,
     /// The line search failed at a point where the infeasibility ‖c‖ is stationary and not zero.
@@ -499,8 +512,10 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut iter = 0;
     let mut grad_l = vec![0.0; nz];
     let mut restorations = 0usize;
+    let mut acceptable_count = 0usize;
     // The last iterate's x, ∇f and Jacobian, for the L-BFGS pair of the step from it.
     let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+    let mut dbg: (f64, f64, usize, char, f64, String) = (0.0, 0.0, 0, ' ', 0.0, String::new());
     loop {
         // Derivatives at the iterate.
         if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals) {
@@ -556,13 +571,29 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let err0 = (dual_inf / s_d).max(primal_inf).max(compl(0.0) / s_c);
         if options.verbose {
             eprintln!(
-                "{iter:4} f {:+.8e} inf_pr {primal_inf:.2e} inf_du {:.2e} mu {mu:.1e}",
+                "{iter:4} f {:+.8e} inf_pr {primal_inf:.2e} inf_du {:.2e} mu {mu:.1e} a_pr {:.2e} a_du {:.2e} ls {} {} dw {:.1e} lim {}",
                 p.f,
-                dual_inf / s_d
+                dual_inf / s_d,
+                dbg.0, dbg.1, dbg.2, dbg.3, dbg.4, dbg.5
             );
         }
         if err0 <= options.tol {
             status = Status::Optimal;
+            break;
+        }
+        // IPOPT's acceptable point test (acceptable_constr_viol_tol and
+        // acceptable_compl_inf_tol 1e-2, acceptable_dual_inf_tol 1e10).
+        if err0 <= options.acceptable_tol
+            && primal_inf <= 1e-2
+            && compl(0.0) <= 1e-2
+            && dual_inf <= 1e10
+        {
+            acceptable_count += 1;
+        } else {
+            acceptable_count = 0;
+        }
+        if options.acceptable_iter > 0 && acceptable_count >= options.acceptable_iter {
+            status = Status::Acceptable;
             break;
         }
         if options
@@ -749,6 +780,25 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             a
         };
         let alpha_max = frac(&z, &dz, &prob.l, &prob.u);
+        if options.verbose {
+            let mut lim = String::new();
+            let mut a = 1.0f64;
+            for i in 0..nz {
+                let ai = if prob.l[i] > -INF && dz[i] < 0.0 {
+                    -tau * (z[i] - prob.l[i]) / dz[i]
+                } else if prob.u[i] < INF && dz[i] > 0.0 {
+                    tau * (prob.u[i] - z[i]) / dz[i]
+                } else {
+                    1.0
+                };
+                if ai < a {
+                    a = ai;
+                    lim = format!("{}{} d {:.1e} gap {:.1e}", if i < n { "x" } else { "s" }, if i < n { i } else { i - n }, dz[i], (z[i] - prob.l[i]).min(prob.u[i] - z[i]));
+                }
+            }
+            dbg.5 = lim;
+        }
+        let mut ls_count = 0usize;
         let mut alpha_z = 1.0f64;
         for i in 0..nz {
             if has_l[i] && dvl[i] < 0.0 {
@@ -800,6 +850,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let mut accepted: Option<Accepted> = None;
         let mut first = true;
         while alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
+            ls_count += 1;
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
             if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
                 if let Some(augment) = decide(th, ph, alpha, &filter) {
@@ -921,6 +972,8 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         if augment {
             filter.push(((1.0 - g_theta) * theta, phi - g_phi * theta));
         }
+        dbg.2 = ls_count;
+        dbg.3 = if soc.is_some() { 'S' } else if augment { 'h' } else { 'f' };
         // After a second-order correction the multipliers follow its direction, as in IPOPT.
         let (dlam, dvl, dvu, alpha_z) = match soc {
             None => (dlam, dvl, dvu, alpha_z),
@@ -976,6 +1029,10 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 vu[i] = vu[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
             }
         }
+        dbg.5 = format!("st {:.0e} {}", kkt.static_shift(), dbg.5);
+        dbg.0 = a;
+        dbg.1 = alpha_z;
+        dbg.4 = delta_w;
         iter += 1;
         log.push(IterationLog {
             objective: p.f,
@@ -1218,7 +1275,7 @@ fn restore(
     let sol = solve(&mut r, &opts).ok()?;
     if !matches!(
         sol.status,
-        Status::Optimal | Status::TargetReached | Status::MaxIterations
+        Status::Optimal | Status::TargetReached | Status::Acceptable | Status::MaxIterations
     ) {
         return None;
     }

@@ -17,8 +17,8 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
-/// Static regularisation of the primal block in the factorisation \[-\].
-const STATIC_PRIMAL: f64 = 1e-9;
+/// Static regularisations of the primal block tried in turn until no pivot is zero \[-\].
+const STATIC_PRIMAL: [f64; 3] = [0.0, 1e-12, 1e-9];
 
 /// The KKT matrix pattern, its values and its factorisation.
 pub struct Kkt {
@@ -42,6 +42,8 @@ pub struct Kkt {
     work: Work,
     /// Symbolic (AMD ordering + elimination tree) and numeric factorisations so far.
     counts: (usize, usize),
+    /// Index into [`STATIC_PRIMAL`] of the last successful factorisation.
+    static_level: usize,
 }
 
 /// Scratch vectors of the factorisation and of the iterative refinement.
@@ -119,6 +121,7 @@ impl Kkt {
                 all: (0..nnz).collect(),
                 work: Work::default(),
                 counts: (0, 0),
+                static_level: 0,
             },
             Layout {
                 hess: hess.len(),
@@ -162,41 +165,62 @@ impl Kkt {
 
     /// Factors with Σ, δ_w, δ_c on the diagonals; returns the number of positive pivots, or
     /// None if a pivot was zero (singular).
+    ///
+    /// The factorisation has no pivoting, so a zero pivot can be an artefact of the elimination
+    /// order (a free variable the objective is linear in, W + Σ with a zero on its diagonal,
+    /// eliminated before its constraint rows) or of cancellation, not a singular matrix: the
+    /// primal block is then shifted statically by the smallest of [`STATIC_PRIMAL`] that gives
+    /// non-zero pivots (iterative refinement in [`Kkt::solve`] removes the shift from the step).
+    /// No shift at all is tried first: a shift of 1e-9 is not small next to the barrier terms
+    /// Σᵢ = vᵢ/sᵢ ≈ μ/sᵢ² of the inactive bounds once μ ≈ 1e-9, and the refinement cannot remove
+    /// a shift larger than the curvature it hides (it converges with the ratio δ/(λ + δ)); the
+    /// Newton step then shrinks along those directions, which made the trot crawl for 15
+    /// iterations with full steps.
     pub fn factor(&mut self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Option<usize> {
-        // A static δ = 1e-9 on the primal block as well: without pivoting, a positive
-        // semi-definite W + Σ with a zero on its diagonal (a free variable the objective is
-        // linear in) would give a zero pivot and a needless inertia correction. Iterative
-        // refinement in `solve` removes both static shifts from the step.
+        for (level, &shift) in STATIC_PRIMAL.iter().enumerate() {
+            if let Some(pos) = self.factor_shifted(sigma, delta_w + shift, delta_c) {
+                self.static_level = level;
+                return Some(pos);
+            }
+        }
+        None
+    }
+
+    /// The static primal shift of the last successful factorisation.
+    pub fn static_shift(&self) -> f64 {
+        STATIC_PRIMAL[self.static_level]
+    }
+
+    /// One numeric factorisation with δ_w (static shift included) and δ_c.
+    fn factor_shifted(&mut self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Option<usize> {
         let mut v = std::mem::take(&mut self.work.factored);
-        self.with_diagonals_into(sigma, delta_w + STATIC_PRIMAL, delta_c, &mut v);
+        self.with_diagonals_into(sigma, delta_w, delta_c, &mut v);
         let dim = self.n_z + self.m;
         self.counts.1 += 1;
+        if self.factor.is_none() {
+            // The symbolic factorisation (AMD ordering, elimination tree, pattern of L) once
+            // per pattern; a zero pivot of the first numeric factorisation must not repeat it.
+            let a = CscMatrix::new(
+                dim,
+                dim,
+                self.colptr.clone(),
+                self.rowval.clone(),
+                v.clone(),
+            );
+            let settings = QDLDLSettings {
+                regularize_enable: false,
+                logical: true,
+                ..Default::default()
+            };
+            self.counts.0 += 1;
+            self.factor = QDLDLFactorisation::new(&a, Some(settings)).ok();
+        }
         let ok = match self.factor.as_mut() {
             Some(f) => {
                 f.update_values(&self.all, &v);
                 f.refactor().is_ok()
             }
-            None => {
-                let a = CscMatrix::new(
-                    dim,
-                    dim,
-                    self.colptr.clone(),
-                    self.rowval.clone(),
-                    v.clone(),
-                );
-                let settings = QDLDLSettings {
-                    regularize_enable: false,
-                    ..Default::default()
-                };
-                self.counts.0 += 1;
-                match QDLDLFactorisation::new(&a, Some(settings)) {
-                    Ok(f) => {
-                        self.factor = Some(f);
-                        true
-                    }
-                    Err(_) => false,
-                }
-            }
+            None => false,
         };
         self.work.factored = v;
         if !ok {
