@@ -71,6 +71,28 @@ pub enum TwoLinkMethod {
     HermiteSimpson,
     /// RK4 multiple shooting (3-4)–(3-5).
     MultipleShooting,
+    /// RK4 single shooting (3-1)–(3-3): the controls are the variables, the states are
+    /// simulated. Only short horizons are within its reach (use --final-time).
+    SingleShooting,
+}
+
+/// NMPC solvers of `argos two-link --mpc`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum MpcSolverArg {
+    /// The interior point to convergence every step, warm-started.
+    Ipm,
+    /// SQP to convergence every step, warm-started.
+    Sqp,
+    /// The real-time iteration: one QP per step (the first step converged).
+    Rti,
+}
+
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    let t: f64 = s.trim().parse().map_err(|e| format!("`{s}`: {e}"))?;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(format!("`{s}`: must be positive and finite [s]"));
+    }
+    Ok(t)
 }
 
 /// Terrains of `argos walk`.
@@ -260,8 +282,11 @@ pub enum Command {
     },
     /// The two-link manipulator swing-up of thesis 3.6 solved by argos's own NLP solver:
     /// Table 3-1's setup 1 (objective (3-37)) or 2 ((3-49) with (3-50)), free final time in
-    /// [1, 6] s or fixed (setup 1: 4 s, setup 2: 6 s). Prints iterations, solve time,
-    /// objective and the largest constraint violation; writes the trajectory.
+    /// [1, 6] s or fixed (setup 1: 4 s, setup 2: 6 s, or --final-time). Prints iterations,
+    /// solve time, objective and the largest constraint violation; writes the trajectory. A
+    /// solve that does not converge is an error (exit 2) that names the solver's status.
+    /// --table prints Tables 3-2 and 3-3 beside CasADi+IPOPT and the thesis; --mpc runs the
+    /// closed-loop NMPC of Setup 4 (3.6.4).
     TwoLink {
         /// Transcription.
         #[arg(long, value_enum, default_value = "trapezoidal")]
@@ -270,11 +295,37 @@ pub enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
         setup: u8,
         /// Free final time in [1, 6] s (otherwise fixed).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "final_time")]
         free_time: bool,
+        /// A fixed final time T [s] instead of the setup's (single shooting needs a short
+        /// one: setup 1 1 s, setup 2 1.5 s).
+        #[arg(long, value_name = "T", value_parser = positive_seconds, allow_hyphen_values = true)]
+        final_time: Option<f64>,
         /// Number of segments N.
         #[arg(long, default_value_t = 40)]
         segments: usize,
+        /// Tables 3-2 and 3-3: every method and setup (N = 40) by argos, CasADi+IPOPT on the
+        /// identical transcriptions (benches/reference/two_link_vs_casadi.py, if a Python
+        /// with casadi is found) and the thesis's numbers.
+        #[arg(long, conflicts_with_all = ["mpc", "method", "setup", "free_time", "final_time", "segments", "csv", "out"])]
+        table: bool,
+        /// With --table: argos's columns only, without running CasADi.
+        #[arg(long, requires = "table")]
+        no_casadi: bool,
+        /// With --table: IPOPT solves per problem, the median time is reported (single
+        /// shooting: always 1).
+        #[arg(long, requires = "table", default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
+        repeats: u64,
+        /// The closed-loop NMPC of Setup 4 (3.6.4): multiple shooting, horizon 20, dt 0.05 s,
+        /// weights (3-55), from hanging to upright.
+        #[arg(long, conflicts_with_all = ["method", "setup", "free_time", "final_time", "segments"])]
+        mpc: bool,
+        /// With --mpc: the solver of each step.
+        #[arg(long, value_enum, requires = "mpc", default_value = "rti")]
+        solver: MpcSolverArg,
+        /// With --mpc: closed-loop duration [s].
+        #[arg(long, requires = "mpc", default_value_t = 6.0, value_parser = positive_seconds, allow_hyphen_values = true)]
+        duration: f64,
         /// Write the node trajectory as CSV (t, q1, q2, qd1, qd2, u1, u2).
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
@@ -901,49 +952,62 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             method,
             setup,
             free_time,
+            final_time,
             segments,
+            table,
+            no_casadi,
+            repeats,
+            mpc,
+            solver,
+            duration,
             csv,
             out,
             json,
         } => {
-            let m = match method {
-                TwoLinkMethod::Trapezoidal => argos_to::ocp::Method::Trapezoidal,
-                TwoLinkMethod::HermiteSimpson => argos_to::ocp::Method::HermiteSimpson,
-                TwoLinkMethod::MultipleShooting => argos_to::ocp::Method::MultipleShooting,
-            };
-            let s = crate::two_link::setup(m, *setup, *free_time, *segments);
-            let r = crate::two_link::solve(&s)?;
-            if let Some(p) = csv {
-                crate::two_link::write_csv(&r, p)?;
+            if *table {
+                let t = crate::two_link::table(!*no_casadi, *repeats as usize)?;
+                return Ok(if *json {
+                    serde_json::to_string_pretty(&t)? + "\n"
+                } else {
+                    crate::two_link::table_report(&t)
+                });
             }
-            if let Some(p) = out {
-                crate::two_link::write_mcap(&r, p)?;
+            if *mpc {
+                let solver = match solver {
+                    MpcSolverArg::Ipm => argos_to::nmpc::NmpcSolver::Ipm,
+                    MpcSolverArg::Sqp => argos_to::nmpc::NmpcSolver::Sqp,
+                    MpcSolverArg::Rti => argos_to::nmpc::NmpcSolver::Rti,
+                };
+                let r = crate::two_link::mpc(solver, *duration)?;
+                let summary = crate::two_link::mpc_summary(&r);
+                let traj = crate::two_link::mpc_trajectory(&r);
+                if let Some(p) = csv {
+                    crate::two_link::write_csv(&traj, p)?;
+                }
+                if let Some(p) = out {
+                    crate::two_link::write_mcap(&traj, r.model.l, &summary, p)?;
+                }
+                return Ok(if *json {
+                    serde_json::to_string_pretty(&summary)? + "\n"
+                } else {
+                    crate::two_link::mpc_report(&r)
+                });
             }
+            let p =
+                crate::two_link::Problem::new(*method, *setup, *free_time, *final_time, *segments)?;
+            let r = crate::two_link::solve(&p)?;
+            crate::two_link::require_optimal(&r)?;
             let summary = crate::two_link::summary(&r);
+            if let Some(path) = csv {
+                crate::two_link::write_csv(&r.trajectory, path)?;
+            }
+            if let Some(path) = out {
+                crate::two_link::write_mcap(&r.trajectory, r.model.l, &summary, path)?;
+            }
             if *json {
                 return Ok(serde_json::to_string_pretty(&summary)? + "\n");
             }
-            let sol = &r.solution;
-            Ok(format!(
-                "two-link swing-up (thesis 3.6), setup {setup}, {m:?}, N = {segments}, final time {}: {:?}\n\
-                 {} iterations, {:.2} ms ({:.2} ms in callbacks, {:.2} ms in the linear solver), objective {:.6}, T = {:.4} s, max constraint violation {:.1e}\n\
-                 {} variables, {} constraints\n",
-                if *free_time {
-                    "free in [1, 6] s"
-                } else {
-                    "fixed"
-                },
-                sol.status,
-                sol.iterations,
-                sol.solve_time * 1e3,
-                sol.callback_time * 1e3,
-                sol.linear_solver_time * 1e3,
-                sol.objective,
-                r.t.last().copied().unwrap_or(0.0),
-                sol.max_violation,
-                sol.x.len(),
-                sol.constraints.len()
-            ))
+            Ok(crate::two_link::report(&r))
         }
         Command::Optimize {
             vx,

@@ -37,6 +37,15 @@ transcription). Median over ``--repeats`` solves. Speed-up = IPOPT / argos (> 1:
 Cases: (a) the shared reference, T = 4 s fixed, objective (3-37), all three methods; (b) the
 setups of Tables 3-2 and 3-3: setup 1 (T free), setup 2 with T free and fixed at 6 s.
 
+``--json --cases table`` (what `argos two-link --table` runs, piping this file to ``python -``):
+IPOPT alone (argos's Python package is not needed) on the rows of that table, the cases (b)
+and RK4 single shooting on its short fixed horizons, setup 1 with T = 1 s and setup 2 with
+T = 1.5 s (``ShootingTranscription``, single_shooting.rs's formulation; the tables' own horizons
+are out of single shooting's reach, see docs/solver.md); prints one JSON object ``{"solver",
+"repeats", "rows": [{"method", "setup", "final_time_setting" ("free" or T), "segments",
+"status", "success", "iterations", "solve_time" (t_wall_total, median of --repeats; one solve
+for single shooting), "wall_time", "objective", "max_constraint_violation", "final_time"}]}``.
+
 Checks at argos's solution, in the CasADi formulation: the objective must equal argos's
 (``f chk``), the defects max |g(z)| (``defect``, the dynamics at the collocation points /
 shooting nodes), the bound violation, and the stationarity of the Lagrangian with argos's
@@ -64,9 +73,15 @@ from typing import Any, Optional
 import casadi as ca
 import numpy as np
 
-import argos.nlp
+# Not needed by ``--json --cases table`` (the CasADi side alone, for `argos two-link --table`).
+try:
+    import argos
+    import argos.nlp
+except ImportError:  # pragma: no cover - only without the argos package
+    argos = None  # type: ignore[assignment]
 
 METHODS = ("trapezoidal", "hermite-simpson", "multiple-shooting")
+SHOOTING = "single-shooting"
 OBJECTIVE_TOLERANCE = 1e-3  # relative, 0.1 %
 DEFECT_TOLERANCE = 1e-8
 SEGMENTS = 40
@@ -618,12 +633,167 @@ def compare(
     return Result([compare_case(c, repeats) for c in cases], repeats)
 
 
+class ShootingTranscription:
+    """single_shooting.rs's RK4 single shooting of the swing-up with a fixed final time, in
+    CasADi SX: variables [u_0, ..., u_{N-1}], the states x_{k+1} = RK4(x_k, u_k, h) from
+    x_0 = 0 eliminated; constraints x_N = x_F (4 rows) and then, for k = 1 .. N-1, the bounds
+    (3-40)-(3-41) of q1 and q2 at x_k as inequality rows; objective ``Integral`` the rectangle
+    rule h sum_{k<N} w(x_k, u_k), ``NodeSum`` sum_{k=1..N} w(x_k, u_k) with u_N = 0 (the point of
+    the control box nearest 0); start u = 0."""
+
+    def __init__(self, case: Case, segments: int = SEGMENTS):
+        if case.final_time is None:
+            raise ValueError("single shooting is transcribed here with a fixed final time only")
+        self.case = case
+        self.n = segments
+        self.num_vars = segments * NU
+        self.tracking = case.setup == 2
+        self.node_sum = case.setup == 2
+
+    def bounds_and_guess(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return (
+            np.full(self.num_vars, -U_MAX),
+            np.full(self.num_vars, U_MAX),
+            np.zeros(self.num_vars),
+        )
+
+    def constraint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lbg, ubg = list(GOAL), list(GOAL)
+        for _ in range(1, self.n):
+            lbg += STATE_LB[:2]
+            ubg += STATE_UB[:2]
+        return np.array(lbg), np.array(ubg)
+
+    def functions(self, z: ca.SX) -> tuple[Any, ca.SX]:
+        assert self.case.final_time is not None
+        h = self.case.final_time / self.n
+        x: Any = ca.SX.zeros(NX)
+        xs, f = [x], 0
+        for k in range(self.n):
+            u = z[k * NU : (k + 1) * NU]
+            if not self.node_sum:
+                f += h * running_cost(x, u, self.tracking)
+
+            def rhs(x: ca.SX, u: ca.SX = u) -> ca.SX:
+                return ca.vertcat(*dynamics(x, u))
+
+            k1 = rhs(x)
+            k2 = rhs(x + h / 2 * k1)
+            k3 = rhs(x + h / 2 * k2)
+            k4 = rhs(x + h * k3)
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            xs.append(x)
+        if self.node_sum:
+            # sum_{k=1..N} w(x_k, u_k): u_k is a variable for k < N, 0 at N.
+            for k in range(1, self.n + 1):
+                u = z[k * NU : (k + 1) * NU] if k < self.n else ca.SX.zeros(NU)
+                f += running_cost(xs[k], u, self.tracking)
+        g = [xs[self.n]] + [xs[k][:2] for k in range(1, self.n)]
+        return f, ca.vertcat(*g)
+
+
+# `argos two-link --table`: Tables 3-2 (setup 1, T free in [1, 6] s) and 3-3 (setup 2, T free
+# and T = 6 s), and single shooting on the short fixed horizons it can solve (setup 1 T = 1 s,
+# setup 2 T = 1.5 s).
+CASES_TABLE = [
+    c
+    for m in METHODS
+    for c in (Case("t", m, 1, None), Case("t", m, 2, None), Case("t", m, 2, 6.0))
+] + [Case("t", SHOOTING, 1, 1.0), Case("t", SHOOTING, 2, 1.5)]
+
+
+def ipopt_case(
+    case: Case, repeats: int, segments: int = SEGMENTS, with_solution: bool = False
+) -> dict[str, Any]:
+    """IPOPT alone on ``case`` (no argos): status, iterations, median t_wall_total and wall
+    time [s] over ``repeats`` solves (1 for single shooting, whose solves take seconds),
+    objective, the largest violation of a constraint or bound, the final time, and with
+    ``with_solution`` the decision vector ``z``."""
+    shooting = case.method == SHOOTING
+    tr: Any = ShootingTranscription(case, segments) if shooting else Transcription(case, segments)
+    z = ca.SX.sym("z", tr.num_vars)
+    f, g = tr.functions(z)
+    name = f"table_{case.method.replace('-', '_')}_{case.setup}"
+    solver = ca.nlpsol(name, "ipopt", {"x": z, "f": f, "g": g}, IPOPT_OPTIONS)
+    lbx, ubx, x0 = tr.bounds_and_guess()
+    if shooting:
+        lbg, ubg = tr.constraint_bounds()
+    else:
+        lbg = ubg = np.zeros(g.shape[0])
+    times, walls = [], []
+    sol: Any = None
+    stats: dict = {}
+    for _ in range(1 if shooting else max(repeats, 1)):
+        t = time.perf_counter()
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        walls.append(time.perf_counter() - t)
+        stats = solver.stats()
+        times.append(stats["t_wall_total"])
+    zs = np.asarray(sol["x"], float).ravel()
+    gs = np.asarray(sol["g"], float).ravel()
+    violation = max(
+        0.0,
+        float(np.max(lbx - zs, initial=0.0)),
+        float(np.max(zs - ubx, initial=0.0)),
+        float(np.max(lbg - gs, initial=0.0)),
+        float(np.max(gs - ubg, initial=0.0)),
+    )
+    if case.final_time is None:
+        final_time = float(zs[-1])
+    else:
+        final_time = float(case.final_time)
+    row = {
+        "method": case.method,
+        "setup": case.setup,
+        "final_time_setting": "free" if case.final_time is None else case.final_time,
+        "segments": segments,
+        "status": stats["return_status"],
+        "success": bool(stats["success"]),
+        "iterations": int(stats["iter_count"]),
+        "solve_time": statistics.median(times),
+        "wall_time": statistics.median(walls),
+        "objective": float(sol["f"]),
+        "max_constraint_violation": violation,
+        "final_time": final_time,
+    }
+    if with_solution:
+        row["z"] = zs.tolist()
+    return row
+
+
+def table_json(repeats: int, with_solutions: bool = False) -> dict[str, Any]:
+    """The CasADi+IPOPT columns of `argos two-link --table`, as one JSON-able dict: ``solver``,
+    ``repeats`` and one row per case of ``CASES_TABLE`` (see :func:`ipopt_case`)."""
+    return {
+        "solver": f"IPOPT via CasADi {ca.CasadiMeta.version()} (SX, exact Hessian, tol 1e-8)",
+        "repeats": repeats,
+        "rows": [ipopt_case(c, repeats, with_solution=with_solutions) for c in CASES_TABLE],
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5, help="solves per problem and solver")
-    ap.add_argument("--cases", default="ab", help="'a', 'b' or 'ab' (default)")
+    ap.add_argument(
+        "--cases",
+        default="ab",
+        help="'a', 'b' or 'ab' (default); 'table' (with --json): IPOPT alone on the cases of "
+        "`argos two-link --table`",
+    )
     ap.add_argument("--method", action="append", choices=METHODS, help="(default: all)")
+    ap.add_argument(
+        "--json", action="store_true", help="print JSON (only with --cases table)"
+    )
     args = ap.parse_args(argv)
+    if args.cases == "table" or args.json:
+        if not (args.cases == "table" and args.json):
+            ap.error("--json goes with --cases table")
+        import json
+
+        print(json.dumps(table_json(args.repeats)))
+        return 0
+    if argos is None:
+        ap.error("the comparison needs the argos Python package (bash scripts/test.sh)")
     res = compare(args.repeats, args.cases, tuple(args.method or METHODS))
     print(res.report())
     return 0 if res.ok else 1

@@ -161,6 +161,7 @@ fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
         e @ CliError::Json(_) => ArgosError::new_err(e.to_string()),
         e @ CliError::Nlp(_) => NlpError::new_err(e.to_string()),
         CliError::Optimize(t) => optimize::trot_to_py_err(t),
+        e @ CliError::Plot(_) => ArgosError::new_err(e.to_string()),
     }
 }
 
@@ -3136,6 +3137,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nlp::nlp_solve_test_problem, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_test_problem_names, m)?)?;
     m.add_function(wrap_pyfunction!(nlp::nlp_two_link, m)?)?;
+    m.add_function(wrap_pyfunction!(nlp::nlp_nmpc, m)?)?;
     m.add("OptimizeError", py.get_type::<optimize::OptimizeError>())?;
     m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_class::<optimize::PyTrotPlan>()?;

@@ -1,7 +1,9 @@
 //! The native side of `argos.nlp` (the Python module `argos/nlp.py` documents the API): Python
 //! callbacks as an [`argos::to::Nlp`], solved by argos's interior point, the built-in test
-//! problems of [`argos::to::problems`], and the two-link swing-up of
-//! [`argos::to::two_link::SwingUp`] (transcribed and solved in Rust without the GIL).
+//! problems of [`argos::to::problems`], the two-link swing-up of
+//! [`argos::to::two_link::SwingUp`] and of [`argos::to::single_shooting::SingleShooting`]
+//! (transcribed and solved in Rust without the GIL), and its closed-loop NMPC
+//! ([`argos::to::nmpc::run_with`], Setup 4 of thesis 3.6.4).
 //!
 //! Only conversions happen here. Every check of the problem description that the solver makes
 //! (bounds in order and not NaN, structure entries in range and in the lower triangle, a finite
@@ -23,8 +25,10 @@
 //! an iterate, and fails to start ([`SolveError::Start`], `NlpError`) at the starting point.
 
 use argos::to::elements::Elements;
+use argos::to::nmpc::{self, NmpcError, NmpcOptions, NmpcSolver};
 use argos::to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos::to::problems::{AdNlp, TestProblem};
+use argos::to::single_shooting::{ShootingError, SingleShooting};
 use argos::to::two_link::{SwingUp, TwoLink};
 use argos::to::{self, EvalError, INF, IpmOptions, Nlp, Solution, SolveError};
 use numpy::ndarray::Array2;
@@ -632,15 +636,26 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     Ok(d)
 }
 
+/// A method of `argos.nlp.two_link`: one of the transcriptions of [`argos::to::ocp`], or RK4
+/// single shooting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TwoLinkMethod {
+    /// A transcription with the states as variables.
+    Transcribed(Method),
+    /// [`SingleShooting`]: the controls (and T) are the variables.
+    SingleShooting,
+}
+
 /// The method named `name` (`argos.nlp.two_link`'s names).
-fn two_link_method(name: &str) -> PyResult<Method> {
+fn two_link_method(name: &str) -> PyResult<TwoLinkMethod> {
     match name {
-        "trapezoidal" => Ok(Method::Trapezoidal),
-        "hermite-simpson" => Ok(Method::HermiteSimpson),
-        "multiple-shooting" => Ok(Method::MultipleShooting),
+        "trapezoidal" => Ok(TwoLinkMethod::Transcribed(Method::Trapezoidal)),
+        "hermite-simpson" => Ok(TwoLinkMethod::Transcribed(Method::HermiteSimpson)),
+        "multiple-shooting" => Ok(TwoLinkMethod::Transcribed(Method::MultipleShooting)),
+        "single-shooting" => Ok(TwoLinkMethod::SingleShooting),
         _ => Err(invalid(format!(
             "unknown method {name:?}; expected one of \"trapezoidal\", \"hermite-simpson\", \
-             \"multiple-shooting\""
+             \"multiple-shooting\", \"single-shooting\""
         ))),
     }
 }
@@ -684,11 +699,12 @@ fn two_link_setup(
     Ok(s)
 }
 
-fn method_name(m: Method) -> &'static str {
+fn method_name(m: TwoLinkMethod) -> &'static str {
     match m {
-        Method::Trapezoidal => "trapezoidal",
-        Method::HermiteSimpson => "hermite-simpson",
-        Method::MultipleShooting => "multiple-shooting",
+        TwoLinkMethod::Transcribed(Method::Trapezoidal) => "trapezoidal",
+        TwoLinkMethod::Transcribed(Method::HermiteSimpson) => "hermite-simpson",
+        TwoLinkMethod::Transcribed(Method::MultipleShooting) => "multiple-shooting",
+        TwoLinkMethod::SingleShooting => "single-shooting",
     }
 }
 
@@ -817,23 +833,52 @@ pub(crate) fn nlp_two_link<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = options(tol, max_iter, verbose)?;
     let m = two_link_method(method)?;
-    let s = two_link_setup(m, setup, free_time, segments, final_time)?;
-    let start = match initial_guess.filter(|o| !o.is_none()) {
+    // The setup's segments, final time and objective (`SwingUp`'s method is not used for
+    // single shooting).
+    let transcribed = match m {
+        TwoLinkMethod::Transcribed(t) => t,
+        TwoLinkMethod::SingleShooting => Method::MultipleShooting,
+    };
+    let s = two_link_setup(transcribed, setup, free_time, segments, final_time)?;
+    let guess = match initial_guess.filter(|o| !o.is_none()) {
         None => None,
-        Some(o) => {
-            let z0 = floats(&o, "initial_guess")?;
-            check_len(
-                "initial_guess",
-                swing_up_transcription(&s).num_variables(),
-                z0.len(),
-            )?;
-            Some(z0)
+        Some(o) => Some(floats(&o, "initial_guess")?),
+    };
+    let result = match m {
+        TwoLinkMethod::Transcribed(_) => {
+            if let Some(z0) = &guess {
+                check_len(
+                    "initial_guess",
+                    swing_up_transcription(&s).num_variables(),
+                    z0.len(),
+                )?;
+            }
+            py.detach(|| match guess {
+                None => s.solve(&opts).map(|r| (r.solution, r.t, r.x, r.u)),
+                Some(z0) => solve_swing_up_from(&s, z0, &opts),
+            })
+        }
+        TwoLinkMethod::SingleShooting => {
+            let shooting = |e: ShootingError| invalid(e.to_string());
+            let mut nlp = SingleShooting::new(
+                swing_up_transcription(&s).ocp,
+                s.segments,
+                s.final_time,
+                s.objective,
+            )
+            .map_err(shooting)?;
+            if let Some(z0) = guess {
+                check_len("initial_guess", nlp.num_variables(), z0.len())?;
+                nlp = nlp.with_initial_guess(&z0).map_err(shooting)?;
+            }
+            py.detach(|| {
+                to::solve(&mut nlp, &opts).map(|sol| {
+                    let (t, x, u) = nlp.unpack(&sol.x);
+                    (sol, t, x, u)
+                })
+            })
         }
     };
-    let result = py.detach(|| match start {
-        None => s.solve(&opts).map(|r| (r.solution, r.t, r.x, r.u)),
-        Some(z0) => solve_swing_up_from(&s, z0, &opts),
-    });
     let (sol, t, x, u) = result.map_err(|e| match e {
         SolveError::Problem(_) | SolveError::Options(_) => invalid(e.to_string()),
         SolveError::Start(_) => NlpError::new_err(e.to_string()),
@@ -850,5 +895,126 @@ pub(crate) fn nlp_two_link<'py>(
     d.set_item("t", arr1(py, &t))?;
     d.set_item("x", rows_arr2(py, &x, 4))?;
     d.set_item("u", rows_arr2(py, &u, 2))?;
+    Ok(d)
+}
+
+/// The NMPC solver named `name` (`argos.nlp.nmpc`'s names).
+fn nmpc_solver(name: &str) -> PyResult<NmpcSolver> {
+    match name {
+        "ipm" => Ok(NmpcSolver::Ipm),
+        "sqp" => Ok(NmpcSolver::Sqp),
+        "rti" => Ok(NmpcSolver::Rti),
+        _ => Err(invalid(format!(
+            "unknown solver {name:?}; expected one of \"ipm\", \"sqp\", \"rti\""
+        ))),
+    }
+}
+
+fn usize_arr1<'py>(py: Python<'py>, v: &[usize]) -> Bound<'py, PyArray1<i64>> {
+    v.iter()
+        .map(|&i| i as i64)
+        .collect::<Vec<_>>()
+        .into_pyarray(py)
+}
+
+/// The native side of ``argos.nlp.nmpc`` (which documents it).
+#[pyfunction]
+#[pyo3(
+    name = "_nlp_nmpc",
+    signature = (
+        solver = "rti",
+        *,
+        duration = 6.0,
+        horizon = 20,
+        dt = 0.05,
+        x0 = None,
+        goal_tolerance = 0.05,
+        rti_converge_first = true
+    )
+)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn nlp_nmpc<'py>(
+    py: Python<'py>,
+    solver: &str,
+    duration: f64,
+    horizon: i64,
+    dt: f64,
+    x0: Option<Bound<'py, PyAny>>,
+    goal_tolerance: f64,
+    rti_converge_first: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let which = nmpc_solver(solver)?;
+    if horizon < 1 {
+        return Err(invalid(format!(
+            "horizon must be at least 1, got {horizon}"
+        )));
+    }
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(invalid(format!(
+            "duration must be non-negative and finite, got {duration}"
+        )));
+    }
+    for (what, v) in [("dt", dt), ("goal_tolerance", goal_tolerance)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid(format!(
+                "{what} must be positive and finite, got {v}"
+            )));
+        }
+    }
+    let start: [f64; 4] = match x0.filter(|o| !o.is_none()) {
+        None => [0.0; 4],
+        Some(o) => {
+            let v = floats(&o, "x0")?;
+            check_len("x0", 4, v.len())?;
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(invalid(format!("x0 must be finite, got {v:?}")));
+            }
+            [v[0], v[1], v[2], v[3]]
+        }
+    };
+    let options = NmpcOptions {
+        rti_converge_first,
+        ..NmpcOptions::with_solver(which)
+    };
+    let goal = TwoLink::goal();
+    let run = py
+        .detach(|| {
+            nmpc::run_with(
+                |x| TwoLink::default().for_nmpc([x[0], x[1], x[2], x[3]]),
+                Method::MultipleShooting,
+                horizon as usize,
+                dt,
+                &start,
+                &goal,
+                goal_tolerance,
+                duration,
+                &options,
+            )
+        })
+        .map_err(|e| match e {
+            NmpcError::Input(_) => invalid(e.to_string()),
+            other => NlpError::new_err(other.to_string()),
+        })?;
+    let d = PyDict::new(py);
+    d.set_item("solver", solver)?;
+    d.set_item("method", "multiple-shooting")?;
+    d.set_item("horizon", horizon)?;
+    d.set_item("dt", dt)?;
+    d.set_item("duration", duration)?;
+    d.set_item("goal_tolerance", goal_tolerance)?;
+    d.set_item("steps", run.solve_times.len())?;
+    d.set_item("goal_time", run.reached_at)?;
+    d.set_item("not_optimal", run.not_optimal)?;
+    d.set_item("t", arr1(py, &run.t))?;
+    d.set_item("x", rows_arr2(py, &run.x, 4))?;
+    d.set_item("u", rows_arr2(py, &run.u, 2))?;
+    d.set_item("solve_times", arr1(py, &run.solve_times))?;
+    d.set_item("transcription_times", arr1(py, &run.transcription_times))?;
+    d.set_item("feedback_times", arr1(py, &run.feedback_times))?;
+    d.set_item("iterations", usize_arr1(py, &run.iterations))?;
+    d.set_item("qp_iterations", usize_arr1(py, &run.qp_iterations))?;
+    let (median, p99) = nmpc::median_p99(&run.solve_times);
+    d.set_item("solve_time_median", median)?;
+    d.set_item("solve_time_p99", p99)?;
     Ok(d)
 }

@@ -153,7 +153,10 @@ def test_max_iterations_is_a_status() -> None:
 
 
 def test_errors() -> None:
-    with pytest.raises(argos.InvalidInputError, match=r'unknown method "rk4"; expected one of'):
+    with pytest.raises(
+        argos.InvalidInputError,
+        match=r'unknown method "rk4"; expected one of .*"single-shooting"',
+    ):
         nlp.two_link("rk4")
     with pytest.raises(argos.InvalidInputError, match="unknown method"):
         nlp.two_link("Trapezoidal")
@@ -183,6 +186,97 @@ def test_errors() -> None:
         nlp.two_link(initial_guess="abc")
     with pytest.raises(TypeError):
         nlp.two_link("trapezoidal", 2)  # type: ignore[misc]  # setup is keyword-only
+
+
+def rk4_rollout(u: np.ndarray, t_f: float) -> np.ndarray:
+    """The states of single shooting, simulated here in numpy: (3-35) with the rods of
+    two_link.rs, one RK4 step per segment with u_k held, from hanging at rest."""
+    m, l, c, g = 1.0, 0.5, 0.25, 9.81
+    inertia = m * l * l / 12.0
+
+    def f(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        q1, q2, w1, w2 = x
+        s2, c2 = math.sin(q2), math.cos(q2)
+        b11 = 2 * m * l * c * c2 + (2 * inertia + m * c * c + m * (l * l + c * c))
+        b12 = m * l * c * c2 + (inertia + m * c * c)
+        b22 = inertia + m * c * c
+        h = m * l * c
+        n1 = -2 * h * s2 * w1 * w2 - h * s2 * w2**2 + g * (
+            (m * c + m * l) * math.sin(q1) + m * c * math.sin(q1 + q2)
+        )
+        n2 = h * s2 * w1**2 + g * m * c * math.sin(q1 + q2)
+        det = b11 * b22 - b12**2
+        r1, r2 = u[0] - n1, u[1] - n2
+        return np.array([w1, w2, (b22 * r1 - b12 * r2) / det, (b11 * r2 - b12 * r1) / det])
+
+    n = len(u)
+    h = t_f / n
+    xs = [np.zeros(4)]
+    for k in range(n):
+        x = xs[-1]
+        k1 = f(x, u[k])
+        k2 = f(x + h / 2 * k1, u[k])
+        k3 = f(x + h / 2 * k2, u[k])
+        k4 = f(x + h * k3, u[k])
+        xs.append(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4))
+    return np.array(xs)
+
+
+def test_single_shooting_on_a_short_horizon() -> None:
+    # Setup 2, T = 1.5 s, N = 20: the controls are the variables, the states are simulated.
+    r = nlp.two_link("single-shooting", setup=2, final_time=1.5, segments=20)
+    assert r["status"] == "optimal" and r["success"], r["status_message"]
+    assert r["method"] == "single-shooting" and not r["free_time"]
+    assert r["z"].shape == (40,)
+    assert r["t"].shape == (21,) and r["x"].shape == (21, 4) and r["u"].shape == (21, 2)
+    # Constraints: x_N = x_F (4 rows), then q1, q2 within their bounds at the nodes 1 .. N-1.
+    assert r["constraints"].shape == r["lambda"].shape == (4 + 2 * 19,)
+    np.testing.assert_allclose(r["constraints"][:4], GOAL, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-8)
+    assert r["max_violation"] < 1e-8
+    # The controls are z, piecewise constant; the last node's is 0 (the (3-49) cost's minimum).
+    np.testing.assert_array_equal(r["u"][:-1].ravel(), r["z"])
+    np.testing.assert_array_equal(r["u"][-1], [0.0, 0.0])
+    assert np.all(np.abs(r["z"]) <= 20.0 + 1e-8)
+    # The states are the RK4 rollout of the controls, recomputed here.
+    np.testing.assert_allclose(r["x"], rk4_rollout(r["u"][:-1], 1.5), rtol=0, atol=1e-9)
+    # (3-49) with (3-50) over the nodes k = 1..N.
+    q, rr = np.array([0.1, 0.01, 0.1, 0.1]), np.array([0.08, 0.08])
+    j = np.sum((r["x"][1:] - GOAL) ** 2 @ q + r["u"][1:] ** 2 @ rr)
+    assert math.isclose(j, r["objective"], rel_tol=1e-12)
+    # From u = 0 it ends at a local optimum of its own (measured J = 55.74537); multiple
+    # shooting (the same discretisation with the states as variables) finds 54.87412 here.
+    assert r["objective"] == pytest.approx(55.74537, rel=1e-5)
+    ms = nlp.two_link("multiple-shooting", setup=2, final_time=1.5, segments=20)
+    assert ms["status"] == "optimal"
+    assert ms["objective"] == pytest.approx(54.87412, rel=1e-5)
+    # Started at multiple shooting's controls, single shooting stays at multiple shooting's
+    # optimum (the states follow: its nodes are single shooting's rollout).
+    warm = nlp.two_link(
+        "single-shooting",
+        setup=2,
+        final_time=1.5,
+        segments=20,
+        initial_guess=ms["u"][:-1].ravel(),
+    )
+    assert warm["status"] == "optimal"
+    assert warm["objective"] == pytest.approx(ms["objective"], rel=1e-7)
+    np.testing.assert_allclose(warm["x"], ms["x"], rtol=0, atol=1e-6)
+
+
+def test_single_shooting_errors_and_failures() -> None:
+    with pytest.raises(argos.InvalidInputError, match="initial_guess must have 40 elements"):
+        nlp.two_link("single-shooting", setup=2, final_time=1.5, segments=20, initial_guess=[0.0])
+    with pytest.raises(argos.InvalidInputError, match="segments must be at least 1"):
+        nlp.two_link("single-shooting", segments=0)
+    bad = np.zeros(40)
+    bad[3] = math.inf
+    with pytest.raises(argos.InvalidInputError, match="not finite"):
+        nlp.two_link("single-shooting", setup=2, final_time=1.5, segments=20, initial_guess=bad)
+    # One segment: 4 final-state equalities on 2 controls. A status, not an exception.
+    r = nlp.two_link("single-shooting", final_time=1.0, segments=1)
+    assert r["status"] == "locally_infeasible" and not r["success"]
+    assert r["z"].shape == (2,)
 
 
 def test_the_gil_is_released_during_the_solve() -> None:

@@ -10,6 +10,7 @@ the other's solution stays there: both answers are local optima of the same prob
 method it checks that the dynamics hold at argos's solution (defects < 1e-8) and that argos's
 multipliers make CasADi's Lagrangian stationary."""
 
+import numpy as np
 import pytest
 from conftest import load_reference_script
 
@@ -37,3 +38,53 @@ def test_case_a_against_ipopt(method: str) -> None:
         assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
     if method == "trapezoidal":
         assert row.argos_iterations == row.ipopt_iterations, report
+
+
+def test_table_mode_rows_against_argos() -> None:
+    """The CasADi side of `argos two-link --table` (the script's ``--json --cases table``):
+    IPOPT alone on every row of Tables 3-2 and 3-3 and on single shooting's short horizons,
+    JSON-serialisable, against argos.nlp.two_link on the same problems."""
+    import json
+    import math
+
+    from argos import nlp
+
+    table = json.loads(json.dumps(reference.table_json(repeats=1, with_solutions=True)))
+    assert table["solver"].startswith("IPOPT via CasADi")
+    rows = table["rows"]
+    assert len(rows) == len(reference.CASES_TABLE) == 11
+    for case, row in zip(reference.CASES_TABLE, rows):
+        label = f"{case.method}, setup {case.setup}, T {row['final_time_setting']}"
+        assert row["method"] == case.method and row["setup"] == case.setup, label
+        for key in ("solve_time", "wall_time", "objective", "max_constraint_violation"):
+            assert math.isfinite(row[key]), (label, key)
+        assert row["success"] and row["status"] == "Solve_Succeeded", (label, row)
+        assert row["iterations"] > 0 and row["max_constraint_violation"] < 1e-6, (label, row)
+        if case.final_time is None:
+            # IPOPT meets the bounds to its tolerance (6.00000006).
+            assert 1.0 - 1e-6 <= row["final_time"] <= 6.0 + 1e-6, label
+        else:
+            assert row["final_time"] == case.final_time, label
+        ours = nlp.two_link(case.method, segments=40, **case.argos_kwargs())
+        assert ours["status"] == "optimal" and ours["max_violation"] < 1e-8, label
+        rel = abs(ours["objective"] - row["objective"]) / abs(row["objective"])
+        if (case.method, case.setup, case.final_time) == ("multiple-shooting", 2, 6.0):
+            # Known: argos stops at a poorer local optimum (J 85.6 against 29.6). Both are
+            # local optima of the same problem: each solver restarted at the other's solution
+            # stays there.
+            verdict = reference.compare_case(case, repeats=1).verdict()
+            assert verdict.startswith("different local optima"), (label, verdict)
+        elif case.method == reference.SHOOTING and case.setup == 1:
+            # argos's exact Hessian finds a lower local optimum (J 14.96) than IPOPT (17.08,
+            # multiple shooting's optimum); started at IPOPT's controls argos stays there.
+            assert ours["objective"] < row["objective"], (label, ours["objective"])
+            ipopt_u = np.asarray(row["z"], float)
+            back = nlp.two_link(
+                case.method, segments=40, initial_guess=ipopt_u, **case.argos_kwargs()
+            )
+            assert back["status"] == "optimal", label
+            assert back["objective"] == pytest.approx(row["objective"], rel=1e-6), label
+        else:
+            # Issue #5: the objectives agree within 0.1 % (measured: <= 3e-8).
+            assert rel <= reference.OBJECTIVE_TOLERANCE, (label, ours["objective"], row)
+            assert ours["final_time"] == pytest.approx(row["final_time"], abs=1e-4), label

@@ -1352,3 +1352,15 @@ def _nlp_two_link(
     verbose: bool = False,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.two_link`` (which documents it)."""
+
+def _nlp_nmpc(
+    solver: str = "rti",
+    *,
+    duration: float = 6.0,
+    horizon: int = 20,
+    dt: float = 0.05,
+    x0: ArrayLike | None = None,
+    goal_tolerance: float = 0.05,
+    rti_converge_first: bool = True,
+) -> dict[str, Any]:
+    """The native side of ``argos.nlp.nmpc`` (which documents it)."""

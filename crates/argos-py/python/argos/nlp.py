@@ -11,8 +11,9 @@ sign), so ``lambda`` is IPOPT's ``mult_g`` and ``z_lower``/``z_upper`` are ``mul
 ``mult_x_U``.
 
 :func:`two_link` solves the two-link swing-up of thesis 3.6 (argos-to's transcriptions:
-trapezoidal, Hermite-Simpson, RK4 multiple shooting) entirely in Rust, and
-:func:`solve_test_problem` argos-to's built-in test problems.
+trapezoidal, Hermite-Simpson, RK4 multiple shooting, and RK4 single shooting) entirely in Rust,
+:func:`nmpc` runs its closed-loop NMPC (Setup 4 of 3.6.4) and :func:`solve_test_problem`
+argos-to's built-in test problems.
 
 Errors: an invalid problem description raises :class:`argos.InvalidInputError` (messages of the
 solver's own checks are the Rust solver's), a callback that cannot be evaluated at the starting
@@ -33,6 +34,9 @@ that ends without convergence is not an error: read ``status``.
 >>> nlp.solve_test_problem("Hs071")["objective"]  # 17.0140173
 >>> swing = nlp.two_link("hermite-simpson", final_time=4.0)  # thesis 3.6, in Rust
 >>> swing["objective"], swing["x"][-1]  # J of (3-37); (pi, 0, 0, 0)
+>>> nlp.two_link("single-shooting", setup=2, final_time=1.5)["objective"]  # 123.7337
+>>> run = nlp.nmpc("rti")  # Setup 4 in closed loop
+>>> run["goal_time"], run["solve_time_median"]  # 1.95 s, ~0.4 ms
 """
 
 from __future__ import annotations
@@ -42,7 +46,9 @@ from typing import Callable, Optional, Sequence, Tuple, TypedDict, Union, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _argos
 from ._argos import (
+    ArgosError,
     NlpError,
     _nlp_solve,
     _nlp_solve_test_problem,
@@ -55,8 +61,10 @@ __all__ = [
     "NlpError",
     "NlpLog",
     "NlpResult",
+    "NmpcResult",
     "TestProblemResult",
     "TwoLinkResult",
+    "nmpc",
     "solve",
     "solve_test_problem",
     "test_problem_names",
@@ -143,6 +151,30 @@ TwoLinkResult = TypedDict(
     },
 )
 TwoLinkResult.__doc__ = """The result of :func:`two_link` (see there)."""
+
+
+class NmpcResult(TypedDict):
+    """The result of :func:`nmpc` (see there)."""
+
+    solver: str
+    method: str
+    horizon: int
+    dt: float
+    duration: float
+    goal_tolerance: float
+    steps: int
+    goal_time: Optional[float]
+    not_optimal: int
+    t: _Array
+    x: _Array
+    u: _Array
+    solve_times: _Array
+    transcription_times: _Array
+    feedback_times: _Array
+    iterations: NDArray[np.int64]
+    qp_iterations: NDArray[np.int64]
+    solve_time_median: float
+    solve_time_p99: float
 
 def solve(
     objective: Callable[[_Array], float],
@@ -284,8 +316,14 @@ def two_link(
     The manipulator is (3-23)-(3-35) with two uniform rods of 1 kg and 0.5 m, |u| <= 20 N m,
     |q1| <= 1.5 pi, |q2| <= pi. ``method`` is the transcription on ``segments`` uniform
     segments: "trapezoidal" collocation (3-6)-(3-12), "hermite-simpson" collocation in separated
-    form (3-13)-(3-15) (the midpoint states and controls are variables) or "multiple-shooting"
-    (3-4)-(3-5) with one RK4 step per segment and the controls constant over it. ``setup`` is
+    form (3-13)-(3-15) (the midpoint states and controls are variables), "multiple-shooting"
+    (3-4)-(3-5) with one RK4 step per segment and the controls constant over it, or
+    "single-shooting" (3-1)-(3-3): the same RK4 steps with the states eliminated, so the
+    variables are the controls alone (``argos::to::single_shooting``). Single shooting of this
+    unstable system works only on short horizons (the sensitivity of the final state to the
+    controls grows like e^(lambda t), about 1e10 at T = 4.6 s): pass e.g. ``final_time=1.0``
+    for setup 1 or ``final_time=1.5`` for setup 2; on the setups' own horizons (up to 6 s) it
+    ends without convergence (read ``status``), as IPOPT does. ``setup`` is
     Table 3-1's: 1 minimises (3-37), the integral of u^2 by the method's quadrature
     (trapezoid, Simpson, or the rectangle rule for shooting), with the final time free in
     [1, 6] s (guess 4 s; Table 3-2); 2 minimises (3-49), the sum over the nodes k = 1..N of
@@ -299,13 +337,19 @@ def two_link(
     between the nodes), T last with a free final time. The solve starts from ``initial_guess``,
     such a vector (e.g. another solver's solution; only the primal point, the multipliers start
     as in a cold start), or by default from the linear interpolation of the states from the
-    initial to the final state over the points (3-43)-(3-46), controls 0 (and T = 4 s).
+    initial to the final state over the points (3-43)-(3-46), controls 0 (and T = 4 s). For
+    single shooting ``z`` is [u_0, ..., u_{N-1}, (T)] (2N (+ 1) values; the default start is
+    u = 0, as in thesis 3.6.3; a given one is clamped into the bounds), the constraints are the
+    final state x_N = x_F (4 rows) and the bounds of q1, q2 at the nodes 1 .. N-1 as
+    inequality rows, the objective is multiple shooting's with the states eliminated (for
+    setup 2 the last node's control is 0), and ``x`` is the simulated state trajectory.
 
     Returns :func:`solve`'s dict in which ``x`` is the state trajectory and the decision vector
     is ``z``, with ``method``, ``setup``, ``segments``, ``free_time``, ``final_time`` T [s] and
     the node trajectories ``t`` (N + 1,) [s], ``x`` (N + 1, 4) and ``u`` (N + 1, 2) [N m]; the
     constraints are the transcription's defects (all equalities, ``max_violation`` includes
-    them). Raises InvalidInputError for an unknown ``method``, a ``setup`` other than 1 or 2,
+    them; for single shooting the final-state and bound rows). Raises InvalidInputError for an
+    unknown ``method``, a ``setup`` other than 1 or 2,
     ``segments`` < 1, a non-positive or non-finite ``final_time``, setup 1 without a free or
     given final time, an ``initial_guess`` of the wrong length or not finite, or a non-positive
     ``tol``; TypeError for arguments of the wrong type."""
@@ -321,5 +365,64 @@ def two_link(
             tol=tol,
             max_iter=max_iter,
             verbose=verbose,
+        ),
+    )
+
+
+def nmpc(
+    solver: str = "rti",
+    *,
+    duration: float = 6.0,
+    horizon: int = 20,
+    dt: float = 0.05,
+    x0: Optional[ArrayLike] = None,
+    goal_tolerance: float = 0.05,
+    rti_converge_first: bool = True,
+) -> NmpcResult:
+    """The closed-loop NMPC of the two-link swing-up, Setup 4 of thesis 3.6.4
+    (``argos::to::nmpc::run_with``), run entirely in Rust (the GIL is released).
+
+    At every sampling instant the problem over the next ``horizon`` intervals of ``dt`` [s] is
+    transcribed by RK4 multiple shooting from the measured state, with objective (3-53) and the
+    weights (3-55), Q = diag(0.6, 0.06, 0.001, 0.01), R = diag(0.06, 0.006), about the goal
+    (pi, 0, 0, 0), |u| <= 20 N m, no terminal constraint; the first control is applied to the
+    plant (one RK4 step of the same model) and the shifted solution warm-starts the next step.
+    The run starts from ``x0`` (default hanging at rest, 0) and lasts ``duration`` [s].
+
+    ``solver``: "ipm" (argos's interior point to convergence every step), "sqp" (SQP to
+    convergence) or "rti" (the real-time iteration: one QP per step, linearised at the shifted
+    previous solution; with ``rti_converge_first`` the first step is solved to convergence, as
+    the scheme assumes a good initial guess).
+
+    Returns a dict: ``t`` (steps + 1,) [s], ``x`` (steps + 1, 4) the plant's states,
+    ``u`` (steps, 2) [N m] the controls applied over each interval, per step
+    ``solve_times`` [s] (the whole controller step: updating the problem, shifting, solving;
+    not the plant), ``transcription_times`` (of which updating and shifting),
+    ``feedback_times`` (for RTI the QP solve after the measurement; the whole step otherwise),
+    ``iterations`` and ``qp_iterations`` (integer arrays), ``solve_time_median`` and
+    ``solve_time_p99`` [s], ``steps``, ``goal_time`` (the first time every state is within
+    ``goal_tolerance`` of the goal, None if never), ``not_optimal`` (steps whose solve did not
+    converge or whose QP failed; their control is applied anyway), and the arguments
+    ``solver``, ``method``, ``horizon``, ``dt``, ``duration``, ``goal_tolerance``.
+
+    Raises InvalidInputError for an unknown ``solver``, ``horizon`` < 1, a non-positive or
+    non-finite ``dt`` or ``goal_tolerance``, a negative or non-finite ``duration``, or an
+    ``x0`` that does not have 4 finite values; NlpError if a step's problem is refused by the
+    solver."""
+    native = getattr(_argos, "_nlp_nmpc", None)
+    if native is None:  # a native module built before _nlp_nmpc was registered in lib.rs
+        raise ArgosError(
+            "this build of argos's native module has no _nlp_nmpc: rebuild it (maturin develop)"
+        )
+    return cast(
+        NmpcResult,
+        native(
+            solver,
+            duration=duration,
+            horizon=horizon,
+            dt=dt,
+            x0=x0,
+            goal_tolerance=goal_tolerance,
+            rti_converge_first=rti_converge_first,
         ),
     )
