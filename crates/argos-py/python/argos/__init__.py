@@ -24,6 +24,9 @@ it raises :class:`NlpError` when a callback fails. :func:`optimize` is the traje
 optimisation of the Argos trot of thesis 4.4 (Appendix F), solved in Rust by the same solver; it
 returns a :class:`TrotPlan` (arrays at the collocation points, interpolating evaluators and the
 solver's statistics) and raises :class:`OptimizeError` when the solve does not converge.
+:mod:`argos.gym` (imported on first use; needs ``gymnasium``, ``pip install 'argos[gym]'``) is a
+Gymnasium environment of Argos learning to walk, :class:`argos.gym.ArgosWalk`, registered as
+``"argos/ArgosWalk-v0"``. ``__version__`` is the version of the Rust crates (the package's).
 
 >>> import argos
 >>> model = argos.RobotModel.argos()
@@ -40,6 +43,7 @@ solver's statistics) and raises :class:`OptimizeError` when the solve does not c
 >>> argos.nlp.two_link("trapezoidal", final_time=4.0)["objective"]  # 4.5148
 >>> plan = argos.optimize(0.4)  # thesis 4.4: the trot planned at 0.4 m/s
 >>> plan.mean_vx, plan.state(1.5), plan.foot("FL", 1.5)  # 0.3878 m/s (Table 4-7: 0.39)
+>>> env = argos.gym.ArgosWalk()  # gymnasium.make("argos/ArgosWalk-v0") after import argos.gym
 """
 
 from ._argos import (
@@ -116,3 +120,13 @@ __all__ = [
     "thesis_stance",
     "walk",
 ]
+
+
+def __getattr__(name: str):
+    # argos.gym needs gymnasium, an optional dependency: import it on first use only, so that
+    # ``import argos`` works without it and ``argos.gym`` raises its ImportError then.
+    if name == "gym":
+        import importlib
+
+        return importlib.import_module(".gym", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
