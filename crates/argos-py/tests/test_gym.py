@@ -34,20 +34,23 @@ def test_random_rollout_stays_in_the_spaces():
     env.action_space.seed(0)
     obs, info = env.reset(seed=0)
     assert obs in env.observation_space
-    episodes, steps = 0, 0
+    episodes, steps, rewards = 0, 0, []
     for _ in range(100):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         steps += 1
         assert obs.dtype == np.float32 and np.all(np.isfinite(obs))
         assert obs in env.observation_space
         assert math.isfinite(reward)
-        assert reward == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
+        assert reward == pytest.approx(max(0.0, sum(info["reward_terms"].values())), abs=1e-12)
+        rewards.append(sum(info["reward_terms"].values()))
         # The previous-action and command slots hold what the env says they hold.
         assert np.array_equal(obs[45:48], info["command"].astype(np.float32))
         if terminated or truncated:
             episodes += 1
             obs, info = env.reset()
     assert steps == 100
+    # Random actions flail: their unclipped reward is mostly negative (clipped to 0).
+    assert np.mean(np.array(rewards) < 0) > 0.5
     # The command is drawn from the default range, vx in [0, 0.6] m/s.
     assert 0.0 <= info["command"][0] <= 0.6 and info["command"][1:].tolist() == [0.0, 0.0]
 
@@ -217,7 +220,20 @@ def test_env_reward_is_walk_reward_of_the_step():
         torque=o["tau"], joint_velocity=o["qd"], action=a, previous_action=np.zeros(12),
     )
     assert terms == pytest.approx(info["reward_terms"], abs=1e-9)
-    assert reward == pytest.approx(sum(terms.values()), abs=1e-9)
+    assert reward == pytest.approx(max(0.0, sum(terms.values())), abs=1e-9)
+
+
+def test_reward_is_clipped_at_zero_unless_asked_not_to():
+    raw = []
+    for clip in (True, False):
+        env = ag.ArgosWalk(clip_reward=clip)
+        env.reset(seed=2)
+        out = [env.step(np.full(12, (-1.0) ** k))[1::3] for k in range(10)]  # (reward, info)
+        raw.append([(r, sum(info["reward_terms"].values())) for r, info in out])
+    clipped, unclipped = raw
+    assert all(r == max(0.0, s) for r, s in clipped)
+    assert all(r == s for r, s in unclipped)
+    assert min(s for _, s in unclipped) < 0.0  # the clipping did something
 
 
 def test_invalid_configuration_and_options():

@@ -196,8 +196,11 @@ class ArgosWalk(_gym.Env):
     exp(-|v_cmd,xy - v_xy|^2 / (0.25 m/s)^2) + 0.5 x exp(-(w_cmd - w_z)^2 / (0.5 rad/s)^2), the
     velocities in the heading frame, minus small penalties: 2.0 v_z^2, 0.05 (w_x^2 + w_y^2),
     1.0 |g_xy|^2 (tilt), 1e-5 sum tau^2 [(N m)^2], 2e-4 sum |tau qd| [W] and 0.01 |a_t -
-    a_{t-1}|^2. ``info["reward_terms"]`` has the weighted terms of the step. Torques and
-    velocities are those at the end of the policy step.
+    a_{t-1}|^2. The step's reward is the sum clipped at 0 (``clip_reward``, legged_gym's
+    "only positive rewards"): with no alive bonus, negative steps (a random policy's are, at
+    about -0.5) would make an early fall pay. ``info["reward_terms"]`` has the weighted terms
+    of the step, before the clipping. Torques and velocities are those at the end of the
+    policy step.
 
     **Episode.** ``reset(seed=...)`` seeds ``self.np_random``, which draws the command uniformly
     from ``command_range`` (default vx in [0, 0.6] m/s, the speeds framework 2 walks, vy = yaw
@@ -238,6 +241,7 @@ class ArgosWalk(_gym.Env):
         min_height: float = 0.58,
         max_tilt: float = math.pi / 4,
         max_episode_steps: int = 1000,
+        clip_reward: bool = True,
         sim_config: Optional[_argos.SimConfig] = None,
         model: Optional[_argos.RobotModel] = None,
     ) -> None:
@@ -275,6 +279,7 @@ class ArgosWalk(_gym.Env):
         self.min_height = float(min_height)
         self.max_tilt = float(max_tilt)
         self.max_episode_steps = max_episode_steps
+        self.clip_reward = bool(clip_reward)
 
         ranges = {"vx": (0.0, 0.6), "vy": (0.0, 0.0), "yaw_rate": (0.0, 0.0)}
         if command_range is not None:
@@ -442,7 +447,10 @@ class ArgosWalk(_gym.Env):
         info = self._info(obs, kin, terms)
         if sim_error is not None:
             info["sim_error"] = sim_error
-        return self._observation(obs, kin), float(sum(terms.values())), terminated, truncated, info
+        reward = float(sum(terms.values()))
+        if self.clip_reward:
+            reward = max(reward, 0.0)
+        return self._observation(obs, kin), reward, terminated, truncated, info
 
     def _info(self, obs: Mapping[str, Any], kin: Mapping[str, Any], terms: Optional[dict[str, float]]) -> dict[str, Any]:
         info: dict[str, Any] = {
