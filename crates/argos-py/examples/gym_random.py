@@ -89,7 +89,7 @@ def main() -> None:
     ax_r.legend(fontsize="x-small", ncol=3)
     for name, r in results.items():
         ax_h.plot(r["t"], r["height"], label=f"{name} policy")
-    ax_h.axhline(env.unwrapped.min_height, color="r", ls="--", lw=1, label="min_height (fall)")
+    ax_h.axhline(env.get_wrapper_attr("min_height"), color="r", ls="--", lw=1, label="min_height (fall)")
     ax_h.set(xlabel="t [s]", ylabel="trunk height [m]")
     ax_h.legend(fontsize="small")
     for ax in (ax_r, ax_h):

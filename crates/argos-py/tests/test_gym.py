@@ -158,7 +158,7 @@ def test_weak_joints_fall_and_terminate():
         assert obs in env.observation_space
         if terminated:
             break
-    assert terminated and not truncated
+    assert terminated and not truncated and info["fell"]
     assert info["base_height"] < env.min_height or obs[2] > -math.cos(env.max_tilt)
     assert step < 100
 
@@ -275,3 +275,26 @@ def test_without_gymnasium_argos_imports_and_argos_gym_says_what_is_missing():
     assert out.returncode == 0, out.stderr
     assert "ImportError: argos.gym needs the 'gymnasium' package" in out.stdout
     assert "pip install 'argos[gym]'" in out.stdout
+
+
+def test_sensor_noise_is_in_the_observation_only():
+    config = argos.SimConfig()
+    config.set_noise(seed=3, base_linear_velocity=0.5, joint_position=0.05)
+    env = ag.ArgosWalk(sim_config=config)
+    env.reset(seed=0, options={"command": 0.0, "perturb": False})
+    for _ in range(5):
+        obs, reward, terminated, _, info = env.step(np.zeros(12))
+    state = env.sim.state()
+    rot = argos.rotation_from_euler(state["base_euler"])
+    v_exact = rot.T @ state["base_linear_velocity"]
+    # The observation is noisy (sigma 0.5 m/s on a robot nearly at rest, 0.05 rad on the joints)...
+    assert np.abs(obs[3:6] - v_exact).max() > 0.05
+    assert np.abs(obs[9:21] - (state["q"] - env.q_nominal)).max() > 0.01
+    # ... the reward and the info are not: the standing robot tracks the zero command.
+    assert np.allclose(info["base_velocity"], state["base_linear_velocity"], atol=1e-3)
+    assert info["reward_terms"]["lin_vel"] > 0.8 and not terminated
+    # The noise did not leak into the config used without it.
+    quiet = ag.ArgosWalk()
+    quiet.reset(seed=0, options={"command": 0.0, "perturb": False})
+    q_obs = quiet.step(np.zeros(12))[0]
+    assert np.allclose(q_obs[9:21], quiet.sim.state()["q"] - quiet.q_nominal, atol=1e-6)

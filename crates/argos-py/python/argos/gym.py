@@ -22,6 +22,7 @@ import math
 from typing import Any, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 try:
     import gymnasium as _gym
@@ -97,15 +98,15 @@ class RewardWeights:
 
 def walk_reward(
     *,
-    command: Sequence[float],
-    velocity: Sequence[float],
+    command: ArrayLike,
+    velocity: ArrayLike,
     yaw_rate: float,
-    gravity: Sequence[float],
-    angular_velocity: Sequence[float],
-    torque: Sequence[float],
-    joint_velocity: Sequence[float],
-    action: Sequence[float],
-    previous_action: Sequence[float],
+    gravity: ArrayLike,
+    angular_velocity: ArrayLike,
+    torque: ArrayLike,
+    joint_velocity: ArrayLike,
+    action: ArrayLike,
+    previous_action: ArrayLike,
     weights: RewardWeights = RewardWeights(),
 ) -> dict[str, float]:
     """The reward terms of :class:`ArgosWalk`, weighted (penalties negative); the reward is
@@ -198,9 +199,14 @@ class ArgosWalk(_gym.Env):
     1.0 |g_xy|^2 (tilt), 1e-5 sum tau^2 [(N m)^2], 2e-4 sum |tau qd| [W] and 0.01 |a_t -
     a_{t-1}|^2. The step's reward is the sum clipped at 0 (``clip_reward``, legged_gym's
     "only positive rewards"): with no alive bonus, negative steps (a random policy's are, at
-    about -0.5) would make an early fall pay. ``info["reward_terms"]`` has the weighted terms
-    of the step, before the clipping. Torques and velocities are those at the end of the
-    policy step.
+    about -0.5 to -1) would make an early fall pay. ``info["reward_terms"]`` has the weighted
+    terms of the step, before the clipping. The reward and the termination use the exact
+    state at the end of the policy step (privileged: sensor noise configured in ``sim_config``
+    is in the observation only) and the torques the drivers applied then.
+
+    **Info**: ``t`` [s], ``command``, ``base_velocity`` (heading frame [m/s]), ``base_height``
+    above the ground [m], and after a step ``reward_terms``, ``fell`` and, if the step
+    diverged, ``sim_error``.
 
     **Episode.** ``reset(seed=...)`` seeds ``self.np_random``, which draws the command uniformly
     from ``command_range`` (default vx in [0, 0.6] m/s, the speeds framework 2 walks, vy = yaw
@@ -222,7 +228,8 @@ class ArgosWalk(_gym.Env):
     renderer; record an episode with ``env.unwrapped.sim.start_recording(path)`` after
     ``reset`` and view it in Foxglove). ``sim_config``: a :class:`argos.SimConfig`
     to start from (ground, friction, sensor noise; its control period and substeps are
-    replaced); the height limit is measured from the ground height under the origin.
+    replaced); the height limit is measured from the ground height under the origin. Its
+    sensor noise restarts from the config's seed in every episode.
     """
 
     metadata = {"render_modes": [], "render_fps": 50}
@@ -286,7 +293,7 @@ class ArgosWalk(_gym.Env):
             unknown = set(command_range) - set(ranges)
             if unknown:
                 raise ValueError(f"command_range: unknown keys {sorted(unknown)} (vx, vy, yaw_rate)")
-            ranges.update({k: tuple(map(float, v)) for k, v in command_range.items()})
+            ranges.update({k: (float(v[0]), float(v[1])) for k, v in command_range.items()})
         for k, (lo, hi) in ranges.items():
             # The commands framework 2 accepts (argos.ForceDistributionController): |.| <= 1.5.
             if not (math.isfinite(lo) and math.isfinite(hi) and -1.5 <= lo <= hi <= 1.5):
@@ -312,7 +319,7 @@ class ArgosWalk(_gym.Env):
         self.nominal_height = float(-feet[:, 2].min() + radius)
         self.ground_height = float(self.sim.observe()["base_position"][2]) - self.nominal_height
 
-        self.action_space = _spaces.Box(-1.0, 1.0, shape=(12,), dtype=np.float32)
+        self.action_space: _spaces.Box = _spaces.Box(-1.0, 1.0, shape=(12,), dtype=np.float32)
         high = np.concatenate(
             [
                 np.ones(3),
@@ -327,20 +334,25 @@ class ArgosWalk(_gym.Env):
         # that a range narrowed to a single value (vy = 0) still gives a proper Box.
         high = np.concatenate([high, np.full(3, 1.5)])
         low = -high
-        self.observation_space = _spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+        self.observation_space: _spaces.Box = _spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
 
         self.command = np.zeros(3)
         self._prev_action = np.zeros(12)
         self._steps = 0
-        self._obs: dict[str, Any] = self.sim.observe()
+        self._obs: Mapping[str, Any] = self.sim.observe()
 
     # ---- helpers -------------------------------------------------------------------------
 
-    def _kinematics(self, obs: Mapping[str, Any]) -> dict[str, Any]:
-        r = _rotation(np.asarray(obs["base_orientation"], dtype=np.float64))
-        v_world = np.asarray(obs["base_linear_velocity"], dtype=np.float64)
-        w_world = np.asarray(obs["base_angular_velocity"], dtype=np.float64)
-        yaw = float(obs["base_euler"][2])
+    @staticmethod
+    def _kinematics(src: Mapping[str, Any]) -> dict[str, Any]:
+        """Trunk kinematics of an observation (its quaternion) or of ``Sim.state()`` (Euler)."""
+        if "base_orientation" in src:
+            r = _rotation(np.asarray(src["base_orientation"], dtype=np.float64))
+        else:
+            r = _argos.rotation_from_euler(src["base_euler"])
+        v_world = np.asarray(src["base_linear_velocity"], dtype=np.float64)
+        w_world = np.asarray(src["base_angular_velocity"], dtype=np.float64)
+        yaw = float(src["base_euler"][2])
         c, s = math.cos(yaw), math.sin(yaw)
         v_heading = np.array([c * v_world[0] + s * v_world[1], -s * v_world[0] + c * v_world[1], v_world[2]])
         return {
@@ -413,8 +425,11 @@ class ArgosWalk(_gym.Env):
         self._prev_action = np.zeros(12)
         self._steps = 0
         self._obs = self.sim.observe()
-        kin = self._kinematics(self._obs)
-        return self._observation(self._obs, kin), self._info(self._obs, kin, None)
+        state = self.sim.state()
+        return (
+            self._observation(self._obs, self._kinematics(self._obs)),
+            self._info(state, self._kinematics(state), None),
+        )
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         a = self._check_action(action)
@@ -425,7 +440,10 @@ class ArgosWalk(_gym.Env):
         except _argos.SimError as e:  # a diverged step: the simulator kept its last state
             sim_error = str(e)
         obs = self._obs
-        kin = self._kinematics(obs)
+        # Reward, termination and info from the exact state (privileged: sensor noise, if the
+        # config has any, is in the observation only); the torques are those applied.
+        state = self.sim.state()
+        kin = self._kinematics(state)
         terms = walk_reward(
             command=self.command,
             velocity=kin["v_heading"],
@@ -433,31 +451,32 @@ class ArgosWalk(_gym.Env):
             gravity=kin["gravity"],
             angular_velocity=kin["w_body"],
             torque=obs["tau"],
-            joint_velocity=obs["qd"],
+            joint_velocity=state["qd"],
             action=a,
             previous_action=self._prev_action,
             weights=self.reward_weights,
         )
         self._prev_action = a
         self._steps += 1
-        height = float(obs["base_position"][2]) - self.ground_height
-        fell = height < self.min_height or kin["gravity"][2] > -math.cos(self.max_tilt)
+        height = float(state["base_position"][2]) - self.ground_height
+        fell = bool(height < self.min_height or kin["gravity"][2] > -math.cos(self.max_tilt))
         terminated = bool(fell or sim_error is not None)
         truncated = bool(not terminated and self._steps >= self.max_episode_steps)
-        info = self._info(obs, kin, terms)
+        info = self._info(state, kin, terms)
+        info["fell"] = fell
         if sim_error is not None:
             info["sim_error"] = sim_error
         reward = float(sum(terms.values()))
         if self.clip_reward:
             reward = max(reward, 0.0)
-        return self._observation(obs, kin), reward, terminated, truncated, info
+        return self._observation(obs, self._kinematics(obs)), reward, terminated, truncated, info
 
-    def _info(self, obs: Mapping[str, Any], kin: Mapping[str, Any], terms: Optional[dict[str, float]]) -> dict[str, Any]:
+    def _info(self, state: Mapping[str, Any], kin: Mapping[str, Any], terms: Optional[dict[str, float]]) -> dict[str, Any]:
         info: dict[str, Any] = {
-            "t": float(obs["t"]),
+            "t": float(self.sim.time),
             "command": self.command.copy(),
             "base_velocity": kin["v_heading"].copy(),
-            "base_height": float(obs["base_position"][2]) - self.ground_height,
+            "base_height": float(state["base_position"][2]) - self.ground_height,
         }
         if terms is not None:
             info["reward_terms"] = terms
