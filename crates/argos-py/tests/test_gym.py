@@ -139,7 +139,7 @@ def test_standing_with_zero_action_keeps_its_height_for_a_second():
     # under the stance's gravity torques (2.2 cm in all), and stays there.
     assert np.all(np.abs(heights - h0) < 0.03), heights
     assert np.ptp(heights[-25:]) < 0.005
-    # The trunk sways fore-aft on the compliant joints (period ~1.5 s), a few cm, decaying; the
+    # The trunk sways fore-aft on the compliant joints (period ~1.2 s), a few cm, decaying; the
     # feet do not slide.
     assert np.all(np.abs(x) < 0.07) and np.all(speed < 0.25)
     assert speed[25:].max() < 0.8 * speed[:25].max()

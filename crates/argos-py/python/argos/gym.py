@@ -48,10 +48,11 @@ DEFAULT_ACTION_SCALE = 0.25
 #: joint PD of framework 1 (Table 4-1: 1000-2000 N m/rad): the ~40 N m static knee load of the
 #: stance deflects a joint by 0.04 rad, and 0.12 rad of error saturates the 120 N m motors.
 DEFAULT_KP = 1000.0
-#: kd = 50 N m s/rad: kp / kd = 20 rad/s of position bandwidth for a swing leg (a 0.3 s swing
-#: stays possible), and damping ratios kd / (2 sqrt(kp I)) of 0.2-0.4 for the stance modes, a
-#: quarter of the 53 kg at 0.5-0.9 m lever arms (I = 3-11 kg m^2). Measured: the standing
-#: robot's fore-aft sway (period ~1.5 s) loses about 60 % of its amplitude per cycle.
+#: kd = 50 N m s/rad: a critically damped swing hip, kd / (2 sqrt(kp I)) = 0.95 with I = 0.7
+#: kg m^2 about the hip axis (thigh 2.91 kg and calf 1.74 kg of the URDF, at the stance), the
+#: lighter knee overdamped, and damping ratios of 0.2-0.4 for the stance modes (a quarter of the
+#: 53 kg at 0.5-0.9 m lever arms, I = 3-11 kg m^2). Measured: the standing robot's fore-aft
+#: sway (period ~1.2 s) loses about 60 % of its amplitude per cycle.
 DEFAULT_KD = 50.0
 
 _Range = Tuple[float, float]
