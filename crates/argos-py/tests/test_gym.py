@@ -298,3 +298,20 @@ def test_sensor_noise_is_in_the_observation_only():
     quiet.reset(seed=0, options={"command": 0.0, "perturb": False})
     q_obs = quiet.step(np.zeros(12))[0]
     assert np.allclose(q_obs[9:21], quiet.sim.state()["q"] - quiet.q_nominal, atol=1e-6)
+
+
+def test_vector_env_matches_single_envs():
+    venv = gym.make_vec(ag.ENV_ID, num_envs=2, vectorization_mode="sync")
+    obs, info = venv.reset(seed=[11, 12])
+    actions = np.random.default_rng(0).uniform(-0.3, 0.3, (5, 2, 12)).astype(np.float32)
+    rewards = []
+    for a in actions:
+        obs, r, *_ = venv.step(a)
+        rewards.append(r)
+    venv.close()
+    for k, seed in enumerate((11, 12)):
+        env = gym.make("argos.gym:argos/ArgosWalk-v0")  # the module:id form imports argos.gym
+        env.reset(seed=seed)
+        steps = [env.step(a[k]) for a in actions]
+        assert np.array_equal(np.array(rewards)[:, k], [s[1] for s in steps])
+        assert np.array_equal(obs[k], steps[-1][0])
