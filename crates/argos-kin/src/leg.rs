@@ -20,18 +20,21 @@ use crate::error::{KinError, Result, check_finite};
 use crate::ids::LegJoint;
 use crate::model::LegModel;
 
-/// Frames of one leg at a configuration, all in the hip frame.
+/// Frames of one leg at a configuration, all in the hip frame (origin at the abduction joint,
+/// axes parallel to the trunk frame), as returned by [`LegModel::frames`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LegFrames {
-    /// Joint origins (abad, hip, knee).
+    /// Joint origins (abad, hip, knee) \[m\]; the abad origin is the hip frame's origin (zero).
     pub joint_origins: [Vector3<f64>; 3],
-    /// Unit joint axes (abad, hip, knee), positive rotation direction.
+    /// Unit joint axes (abad, hip, knee), pointing so that a positive joint angle is a
+    /// right-handed rotation about them (abad ±x for left/right legs, hip and knee −y of
+    /// their parent link).
     pub joint_axes: [Vector3<f64>; 3],
-    /// Rotations of the link frames (abad, thigh, calf) relative to the hip frame.
+    /// Rotations link frame → hip frame of the links (abad, thigh, calf).
     pub link_rotations: [Matrix3<f64>; 3],
-    /// Link centres of mass (abad, thigh, calf).
+    /// Link centres of mass (abad, thigh, calf) \[m\].
     pub link_coms: [Vector3<f64>; 3],
-    /// Foot centre.
+    /// Foot-sphere centre \[m\] (equal to [`LegModel::foot_position`]).
     pub foot: Vector3<f64>,
 }
 

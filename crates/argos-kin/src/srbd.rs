@@ -24,21 +24,25 @@ use crate::ids::{NUM_JOINTS, NUM_LEGS};
 use crate::model::RobotModel;
 use crate::robot::gravity_world;
 
-/// SRBD state [r, ṙ, θ, ω].
+/// SRBD state x = [r, ṙ, θ, ω] (4-55), world frame: CoM position \[m\] (rows 0–2), CoM
+/// velocity \[m/s\] (3–5), Euler ZYX angles `[roll, pitch, yaw]` \[rad\] (6–8), angular
+/// velocity \[rad/s\] (9–11).
 pub type SrbdState = SVector<f64, 12>;
-/// Four stacked 3-vectors (foot positions or forces), leg order FL, FR, RL, RR.
+/// Four stacked 3-vectors (foot positions \[m\] or ground reaction forces \[N\], world frame),
+/// leg order FL, FR, RL, RR: rows `3 * leg .. 3 * leg + 3`.
 pub type FootStack = SVector<f64, 12>;
 /// A 12 × 12 Jacobian block.
 pub type Mat12 = SMatrix<f64, 12, 12>;
 
-/// Jacobians of the SRBD right-hand side.
+/// Jacobians of the SRBD right-hand side ẋ = F(x, p, f) of [`Srbd::rhs`]; rows are the
+/// components of ẋ in [`SrbdState`] order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SrbdJacobians {
-    /// ∂ẋ/∂x.
+    /// ∂ẋ/∂x, columns in [`SrbdState`] order.
     pub dx: Mat12,
-    /// ∂ẋ/∂p.
+    /// ∂ẋ/∂p, columns the foot positions in [`FootStack`] order (only the ω̇ rows are non-zero).
     pub dp: Mat12,
-    /// ∂ẋ/∂f.
+    /// ∂ẋ/∂f, columns the foot forces in [`FootStack`] order (the r̈ and ω̇ rows).
     pub df: Mat12,
 }
 
@@ -49,7 +53,7 @@ pub struct Srbd {
     pub mass: f64,
     /// Inertia about the CoM, world-parallel axes \[kg m²\].
     pub inertia: Matrix3<f64>,
-    /// Its inverse.
+    /// Its inverse I⁻¹ \[1/(kg m²)\], computed once by [`Srbd::new`].
     pub inertia_inv: Matrix3<f64>,
     /// Gravity \[m/s²\], (2-26) in argos axes: (0, 0, −9.81).
     pub gravity: Vector3<f64>,
