@@ -170,9 +170,14 @@ pub struct Sim {
 }
 
 impl Sim {
-    /// Builds the simulator for `model` with `config`, the robot standing in the thesis stance
-    /// on the terrain (feet just touching flat ground at height 0; use [`Sim::reset`] to start
-    /// elsewhere).
+    /// Builds the simulator for `model` with `config`, the robot at rest in the thesis stance
+    /// (2-44)–(2-46) with the trunk level above the world origin and its lowest foot just
+    /// touching a level plane at the terrain's height under the origin
+    /// (`config.terrain.height(0, 0)`; on sloped or stepped terrain the other feet may float
+    /// or penetrate: use [`Sim::reset`] with a [`RobotState`] to start elsewhere).
+    ///
+    /// Errors: [`SimError::Config`] for an invalid `config`, [`SimError::State`] if the thesis
+    /// stance violates the model's joint limits.
     pub fn new(model: RobotModel, config: SimConfig) -> Result<Sim> {
         config.validate()?;
         let params = IntegrationParameters {
