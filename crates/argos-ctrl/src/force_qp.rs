@@ -5,7 +5,7 @@
 //! subject to F_min ≤ F_n,i ≤ F_max,   |F_t,i| ≤ μ F_n,i   (pyramid, both tangent axes)
 //! ```
 //!
-//! with x the ground reaction forces of the stance feet only, A = [I …; [rᵢ]× …] (4-42) mapping
+//! with x the ground reaction forces of the stance feet only, A = \[I …; \[rᵢ\]× …\] (4-42) mapping
 //! them to the wrench about the CoM, b the desired wrench (4-39). Axes: z is the ground normal
 //! (flat ground), x and y its tangents; rᵢ are the contact points relative to the CoM in the
 //! same axes.

@@ -38,15 +38,16 @@ pub struct PlanTrackerParams {
     pub kp: [f64; 6],
     /// Base PD, derivative (x, y, z \[N s/m\], roll, pitch, yaw \[N m s/rad\]).
     pub kd: [f64; 6],
-    /// Swing PD K_P (abad, hip, knee) \[N m/rad\] (framework 2's defaults).
+    /// Swing PD K_P (abad, hip, knee) \[N m/rad\] (framework 2's defaults: 1000, 1000, 800).
     pub swing_kp: [f64; 3],
-    /// Swing PD K_D \[N m s/rad\].
+    /// Swing PD K_D (abad, hip, knee) \[N m s/rad\] (framework 2's defaults: 90, 40, 30).
     pub swing_kd: [f64; 3],
     /// The force QP (framework 2's, Table 4-4).
     pub qp: ForceQpParams,
-    /// Fraction of a swing after which sensed ground ends it early.
+    /// Fraction of a swing, in [0, 1], after which sensed ground ends it early and the foot is
+    /// force-controlled (default 0.6; 1 = never).
     pub early_touchdown: f64,
-    /// Normal force above which a foot senses ground \[N\].
+    /// Normal force above which a foot senses ground \[N\] (default 5 N).
     pub contact_threshold: f64,
 }
 

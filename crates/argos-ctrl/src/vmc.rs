@@ -12,13 +12,13 @@ use crate::CtrlError;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct VmcGains {
-    /// Proportional gains (x, y, z, roll, pitch, yaw).
+    /// Proportional gains (x, y, z \[N/m\], roll, pitch, yaw \[N m/rad\]).
     pub kp: [f64; 6],
-    /// Derivative gains (x, y, z, roll, pitch, yaw).
+    /// Derivative gains (x, y, z \[N s/m\], roll, pitch, yaw \[N m s/rad\]).
     pub kd: [f64; 6],
-    /// Feed-forward gain on the lateral velocity command (Table 4-4: 0).
+    /// Feed-forward gain on the lateral velocity command \[N s/m\] (Table 4-4: 0).
     pub kff_y: f64,
-    /// Feed-forward gain on m g (Table 4-4: 1).
+    /// Feed-forward gain on m g, dimensionless (Table 4-4: 1).
     pub kff_weight: f64,
 }
 
