@@ -1,8 +1,8 @@
 """A random policy in the Gymnasium environment ``argos/ArgosWalk-v0`` (:class:`argos.gym.ArgosWalk`):
 uniform random joint-target offsets at 50 Hz, beside the zero action (the nominal stance held
 by the joint PD) as a baseline. Prints the episodes' returns, lengths and why they ended, the
-mean of every reward term, and plots the reward terms and the trunk height of the first random
-episode. Needs ``gymnasium`` (``pip install 'argos[gym]'``).
+mean of every reward term, and plots a filmstrip (the env's ``rgb_array`` side view), the reward
+terms and the trunk height of the first random episode. Needs ``gymnasium`` (``pip install 'argos[gym]'``).
 
 Build and run (from the repository root):
 
@@ -41,6 +41,8 @@ def rollout(env, policy, steps, seed):
             first["t"].append(info["t"])
             first["height"].append(info["base_height"])
             first["reward"].append(reward)
+            if length % 20 == 1:
+                first["frames"].append(env.render())
             for k, v in info["reward_terms"].items():
                 first[k].append(v)
         if terminated or truncated:
@@ -60,7 +62,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
-    env = gym.make("argos/ArgosWalk-v0")
+    env = gym.make("argos/ArgosWalk-v0", render_mode="rgb_array")
     print(f"observation space {env.observation_space.shape}, action space {env.action_space}")
     env.action_space.seed(args.seed)
     results = {}
@@ -80,12 +82,20 @@ def main() -> None:
         print("  mean reward terms per step: " + ", ".join(f"{k} {v:+.3f}" for k, v in means.items()))
     env.close()
 
-    fig, (ax_r, ax_h) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    fig = plt.figure(figsize=(9, 8))
+    ax_f = fig.add_axes((0.02, 0.70, 0.96, 0.26))
+    ax_r = fig.add_axes((0.09, 0.38, 0.88, 0.27))
+    ax_h = fig.add_axes((0.09, 0.07, 0.88, 0.27), sharex=ax_r)
     first = results["random"]
+    strip = np.concatenate(first["frames"][:6], axis=1)
+    ax_f.imshow(strip)
+    ax_f.set_axis_off()
+    ax_f.set_title("random policy, every 0.4 s (side view: right legs red, left blue)", fontsize="small")
     for k in ("lin_vel", "yaw_rate", "lin_vel_z", "ang_vel_xy", "orientation", "torque", "power", "action_rate"):
         ax_r.plot(first["t"], first[k], lw=1, label=k)
-    ax_r.plot(first["t"], first["reward"], color="k", lw=1.5, label="reward")
+    ax_r.plot(first["t"], first["reward"], color="k", lw=1.5, label="reward (clipped at 0)")
     ax_r.set(ylabel="reward term", title="ArgosWalk, first episode of the random policy")
+    plt.setp(ax_r.get_xticklabels(), visible=False)
     ax_r.legend(fontsize="x-small", ncol=3)
     for name, r in results.items():
         ax_h.plot(r["t"], r["height"], label=f"{name} policy")
@@ -94,7 +104,6 @@ def main() -> None:
     ax_h.legend(fontsize="small")
     for ax in (ax_r, ax_h):
         ax.grid(alpha=0.3)
-    fig.tight_layout()
     fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
 

@@ -82,7 +82,7 @@ def test_gym_random(tmp_path):
     pytest.importorskip("matplotlib")
     png = tmp_path / "gym.png"
     out = run_example("gym_random.py", png, "--steps", 150, "--seed", 1)
-    check_png(png, (900, 600))
+    check_png(png, (900, 800))
     assert "observation space (48,)" in out
     random_part, zero_part = out.split("zero policy:")
     assert "random policy: 150 steps" in random_part

@@ -237,7 +237,7 @@ def test_reward_is_clipped_at_zero_unless_asked_not_to():
 
 
 def test_invalid_configuration_and_options():
-    with pytest.raises(ValueError, match="render_mode"):
+    with pytest.raises(ValueError, match="render_mode='human'"):
         ag.ArgosWalk(render_mode="human")
     with pytest.raises(ValueError, match="integer"):
         ag.ArgosWalk(policy_rate=300.0)
@@ -315,3 +315,29 @@ def test_vector_env_matches_single_envs():
         steps = [env.step(a[k]) for a in actions]
         assert np.array_equal(np.array(rewards)[:, k], [s[1] for s in steps])
         assert np.array_equal(obs[k], steps[-1][0])
+
+
+def test_rgb_array_render_is_a_side_view_of_the_robot():
+    assert ag.ArgosWalk().render() is None  # render_mode None
+    env = gym.make(ag.ENV_ID, render_mode="rgb_array")
+    env.reset(seed=0, options={"perturb": False})
+    frame = env.render()
+    assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8
+    # The trunk (black, 7 px thick) spans the hips, 0.965 m above the ground line at row 220
+    # at 150 px/m: row 75, columns 160 -+ 0.43 m * 150 = 95..225.
+    assert np.all(frame[75, 100:220] == 0)
+    assert not np.any(np.all(frame[40:65] == 0, axis=-1))  # nothing black above it
+    assert np.all(frame[220] == 120)  # the ground line
+    # Legs between the trunk and the ground: the near (right) ones red, the far (left) ones blue,
+    # hidden behind them in the symmetric stance and visible once the legs move differently.
+    def colour_in_legs(img, rgb):
+        return np.any(np.all(img[80:220] == rgb, axis=-1))
+
+    assert colour_in_legs(frame, (210, 50, 40)) and not colour_in_legs(frame, (60, 90, 200))
+    env.action_space.seed(0)
+    for _ in range(40):
+        env.step(env.action_space.sample())
+    moved = env.render()
+    assert not np.array_equal(moved, frame)
+    assert colour_in_legs(moved, (210, 50, 40)) and colour_in_legs(moved, (60, 90, 200))
+    env.close()

@@ -225,15 +225,16 @@ class ArgosWalk(_gym.Env):
 
     Every ``reset`` builds a new :class:`argos.Sim` (``env.unwrapped.sim``; ~0.2 ms), so an
     episode depends on the seed and the actions only, bit for bit (a reused ``Sim.reset``
-    differs in the last bits after a different history). ``render_mode`` must be None (no
-    renderer; record an episode with ``env.unwrapped.sim.start_recording(path)`` after
-    ``reset`` and view it in Foxglove). ``sim_config``: a :class:`argos.SimConfig`
+    differs in the last bits after a different history). ``render_mode``: None or
+    "rgb_array", a 320 x 240 side view of the trunk and the legs (:meth:`render`, ~2 ms);
+    for 3-D, record an episode with ``env.unwrapped.sim.start_recording(path)`` after
+    ``reset`` and view it in Foxglove. ``sim_config``: a :class:`argos.SimConfig`
     to start from (ground, friction, sensor noise; its control period and substeps are
     replaced); the height limit is measured from the ground height under the origin. Its
     sensor noise restarts from the config's seed in every episode.
     """
 
-    metadata = {"render_modes": [], "render_fps": 50}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
 
     def __init__(
         self,
@@ -253,9 +254,9 @@ class ArgosWalk(_gym.Env):
         sim_config: Optional[_argos.SimConfig] = None,
         model: Optional[_argos.RobotModel] = None,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError(f"ArgosWalk has no renderer: render_mode must be None, got {render_mode!r}")
-        self.render_mode = None
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"ArgosWalk renders only 'rgb_array' (or None), got render_mode={render_mode!r}")
+        self.render_mode = render_mode
         for name, value in (("policy_rate", policy_rate), ("physics_rate", physics_rate)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number [Hz], got {value!r}")
@@ -483,8 +484,59 @@ class ArgosWalk(_gym.Env):
             info["reward_terms"] = terms
         return info
 
-    def render(self) -> None:
-        return None
+    # ---- rendering ----------------------------------------------------------------------
+
+    RENDER_SIZE = (320, 240)
+    """Width and height [px] of the ``rgb_array`` frames."""
+    RENDER_SCALE = 150.0
+    """Pixels per metre of the side view."""
+
+    def render(self) -> Optional[np.ndarray]:
+        """With ``render_mode="rgb_array"``: a side view of the robot (seen from its right, x to
+        the right, z up, 150 px/m, the camera following the trunk) as a uint8 array of shape
+        (240, 320, 3): the trunk black, the right legs red, the left legs blue, the ground grey
+        with a tick every 0.5 m. With ``render_mode=None``: None."""
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self.RENDER_SIZE
+        img = np.full((h, w, 3), 255, dtype=np.uint8)
+        poses = {name: pos for name, pos, _ in self.sim.link_poses()}
+        feet = self.sim.foot_positions()
+        cx = float(poses["trunk"][0])
+        ground_px = h - 20
+
+        def px(p: np.ndarray) -> np.ndarray:
+            return np.array([w / 2 + (p[0] - cx) * self.RENDER_SCALE, ground_px - (p[1] - self.ground_height) * self.RENDER_SCALE])
+
+        def line(p0: np.ndarray, p1: np.ndarray, colour: Tuple[int, int, int], width: int) -> None:
+            a, b = px(p0), px(p1)
+            n = int(np.ceil(np.abs(b - a).max())) + 1
+            pts = np.rint(a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)).astype(int)
+            r = width // 2
+            off = np.arange(-r, width - r)
+            xs = (pts[:, 0, None, None] + off[None, :, None]).repeat(width, axis=2).ravel()
+            ys = (pts[:, 1, None, None] + off[None, None, :]).repeat(width, axis=1).ravel()
+            ok = (xs >= 0) & (xs < w) & (ys >= 0) & (ys < h)
+            img[ys[ok], xs[ok]] = colour
+
+        xz = lambda p: np.array([p[0], p[2]])  # noqa: E731
+        img[ground_px + 1 :, :] = (225, 225, 225)
+        img[ground_px, :] = (120, 120, 120)
+        for k in range(int(np.floor((cx - w / 2 / self.RENDER_SCALE) / 0.5)), int(np.ceil((cx + w / 2 / self.RENDER_SCALE) / 0.5)) + 1):
+            x = int(round(w / 2 + (0.5 * k - cx) * self.RENDER_SCALE))
+            if 0 <= x < w:
+                img[ground_px : ground_px + 8, x] = (120, 120, 120)
+        # Far (left) legs first, then the trunk, then the near (right) legs on top.
+        for legs, colour in ((("FL", "RL"), (60, 90, 200)), (None, (0, 0, 0)), (("FR", "RR"), (210, 50, 40))):
+            if legs is None:
+                line(xz(poses["FL_abad"]), xz(poses["RL_abad"]), colour, 7)
+                continue
+            for leg in legs:
+                i = ("FL", "FR", "RL", "RR").index(leg)
+                hip, knee, foot = xz(poses[f"{leg}_thigh"]), xz(poses[f"{leg}_calf"]), xz(feet[i])
+                line(hip, knee, colour, 4)
+                line(knee, foot, colour, 3)
+        return img
 
 
 def _register() -> None:
