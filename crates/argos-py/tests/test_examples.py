@@ -4,7 +4,6 @@ their plots are real images and their printed results say what the examples clai
 import re
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -93,7 +92,9 @@ def test_gym_random(tmp_path):
 
 def test_kinematics_tour_prints_the_crate_version():
     # argos.__version__ is the Rust workspace's version (the package metadata's, test_package).
-    version = tomllib.loads((REPO_ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
+    cargo = (REPO_ROOT / "Cargo.toml").read_text()
+    section = cargo.split("[workspace.package]", 1)[1].split("\n[", 1)[0]
+    version = re.search(r'^version\s*=\s*"([^"]+)"', section, re.M).group(1)
     assert argos.__version__ == version
     assert re.fullmatch(r"\d+\.\d+\.\d+", version)
     out = run_example("kinematics_tour.py")
