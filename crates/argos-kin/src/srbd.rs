@@ -1,5 +1,10 @@
-//! Single-rigid-body dynamics (2-25)–(2-29), the model of the trajectory optimisation (4.4) and of
-//! MPC, with analytic Jacobians.
+//! Single-rigid-body dynamics (2-25)–(2-29), the model of the thesis's trajectory optimisation
+//! (4.4, (4-52)–(4-53)), in f64 with analytic Jacobians.
+//!
+//! `argos_to::trot` does not call this type: it writes the same equations generically over
+//! dual numbers (its derivatives come from forward-mode AD), so the two are separate
+//! implementations of one model. This one is the f64 reference with analytic derivatives
+//! (tested against finite differences) and what the Python binding exposes as `argos.Srbd`.
 //!
 //! State x = [r, ṙ, θ, ω] ∈ ℝ¹² (4-55): CoM position, CoM velocity, Euler ZYX angles
 //! `[roll, pitch, yaw]`, angular velocity in the world frame. Inputs: foot contact points
