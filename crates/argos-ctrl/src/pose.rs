@@ -1,5 +1,6 @@
 //! The pose finder of thesis 4.3.5: the desired trunk position as a phase-weighted mean of the
-//! feet (4-34) with the trot weights (4-35), and the desired pose and twist (4-36)–(4-37).
+//! feet (4-34) with the trot weights (4-35). The desired pose and twist (4-36)–(4-37) built
+//! from it are assembled in [`crate::framework2`] (the `ForceDistributionController`'s tick).
 
 use nalgebra::Vector2;
 
