@@ -144,8 +144,9 @@ pub struct NoiseConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimConfig {
-    /// Control period: the time one [`crate::Sim::step`] advances \[s\] (1 ms, the thesis's
-    /// controllers' rate).
+    /// Control period: the time one [`crate::Sim::step`] advances \[s\] (default 1 ms, the
+    /// design card's 1 kHz control rate; the thesis states no control rate: it ran Simscape with
+    /// the variable-step solver ode15s, maximum step 1e-2 s, section 2.5.3).
     pub control_period: f64,
     /// Physics substeps per control period. The motor drivers and the contact are evaluated at
     /// every substep (the physics rate).
