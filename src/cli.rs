@@ -273,10 +273,31 @@ pub enum Command {
         /// Record the run to this MCAP file (open it in Foxglove).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// After the run, write the report of the recorded file (`argos report`) into DIR.
+        #[arg(long, value_name = "DIR", requires = "out", conflicts_with = "sweep")]
+        report: Option<PathBuf>,
         /// Recording rate [Hz].
         #[arg(long, default_value_t = 250.0)]
         record_rate: f64,
         /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The thesis's figures from a recorded run (`walk`, `stand`, `drop`, `optimize --out`,
+    /// with or without --track) as PNGs: CoM position, velocity and orientation, joint angles,
+    /// speeds and torques, foot trajectories and forces, the body wrench, the top view with
+    /// support polygons, planned vs simulated; an index.md/index.html with the run's summary.
+    Report {
+        /// The recorded run (MCAP).
+        #[arg(value_name = "RUN.mcap")]
+        run: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR", default_value = "report")]
+        out: PathBuf,
+        /// Title on every figure (default: the file name and the controller).
+        #[arg(long)]
+        title: Option<String>,
+        /// Print JSON (the figures written and those left out, with why).
         #[arg(long)]
         json: bool,
     },
@@ -376,6 +397,9 @@ pub enum Command {
         /// Record the plan (and with --track the simulated run beside it) to MCAP.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// Write the report of the recorded file (`argos report`) into DIR.
+        #[arg(long, value_name = "DIR", requires = "out")]
+        report: Option<PathBuf>,
         /// Write the thesis's figures (Fig. 4-35 to 4-40) of the plan, with the simulated run
         /// beside it under --track, as PNGs into this directory.
         #[arg(long, value_name = "DIR")]
@@ -422,6 +446,9 @@ pub enum CliError {
     /// A plot could not be written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// A report could not be made.
+    #[error(transparent)]
+    Report(#[from] crate::report::ReportError),
     /// A file could not be read.
     #[error("cannot read `{path}`: {message}")]
     Io {
@@ -430,6 +457,16 @@ pub enum CliError {
         /// OS message.
         message: String,
     },
+}
+
+/// One line naming a written report.
+fn report_line(rep: &crate::report::Report) -> String {
+    format!(
+        "report: {} figures in {} (open {})\n",
+        rep.figures.len(),
+        rep.dir.display(),
+        rep.index_html.display()
+    )
 }
 
 fn sim_config(path: &Option<PathBuf>, default: SimConfig) -> Result<SimConfig, CliError> {
@@ -814,6 +851,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             params,
             config,
             out,
+            report,
             record_rate,
             json,
         } => {
@@ -911,7 +949,16 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 return Ok(s);
             }
             let r = walk_with_progress(&model, &setup, &urdf, out.as_deref(), *record_rate)?;
+            let rep = match (report, out) {
+                (Some(dir), Some(path)) => Some(crate::report::report(path, dir, None)?),
+                _ => None,
+            };
             if *json {
+                if let Some(rep) = &rep {
+                    let mut v = serde_json::to_value(&r)?;
+                    v["report"] = serde_json::to_value(rep)?;
+                    return Ok(serde_json::to_string_pretty(&v)? + "\n");
+                }
                 return Ok(serde_json::to_string_pretty(&r)? + "\n");
             }
             let title = match controller {
@@ -946,6 +993,28 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 "faults survived: {} IK, {} contact-loss recoveries, {} QP fallbacks\n",
                 r.faults.ik, r.faults.contact_recoveries, r.faults.qp_failures
             ));
+            if let Some(rep) = &rep {
+                s.push_str(&report_line(rep));
+            }
+            Ok(s)
+        }
+        Command::Report {
+            run,
+            out,
+            title,
+            json,
+        } => {
+            let rep = crate::report::report(run, out, title.as_deref())?;
+            if *json {
+                return Ok(serde_json::to_string_pretty(&rep)? + "\n");
+            }
+            let mut s = report_line(&rep);
+            for f in &rep.figures {
+                s.push_str(&format!("  {:<22} {} ({})\n", f.file, f.caption, f.thesis));
+            }
+            for (f, why) in &rep.skipped {
+                s.push_str(&format!("  {f:<22} not drawn: {why}\n"));
+            }
             Ok(s)
         }
         Command::TwoLink {
@@ -1021,6 +1090,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             hold,
             plan_json,
             out,
+            report,
             plots,
             verbose,
             json,
@@ -1038,6 +1108,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 hold: *hold,
                 plan_json: plan_json.clone(),
                 out: out.clone(),
+                report: report.clone(),
                 plots: plots.clone(),
                 verbose: *verbose,
                 json: *json,

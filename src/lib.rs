@@ -23,6 +23,7 @@ pub mod optimize;
 pub mod output;
 pub mod plot;
 pub mod record;
+pub mod report;
 pub mod scenario;
 pub mod two_link;
 pub mod walk;

@@ -319,6 +319,8 @@ pub struct OptimizeArgs {
     pub plan_json: Option<std::path::PathBuf>,
     /// MCAP output.
     pub out: Option<std::path::PathBuf>,
+    /// Directory for the report of the MCAP output (`argos report`).
+    pub report: Option<std::path::PathBuf>,
     /// Directory for the PNG figures.
     pub plots: Option<std::path::PathBuf>,
     /// Print the iterations.
@@ -441,6 +443,16 @@ pub fn command(
         let files = write_plots(dir, &title, model, &sol.plan, tracked.as_ref())?;
         text.push_str(&format!("{} figures in {}\n", files.len(), dir.display()));
         summary["plots"] = json!(files);
+    }
+    if let (Some(dir), Some(path)) = (&args.report, &args.out) {
+        let rep = crate::report::report(path, dir, None)?;
+        text.push_str(&format!(
+            "report: {} figures in {} (open {})\n",
+            rep.figures.len(),
+            rep.dir.display(),
+            rep.index_html.display()
+        ));
+        summary["report"] = serde_json::to_value(&rep)?;
     }
     if args.json {
         return Ok(serde_json::to_string_pretty(&summary)? + "\n");

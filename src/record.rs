@@ -675,8 +675,28 @@ pub struct RunData {
     pub footholds: Vec<[[f64; 3]; NUM_LEGS]>,
     /// QP solve time \[s\] (NaN where no QP ran).
     pub qp_solve_time: Vec<f64>,
+    /// Desired trunk roll, pitch, yaw \[rad\] (controller rows).
+    pub desired_euler: Vec<[f64; 3]>,
+    /// Desired CoM velocity \[m/s\] (controller rows).
+    pub desired_velocity: Vec<[f64; 3]>,
+    /// Plan rows (`/plan`, a tracked or a stand-alone plan), world frame: time \[s\].
+    pub plan_t: Vec<f64>,
+    /// Planned CoM \[m\].
+    pub plan_com: Vec<[f64; 3]>,
+    /// Planned CoM velocity \[m/s\].
+    pub plan_velocity: Vec<[f64; 3]>,
+    /// Planned roll, pitch, yaw \[rad\].
+    pub plan_euler: Vec<[f64; 3]>,
+    /// Planned foot positions \[m\].
+    pub plan_feet: Vec<[[f64; 3]; NUM_LEGS]>,
+    /// Planned foot forces \[N\].
+    pub plan_forces: Vec<[[f64; 3]; NUM_LEGS]>,
+    /// Planned contact flags.
+    pub plan_contact: Vec<[bool; NUM_LEGS]>,
     /// The simulator configuration (TOML) the run used.
     pub config_toml: String,
+    /// The URDF of the simulated robot (`/robot_description`; empty for a plan alone).
+    pub robot_description: String,
     /// The run summary, if the file was finished.
     pub summary: Option<Value>,
 }
@@ -729,6 +749,9 @@ fn collect(
             run.tau_ff.push(rows[7]);
         }
         "/base" => base_rows.push(v),
+        "/robot_description" => {
+            run.robot_description = v["data"].as_str().unwrap_or_default().to_string()
+        }
         "/feet" => foot_rows.push(v),
         "/controller" => {
             let legs3 = |key: &str| -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
@@ -761,6 +784,36 @@ fn collect(
             run.footholds.push(legs3("footholds")?);
             run.qp_solve_time
                 .push(v["qp"]["solve_time"].as_f64().unwrap_or(f64::NAN));
+            run.desired_euler.push(xyz(&v["desired_euler"], "desired_euler")?);
+            run.desired_velocity
+                .push(xyz(&v["desired_velocity"], "desired_velocity")?);
+        }
+        "/plan" => {
+            let legs3 = |key: &str| -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
+                let mut out = [[0.0; 3]; NUM_LEGS];
+                for (i, leg) in LegId::ALL.iter().enumerate() {
+                    out[i] = xyz(&v[key][leg.name()], key)?;
+                }
+                Ok(out)
+            };
+            let mut contact = [false; NUM_LEGS];
+            for (i, leg) in LegId::ALL.iter().enumerate() {
+                contact[i] = v["contact"][leg.name()]
+                    .as_bool()
+                    .ok_or_else(|| RecordError::Format("plan contact is not a bool".into()))?;
+            }
+            let e = &v["euler"];
+            run.plan_t.push(num(&v["t"], "t")?);
+            run.plan_com.push(xyz(&v["com"], "com")?);
+            run.plan_velocity.push(xyz(&v["velocity"], "velocity")?);
+            run.plan_euler.push([
+                num(&e["roll"], "roll")?,
+                num(&e["pitch"], "pitch")?,
+                num(&e["yaw"], "yaw")?,
+            ]);
+            run.plan_feet.push(legs3("feet")?);
+            run.plan_forces.push(legs3("forces")?);
+            run.plan_contact.push(contact);
         }
         _ => {}
     }
@@ -853,7 +906,7 @@ pub fn read_run(path: &Path) -> Result<RunData, RecordError> {
             break;
         }
     }
-    if run.t.is_empty() && run.config_toml.is_empty() {
+    if run.t.is_empty() && run.plan_t.is_empty() && run.config_toml.is_empty() {
         return Err(RecordError::Format(match chunk_err {
             Some(e) => format!("no argos records ({e})"),
             None => "no argos records".into(),

@@ -1,0 +1,286 @@
+//! `argos report`: the thesis's figures from recorded runs of each framework, a tracked plan and
+//! a plan alone; every PNG exists and is not blank; the body wrench of the measured foot forces
+//! balances the robot's weight; bad input is a clear error.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use argos::record::read_run;
+use argos::report::measured_wrench;
+
+fn argos(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("argos-report-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Decodes a PNG and checks it has drawn content: several colours and a share of non-white
+/// pixels that a white canvas with a title alone does not reach.
+fn assert_not_blank(path: &Path) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8();
+    let (w, h) = img.dimensions();
+    assert!(w >= 600 && h >= 200, "{}: {w}×{h}", path.display());
+    let mut colours = std::collections::BTreeSet::new();
+    let mut ink = 0usize;
+    for p in img.pixels() {
+        colours.insert(p.0);
+        if p.0 != [255, 255, 255] {
+            ink += 1;
+        }
+    }
+    let share = ink as f64 / (w * h) as f64;
+    assert!(
+        colours.len() > 20,
+        "{}: {} colours",
+        path.display(),
+        colours.len()
+    );
+    assert!(
+        share > 0.03,
+        "{}: {:.1} % ink",
+        path.display(),
+        100.0 * share
+    );
+}
+
+const RUN_FIGURES: [&str; 10] = [
+    "com_position.png",
+    "com_velocity.png",
+    "orientation.png",
+    "joint_angles.png",
+    "joint_velocities.png",
+    "joint_torques.png",
+    "foot_trajectories.png",
+    "foot_forces.png",
+    "body_wrench.png",
+    "top_view.png",
+];
+
+fn check_report(dir: &Path, json: &serde_json::Value, expected: &[&str]) {
+    let written: Vec<&str> = json["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["file"].as_str().unwrap())
+        .collect();
+    assert_eq!(written, expected, "{json}");
+    for f in expected {
+        assert_not_blank(&dir.join(f));
+    }
+    let md = std::fs::read_to_string(dir.join("index.md")).unwrap();
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    for f in expected {
+        assert!(md.contains(&format!("]({f})")), "index.md lacks {f}");
+        assert!(
+            html.contains(&format!("src=\"{f}\"")),
+            "index.html lacks {f}"
+        );
+    }
+}
+
+/// Framework 2 (walk --report) and framework 1 (argos report on its file): all ten run
+/// figures; the summary table is in the index; the measured body wrench carries the weight.
+#[test]
+fn reports_of_both_frameworks() {
+    for (ctrl, extra) in [("vmc", &["--vx", "0.4"][..]), ("toe", &[][..])] {
+        let dir = tmp(ctrl);
+        let mcap = dir.join("run.mcap");
+        let rep = dir.join("report");
+        let mut args = vec!["walk", "--controller", ctrl, "--duration", "3", "--json"];
+        args.extend_from_slice(extra);
+        let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+            .args(&args)
+            .arg("--out")
+            .arg(&mcap)
+            .arg("--report")
+            .arg(&rep)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["summary"]["fell"], false);
+        check_report(&rep, &v["report"], &RUN_FIGURES);
+        let skipped = v["report"]["skipped"].as_array().unwrap();
+        assert_eq!(skipped.len(), 1, "{skipped:?}");
+        assert_eq!(skipped[0][0], "tracking_error.png");
+        let md = std::fs::read_to_string(rep.join("index.md")).unwrap();
+        assert!(md.contains("| `steady_mean_base_velocity` |"), "{md}");
+        assert!(md.contains("| `fell` | false |"), "{md}");
+
+        // The wrench of the measured foot forces: over the last two seconds its mean F_z is the
+        // weight (no vertical momentum gained), its mean F_x, F_y small against it.
+        let run = read_run(&mcap).unwrap();
+        let w = measured_wrench(&run);
+        let m = argos_kin::RobotModel::argos().unwrap().total_mass();
+        let tail: Vec<&[f64; 6]> = run
+            .t
+            .iter()
+            .zip(&w)
+            .filter(|(t, _)| **t > 1.0)
+            .map(|(_, w)| w)
+            .collect();
+        let mean = |k: usize| tail.iter().map(|w| w[k]).sum::<f64>() / tail.len() as f64;
+        let weight = m * 9.81;
+        assert!(
+            (mean(2) - weight).abs() < 0.03 * weight,
+            "{ctrl}: mean F_z {} vs m g {weight}",
+            mean(2)
+        );
+        assert!(
+            mean(1).abs() < 0.03 * weight,
+            "{ctrl}: mean F_y {}",
+            mean(1)
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// A stand: the measured wrench is the weight at every recorded instant after settling.
+#[test]
+fn stand_wrench_is_the_weight() {
+    let dir = tmp("stand");
+    let mcap = dir.join("stand.mcap");
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(["stand", "--duration", "2", "--out"])
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rep = dir.join("report");
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .arg("report")
+        .arg(&mcap)
+        .arg("--out")
+        .arg(&rep)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    check_report(&rep, &v, &RUN_FIGURES);
+    let run = read_run(&mcap).unwrap();
+    let weight = argos_kin::RobotModel::argos().unwrap().total_mass() * 9.81;
+    for (t, w) in run.t.iter().zip(measured_wrench(&run)) {
+        if *t > 1.0 {
+            assert!(
+                (w[2] - weight).abs() < 0.01 * weight,
+                "t {t}: F_z {} vs {weight}",
+                w[2]
+            );
+            assert!(
+                w[0].abs() < 0.01 * weight && w[1].abs() < 0.01 * weight,
+                "t {t}: {w:?}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A plan alone (`optimize --out`): the CoM, orientation, feet, forces and top view; the joint
+/// figures are listed as not drawn, with why.
+#[test]
+fn report_of_a_plan_alone() {
+    let dir = tmp("plan");
+    let mcap = dir.join("plan.mcap");
+    let rep = dir.join("report");
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(["optimize", "--vx", "0.4", "--json", "--out"])
+        .arg(&mcap)
+        .arg("--report")
+        .arg(&rep)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    check_report(
+        &rep,
+        &v["report"],
+        &[
+            "com_position.png",
+            "com_velocity.png",
+            "orientation.png",
+            "foot_trajectories.png",
+            "foot_forces.png",
+            "top_view.png",
+        ],
+    );
+    let skipped: Vec<&str> = v["report"]["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s[0].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        skipped,
+        [
+            "joint_angles.png",
+            "joint_velocities.png",
+            "joint_torques.png",
+            "body_wrench.png",
+            "tracking_error.png"
+        ]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_report_input_is_a_clear_error() {
+    let dir = tmp("bad");
+    let missing = dir.join("missing.mcap");
+    let out = argos(&[
+        "report",
+        missing.to_str().unwrap(),
+        "--out",
+        dir.join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cannot read the run") && err.contains("missing.mcap"),
+        "{err}"
+    );
+
+    let text = dir.join("not.mcap");
+    std::fs::write(&text, "not an mcap file").unwrap();
+    let out = argos(&[
+        "report",
+        text.to_str().unwrap(),
+        "--out",
+        dir.join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("error: cannot read the run"), "{err}");
+
+    // --report needs the recording it reports on.
+    let out = argos(&["walk", "--duration", "1", "--report", "r"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
