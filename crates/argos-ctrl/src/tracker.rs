@@ -171,7 +171,8 @@ impl PlanTracker {
         q
     }
 
-    /// Index of the swing span of `leg` at plan time `s` (in segments), if it swings then.
+    /// If `leg` swings at plan time `t` \[s\]: the index of its swing span and the fraction of
+    /// that swing done, in [0, 1).
     fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
         let h = self.plan.schedule.h;
         let s = t / h;
