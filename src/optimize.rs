@@ -73,8 +73,18 @@ pub fn write_plan_mcap(plan: &Plan, summary: &Value, path: &Path) -> Result<(), 
             .profile("")
             .create(std::io::BufWriter::new(f))?;
         let all = schemas();
-        let schema = |name: &str| all.iter().find(|(n, _)| *n == name).expect("known").1.to_string();
-        let plan_sid = w.add_schema("argos.PlanState", "jsonschema", schema("argos.PlanState").as_bytes())?;
+        let schema = |name: &str| {
+            all.iter()
+                .find(|(n, _)| *n == name)
+                .expect("known")
+                .1
+                .to_string()
+        };
+        let plan_sid = w.add_schema(
+            "argos.PlanState",
+            "jsonschema",
+            schema("argos.PlanState").as_bytes(),
+        )?;
         let scene_sid = w.add_schema(
             "foxglove.SceneUpdate",
             "jsonschema",
@@ -129,6 +139,9 @@ pub struct TrackResult {
     pub final_error: f64,
     /// Largest horizontal CoM error over the plan \[m\].
     pub max_error: f64,
+    /// |planned final − simulated| of the CoM at the end of the hold after the plan,
+    /// horizontal \[m\] (standing still, the robot should not drift from where the plan ended).
+    pub hold_error: f64,
     /// Mean simulated forward CoM velocity over the plan \[m/s\].
     pub mean_vx: f64,
     /// Faults the tracker survived.
@@ -217,6 +230,7 @@ pub fn track(
     let mut vx_sum = (0.0, 0usize);
     let mut max_error: f64 = 0.0;
     let mut t_start = None;
+    let mut last = None;
     let summary = scenario::run(&mut sim, &mut ctrl, t_end + hold, |sim, obs, cmd, tel| {
         if let Some(tel) = tel {
             // The controller's tick time, from the plan's start.
@@ -226,6 +240,7 @@ pub fn track(
             planned[1] += offset.y;
             let p = Vector3::new(planned[0], planned[1], planned[2]);
             let c = tel.com;
+            last = Some((p, c));
             if t_plan <= t_end {
                 max_error = max_error.max((p - c).xy().norm());
                 vx_sum = (vx_sum.0 + obs.base_linear_velocity.x, vx_sum.1 + 1);
@@ -271,18 +286,23 @@ pub fn track(
         return Err(e.into());
     }
     let (p, c) = final_actual.unwrap_or_else(|| {
-        trace.last().map_or((Vector3::zeros(), Vector3::zeros()), |s| {
-            (
-                Vector3::new(s.planned[0], s.planned[1], s.planned[2]),
-                Vector3::from(s.com),
-            )
-        })
+        trace
+            .last()
+            .map_or((Vector3::zeros(), Vector3::zeros()), |s| {
+                (
+                    Vector3::new(s.planned[0], s.planned[1], s.planned[2]),
+                    Vector3::from(s.com),
+                )
+            })
     });
     Ok(TrackResult {
         final_planned: [p.x, p.y, p.z],
         final_actual: [c.x, c.y, c.z],
         final_error: (p - c).xy().norm(),
         max_error,
+        hold_error: last.map_or(f64::NAN, |(p, c): (Vector3<f64>, Vector3<f64>)| {
+            (p - c).xy().norm()
+        }),
         mean_vx: if vx_sum.1 > 0 {
             vx_sum.0 / vx_sum.1 as f64
         } else {
@@ -362,11 +382,7 @@ impl OptimizeArgs {
 }
 
 /// Runs `argos optimize`; `progress` is called during a tracked run.
-pub fn command(
-    model: &RobotModel,
-    args: &OptimizeArgs,
-    urdf: &str,
-) -> Result<String, CliError> {
+pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<String, CliError> {
     let setup = args.setup(model)?;
     let sol = optimize(&setup, args.verbose)?;
     let mut summary = solve_summary(&setup, &sol);
@@ -425,13 +441,16 @@ pub fn command(
         summary["track"] = json!({
             "final_planned": r.final_planned, "final_actual": r.final_actual,
             "final_position_error": r.final_error, "max_position_error": r.max_error,
+            "hold_position_error": r.hold_error,
             "mean_vx": r.mean_vx, "fell": r.summary.fell, "faults": r.faults,
             "stop": r.summary.stop, "qp": r.summary.qp,
         });
         text.push_str(&format!(
-            "tracked in the simulator: final CoM error {:.3} m (max {:.3} m), mean v_x {:.4} m/s, {}\n",
+            "tracked in the simulator: final CoM error {:.3} m (max {:.3} m; {:.3} m after the {} s hold), mean v_x {:.4} m/s, {}\n",
             r.final_error,
             r.max_error,
+            r.hold_error,
+            args.hold,
             r.mean_vx,
             if r.summary.fell { "FELL" } else { "did not fall" }
         ));
@@ -594,15 +613,17 @@ pub fn write_plots(
                     points: joints.iter().map(|p| (p.t, p.tau[3 * rl + j])).collect(),
                     color: PLANNED,
                 })
-                .chain(track.map(|r| Series {
-                    name: "simulated".into(),
-                    points: r
-                        .trace
-                        .iter()
-                        .step_by(5)
-                        .map(|s| (s.t, s.tau[3 * rl + j]))
-                        .collect(),
-                    color: OTHER,
+                .chain(track.map(|r| {
+                    Series {
+                        name: "simulated".into(),
+                        points: r
+                            .trace
+                            .iter()
+                            .step_by(5)
+                            .map(|s| (s.t, s.tau[3 * rl + j]))
+                            .collect(),
+                        color: OTHER,
+                    }
                 }))
                 .collect(),
             })

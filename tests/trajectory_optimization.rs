@@ -16,7 +16,11 @@ fn argos(args: &[&str]) -> std::process::Output {
 fn optimize_and_track_at_0_4_m_per_s() {
     let dir = std::env::temp_dir().join(format!("argos-optimize-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let (plan_json, mcap, plots) = (dir.join("plan.json"), dir.join("track.mcap"), dir.join("plots"));
+    let (plan_json, mcap, plots) = (
+        dir.join("plan.json"),
+        dir.join("track.mcap"),
+        dir.join("plots"),
+    );
     let out = Command::new(env!("CARGO_BIN_EXE_argos"))
         .args(["optimize", "--vx", "0.4", "--track", "--json"])
         .arg("--plan-json")
@@ -27,7 +31,11 @@ fn optimize_and_track_at_0_4_m_per_s() {
         .arg(&plots)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"]["kind"], "optimal", "{v}");
     assert!(v["max_constraint_violation"].as_f64().unwrap() < 1e-6);
@@ -39,8 +47,16 @@ fn optimize_and_track_at_0_4_m_per_s() {
     assert_eq!(track["fell"], false, "{track}");
     let err = track["final_position_error"].as_f64().unwrap();
     assert!(err < 0.05, "final CoM error {err} m");
+    // Standing after the plan (1 s), it stays where the plan ended: the feet still in swing at
+    // the plan's end come down (the plan leaves the end of its last swings in the air; held
+    // there, the robot balanced on two diagonal feet and drifted 19 cm sideways in the hold).
+    let hold = track["hold_position_error"].as_f64().unwrap();
+    assert!(hold < 0.05, "CoM error after the hold {hold} m");
     let tracked_vx = track["mean_vx"].as_f64().unwrap();
-    assert!((tracked_vx - vx).abs() < 0.03, "tracked {tracked_vx} vs planned {vx}");
+    assert!(
+        (tracked_vx - vx).abs() < 0.03,
+        "tracked {tracked_vx} vs planned {vx}"
+    );
     assert_eq!(track["qp"]["failures"], 0);
     // The plan's torques (4-88) stay within the motors' limits.
     let ratio = v["max_torque_ratio"].as_f64().unwrap();
@@ -71,7 +87,10 @@ fn optimize_and_track_at_0_4_m_per_s() {
         *counts.entry(m.channel.topic.clone()).or_insert(0usize) += 1;
     }
     for topic in ["/plan", "/plan_scene", "/base", "/controller"] {
-        assert!(counts.get(topic).copied().unwrap_or(0) > 100, "{topic}: {counts:?}");
+        assert!(
+            counts.get(topic).copied().unwrap_or(0) > 100,
+            "{topic}: {counts:?}"
+        );
     }
 }
 
@@ -85,7 +104,11 @@ fn optimize_writes_the_plan_to_mcap() {
         .arg(&path)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let vx = v["mean_planned_vx"].as_f64().unwrap();
     assert!((vx - 0.19).abs() < 0.02, "planned {vx}");
@@ -109,6 +132,9 @@ fn bad_optimize_arguments_are_errors() {
         let out = argos(args);
         assert!(!out.status.success(), "{args:?} succeeded");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("invalid trajectory-optimisation setup"), "{args:?}: {err}");
+        assert!(
+            err.contains("invalid trajectory-optimisation setup"),
+            "{args:?}: {err}"
+        );
     }
 }

@@ -26,6 +26,10 @@ use crate::force_qp::{ForceDistribution, ForceQpParams};
 use crate::telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
 use crate::{Controller, CtrlError};
 
+/// Speed at which a foot still in swing when the plan ends descends to the ground \[m/s\]: a
+/// 6 cm swing end lands in 0.3 s, gently (0.2 m/s is a tenth of a swing's peak speed).
+pub const FINAL_DESCENT_SPEED: f64 = 0.2;
+
 /// Gains of the plan tracker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -173,6 +177,21 @@ impl PlanTracker {
 
     /// If `leg` swings at plan time `t` \[s\]: the index of its swing span and the fraction of
     /// that swing done, in [0, 1).
+    /// The planned foot height at the start of `leg`'s last swing \[m\] (its lift-off point,
+    /// on the terrain).
+    fn final_liftoff_z(&self, leg: usize) -> f64 {
+        let h = self.plan.schedule.h;
+        let first = self
+            .plan
+            .schedule
+            .spans(leg)
+            .iter()
+            .rev()
+            .find(|p| !p.contact)
+            .map_or(0, |p| p.first);
+        self.plan.foot(leg, first as f64 * h)[2]
+    }
+
     fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
         let h = self.plan.schedule.h;
         let s = t / h;
@@ -343,11 +362,22 @@ impl Controller for PlanTracker {
                 let radius = Vector3::new(0.0, 0.0, lm.foot_radius);
                 let at = |t: f64| Vector3::from(self.plan.foot(i, t)) + self.offset + radius;
                 let dt = 1e-3;
-                // After the plan, press 2 cm into the ground so that the foot finds it.
-                let press = if t_rel >= t_end { 0.02 } else { 0.0 };
-                let p_w = at(tp) + lift - Vector3::new(0.0, 0.0, press);
-                let v_w = (at((tp + dt).min(t_end)) - at((tp - dt).max(0.0)))
-                    / (2.0 * dt).max(1e-9);
+                let (p_w, v_w) = if t_rel < t_end {
+                    (
+                        at(tp) + lift,
+                        (at((tp + dt).min(t_end)) - at((tp - dt).max(0.0))) / (2.0 * dt),
+                    )
+                } else {
+                    // The plan ended in this leg's swing, whose end it leaves free (no stance
+                    // follows, so nothing puts it on the ground: it ends up to 10 cm high). The
+                    // foot descends from there at FINAL_DESCENT_SPEED until it senses the
+                    // ground, at most to 10 cm below its last lift-off height.
+                    let end = at(t_end);
+                    let floor = self.final_liftoff_z(i) + lm.foot_radius - 0.10;
+                    let z = (end.z - FINAL_DESCENT_SPEED * (t_rel - t_end)).max(floor);
+                    let vz = if z > floor { -FINAL_DESCENT_SPEED } else { 0.0 };
+                    (Vector3::new(end.x, end.y, z), Vector3::new(0.0, 0.0, vz))
+                };
                 desired_feet[i] = p_w;
                 footholds[i] = at(self.plan.schedule.h * {
                     let s = tp / self.plan.schedule.h;
