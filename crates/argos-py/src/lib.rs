@@ -162,6 +162,15 @@ fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
         e @ CliError::Nlp(_) => NlpError::new_err(e.to_string()),
         CliError::Optimize(t) => optimize::trot_to_py_err(t),
         e @ CliError::Plot(_) => ArgosError::new_err(e.to_string()),
+        CliError::Report(r) => report_to_py_err(r),
+    }
+}
+
+/// `argos report` errors: an unreadable run as `RecordError`, the rest as `ArgosError`.
+fn report_to_py_err(e: argos::report::ReportError) -> PyErr {
+    match e {
+        e @ argos::report::ReportError::Record(_) => RecordError::new_err(e.to_string()),
+        e => ArgosError::new_err(e.to_string()),
     }
 }
 
@@ -2803,6 +2812,32 @@ fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>>
     run_dict(py, &run)
 }
 
+/// Writes the report of a recorded run (``argos report``): the thesis's figures as PNGs into
+/// ``out`` (created if missing) and ``index.md`` / ``index.html`` with the run's summary.
+/// Figures: ``com_position``, ``com_velocity``, ``orientation`` (simulated, desired, planned),
+/// ``joint_angles``, ``joint_velocities`` (desired vs actual), ``joint_torques`` (with the
+/// URDF's limits), ``foot_trajectories``, ``foot_forces`` (measured vs QP vs planned),
+/// ``body_wrench`` (virtual vs of the measured foot forces), ``top_view`` (support polygons),
+/// ``tracking_error`` (tracked plans). Figures without data in the run are listed in
+/// ``skipped`` with the reason. Returns a dict: ``dir``, ``figures`` (list of dicts with
+/// ``file``, ``caption``, ``thesis``), ``skipped`` (list of (file, why)), ``index_md``,
+/// ``index_html``, ``title``. Raises RecordError for a missing or foreign file, ArgosError if
+/// a figure cannot be drawn (e.g. no TrueType font).
+#[pyfunction]
+#[pyo3(signature = (path, out, title=None))]
+fn report<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    out: PathBuf,
+    title: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let rep = py
+        .detach(|| argos::report::report(&path, &out, title.as_deref()))
+        .map_err(report_to_py_err)?;
+    let text = serde_json::to_string(&rep).map_err(|e| ArgosError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
 /// `RunData` as the dict of `read_run`.
 fn run_dict<'py>(py: Python<'py>, run: &argos::record::RunData) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -3142,6 +3177,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_class::<optimize::PyTrotPlan>()?;
     m.add_function(wrap_pyfunction!(read_run, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_class::<PyRobotModel>()?;
     m.add_class::<PyLeg>()?;

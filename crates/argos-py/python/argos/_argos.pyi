@@ -45,6 +45,7 @@ __all__ = [
     "euler_rate_map",
     "optimize",
     "read_run",
+    "report",
     "rotation_from_euler",
     "thesis_stance",
     "walk",
@@ -1057,6 +1058,24 @@ def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
     2 contact-loss recovery; ``desired_com`` and ``com`` (M, 3) [m]; ``wrench`` (M, 6), the
     virtual wrench (force [N], torque about the CoM [N m]); ``qp_forces`` (M, 4, 3) [N];
     ``footholds`` (M, 4, 3) [m]; ``qp_solve_time`` (M,) [s], NaN where no QP ran.
+    """
+
+def report(
+    path: str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    title: str | None = None,
+) -> dict[str, Any]:
+    """Writes the report of a recorded run (``argos report``): the thesis's figures as PNGs into
+    ``out`` (created if missing) and ``index.md`` / ``index.html`` with the run's summary.
+    Figures: ``com_position``, ``com_velocity``, ``orientation`` (simulated, desired, planned),
+    ``joint_angles``, ``joint_velocities`` (desired vs actual), ``joint_torques`` (with the
+    URDF's limits), ``foot_trajectories``, ``foot_forces`` (measured vs QP vs planned),
+    ``body_wrench`` (virtual vs of the measured foot forces), ``top_view`` (support polygons),
+    ``tracking_error`` (tracked plans). Figures without data in the run are listed in
+    ``skipped`` with the reason. Returns a dict: ``dir``, ``figures`` (list of dicts with
+    ``file``, ``caption``, ``thesis``), ``skipped`` (list of (file, why)), ``index_md``,
+    ``index_html``, ``title``. Raises RecordError for a missing or foreign file, ArgosError if
+    a figure cannot be drawn (e.g. no TrueType font).
     """
 
 class _WalkFaults(TypedDict):
