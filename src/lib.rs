@@ -18,6 +18,9 @@ pub use argos_kin as kin;
 pub use argos_sim as sim;
 pub use argos_to as to;
 
+// The CLI's doc comments are its `--help` text: units in brackets ("[s]", "[deg]") are for the
+// terminal (clap prints doc comments verbatim), not intra-doc links.
+#[allow(rustdoc::broken_intra_doc_links)]
 pub mod cli;
 pub mod optimize;
 pub mod output;

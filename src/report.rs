@@ -441,12 +441,9 @@ pub fn report(run_path: &Path, out_dir: &Path, title: Option<&str>) -> Result<Re
         let mut series = Vec::new();
         let mut outlines = Vec::new();
         let mut points = Vec::new();
-        let (tt, com, feet, contact): (
-            &[f64],
-            Vec<[f64; 3]>,
-            &[[[f64; 3]; NUM_LEGS]],
-            &[[bool; NUM_LEGS]],
-        ) = if has_sim {
+        type Feet<'a> = &'a [[[f64; 3]; NUM_LEGS]];
+        type Contacts<'a> = &'a [[bool; NUM_LEGS]];
+        let (tt, com, feet, contact): (&[f64], Vec<[f64; 3]>, Feet, Contacts) = if has_sim {
             let com = if has_ctrl {
                 (0..run.t.len())
                     .map(|i| run.com[nearest(&run.controller_t, run.t[i])])

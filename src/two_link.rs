@@ -62,7 +62,7 @@ fn serialize_method<S: serde::Serializer>(m: &TwoLinkMethod, s: S) -> Result<S::
 
 impl Problem {
     /// The CLI's problem: setup 1 or 2 of Table 3-1 by `method` on `segments` segments; the
-    /// final time is `final_time` [s] if given, else free in [1, 6] s with `free_time`, else
+    /// final time is `final_time` \[s\] if given, else free in [1, 6] s with `free_time`, else
     /// the setup's fixed one (setup 1: 4 s, the shared reference; setup 2: 6 s, Table 3-3).
     pub fn new(
         method: TwoLinkMethod,

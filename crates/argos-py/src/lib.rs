@@ -15,7 +15,7 @@
 //! observations handed to a controller are checked by argos-ctrl itself and raise
 //! `argos.ControllerError`; so do parameter dicts serde rejects (an unknown key, a wrong type)
 //! and NaN or infinity in them, which JSON cannot carry to argos-ctrl. The NLP solver's binding
-//! (`argos.nlp`, Python callbacks as an `argos::to::Nlp`) is in [`nlp`]; its problem checks are
+//! (`argos.nlp`, Python callbacks as an `argos::to::Nlp`) is in the private module `nlp`; its problem checks are
 //! the solver's own.
 
 use std::path::PathBuf;
