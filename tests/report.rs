@@ -284,3 +284,40 @@ fn bad_report_input_is_a_clear_error() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--out"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A tracked plan (`optimize --track --report`): the ten run figures with the plan beside the
+/// run, and the tracking error; the plan's CoM in the file is where the run started (its
+/// recorded rows begin within 1 cm of the simulated CoM).
+#[test]
+fn report_of_a_tracked_plan() {
+    let dir = tmp("track");
+    let mcap = dir.join("track.mcap");
+    let rep = dir.join("report");
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args([
+            "optimize", "--vx", "0.4", "--track", "--hold", "0.5", "--json", "--out",
+        ])
+        .arg(&mcap)
+        .arg("--report")
+        .arg(&rep)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let mut expected = RUN_FIGURES.to_vec();
+    expected.push("tracking_error.png");
+    check_report(&rep, &v["report"], &expected);
+    assert!(v["report"]["skipped"].as_array().unwrap().is_empty());
+    let run = read_run(&mcap).unwrap();
+    assert!(!run.plan_t.is_empty() && !run.controller_t.is_empty());
+    let d: f64 = (0..2)
+        .map(|k| (run.plan_com[0][k] - run.com[0][k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(d < 0.01, "plan starts {d} m from the robot");
+    let _ = std::fs::remove_dir_all(&dir);
+}
