@@ -5,6 +5,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -115,6 +116,20 @@ fn range_of<'a>(points: impl Iterator<Item = &'a (f64, f64)>) -> Option<(f64, f6
     (x0 <= x1).then_some((x0, x1, y0, y1))
 }
 
+/// The legend box of a chart, upper left.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK.mix(0.3))
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// Writes `panels` stacked vertically to the PNG `path` (900 px wide, 260 px per panel).
 pub fn write_panels(
     path: &Path,
@@ -191,14 +206,7 @@ pub fn write_grid(
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| err(e.to_string()))?;
+        draw_legend(&mut chart).map_err(err)?;
     }
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(())
@@ -301,14 +309,7 @@ pub fn write_xy(
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(|e| err(e.to_string()))?;
+    draw_legend(&mut chart).map_err(err)?;
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(())
 }

@@ -195,11 +195,7 @@ fn plan_schema() -> Value {
 /// The `/plan` message (`argos.PlanState`) and the `/plan_scene` update of a plan at time `t`
 /// (clamped to its horizon), shifted by `offset` \[m\]: the planned CoM and its whole path, the
 /// planned footholds, the planned forces as arrows at the planned feet.
-pub fn plan_messages(
-    plan: &argos_to::trot::Plan,
-    offset: &Vector3<f64>,
-    t: f64,
-) -> (Value, Value) {
+pub fn plan_messages(plan: &argos_to::trot::Plan, offset: &Vector3<f64>, t: f64) -> (Value, Value) {
     let s = plan.sample(t.clamp(0.0, plan.duration()));
     let x = &s.state;
     let at = |p: [f64; 3]| Vector3::from(p) + offset;
@@ -214,7 +210,11 @@ pub fn plan_messages(
         contact[leg.name()] = json!(s.contact[i]);
         let f = Vector3::from(s.forces[i]);
         if f.norm() > 1e-6 {
-            arrows.push(arrow(&at(s.feet[i]), &f, json!({"r": 1.0, "g": 0.5, "b": 0.0, "a": 0.9})));
+            arrows.push(arrow(
+                &at(s.feet[i]),
+                &f,
+                json!({"r": 1.0, "g": 0.5, "b": 0.0, "a": 0.9}),
+            ));
         }
     }
     let msg = json!({"timestamp": time(t), "t": t, "com": v3(&com), "velocity": {"x": x[3], "y": x[4], "z": x[5]},
@@ -224,10 +224,18 @@ pub fn plan_messages(
         json!({"pose": {"position": v3(p), "orientation": quat(&UnitQuaternion::identity())},
             "size": {"x": d, "y": d, "z": d}, "color": color})
     };
-    let mut spheres = vec![sphere(&com, 0.06, json!({"r": 0.9, "g": 0.1, "b": 0.9, "a": 0.9}))];
+    let mut spheres = vec![sphere(
+        &com,
+        0.06,
+        json!({"r": 0.9, "g": 0.1, "b": 0.9, "a": 0.9}),
+    )];
     for p in &plan.feet {
         for f in p {
-            spheres.push(sphere(&at(*f), 0.03, json!({"r": 0.9, "g": 0.6, "b": 0.1, "a": 0.6})));
+            spheres.push(sphere(
+                &at(*f),
+                0.03,
+                json!({"r": 0.9, "g": 0.6, "b": 0.1, "a": 0.6}),
+            ));
         }
     }
     let path: Vec<Value> = plan
@@ -714,6 +722,15 @@ fn xyz(v: &Value, what: &str) -> Result<[f64; 3], RecordError> {
     ])
 }
 
+/// Per-leg x/y/z objects (`{"FL": {"x":…}, …}`) as arrays.
+fn legs_xyz(v: &Value, what: &str) -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
+    let mut out = [[0.0; 3]; NUM_LEGS];
+    for (i, leg) in LegId::ALL.iter().enumerate() {
+        out[i] = xyz(&v[leg.name()], what)?;
+    }
+    Ok(out)
+}
+
 fn collect(
     channels: &BTreeMap<u16, String>,
     run: &mut RunData,
@@ -754,13 +771,7 @@ fn collect(
         }
         "/feet" => foot_rows.push(v),
         "/controller" => {
-            let legs3 = |key: &str| -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
-                let mut out = [[0.0; 3]; NUM_LEGS];
-                for (i, leg) in LegId::ALL.iter().enumerate() {
-                    out[i] = xyz(&v[key][leg.name()], key)?;
-                }
-                Ok(out)
-            };
+            let legs3 = |key: &str| legs_xyz(&v[key], key);
             let mut phase = [0.0; NUM_LEGS];
             let mut mode = [0u8; NUM_LEGS];
             for (i, leg) in LegId::ALL.iter().enumerate() {
@@ -784,18 +795,13 @@ fn collect(
             run.footholds.push(legs3("footholds")?);
             run.qp_solve_time
                 .push(v["qp"]["solve_time"].as_f64().unwrap_or(f64::NAN));
-            run.desired_euler.push(xyz(&v["desired_euler"], "desired_euler")?);
+            run.desired_euler
+                .push(xyz(&v["desired_euler"], "desired_euler")?);
             run.desired_velocity
                 .push(xyz(&v["desired_velocity"], "desired_velocity")?);
         }
         "/plan" => {
-            let legs3 = |key: &str| -> Result<[[f64; 3]; NUM_LEGS], RecordError> {
-                let mut out = [[0.0; 3]; NUM_LEGS];
-                for (i, leg) in LegId::ALL.iter().enumerate() {
-                    out[i] = xyz(&v[key][leg.name()], key)?;
-                }
-                Ok(out)
-            };
+            let legs3 = |key: &str| legs_xyz(&v[key], key);
             let mut contact = [false; NUM_LEGS];
             for (i, leg) in LegId::ALL.iter().enumerate() {
                 contact[i] = v["contact"][leg.name()]

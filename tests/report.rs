@@ -15,6 +15,21 @@ fn argos(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Runs the CLI with `args` (strings and paths) and returns its JSON output; fails the test
+/// with the CLI's stderr if the command fails.
+fn argos_json(args: &[&dyn AsRef<std::ffi::OsStr>]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(args.iter().map(|a| a.as_ref()))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("argos-report-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -96,22 +111,22 @@ fn reports_of_both_frameworks() {
         let dir = tmp(ctrl);
         let mcap = dir.join("run.mcap");
         let rep = dir.join("report");
-        let mut args = vec!["walk", "--controller", ctrl, "--duration", "3", "--json"];
-        args.extend_from_slice(extra);
-        let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-            .args(&args)
-            .arg("--out")
-            .arg(&mcap)
-            .arg("--report")
-            .arg(&rep)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+            &"walk",
+            &"--controller",
+            &ctrl,
+            &"--duration",
+            &"3",
+            &"--json",
+        ];
+        args.extend(extra.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
+        args.extend([
+            &"--out" as &dyn AsRef<std::ffi::OsStr>,
+            &mcap,
+            &"--report",
+            &rep,
+        ]);
+        let v = argos_json(&args);
         assert_eq!(v["summary"]["fell"], false);
         check_report(&rep, &v["report"], &RUN_FIGURES);
         let skipped = v["report"]["skipped"].as_array().unwrap();
@@ -154,31 +169,9 @@ fn reports_of_both_frameworks() {
 fn stand_wrench_is_the_weight() {
     let dir = tmp("stand");
     let mcap = dir.join("stand.mcap");
-    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args(["stand", "--duration", "2", "--out"])
-        .arg(&mcap)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    argos_json(&[&"stand", &"--duration", &"2", &"--json", &"--out", &mcap]);
     let rep = dir.join("report");
-    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .arg("report")
-        .arg(&mcap)
-        .arg("--out")
-        .arg(&rep)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = argos_json(&[&"report", &mcap, &"--out", &rep, &"--json"]);
     check_report(&rep, &v, &RUN_FIGURES);
     let run = read_run(&mcap).unwrap();
     let weight = argos_kin::RobotModel::argos().unwrap().total_mass() * 9.81;
@@ -205,19 +198,16 @@ fn report_of_a_plan_alone() {
     let dir = tmp("plan");
     let mcap = dir.join("plan.mcap");
     let rep = dir.join("report");
-    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args(["optimize", "--vx", "0.4", "--json", "--out"])
-        .arg(&mcap)
-        .arg("--report")
-        .arg(&rep)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = argos_json(&[
+        &"optimize",
+        &"--vx",
+        &"0.4",
+        &"--json",
+        &"--out",
+        &mcap,
+        &"--report",
+        &rep,
+    ]);
     check_report(
         &rep,
         &v["report"],
@@ -293,21 +283,19 @@ fn report_of_a_tracked_plan() {
     let dir = tmp("track");
     let mcap = dir.join("track.mcap");
     let rep = dir.join("report");
-    let out = Command::new(env!("CARGO_BIN_EXE_argos"))
-        .args([
-            "optimize", "--vx", "0.4", "--track", "--hold", "0.5", "--json", "--out",
-        ])
-        .arg(&mcap)
-        .arg("--report")
-        .arg(&rep)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = argos_json(&[
+        &"optimize",
+        &"--vx",
+        &"0.4",
+        &"--track",
+        &"--hold",
+        &"0.5",
+        &"--json",
+        &"--out",
+        &mcap,
+        &"--report",
+        &rep,
+    ]);
     let mut expected = RUN_FIGURES.to_vec();
     expected.push("tracking_error.png");
     check_report(&rep, &v["report"], &expected);
