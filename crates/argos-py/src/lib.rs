@@ -124,7 +124,7 @@ fn record_to_py_err(e: argos::record::RecordError) -> PyErr {
 
 /// The one mapping from argos-kin errors to Python exceptions; the message is the Rust
 /// error's `Display` string.
-fn to_py_err(e: KinError) -> PyErr {
+pub(crate) fn to_py_err(e: KinError) -> PyErr {
     let msg = e.to_string();
     match e {
         KinError::UrdfIo { .. }
@@ -150,7 +150,7 @@ fn ctrl_to_py_err(e: CtrlError) -> PyErr {
 
 /// Errors of `argos::walk::walk` (the CLI's error type): each through the mapping of the crate
 /// it comes from, with the Rust error's `Display` string.
-fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
+pub(crate) fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
     use argos::cli::CliError;
     match e {
         CliError::Kin(k) => to_py_err(k),
@@ -413,7 +413,7 @@ fn bad_params(e: serde_json::Error) -> PyErr {
 }
 
 /// A JSON value (`serde_json::to_value` of a Rust struct) as Python objects (``json.loads``).
-fn json_to_py<'py>(
+pub(crate) fn json_to_py<'py>(
     py: Python<'py>,
     v: Result<serde_json::Value, serde_json::Error>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -689,8 +689,8 @@ impl PyLeg {
 /// 12-vectors of joint angles are indexed ``3*leg + joint`` with legs FL, FR, RL, RR and joints
 /// abad, hip, knee, in radians. The trunk frame is x forward, y left, z up.
 #[pyclass(module = "argos", name = "RobotModel", frozen)]
-struct PyRobotModel {
-    inner: RobotModel,
+pub(crate) struct PyRobotModel {
+    pub(crate) inner: RobotModel,
 }
 
 #[pymethods]
@@ -1198,8 +1198,8 @@ fn observation_dict<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py
 /// length raises InvalidInputError. A ``Sim`` copies its configuration when it is built.
 #[pyclass(module = "argos", name = "SimConfig", eq)]
 #[derive(Clone, PartialEq)]
-struct PySimConfig {
-    inner: SimConfig,
+pub(crate) struct PySimConfig {
+    pub(crate) inner: SimConfig,
 }
 
 impl PySimConfig {

@@ -281,7 +281,11 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 /// (12): position, velocity, Euler ZYX [roll, pitch, yaw], world angular velocity.
 ///
 /// ``vx``: the target mean forward velocity [m/s] (the reference x(t) = vx t and the initial
-/// velocity). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
+/// velocity). ``robot``: None for Appendix F's numbers (mass, inertia, nominal feet and height,
+/// as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
+/// apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
+/// without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
+/// bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
 /// double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
 /// ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
 /// it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
@@ -308,6 +312,8 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
     rotate_foot_box = false,
     force_continuity = false,
     terrain = None,
+    robot = None,
+    final_x_min = None,
     tol = 1e-8,
     max_iter = 3000,
     verbose = false
@@ -323,6 +329,8 @@ pub(crate) fn optimize(
     rotate_foot_box: bool,
     force_continuity: bool,
     terrain: Option<Bound<'_, PyAny>>,
+    robot: Option<PyRef<'_, crate::PyRobotModel>>,
+    final_x_min: Option<f64>,
     tol: f64,
     max_iter: i64,
     verbose: bool,
@@ -336,7 +344,16 @@ pub(crate) fn optimize(
             "tol must be positive and finite, got {tol}"
         )));
     }
-    let mut setup = TrotSetup::appendix_f(vx);
+    if let Some(x) = final_x_min
+        && !x.is_finite()
+    {
+        return Err(value_error(format!("final_x_min must be finite, got {x}")));
+    }
+    let mut setup = match &robot {
+        Some(m) => TrotSetup::for_robot(&m.inner, vx),
+        None => TrotSetup::appendix_f(vx),
+    };
+    setup.final_x_min = final_x_min;
     setup.schedule = ContactSchedule::trot(steps, h, swing, double);
     setup.rotate_foot_box = rotate_foot_box;
     setup.force_continuity = force_continuity;
@@ -349,7 +366,11 @@ pub(crate) fn optimize(
     };
     let result = py.detach(|| setup.solve(&options));
     match result {
-        Ok(solution) => Ok(PyTrotPlan { setup, solution }),
+        Ok(solution) => Ok(PyTrotPlan {
+            setup,
+            solution,
+            model: robot.map(|m| m.inner.clone()),
+        }),
         Err(e) => Err(solve_error(py, e)),
     }
 }
@@ -366,6 +387,8 @@ pub(crate) fn optimize(
 pub(crate) struct PyTrotPlan {
     setup: TrotSetup,
     solution: TrotSolution,
+    /// The robot the plan was made for (None: Appendix F's numbers; tracking then uses Argos).
+    model: Option<argos::kin::RobotModel>,
 }
 
 impl PyTrotPlan {
@@ -402,6 +425,97 @@ fn sample_arrays<'py>(py: Python<'py>, samples: &[PlanSample]) -> PyResult<Bound
 
 #[pymethods]
 impl PyTrotPlan {
+    /// Tracks the plan in the simulator (``argos optimize --track``, thesis 4.4.13's future
+    /// work): ``argos.ctrl.PlanTracker`` (stance legs: the plan's forces plus a base PD through
+    /// the force-distribution QP, mapped by (4-44); swing legs: the plan's foot polynomials by
+    /// IK and a joint PD) for the plan's horizon, then ``hold`` [s] standing. The plan is
+    /// shifted to the robot's start. ``sim_config``: the simulator (default ``SimConfig()``);
+    /// ``record``: an MCAP path for the run with the plan beside it (``argos.report`` draws
+    /// both). Plans made with ``robot=`` are tracked on that robot, Appendix F plans on Argos:
+    /// those leave their swing feet on the ground (their swing points sit at the box centres)
+    /// and use the thesis's mass, so the robot falls following them (measured: 1.5 m off at
+    /// 0.4 m/s); plan with ``robot=`` to track.
+    ///
+    /// Returns a dict: ``final_position_error`` (horizontal CoM error at the plan's end [m]),
+    /// ``max_position_error``, ``hold_position_error`` (after the hold), ``final_planned`` and
+    /// ``final_actual`` (CoM [m]), ``mean_vx`` [m/s], ``fell``, ``faults`` (ik,
+    /// contact_recoveries, qp_failures), ``summary`` (the run summary), and arrays over the
+    /// plan's horizon, one row per control period: ``t`` (N,) [s], ``planned`` (N, 12) (the
+    /// plan's state, shifted), ``com``, ``euler``, ``velocity`` (N, 3), ``feet`` and ``forces``
+    /// (N, 4, 3), ``tau`` (N, 12). Raises ControllerError, SimError or RecordError.
+    #[pyo3(signature = (hold = 1.0, sim_config = None, record = None))]
+    fn track<'py>(
+        &self,
+        py: Python<'py>,
+        hold: f64,
+        sim_config: Option<PyRef<'_, crate::PySimConfig>>,
+        record: Option<std::path::PathBuf>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(hold.is_finite() && hold >= 0.0) {
+            return Err(value_error(format!("hold must be finite and >= 0, got {hold}")));
+        }
+        let model = match &self.model {
+            Some(m) => m.clone(),
+            None => argos::kin::RobotModel::argos().map_err(crate::to_py_err)?,
+        };
+        let config = sim_config.map_or_else(argos::sim::SimConfig::default, |c| c.inner.clone());
+        let plan = self.plan().clone();
+        let terrain = self.setup.terrain.clone();
+        let r = py
+            .detach(|| {
+                let mut go_on = |_t: f64| argos::scenario::Flow::Continue;
+                argos::optimize::track(
+                    &model,
+                    &plan,
+                    &terrain,
+                    argos::ctrl::PlanTrackerParams::default(),
+                    config,
+                    hold,
+                    argos::kin::ARGOS_URDF,
+                    record.as_deref(),
+                    250.0,
+                    &mut go_on,
+                )
+            })
+            .map_err(crate::cli_to_py_err)?;
+        let d = PyDict::new(py);
+        d.set_item("final_position_error", r.final_error)?;
+        d.set_item("max_position_error", r.max_error)?;
+        d.set_item("hold_position_error", r.hold_error)?;
+        d.set_item("final_planned", r.final_planned.to_vec())?;
+        d.set_item("final_actual", r.final_actual.to_vec())?;
+        d.set_item("mean_vx", r.mean_vx)?;
+        d.set_item("fell", r.summary.fell)?;
+        d.set_item(
+            "faults",
+            crate::json_to_py(py, serde_json::to_value(r.faults))?,
+        )?;
+        d.set_item(
+            "summary",
+            crate::json_to_py(py, serde_json::to_value(&r.summary))?,
+        )?;
+        let n = r.trace.len();
+        let tr = &r.trace;
+        d.set_item("t", Array1::from_iter(tr.iter().map(|s| s.t)).into_pyarray(py))?;
+        let planned: Vec<[f64; 12]> = tr.iter().map(|s| s.planned).collect();
+        d.set_item("planned", rows12(&planned).into_pyarray(py))?;
+        let tau: Vec<[f64; 12]> = tr.iter().map(|s| s.tau).collect();
+        d.set_item("tau", rows12(&tau).into_pyarray(py))?;
+        for (key, f) in [
+            ("com", (|s: &argos::optimize::TrackSample| s.com) as fn(&_) -> [f64; 3]),
+            ("euler", |s| s.euler),
+            ("velocity", |s| s.velocity),
+        ] {
+            let a = Array2::from_shape_fn((n, 3), |(i, k)| f(&tr[i])[k]);
+            d.set_item(key, a.into_pyarray(py))?;
+        }
+        let feet: Vec<[[f64; 3]; LEGS]> = tr.iter().map(|s| s.feet).collect();
+        d.set_item("feet", legs3(&feet).into_pyarray(py))?;
+        let forces: Vec<[[f64; 3]; LEGS]> = tr.iter().map(|s| s.forces).collect();
+        d.set_item("forces", legs3(&forces).into_pyarray(py))?;
+        Ok(d)
+    }
+
     /// Times of the collocation points [s], shape (2N + 1,): 0, h/2, h, ..., T.
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {

@@ -1183,6 +1183,8 @@ def optimize(
     rotate_foot_box: bool = False,
     force_continuity: bool = False,
     terrain: Literal["flat"] | _TrotTerrain | None = None,
+    robot: RobotModel | None = None,
+    final_x_min: float | None = None,
     tol: float = 1e-8,
     max_iter: int = 3000,
     verbose: bool = False,
@@ -1196,7 +1198,11 @@ def optimize(
     (12): position, velocity, Euler ZYX [roll, pitch, yaw], world angular velocity.
 
     ``vx``: the target mean forward velocity [m/s] (the reference x(t) = vx t and the initial
-    velocity). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
+    velocity). ``robot``: None for Appendix F's numbers (mass, inertia, nominal feet and height,
+    as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
+    apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
+    without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
+    bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
     double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
     ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
     it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
@@ -1225,6 +1231,32 @@ class TrotPlan:
     Lagrange polynomial through a swing's points (4-82), ``force`` by one quadratic per segment
     (4-70). Legs are ``"FL"``, ``"FR"``, ``"RL"``, ``"RR"`` or their indices 0-3.
     """
+
+    def track(
+        self,
+        hold: float = 1.0,
+        sim_config: SimConfig | None = None,
+        record: str | os.PathLike[str] | None = None,
+    ) -> dict[str, Any]:
+        """Tracks the plan in the simulator (``argos optimize --track``, thesis 4.4.13's future
+        work): ``argos.ctrl.PlanTracker`` (stance legs: the plan's forces plus a base PD through
+        the force-distribution QP, mapped by (4-44); swing legs: the plan's foot polynomials by
+        IK and a joint PD) for the plan's horizon, then ``hold`` [s] standing. The plan is
+        shifted to the robot's start. ``sim_config``: the simulator (default ``SimConfig()``);
+        ``record``: an MCAP path for the run with the plan beside it (``argos.report`` draws
+        both). Plans made with ``robot=`` are tracked on that robot, Appendix F plans on Argos:
+        those leave their swing feet on the ground (their swing points sit at the box centres)
+        and use the thesis's mass, so the robot falls following them (measured: 1.5 m off at
+        0.4 m/s); plan with ``robot=`` to track.
+
+        Returns a dict: ``final_position_error`` (horizontal CoM error at the plan's end [m]),
+        ``max_position_error``, ``hold_position_error`` (after the hold), ``final_planned`` and
+        ``final_actual`` (CoM [m]), ``mean_vx`` [m/s], ``fell``, ``faults`` (ik,
+        contact_recoveries, qp_failures), ``summary`` (the run summary), and arrays over the
+        plan's horizon, one row per control period: ``t`` (N,) [s], ``planned`` (N, 12) (the
+        plan's state, shifted), ``com``, ``euler``, ``velocity`` (N, 3), ``feet`` and ``forces``
+        (N, 4, 3), ``tau`` (N, 12). Raises ControllerError, SimError or RecordError.
+        """
 
     @property
     def t(self) -> _Array:
