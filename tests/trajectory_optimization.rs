@@ -94,6 +94,45 @@ fn optimize_and_track_at_0_4_m_per_s() {
     }
 }
 
+/// The slowest and fastest plans of Table 4-7 are tracked too (they fell before the tracker kept
+/// the plan's split of the load over the stance feet and brought the swing feet to rest at
+/// touch-down): no fall, within 5 cm of the planned final CoM, and still there after the hold.
+/// Both run at once (each is a solve and an 8 s simulation).
+#[test]
+fn optimize_and_track_at_0_2_and_0_6_m_per_s() {
+    let runs: Vec<_> = ["0.2", "0.6"]
+        .into_iter()
+        .map(|vx| {
+            std::thread::spawn(move || {
+                let out = argos(&["optimize", "--vx", vx, "--track", "--json"]);
+                assert!(
+                    out.status.success(),
+                    "{vx}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+                (vx, v)
+            })
+        })
+        .collect();
+    for run in runs {
+        let (vx, v) = run.join().unwrap();
+        assert_eq!(v["status"]["kind"], "optimal", "{vx}: {v}");
+        let track = &v["track"];
+        assert_eq!(track["fell"], false, "{vx}: {track}");
+        let err = track["final_position_error"].as_f64().unwrap();
+        assert!(err < 0.05, "{vx}: final CoM error {err} m");
+        let hold = track["hold_position_error"].as_f64().unwrap();
+        assert!(hold < 0.05, "{vx}: CoM error after the hold {hold} m");
+        let planned = v["mean_planned_vx"].as_f64().unwrap();
+        let tracked = track["mean_vx"].as_f64().unwrap();
+        assert!(
+            (tracked - planned).abs() < 0.03,
+            "{vx}: tracked {tracked} vs planned {planned}"
+        );
+    }
+}
+
 /// Without --track, --out writes the plan alone; the thesis's own numbers reproduce its
 /// Table 4-7 entry.
 #[test]

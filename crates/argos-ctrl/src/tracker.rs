@@ -5,13 +5,25 @@
 //! - **Stance legs** (by the plan's schedule): the plan's wrench on the CoM, Σ fᵢ and
 //!   Σ (pᵢ − r) × fᵢ, plus a PD on the base error (position, velocity, Euler angles, angular
 //!   velocity against the plan's), is distributed over the feet in contact by framework 2's
-//!   force QP (4-40)–(4-43), and mapped to joint torques by (4-44). With zero error the QP
-//!   returns the plan's forces (they satisfy its friction pyramid), so the plan is the
+//!   force QP (4-40)–(4-43), and mapped to joint torques by (4-44). The QP alone would split
+//!   the load by its own minimum-norm rule, not the plan's: at every touch-down it moved the
+//!   load at once onto the landing feet and unloaded the feet about to lift off (at 0.2 m/s a
+//!   rear foot's command fell from 204 N to 33 N in one tick, the foot came off the ground,
+//!   slipped 12 cm and the robot fell). So the plan's internal forces (the part of its forces
+//!   that produces no wrench) are added to the QP's: f = QP(w) + f_plan − QP(A f_plan), which
+//!   is the plan's forces plus the minimum-norm correction of the wrench while the QP's
+//!   constraints are inactive, and is clamped into the friction pyramid. The plan is the
 //!   feed-forward and the PD corrects what the single-rigid-body model leaves out.
 //! - **Swing legs**: the foot follows the plan's swing polynomial (4-82) by inverse kinematics
 //!   and the joint PD of framework 2 with gravity compensation. The first swing of each leg
 //!   starts where the foot really is: the offset to the plan's lift-off point fades out over
 //!   the swing. A swing foot that senses ground after 60 % of its swing is force-controlled.
+//!   The plan's swing polynomials end at full speed (at touch-down the foot moves forward at
+//!   twice or three times the trunk's speed, 1.2 m/s at 0.4 m/s, 1.7 m/s at 0.6, and down at
+//!   0.5 m/s): the foot hit the ground, bounced and slid up to 11 cm. The tracker keeps the
+//!   plan's path and foothold but re-times the end of the swing so that the foot comes to rest
+//!   on the foothold ([`PlanTrackerParams::touchdown_ramp`]); the SRBD plan has no swing-foot
+//!   dynamics, so its timing along the path is free.
 //! - After the plan's end all feet stand, holding the final pose.
 
 use argos_kin::{
@@ -53,6 +65,16 @@ pub struct PlanTrackerParams {
     pub early_touchdown: f64,
     /// Normal force above which a foot senses ground \[N\] (default 5 N).
     pub contact_threshold: f64,
+    /// Fraction of a swing, in [0, 1), over which the swing foot's progress along the plan's
+    /// path slows to rest at the foothold (a half-cosine speed ramp; the rest of the swing runs
+    /// 1/(1 − ramp/2) times faster, so the swing still ends on time). Default 0.4; 0 = the
+    /// plan's own timing, whose feet touch down at full speed. Measured (final CoM error after
+    /// the plan): 0.2 m/s, 0.4 m/s and 0.6 m/s track without falling for 0.2 … 0.5; at 0.15 the
+    /// 0.4 and 0.6 m/s runs fall in the hold after the plan.
+    pub touchdown_ramp: f64,
+    /// Keep the plan's internal forces (its split of the load over the stance feet) instead of
+    /// the QP's minimum-norm split (default true).
+    pub plan_internal_forces: bool,
 }
 
 impl Default for PlanTrackerParams {
@@ -65,12 +87,15 @@ impl Default for PlanTrackerParams {
             qp: ForceQpParams::default(),
             early_touchdown: 0.6,
             contact_threshold: 5.0,
+            touchdown_ramp: 0.4,
+            plan_internal_forces: true,
         }
     }
 }
 
 impl PlanTrackerParams {
-    /// Rejects negative or non-finite gains and a touch-down fraction outside [0, 1].
+    /// Rejects negative or non-finite gains, a touch-down fraction outside [0, 1] and a
+    /// touch-down ramp outside [0, 1).
     pub fn validate(&self) -> Result<(), CtrlError> {
         let all = self
             .kp
@@ -90,7 +115,31 @@ impl PlanTrackerParams {
                 self.early_touchdown
             )));
         }
+        if !(0.0..1.0).contains(&self.touchdown_ramp) {
+            return Err(CtrlError::Parameter(format!(
+                "touchdown_ramp must be in [0, 1), got {}",
+                self.touchdown_ramp
+            )));
+        }
         Ok(())
+    }
+}
+
+/// The swing's time warp: for the fraction `s` of the swing done, the fraction σ of the plan's
+/// swing to be at and dσ/ds. dσ/ds is constant but for a half-cosine ramp down to 0 over the
+/// last `ramp` of the swing, so the foot reaches the plan's touch-down point at rest (at zero
+/// acceleration too); σ(0) = 0, σ(1) = 1, σ is C².
+fn swing_warp(s: f64, ramp: f64) -> (f64, f64) {
+    use std::f64::consts::PI;
+    let s = s.clamp(0.0, 1.0);
+    let total = 1.0 - ramp / 2.0;
+    let u = 1.0 - s;
+    if ramp > 0.0 && u < ramp {
+        let g = u / 2.0 - ramp / (2.0 * PI) * (PI * u / ramp).sin();
+        let dg = (1.0 - (PI * u / ramp).cos()) / 2.0;
+        ((total - g) / total, dg / total)
+    } else {
+        (s / total, 1.0 / total)
     }
 }
 
@@ -190,6 +239,18 @@ impl PlanTracker {
             .find(|p| !p.contact)
             .map_or(0, |p| p.first);
         self.plan.foot(leg, first as f64 * h)[2]
+    }
+
+    /// The start and duration \[s\] of `leg`'s swing at plan time `t`, if it swings then.
+    fn swing_span(&self, leg: usize, t: f64) -> Option<(f64, f64)> {
+        let h = self.plan.schedule.h;
+        let s = t / h;
+        self.plan
+            .schedule
+            .spans(leg)
+            .iter()
+            .find(|p| !p.contact && s >= p.first as f64 && s < p.end as f64)
+            .map(|p| (p.first as f64 * h, (p.end - p.first) as f64 * h))
     }
 
     fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
@@ -336,8 +397,42 @@ impl Controller for PlanTracker {
             if !sol.solved {
                 self.faults.qp_failures += 1;
             }
+            let mut forces = sol.forces;
+            if p.plan_internal_forces && t_rel < t_end {
+                // The plan's forces on the feet the tracker has in stance (none on a foot that
+                // landed early: the plan has it in the air), and the wrench they make about the
+                // real CoM at the real feet.
+                let f_ref: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
+                    if stance[i] {
+                        Vector3::from(self.plan.force(i, tp))
+                    } else {
+                        Vector3::zeros()
+                    }
+                });
+                let mut w_ref = [0.0; 6];
+                for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+                    let m = r[i].cross(&f_ref[i]);
+                    for k in 0..3 {
+                        w_ref[k] += f_ref[i][k];
+                        w_ref[3 + k] += m[k];
+                    }
+                }
+                let sol_ref = self.qp.solve(stance, &r, &w_ref);
+                if sol_ref.solved {
+                    let (mu, f_min) = (p.qp.mu, p.qp.f_min);
+                    for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+                        let mut f = sol.forces[i] + f_ref[i] - sol_ref.forces[i];
+                        f.z = f.z.max(f_min);
+                        f.x = f.x.clamp(-mu * f.z, mu * f.z);
+                        f.y = f.y.clamp(-mu * f.z, mu * f.z);
+                        forces[i] = f;
+                    }
+                } else {
+                    self.faults.qp_failures += 1;
+                }
+            }
             (
-                sol.forces,
+                forces,
                 Some(QpTick {
                     solved: sol.solved,
                     iterations: sol.iterations,
@@ -358,14 +453,23 @@ impl Controller for PlanTracker {
                 let tau = lm.stance_torques(&q, &g_body, &(rot.transpose() * forces[i]));
                 std::array::from_fn(|j| JointTarget::torque(tau[j]))
             } else {
-                let lift = self.liftoff_offset[i] * (1.0 - swing_s[i]);
                 let radius = Vector3::new(0.0, 0.0, lm.foot_radius);
                 let at = |t: f64| Vector3::from(self.plan.foot(i, t)) + self.offset + radius;
                 let dt = 1e-3;
                 let (p_w, v_w) = if t_rel < t_end {
+                    // The plan's swing path, re-timed to end at rest (swing_warp); the offset to
+                    // the real lift-off point fades out along it.
+                    let (t_w, sigma, rate) = match self.swing_span(i, tp) {
+                        Some((t0, d)) => {
+                            let (sigma, rate) = swing_warp((tp - t0) / d, p.touchdown_ramp);
+                            (t0 + sigma * d, sigma, rate)
+                        }
+                        None => (tp, swing_s[i], 1.0),
+                    };
+                    let lift = self.liftoff_offset[i] * (1.0 - sigma);
                     (
-                        at(tp) + lift,
-                        (at((tp + dt).min(t_end)) - at((tp - dt).max(0.0))) / (2.0 * dt),
+                        at(t_w) + lift,
+                        (at((t_w + dt).min(t_end)) - at((t_w - dt).max(0.0))) / (2.0 * dt) * rate,
                     )
                 } else {
                     // The plan ended in this leg's swing, whose end it leaves free (no stance
