@@ -385,6 +385,10 @@ pub enum Command {
         /// A step in the terrain at x = 1.2 m of this height [m] (0: flat).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         step_height: f64,
+        /// A hard lower bound on the final CoM x [m] (Appendix F's x reference is only a
+        /// cost); one out of reach of the horizon is reported as locally infeasible.
+        #[arg(long, value_name = "X", allow_hyphen_values = true)]
+        final_x: Option<f64>,
         /// Track the plan in the simulator.
         #[arg(long)]
         track: bool,
@@ -1086,6 +1090,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             rotate_foot_box,
             force_continuity,
             step_height,
+            final_x,
             track,
             hold,
             plan_json,
@@ -1104,6 +1109,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 rotate_foot_box: *rotate_foot_box,
                 force_continuity: *force_continuity,
                 step_height: *step_height,
+                final_x: *final_x,
                 track: *track,
                 hold: *hold,
                 plan_json: plan_json.clone(),

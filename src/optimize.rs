@@ -331,6 +331,8 @@ pub struct OptimizeArgs {
     pub force_continuity: bool,
     /// Height of a step at x = 1.2 m \[m\] (0: flat).
     pub step_height: f64,
+    /// Hard lower bound on the final CoM x \[m\].
+    pub final_x: Option<f64>,
     /// Track the plan in the simulator.
     pub track: bool,
     /// Standing time after the plan \[s\].
@@ -355,10 +357,15 @@ impl OptimizeArgs {
         if self.steps == 0 {
             return Err(argos_to::trot::TrotError::InvalidSetup("steps must be ≥ 1".into()).into());
         }
-        if !self.vx.is_finite() || !self.step_height.is_finite() {
+        if !self.vx.is_finite()
+            || !self.step_height.is_finite()
+            || self.final_x.is_some_and(|x| !x.is_finite())
+        {
             return Err(argos_to::trot::TrotError::InvalidSetup(format!(
-                "vx and step height must be finite, got {} and {}",
-                self.vx, self.step_height
+                "vx, step height and final x must be finite, got {}, {} and {}",
+                self.vx,
+                self.step_height,
+                self.final_x.map_or("none".to_string(), |x| x.to_string())
             ))
             .into());
         }
@@ -370,6 +377,7 @@ impl OptimizeArgs {
         s.schedule = argos_to::trot::ContactSchedule::trot(self.steps, self.h, 2, 1);
         s.rotate_foot_box = self.rotate_foot_box;
         s.force_continuity = self.force_continuity;
+        s.final_x_min = self.final_x;
         if self.step_height != 0.0 {
             s.terrain = argos_to::trot::Terrain::Step {
                 x: 1.2,
