@@ -51,6 +51,8 @@ pub fn solve_summary(setup: &TrotSetup, sol: &TrotSolution) -> Value {
         "max_constraint_violation": sol.max_violation,
         "violations": sol.violations.iter().map(|(g, v)| (g.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
         "mean_planned_vx": sol.mean_vx,
+        "final_state": sol.plan.state(sol.plan.duration()).to_vec(),
+        "final_x_min": setup.final_x_min,
         "max_abs_roll": max_abs(6),
         "max_abs_pitch": max_abs(7),
         "max_abs_yaw": max_abs(8),

@@ -167,6 +167,7 @@ fn bad_optimize_arguments_are_errors() {
         &["optimize", "--vx", "nan"][..],
         &["optimize", "--steps", "0"],
         &["optimize", "--h", "-0.3"],
+        &["optimize", "--final-x", "nan"],
     ] {
         let out = argos(args);
         assert!(!out.status.success(), "{args:?} succeeded");
@@ -176,4 +177,43 @@ fn bad_optimize_arguments_are_errors() {
             "{args:?}: {err}"
         );
     }
+}
+
+/// --final-x is a hard target: 10 cm beyond the free plan's end it binds (the plan ends there
+/// and pays for it in objective); 10 m after 7.2 s is out of reach, a typed infeasibility.
+#[test]
+fn final_x_is_a_hard_target() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = argos(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let free = json(&["optimize", "--vx", "0.4", "--json", "--thesis"]);
+    let x_end = free["final_state"][0]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no final_state: {free}"));
+    let target = format!("{}", x_end + 0.1);
+    let pushed = json(&[
+        "optimize",
+        "--vx",
+        "0.4",
+        "--json",
+        "--thesis",
+        "--final-x",
+        &target,
+    ]);
+    let x = pushed["final_state"][0].as_f64().unwrap();
+    assert!(x >= x_end + 0.1 - 1e-6, "{x} vs {x_end} + 0.1");
+    assert!(pushed["objective"].as_f64().unwrap() > free["objective"].as_f64().unwrap());
+    let out = argos(&["optimize", "--vx", "0.4", "--final-x", "10"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("LocallyInfeasible") && err.contains("violated"),
+        "{err}"
+    );
 }
