@@ -4,7 +4,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use argos_to::elements::ElementNlp;
-use argos_to::trot::{ContactSchedule, LEGS, Phase, Terrain, TrotError, TrotSetup};
+use argos_to::trot::{
+    ContactSchedule, LEGS, Phase, PhaseDurationBounds, SwingShaping, Terrain, TrotError, TrotSetup,
+};
 use argos_to::{IpmOptions, Nlp, Status};
 
 fn phases(legs: &[(bool, usize)]) -> Vec<Phase> {
@@ -143,6 +145,7 @@ fn the_plan_interpolates_the_solution() {
     }
 }
 
+/// Also checks the objective gradient against central differences, every variable.
 fn check_derivatives(setup: &TrotSetup) {
     let problem = setup.problem().unwrap();
     let mut nlp = ElementNlp::new(problem);
@@ -161,8 +164,24 @@ fn check_derivatives(setup: &TrotSetup) {
         dense[r][c] += jv[k];
     }
     let eps = 1e-6;
+    let mut grad = vec![0.0; n];
+    nlp.gradient(&x, &mut grad).unwrap();
+    for j in 0..n {
+        let mut xp = x.clone();
+        xp[j] += eps;
+        let mut xm = x.clone();
+        xm[j] -= eps;
+        let fd = (nlp.objective(&xp).unwrap() - nlp.objective(&xm).unwrap()) / (2.0 * eps);
+        assert!(
+            (fd - grad[j]).abs() <= 1e-6 * (1.0 + fd.abs()),
+            "∂f/∂x{j}: AD {} FD {fd}",
+            grad[j]
+        );
+    }
+    // Every 7th variable, and the last 20 (the phase boundary times when they are free).
+    let columns: Vec<usize> = (0..n).step_by(7).chain(n.saturating_sub(20)..n).collect();
     let (mut gp, mut gm) = (vec![0.0; m], vec![0.0; m]);
-    for j in (0..n).step_by(7) {
+    for &j in &columns {
         let mut xp = x.clone();
         xp[j] += eps;
         let mut xm = x.clone();
@@ -201,7 +220,7 @@ fn check_derivatives(setup: &TrotSetup) {
         }
         g
     };
-    for j in (0..n).step_by(11) {
+    for &j in columns.iter().step_by(2) {
         let mut xp = x.clone();
         xp[j] += eps;
         let mut xm = x.clone();
@@ -326,4 +345,213 @@ fn bad_setups_are_typed_errors() {
     let mut s = TrotSetup::appendix_f(0.4);
     s.inertia[0][0] = -1.0;
     assert!(matches!(s.problem(), Err(TrotError::InvalidSetup(_))));
+}
+
+fn free(setup: &TrotSetup) -> TrotSetup {
+    let mut s = setup.clone();
+    s.phase_durations = Some(PhaseDurationBounds {
+        min_factor: 0.5,
+        max_factor: 1.5,
+    });
+    s
+}
+
+/// Free phase durations: the derivatives of every term that depends on the boundary times
+/// (collocation defects, Simpson weights, the moving reference, the swing reference's progress,
+/// C¹ force continuity, the duration rows) against central differences.
+#[test]
+fn free_duration_derivatives_match_finite_differences() {
+    let mut setup = TrotSetup::appendix_f(0.4);
+    setup.schedule = ContactSchedule::trot(1, 0.3, 2, 1);
+    setup.tangential_force_weight = 1e-3;
+    setup.swing = Some(SwingShaping {
+        height: 0.08,
+        weight: 100.0,
+        retraction: 0.15,
+    });
+    check_derivatives(&free(&setup));
+    setup.rotate_foot_box = true;
+    setup.force_continuity = true;
+    setup.terrain = Terrain::Step {
+        x: 0.3,
+        height: 0.05,
+        width: 0.02,
+    };
+    check_derivatives(&free(&setup));
+}
+
+/// Free phase durations at 0.4 m/s (Appendix F's problem, phases within 0.5 … 1.5 of their
+/// nominal durations, the horizon fixed): the fixed-h plan is a feasible point of the free
+/// problem with the same objective, and the free optimum is no worse; the durations keep their
+/// bounds and add up to the horizon; the dynamics hold on the real time grid; the plan's
+/// interpolants pass through its points and are continuous at the phase boundaries.
+#[test]
+fn free_phase_durations_lower_the_objective() {
+    let fixed_setup = TrotSetup::appendix_f(0.4);
+    let fixed = fixed_setup.solve(&IpmOptions::default()).unwrap();
+    assert!(fixed.plan.segment_durations.is_none());
+    let setup = free(&fixed_setup);
+    // The fixed plan in the free problem: feasible, same objective.
+    let problem = setup.problem().unwrap();
+    let z = problem.point(&fixed.plan).unwrap();
+    let mut nlp = ElementNlp::new(problem);
+    let mut g = vec![0.0; nlp.num_constraints()];
+    nlp.constraints(&z, &mut g).unwrap();
+    let j_fixed = nlp.objective(&z).unwrap();
+    assert!(
+        (j_fixed - fixed.objective).abs() <= 1e-9 * fixed.objective.abs(),
+        "fixed plan in the free problem: J {j_fixed} vs {}",
+        fixed.objective
+    );
+    for (group, v) in nlp.elements.violations(&z, &g) {
+        assert!(v < 1e-6, "the fixed plan violates {group} by {v} in the free problem");
+    }
+
+    let sol = setup.solve(&IpmOptions::default()).unwrap();
+    eprintln!(
+        "fixed h: J {:.6} in {} iterations, {:.2} s, mean v_x {:.4}; free durations: J {:.6} in {} iterations, {:.2} s, mean v_x {:.4}",
+        fixed.objective,
+        fixed.iterations,
+        fixed.solve_time,
+        fixed.mean_vx,
+        sol.objective,
+        sol.iterations,
+        sol.solve_time,
+        sol.mean_vx
+    );
+    let plan = &sol.plan;
+    eprintln!("phase durations: {:.3?}", plan.phase_durations());
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(
+        sol.objective <= fixed.objective * (1.0 + 1e-9),
+        "free J {} > fixed J {}",
+        sol.objective,
+        fixed.objective
+    );
+    for (group, v) in &sol.violations {
+        assert!(*v < 1e-6, "{group}: {v}");
+    }
+    // Durations: within the bounds, the horizon unchanged, the segments of a phase equal.
+    let phases = setup.schedule.phases();
+    let durations = plan.phase_durations();
+    assert_eq!(durations.len(), phases.len());
+    for (ph, d) in phases.iter().zip(&durations) {
+        let nominal = ph.segments() as f64 * 0.3;
+        assert!(
+            *d >= 0.5 * nominal - 1e-8 && *d <= 1.5 * nominal + 1e-8,
+            "phase {ph:?}: {d} s"
+        );
+        for k in ph.first..ph.end {
+            assert!((plan.segment_duration(k) - d / ph.segments() as f64).abs() < 1e-12);
+        }
+    }
+    assert!((plan.duration() - 7.2).abs() < 1e-9, "horizon {}", plan.duration());
+    assert!(
+        durations.iter().any(|d| (d - 0.3 * (*d / 0.3).round()).abs() > 1e-3),
+        "no phase moved: {durations:?}"
+    );
+    // Dynamics on the real grid: Simpson (4-58) and the Hermite midpoint (4-59) with h_k.
+    let n = setup.schedule.segments();
+    for k in 0..n {
+        let h = plan.segment_duration(k);
+        let (xa, xm, xb) = (
+            &plan.states[2 * k],
+            &plan.states[2 * k + 1],
+            &plan.states[2 * k + 2],
+        );
+        let (fa, fm, fb) = (
+            &plan.derivatives[2 * k],
+            &plan.derivatives[2 * k + 1],
+            &plan.derivatives[2 * k + 2],
+        );
+        for i in 0..12 {
+            let simpson = xb[i] - xa[i] - h / 6.0 * (fa[i] + 4.0 * fm[i] + fb[i]);
+            let hermite = xm[i] - 0.5 * (xa[i] + xb[i]) - h / 8.0 * (fa[i] - fb[i]);
+            assert!(simpson.abs() < 1e-6, "Simpson defect {simpson} at segment {k}, state {i}");
+            assert!(hermite.abs() < 1e-6, "midpoint defect {hermite} at segment {k}, state {i}");
+        }
+    }
+    // The interpolants through the points at their real times, and the state interpolant's
+    // derivative at the points is F there.
+    for p in 0..plan.states.len() {
+        let t = plan.point_time(p);
+        let x = plan.state(t);
+        let dt = 1e-6;
+        let (xp, xm) = (plan.state(t + dt), plan.state(t - dt));
+        for i in 0..12 {
+            assert!((x[i] - plan.states[p][i]).abs() < 1e-7, "state {i} at point {p}");
+            if p % 2 == 1 {
+                let d = (xp[i] - xm[i]) / (2.0 * dt);
+                assert!(
+                    (d - plan.derivatives[p][i]).abs() < 1e-4 * (1.0 + d.abs()),
+                    "ẋ{i} at midpoint {p}: {d} vs F {}",
+                    plan.derivatives[p][i]
+                );
+            }
+        }
+        for leg in 0..LEGS {
+            let (f, q) = (plan.force(leg, t), plan.foot(leg, t));
+            for i in 0..3 {
+                assert!((f[i] - plan.forces[p][leg][i]).abs() < 1e-7, "force at point {p}");
+                assert!((q[i] - plan.feet[p][leg][i]).abs() < 1e-9, "foot at point {p}");
+            }
+            if plan.in_contact(leg, t) != setup.schedule.in_contact(leg, p as f64 * 0.15) {
+                panic!("contact of leg {leg} at point {p}");
+            }
+        }
+    }
+    // Continuity at the phase boundaries.
+    for ph in &phases[1..] {
+        let t = plan.segment_start(ph.first);
+        let e = 1e-9;
+        let (a, b) = (plan.sample(t - e), plan.sample(t + e));
+        for i in 0..12 {
+            assert!((a.state[i] - b.state[i]).abs() < 1e-6, "state {i} jumps at {t}");
+        }
+        for leg in 0..LEGS {
+            for i in 0..3 {
+                assert!((a.feet[leg][i] - b.feet[leg][i]).abs() < 1e-6, "foot jumps at {t}");
+                assert!((a.forces[leg][i] - b.forces[leg][i]).abs() < 1e-4, "force jumps at {t}");
+            }
+        }
+    }
+    // The mean velocity is on the real grid too.
+    let v = plan.mean_velocity(1000)[0];
+    let xs = plan.state(0.0)[0];
+    let xe = plan.state(plan.duration())[0];
+    assert!((v - (xe - xs) / plan.duration()).abs() < 0.02, "mean v_x {v}");
+
+    // Warm start from the fixed plan: no worse either.
+    let warm = setup.solve_from(&IpmOptions::default(), &fixed.plan).unwrap();
+    eprintln!(
+        "free durations from the fixed plan: J {:.6} in {} iterations, {:.2} s",
+        warm.objective, warm.iterations, warm.solve_time
+    );
+    assert!(warm.objective <= fixed.objective * (1.0 + 1e-9));
+}
+
+#[test]
+fn bad_phase_duration_bounds_are_typed_errors() {
+    for (lo, hi) in [(0.0, 1.5), (1.2, 1.5), (0.5, 0.9), (f64::NAN, 1.5)] {
+        let mut s = TrotSetup::appendix_f(0.4);
+        s.phase_durations = Some(PhaseDurationBounds {
+            min_factor: lo,
+            max_factor: hi,
+        });
+        assert!(matches!(s.problem(), Err(TrotError::InvalidSetup(_))), "{lo} {hi}");
+    }
+}
+
+/// The gait phases of Appendix F's trot: four-leg stance of one segment, diagonal stance of
+/// two, alternately; the last is FL and RR alone in stance to the end.
+#[test]
+fn the_trot_has_sixteen_phases() {
+    let s = ContactSchedule::trot(4, 0.3, 2, 1);
+    let phases = s.phases();
+    assert_eq!(phases.len(), 16);
+    assert_eq!(phases[0].contact, [true; 4]);
+    assert_eq!((phases[1].first, phases[1].end), (1, 3));
+    assert_eq!(phases[1].contact, [false, true, true, false]);
+    assert_eq!(phases.last().unwrap().end, 24);
+    assert!(phases.windows(2).all(|w| w[0].end == w[1].first && w[0].contact != w[1].contact));
 }

@@ -23,6 +23,15 @@
 //! Objective (4-50) with Q (4-85) and R (4-86) as Appendix F sets them, integrated with
 //! Simpson's rule. The initial guess is Appendix F's.
 //!
+//! **Free phase durations** (beyond the thesis, in the spirit of its ref. \[63\], TOWR):
+//! with [`TrotSetup::phase_durations`] the duration of every phase of the whole robot
+//! ([`ContactSchedule::phases`]: a maximal run of segments over which no leg changes between
+//! stance and swing) is a decision variable within bounds, its segments sharing it equally.
+//! The variables are the phase boundary times t_0 = 0 < t_1 < … < t_J = T (T fixed to the
+//! schedule's horizon), so each term depends on the two or three boundaries around it; the
+//! collocation defects, the Simpson weights of the objective, the reference x₀ + v t, the
+//! swing reference's progress and the C¹ force condition use the real segment durations.
+//!
 //! The NLP is an [`Elements`] problem: every term depends on a handful of variables, so the
 //! derivatives are exact (forward-mode AD per term) and the KKT matrix is banded in time.
 
@@ -30,7 +39,7 @@ mod plan;
 mod schedule;
 
 pub use plan::{Plan, PlanJoints, PlanSample};
-pub use schedule::{ContactSchedule, LEG_NAMES, LEGS, Phase, PhaseSpan};
+pub use schedule::{ContactSchedule, GaitPhase, LEG_NAMES, LEGS, Phase, PhaseSpan};
 
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
@@ -158,6 +167,23 @@ pub struct TrotSetup {
     /// The CoM must end at or beyond this x \[m\] (a hard target; Appendix F has the target
     /// only in the objective's reference, which can always be met by lagging behind it).
     pub final_x_min: Option<f64>,
+    /// Free phase durations (`None`: every segment lasts the schedule's h, as the thesis).
+    /// Absent from older JSON setups, and left out of the JSON when `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_durations: Option<PhaseDurationBounds>,
+}
+
+/// Bounds of the free phase durations, as factors of each phase's nominal duration (its
+/// segments × h): min_factor · n h ≤ T_phase ≤ max_factor · n h. The sum of the phases stays
+/// the schedule's horizon N h (a free horizon would shrink to cut the time-integrated
+/// objective, and the reference x₀ + v t would no longer compare plans of the same length).
+/// min_factor ≤ 1 ≤ max_factor, so the fixed-h plan is feasible for the free problem.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PhaseDurationBounds {
+    /// Shortest phase as a fraction of its nominal duration (0 < min_factor ≤ 1).
+    pub min_factor: f64,
+    /// Longest phase as a multiple of its nominal duration (max_factor ≥ 1).
+    pub max_factor: f64,
 }
 
 /// A reference for the swing points: the straight line from lift-off to touch-down raised by
@@ -232,6 +258,7 @@ impl TrotSetup {
             swing: None,
             terrain: Terrain::Flat,
             final_x_min: None,
+            phase_durations: None,
         }
     }
 
@@ -343,6 +370,18 @@ impl TrotSetup {
                 "the weights Q and R must be ≥ 0".into(),
             ));
         }
+        if let Some(b) = &self.phase_durations
+            && !(b.min_factor.is_finite()
+                && b.max_factor.is_finite()
+                && b.min_factor > 0.0
+                && b.min_factor <= 1.0
+                && b.max_factor >= 1.0)
+        {
+            return Err(TrotError::InvalidSetup(format!(
+                "phase durations: need 0 < min_factor ≤ 1 ≤ max_factor, got {} and {}",
+                b.min_factor, b.max_factor
+            )));
+        }
         let i = nalgebra::Matrix3::from_fn(|r, c| self.inertia[r][c]);
         if (i - i.transpose()).norm() > 1e-12 * i.norm()
             || i.symmetric_eigenvalues().iter().any(|e| *e <= 0.0)
@@ -368,9 +407,25 @@ impl TrotSetup {
 
     /// Builds and solves the NLP; an optimal point becomes a [`Plan`].
     pub fn solve(&self, options: &IpmOptions) -> Result<TrotSolution, TrotError> {
+        self.run(options, None)
+    }
+
+    /// [`TrotSetup::solve`] started at a plan of the same schedule (e.g. the fixed-h plan for
+    /// the free-duration problem) instead of Appendix F's guess.
+    pub fn solve_from(&self, options: &IpmOptions, start: &Plan) -> Result<TrotSolution, TrotError> {
+        self.run(options, Some(start))
+    }
+
+    fn run(&self, options: &IpmOptions, start: Option<&Plan>) -> Result<TrotSolution, TrotError> {
         let problem = self.problem()?;
         let (n, m) = (problem.num_vars, problem.num_rows);
+        let x0 = start.map(|p| problem.point(p)).transpose()?;
         let mut nlp = ElementNlp::new(problem);
+        if let Some(x0) = x0 {
+            nlp = nlp
+                .with_initial_point(x0)
+                .map_err(|e| TrotError::InvalidSetup(e.to_string()))?;
+        }
         let sol = solve(&mut nlp, options)?;
         let problem = &nlp.elements;
         let plan = problem.plan(&sol.x);
@@ -485,6 +540,8 @@ enum Term {
     ForceSlope { point: usize, leg: usize },
     /// The CoM height above the terrain under it, on non-flat terrain (1 row).
     HeightBand { point: usize },
+    /// Free durations: t_{j+1} − t_j of phase j within its bounds (1 row).
+    PhaseDuration { phase: usize },
 }
 
 /// A term of the objective.
@@ -498,7 +555,39 @@ enum ObjTerm {
     TangentialForce { point: usize },
     /// The swing reference at a swing point with progress u; the variables are the point's,
     /// then the lift-off and the touch-down point's (2 for a stance position, 3 for a free one).
-    Swing { point: usize, u: f64, n_lift: usize },
+    Swing {
+        point: usize,
+        u: f64,
+        n_lift: usize,
+        lift: usize,
+        land: usize,
+    },
+}
+
+/// The free phase durations: the phases, each segment's phase and the variables of the
+/// boundary times t_0 … t_J.
+struct Timing {
+    phases: Vec<GaitPhase>,
+    seg_phase: Vec<usize>,
+    vars: Vec<usize>,
+}
+
+/// The boundary times an element depends on: `tail` holds the values of boundaries `bnd`
+/// (the last variables of the element).
+struct Clock<'a, D> {
+    tail: &'a [D],
+    bnd: &'a [usize],
+}
+
+impl<D: Copy> Clock<'_, D> {
+    fn tau(&self, j: usize) -> D {
+        let i = self
+            .bnd
+            .iter()
+            .position(|&b| b == j)
+            .expect("the element lists the boundary");
+        self.tail[i]
+    }
 }
 
 /// The transcribed problem: variable layout, terms and rows.
@@ -515,6 +604,13 @@ pub struct TrotProblem {
     inertia_inv: nalgebra::Matrix3<f64>,
     /// Constraint groups: (name, rows).
     groups: Vec<(String, Vec<usize>)>,
+    /// Free phase durations.
+    timing: Option<Timing>,
+    /// Per constraint term, the boundaries (indices into `timing.vars`) appended to its
+    /// variables.
+    term_bnd: Vec<Vec<usize>>,
+    /// The same per objective term.
+    obj_bnd: Vec<Vec<usize>>,
 }
 
 /// Quadrature and Hermite coefficients of F at segment point q in the rows A (4-58) and B (4-59).
@@ -561,6 +657,19 @@ impl TrotProblem {
                 }
             }
         }
+        let timing = setup.phase_durations.map(|_| {
+            let phases = setup.schedule.phases();
+            let vars = alloc(phases.len() + 1);
+            let mut seg_phase = vec![0; n_seg];
+            for (j, ph) in phases.iter().enumerate() {
+                seg_phase[ph.first..ph.end].fill(j);
+            }
+            Timing {
+                phases,
+                seg_phase,
+                vars,
+            }
+        });
         let feet: Vec<[FootVars; LEGS]> = feet
             .into_iter()
             .map(|f| f.map(|v| v.expect("every point has a foot")))
@@ -674,6 +783,12 @@ impl TrotProblem {
         group("swing clearance", &mut terms, clearance, 1);
         group("force continuity", &mut terms, slopes, 3);
         group("CoM height above the terrain", &mut terms, heights, 1);
+        if let Some(t) = &timing {
+            let items = (0..t.phases.len())
+                .map(|j| (Term::PhaseDuration { phase: j }, vec![t.vars[j], t.vars[j + 1]]))
+                .collect();
+            group("phase durations", &mut terms, items, 1);
+        }
         let num_rows = row;
         let mut objective_terms = Vec::new();
         for p in 0..n_pts {
@@ -704,13 +819,26 @@ impl TrotProblem {
                             v.extend(lift);
                             v.extend(feet[b][leg].vars());
                             let u = (p - a) as f64 / (b - a) as f64;
-                            objective_terms.push((ObjTerm::Swing { point: p, u, n_lift }, v));
+                            objective_terms.push((
+                                ObjTerm::Swing {
+                                    point: p,
+                                    u,
+                                    n_lift,
+                                    lift: a,
+                                    land: b,
+                                },
+                                v,
+                            ));
                         }
                     }
                 }
             }
         let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
-        TrotProblem {
+        let terms: Vec<_> = terms
+            .into_iter()
+            .filter(|(_, _, r)| !r.is_empty())
+            .collect();
+        let mut problem = TrotProblem {
             inertia_inv: inertia.try_inverse().expect("validated positive definite"),
             setup,
             n_seg,
@@ -718,12 +846,176 @@ impl TrotProblem {
             num_rows,
             feet,
             forces,
-            terms: terms
-                .into_iter()
-                .filter(|(_, _, r)| !r.is_empty())
-                .collect(),
+            term_bnd: vec![Vec::new(); terms.len()],
+            obj_bnd: vec![Vec::new(); objective_terms.len()],
+            terms,
             groups,
             objective_terms,
+            timing: None,
+        };
+        if let Some(t) = timing {
+            problem.timing = Some(t);
+            problem.attach_times();
+        }
+        problem
+    }
+
+    /// Appends to every term the boundary times it depends on.
+    fn attach_times(&mut self) {
+        let tb: Vec<Vec<usize>> = self.terms.iter().map(|t| self.term_boundaries(&t.0)).collect();
+        let ob: Vec<Vec<usize>> = self
+            .objective_terms
+            .iter()
+            .map(|t| self.objective_boundaries(&t.0))
+            .collect();
+        let vars = self.timing.as_ref().expect("free durations").vars.clone();
+        for (t, b) in self.terms.iter_mut().zip(&tb) {
+            t.1.extend(b.iter().map(|&j| vars[j]));
+        }
+        for (t, b) in self.objective_terms.iter_mut().zip(&ob) {
+            t.1.extend(b.iter().map(|&j| vars[j]));
+        }
+        self.term_bnd = tb;
+        self.obj_bnd = ob;
+    }
+
+    fn timing(&self) -> &Timing {
+        self.timing.as_ref().expect("free durations")
+    }
+
+    /// Boundaries of segment k's duration.
+    fn seg_bnd(&self, k: usize) -> Vec<usize> {
+        let j = self.timing().seg_phase[k];
+        vec![j, j + 1]
+    }
+
+    /// Boundaries of point p's time.
+    fn point_bnd(&self, p: usize) -> Vec<usize> {
+        let t = self.timing();
+        if p == 2 * self.n_seg {
+            return vec![t.phases.len()];
+        }
+        let j = t.seg_phase[p / 2];
+        if p == 2 * t.phases[j].first { vec![j] } else { vec![j, j + 1] }
+    }
+
+    /// The segments whose Simpson rule weighs point p.
+    fn adjacent_segments(&self, p: usize) -> Vec<usize> {
+        if p % 2 == 1 {
+            vec![p / 2]
+        } else {
+            let k = p / 2;
+            let mut v = Vec::new();
+            if k > 0 {
+                v.push(k - 1);
+            }
+            if k < self.n_seg {
+                v.push(k);
+            }
+            v
+        }
+    }
+
+    fn weight_bnd(&self, p: usize) -> Vec<usize> {
+        merge(self.adjacent_segments(p).into_iter().map(|k| self.seg_bnd(k)))
+    }
+
+    fn term_boundaries(&self, term: &Term) -> Vec<usize> {
+        match *term {
+            Term::StateDiff { seg, comp } if comp == VZ => self.seg_bnd(seg),
+            Term::Velocity { seg, .. }
+            | Term::Force { seg, .. }
+            | Term::EulerRate { seg, .. }
+            | Term::Gyro { seg, .. }
+            | Term::Torque { seg, .. } => self.seg_bnd(seg),
+            Term::ForceSlope { point, .. } => {
+                merge([self.seg_bnd(point / 2 - 1), self.seg_bnd(point / 2)].into_iter())
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    fn objective_boundaries(&self, term: &ObjTerm) -> Vec<usize> {
+        match *term {
+            ObjTerm::State { point, comp } => {
+                let mut b = vec![self.weight_bnd(point)];
+                if self.reference_moves(comp) {
+                    b.push(self.point_bnd(point));
+                }
+                merge(b.into_iter())
+            }
+            ObjTerm::NormalForce { point } | ObjTerm::TangentialForce { point } => {
+                self.weight_bnd(point)
+            }
+            ObjTerm::Swing {
+                point, lift, land, ..
+            } => merge(
+                [
+                    self.weight_bnd(point),
+                    self.point_bnd(point),
+                    self.point_bnd(lift),
+                    self.point_bnd(land),
+                ]
+                .into_iter(),
+            ),
+        }
+    }
+
+    /// Whether the reference of state component `comp` depends on time.
+    fn reference_moves(&self, comp: usize) -> bool {
+        comp == 0 || (comp == Z && !self.setup.terrain.is_flat())
+    }
+
+    /// Segment k's duration from the boundary times.
+    fn seg_h<D: DualNum<Primitive = f64> + Copy>(&self, k: usize, c: &Clock<D>) -> D {
+        let t = self.timing();
+        let j = t.seg_phase[k];
+        (c.tau(j + 1) - c.tau(j)) / t.phases[j].segments() as f64
+    }
+
+    /// Point p's time from the boundary times.
+    fn point_t<D: DualNum<Primitive = f64> + Copy>(&self, p: usize, c: &Clock<D>) -> D {
+        let t = self.timing();
+        if p == 2 * self.n_seg {
+            return c.tau(t.phases.len());
+        }
+        let j = t.seg_phase[p / 2];
+        let ph = &t.phases[j];
+        if p == 2 * ph.first {
+            return c.tau(j);
+        }
+        let frac = (p - 2 * ph.first) as f64 / (2 * ph.segments()) as f64;
+        c.tau(j) + (c.tau(j + 1) - c.tau(j)) * frac
+    }
+
+    /// Simpson weight of point p with the real segment durations.
+    fn weight<D: DualNum<Primitive = f64> + Copy>(&self, p: usize, c: &Clock<D>) -> D {
+        let segs = self.adjacent_segments(p);
+        if p % 2 == 1 {
+            return self.seg_h(segs[0], c) * (4.0 / 6.0);
+        }
+        let mut w = self.seg_h(segs[0], c);
+        if let Some(&k) = segs.get(1) {
+            w += self.seg_h(k, c);
+        }
+        w / 6.0
+    }
+
+    /// The reference of component `comp` at point p (free durations).
+    fn reference_at<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        p: usize,
+        comp: usize,
+        c: &Clock<D>,
+    ) -> D {
+        if !self.reference_moves(comp) {
+            return D::from(self.reference(p)[comp]);
+        }
+        let x = self.point_t(p, c) * self.setup.vx;
+        if comp == 0 {
+            x
+        } else {
+            self.setup.terrain.height(x, D::from(0.0)) + self.setup.com_height
         }
     }
 
@@ -788,12 +1080,106 @@ impl TrotProblem {
         let derivatives = (0..np)
             .map(|p| srbd_rhs(&self.setup, &self.inertia_inv, &states[p], &feet[p], &forces[p]))
             .collect();
+        let segment_durations = self.timing.as_ref().map(|t| {
+            (0..self.n_seg)
+                .map(|k| {
+                    let j = t.seg_phase[k];
+                    (z[t.vars[j + 1]] - z[t.vars[j]]) / t.phases[j].segments() as f64
+                })
+                .collect()
+        });
         Plan {
             schedule: self.setup.schedule.clone(),
             states,
             derivatives,
             feet,
             forces,
+            segment_durations,
+        }
+    }
+
+    /// The variable vector of a plan of the same schedule (for a warm start, or to evaluate a
+    /// plan in this problem: the fixed-h plan is a point of the free-duration problem).
+    pub fn point(&self, plan: &Plan) -> Result<Vec<f64>, TrotError> {
+        let np = self.num_points();
+        if plan.schedule.legs != self.setup.schedule.legs
+            || plan.states.len() != np
+            || plan.feet.len() != np
+            || plan.forces.len() != np
+        {
+            return Err(TrotError::InvalidSetup(
+                "the plan is not of this problem's contact schedule".into(),
+            ));
+        }
+        let mut z = vec![0.0; self.num_vars];
+        for p in 0..np {
+            z[12 * p..12 * p + 12].copy_from_slice(&plan.states[p]);
+            for leg in 0..LEGS {
+                let q = plan.feet[p][leg];
+                match self.feet[p][leg] {
+                    FootVars::Stance([a, b]) => (z[a], z[b]) = (q[0], q[1]),
+                    FootVars::Free([a, b, c]) => (z[a], z[b], z[c]) = (q[0], q[1], q[2]),
+                }
+                if let Some(f) = self.forces[p][leg] {
+                    for i in 0..3 {
+                        z[f[i]] = plan.forces[p][leg][i];
+                    }
+                }
+            }
+        }
+        if let Some(t) = &self.timing {
+            let last = t.phases.len();
+            for (j, &v) in t.vars.iter().enumerate() {
+                z[v] = if j == last {
+                    plan.duration()
+                } else {
+                    plan.segment_start(t.phases[j].first)
+                };
+            }
+        }
+        Ok(z)
+    }
+
+    /// An objective term with free durations: the Simpson weights, the reference and the swing
+    /// progress from the boundary times.
+    fn objective_free<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+        let s = &self.setup;
+        let bnd = &self.obj_bnd[e];
+        let (v, tail) = v.split_at(v.len() - bnd.len());
+        let c = Clock { tail, bnd };
+        match self.objective_terms[e].0 {
+            ObjTerm::State { point, comp } => {
+                let d = v[0] - self.reference_at(point, comp, &c);
+                d * d * self.weight(point, &c) * s.q[comp]
+            }
+            ObjTerm::NormalForce { point } => v[0] * v[0] * self.weight(point, &c) * s.r,
+            ObjTerm::TangentialForce { point } => {
+                (v[0] * v[0] + v[1] * v[1]) * self.weight(point, &c) * s.tangential_force_weight
+            }
+            ObjTerm::Swing {
+                point,
+                n_lift,
+                lift,
+                land,
+                ..
+            } => {
+                let sw = s.swing.expect("swing terms only with shaping");
+                let t_a = self.point_t(lift, &c);
+                let u = (self.point_t(point, &c) - t_a) / (self.point_t(land, &c) - t_a);
+                let p = self.foot_local(&v[..3]);
+                let a = self.foot_local(&v[3..3 + n_lift]);
+                let b = self.foot_local(&v[3 + n_lift..]);
+                let mut sum = D::from(0.0);
+                for i in 0..3 {
+                    let mut r = a[i] * (-u + 1.0) + b[i] * u;
+                    if i == 2 {
+                        r += u * (-u + 1.0) * (4.0 * sw.height);
+                    }
+                    let d = p[i] - r;
+                    sum += d * d;
+                }
+                sum * self.weight(point, &c) * sw.weight
+            }
         }
     }
 
@@ -978,6 +1364,19 @@ impl Elements for TrotProblem {
                 }
             }
         }
+        if let Some(t) = &self.timing {
+            // The boundaries start at the nominal times; t_0 = 0 and t_J = T are fixed.
+            let last = t.phases.len();
+            for (j, &v) in t.vars.iter().enumerate() {
+                let seg = if j == last { self.n_seg } else { t.phases[j].first };
+                x0[v] = seg as f64 * s.schedule.h;
+                (x_l[v], x_u[v]) = if j == 0 || j == last {
+                    (x0[v], x0[v])
+                } else {
+                    (0.0, t_end)
+                };
+            }
+        }
     }
 
     fn num_objective_elements(&self) -> usize {
@@ -989,6 +1388,9 @@ impl Elements for TrotProblem {
     }
 
     fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+        if self.timing.is_some() {
+            return self.objective_free(e, v);
+        }
         let s = &self.setup;
         match self.objective_terms[e].0 {
             ObjTerm::State { point, comp } => {
@@ -999,7 +1401,9 @@ impl Elements for TrotProblem {
             ObjTerm::TangentialForce { point } => {
                 (v[0] * v[0] + v[1] * v[1]) * (self.simpson_weight(point) * s.tangential_force_weight)
             }
-            ObjTerm::Swing { point, u, n_lift } => {
+            ObjTerm::Swing {
+                point, u, n_lift, ..
+            } => {
                 let sw = s.swing.expect("swing terms only with shaping");
                 let p = self.foot_local(&v[..3]);
                 let a = self.foot_local(&v[3..3 + n_lift]);
@@ -1031,12 +1435,10 @@ impl Elements for TrotProblem {
     }
 
     fn constraint_is_linear(&self, e: usize) -> bool {
+        let free = self.timing.is_some();
         match self.terms[e].0 {
-            Term::StateDiff { .. }
-            | Term::Velocity { .. }
-            | Term::Force { .. }
-            | Term::Friction { .. }
-            | Term::ForceSlope { .. } => true,
+            Term::StateDiff { .. } | Term::Friction { .. } | Term::PhaseDuration { .. } => true,
+            Term::Velocity { .. } | Term::Force { .. } | Term::ForceSlope { .. } => !free,
             Term::FootBox { .. } => !self.setup.rotate_foot_box && self.setup.terrain.is_flat(),
             _ => false,
         }
@@ -1067,6 +1469,13 @@ impl Elements for TrotProblem {
                 lo[0] = s.com_height - s.height_band;
                 hi[0] = s.com_height + s.height_band;
             }
+            Term::PhaseDuration { phase } => {
+                let s = &self.setup;
+                let b = s.phase_durations.expect("free durations");
+                let nominal = self.timing().phases[phase].segments() as f64 * s.schedule.h;
+                lo[0] = b.min_factor * nominal;
+                hi[0] = b.max_factor * nominal;
+            }
             _ => {
                 lo.fill(0.0);
                 hi.fill(0.0);
@@ -1082,48 +1491,69 @@ impl Elements for TrotProblem {
     ) {
         let s = &self.setup;
         let h = s.schedule.h;
+        let bnd = &self.term_bnd[e];
+        let (v, tail) = v.split_at(v.len() - bnd.len());
+        let clock = Clock { tail, bnd };
+        // Free durations: the segment's duration as a function of the boundary times.
+        let h_free = |seg: usize| self.timing.as_ref().map(|_| self.seg_h(seg, &clock));
         // Writes a 3-vector term c·h·F into the A rows and, off the midpoint, the B rows.
-        let put = |out: &mut [D], q: usize, f: [D; 3]| {
+        let put = |out: &mut [D], seg: usize, q: usize, f: [D; 3]| {
             let (ca, cb) = coefficients(q);
-            for i in 0..3 {
-                out[i] = f[i] * (ca * h);
-                if q != 1 {
-                    out[3 + i] = f[i] * (cb * h);
+            match h_free(seg) {
+                None => {
+                    for i in 0..3 {
+                        out[i] = f[i] * (ca * h);
+                        if q != 1 {
+                            out[3 + i] = f[i] * (cb * h);
+                        }
+                    }
+                }
+                Some(hk) => {
+                    for i in 0..3 {
+                        let fh = f[i] * hk;
+                        out[i] = fh * ca;
+                        if q != 1 {
+                            out[3 + i] = fh * cb;
+                        }
+                    }
                 }
             }
         };
         match self.terms[e].0 {
-            Term::StateDiff { comp, .. } => {
+            Term::StateDiff { comp, seg } => {
                 out[0] = v[2] - v[0];
                 if comp == VZ {
                     // −h/6 (1 + 4 + 1)(−g): gravity's share of (4-58).
-                    out[0] += h * s.gravity;
+                    match h_free(seg) {
+                        None => out[0] += h * s.gravity,
+                        Some(hk) => out[0] += hk * s.gravity,
+                    }
                 }
                 out[1] = v[1] - (v[0] + v[2]) * 0.5;
             }
-            Term::Velocity { q, .. } => put(out, q, [v[0], v[1], v[2]]),
-            Term::Force { q, .. } => {
+            Term::Velocity { seg, q } => put(out, seg, q, [v[0], v[1], v[2]]),
+            Term::Force { seg, q, .. } => {
                 let m = s.mass;
-                put(out, q, [v[0] / m, v[1] / m, v[2] / m]);
+                put(out, seg, q, [v[0] / m, v[1] / m, v[2] / m]);
             }
-            Term::EulerRate { q, .. } => {
-                put(out, q, euler_rate(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]))
+            Term::EulerRate { seg, q } => {
+                put(out, seg, q, euler_rate(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]))
             }
-            Term::Gyro { q, .. } => {
+            Term::Gyro { seg, q } => {
                 let w = [v[0], v[1], v[2]];
                 let i = &s.inertia;
                 let iw: [D; 3] =
                     std::array::from_fn(|a| w[0] * i[a][0] + w[1] * i[a][1] + w[2] * i[a][2]);
                 let c = cross(&w, &iw);
-                put(out, q, self.apply_inv(&c).map(|x| -x));
+                put(out, seg, q, self.apply_inv(&c).map(|x| -x));
             }
-            Term::Torque { q, .. } => {
+            Term::Torque { seg, q, .. } => {
                 let n = v.len();
                 let r = [v[0], v[1], v[2]];
                 let p = self.foot_local(&v[3..n - 3]);
                 let f = [v[n - 3], v[n - 2], v[n - 1]];
                 let d = [p[0] - r[0], p[1] - r[1], p[2] - r[2]];
-                put(out, q, self.apply_inv(&cross(&d, &f)));
+                put(out, seg, q, self.apply_inv(&cross(&d, &f)));
             }
             Term::FootBox { .. } => {
                 let (th, rest) = if s.rotate_foot_box {
@@ -1162,16 +1592,38 @@ impl Elements for TrotProblem {
                         k += 3;
                     }
                 }
-                for i in 0..3 {
-                    out[i] = f[0][i] - f[1][i] * 4.0 + f[2][i] * 6.0 - f[3][i] * 4.0 + f[4][i];
+                match (h_free(point / 2 - 1), h_free(point / 2)) {
+                    (Some(hl), Some(hr)) => {
+                        // Free durations: slopes left / h_L = right / h_R, times h_L h_R / h.
+                        for i in 0..3 {
+                            let left = f[0][i] - f[1][i] * 4.0 + f[2][i] * 3.0;
+                            let right = f[2][i] * -3.0 + f[3][i] * 4.0 - f[4][i];
+                            out[i] = (left * hr - right * hl) / h;
+                        }
+                    }
+                    _ => {
+                        for i in 0..3 {
+                            out[i] =
+                                f[0][i] - f[1][i] * 4.0 + f[2][i] * 6.0 - f[3][i] * 4.0 + f[4][i];
+                        }
+                    }
                 }
             }
+            Term::PhaseDuration { .. } => out[0] = v[1] - v[0],
         }
     }
 
     fn num_constraints(&self) -> usize {
         self.num_rows
     }
+}
+
+/// The sorted union of index lists.
+fn merge(lists: impl Iterator<Item = Vec<usize>>) -> Vec<usize> {
+    let mut v: Vec<usize> = lists.flatten().collect();
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 fn cross<D: DualNum<Primitive = f64> + Copy>(a: &[D; 3], b: &[D; 3]) -> [D; 3] {

@@ -7,7 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use super::schedule::{ContactSchedule, LEGS};
 
-/// A plan: the values at the collocation points (every h/2) and the schedule.
+/// A plan: the values at the collocation points and the schedule. The points are h/2 apart
+/// unless the plan has per-segment durations (free phase durations,
+/// [`PhaseDurationBounds`](super::PhaseDurationBounds)): segment k then lasts
+/// `segment_durations[k]` and its midpoint is at its half. Every interpolant below is on that
+/// time grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     /// The contact schedule (and h).
@@ -20,6 +24,10 @@ pub struct Plan {
     pub feet: Vec<[[f64; 3]; LEGS]>,
     /// Foot forces (ground on robot, world frame) at the points \[N\].
     pub forces: Vec<[[f64; 3]; LEGS]>,
+    /// The duration of each segment \[s\] when the phase durations were free; absent (and
+    /// absent from the JSON, so older plans read as before): every segment lasts h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segment_durations: Option<Vec<f64>>,
 }
 
 /// The plan at one instant.
@@ -40,22 +48,106 @@ pub struct PlanSample {
 impl Plan {
     /// Horizon T \[s\].
     pub fn duration(&self) -> f64 {
-        self.schedule.duration()
+        match &self.segment_durations {
+            None => self.schedule.duration(),
+            Some(d) => d.iter().sum(),
+        }
     }
 
-    /// Segment index and local time τ ∈ [0, h] of t (clamped to the horizon).
+    /// The duration of segment k \[s\].
+    pub fn segment_duration(&self, k: usize) -> f64 {
+        match &self.segment_durations {
+            None => self.schedule.h,
+            Some(d) => d[k],
+        }
+    }
+
+    /// The start time of segment k (k = N: the horizon) \[s\].
+    pub fn segment_start(&self, k: usize) -> f64 {
+        match &self.segment_durations {
+            None => k as f64 * self.schedule.h,
+            Some(d) => d[..k].iter().sum(),
+        }
+    }
+
+    /// The time of collocation point p (node 2k at the start of segment k, midpoint 2k + 1 at
+    /// its half) \[s\].
+    pub fn point_time(&self, p: usize) -> f64 {
+        match &self.segment_durations {
+            None => p as f64 * self.schedule.h / 2.0,
+            Some(_) => {
+                let k = p / 2;
+                let t = self.segment_start(k);
+                if p % 2 == 1 { t + 0.5 * self.segment_duration(k) } else { t }
+            }
+        }
+    }
+
+    /// The duration of each phase of [`ContactSchedule::phases`] \[s\].
+    pub fn phase_durations(&self) -> Vec<f64> {
+        self.schedule
+            .phases()
+            .iter()
+            .map(|ph| self.segment_start(ph.end) - self.segment_start(ph.first))
+            .collect()
+    }
+
+    /// Segment index and local time τ ∈ [0, h_k] of t (clamped to the horizon).
     fn locate(&self, t: f64) -> (usize, f64) {
-        let h = self.schedule.h;
         let n = self.schedule.segments();
-        let t = t.clamp(0.0, n as f64 * h);
-        let k = ((t / h).floor() as usize).min(n - 1);
-        (k, t - k as f64 * h)
+        match &self.segment_durations {
+            None => {
+                let h = self.schedule.h;
+                let t = t.clamp(0.0, n as f64 * h);
+                let k = ((t / h).floor() as usize).min(n - 1);
+                (k, t - k as f64 * h)
+            }
+            Some(d) => {
+                let t = t.clamp(0.0, self.duration());
+                let mut start = 0.0;
+                for (k, hk) in d.iter().enumerate() {
+                    if t < start + hk || k == n - 1 {
+                        return (k, (t - start).clamp(0.0, *hk));
+                    }
+                    start += hk;
+                }
+                unreachable!("a schedule has segments")
+            }
+        }
+    }
+
+    /// Where t is on the segment grid: k + τ/h_k for t in segment k (t / h without free
+    /// durations), clamped to [0, N]. Compare it with a [`PhaseSpan`](super::PhaseSpan)'s
+    /// `first` and `end`.
+    pub fn segment_position(&self, t: f64) -> f64 {
+        match &self.segment_durations {
+            None => t / self.schedule.h,
+            Some(_) => {
+                let (k, tau) = self.locate(t);
+                k as f64 + tau / self.segment_duration(k)
+            }
+        }
+    }
+
+    /// Whether `leg` is in stance at time `t` on the plan's time grid (a touch-down or lift-off
+    /// instant counts as stance).
+    pub fn in_contact(&self, leg: usize, t: f64) -> bool {
+        match &self.segment_durations {
+            None => self.schedule.in_contact(leg, t),
+            Some(_) => {
+                let s = self.segment_position(t);
+                self.schedule
+                    .spans(leg)
+                    .iter()
+                    .any(|p| s >= p.first as f64 - 1e-9 && s <= p.end as f64 + 1e-9 && p.contact)
+            }
+        }
     }
 
     /// The base state at t by the cubic Hermite interpolant (4-72) on the segment's nodes.
     pub fn state(&self, t: f64) -> [f64; 12] {
-        let h = self.schedule.h;
         let (k, tau) = self.locate(t);
+        let h = self.segment_duration(k);
         let (x0, f0) = (&self.states[2 * k], &self.derivatives[2 * k]);
         let (x1, f1) = (&self.states[2 * k + 2], &self.derivatives[2 * k + 2]);
         std::array::from_fn(|i| {
@@ -67,8 +159,8 @@ impl Plan {
 
     /// The force of `leg` at t: the quadratic (4-70) through the segment's three points.
     pub fn force(&self, leg: usize, t: f64) -> [f64; 3] {
-        let h = self.schedule.h;
         let (k, tau) = self.locate(t);
+        let h = self.segment_duration(k);
         let s = tau / h;
         let (a, b, c) = (
             self.forces[2 * k][leg],
@@ -83,6 +175,9 @@ impl Plan {
     /// The position of `leg`'s foot at t: constant in stance, the Lagrange polynomial through
     /// the swing's points (degree 2 × segments: a quartic for two segments) in swing.
     pub fn foot(&self, leg: usize, t: f64) -> [f64; 3] {
+        if self.segment_durations.is_some() {
+            return self.foot_on_grid(leg, t);
+        }
         let h = self.schedule.h;
         let n = self.schedule.segments();
         let t = t.clamp(0.0, n as f64 * h);
@@ -115,6 +210,38 @@ impl Plan {
         self.feet[2 * n][leg]
     }
 
+    /// [`Plan::foot`] with free durations: the Lagrange polynomial through the swing's points
+    /// at their times.
+    fn foot_on_grid(&self, leg: usize, t: f64) -> [f64; 3] {
+        let n = self.schedule.segments();
+        let t = t.clamp(0.0, self.duration());
+        let s = self.segment_position(t);
+        for span in self.schedule.spans(leg) {
+            if s < span.first as f64 || s > span.end as f64 {
+                continue;
+            }
+            let (a, b) = (2 * span.first, 2 * span.end);
+            if span.contact {
+                return self.feet[a][leg];
+            }
+            let times: Vec<f64> = (a..=b).map(|p| self.point_time(p)).collect();
+            let mut out = [0.0; 3];
+            for (j, tj) in times.iter().enumerate() {
+                let mut l = 1.0;
+                for (q, tq) in times.iter().enumerate() {
+                    if q != j {
+                        l *= (t - tq) / (tj - tq);
+                    }
+                }
+                for i in 0..3 {
+                    out[i] += l * self.feet[a + j][leg][i];
+                }
+            }
+            return out;
+        }
+        self.feet[2 * n][leg]
+    }
+
     /// Everything at t.
     pub fn sample(&self, t: f64) -> PlanSample {
         PlanSample {
@@ -122,7 +249,7 @@ impl Plan {
             state: self.state(t),
             feet: std::array::from_fn(|l| self.foot(l, t)),
             forces: std::array::from_fn(|l| self.force(l, t)),
-            contact: std::array::from_fn(|l| self.schedule.in_contact(l, t)),
+            contact: std::array::from_fn(|l| self.in_contact(l, t)),
         }
     }
 

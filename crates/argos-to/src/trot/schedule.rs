@@ -30,6 +30,26 @@ pub struct ContactSchedule {
     pub legs: [Vec<Phase>; LEGS],
 }
 
+/// A phase of the whole robot: a maximal run of segments [first, end) over which no leg
+/// changes between stance and swing (the unit whose duration
+/// [`PhaseDurationBounds`](super::PhaseDurationBounds) frees).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GaitPhase {
+    /// Which legs are in stance.
+    pub contact: [bool; LEGS],
+    /// First segment.
+    pub first: usize,
+    /// One past the last segment.
+    pub end: usize,
+}
+
+impl GaitPhase {
+    /// Number of segments.
+    pub fn segments(&self) -> usize {
+        self.end - self.first
+    }
+}
+
 /// A phase located on the segment grid: segments [first, end).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PhaseSpan {
@@ -146,6 +166,33 @@ impl ContactSchedule {
                 s
             })
             .collect()
+    }
+
+    /// Which legs are in stance during segment `k`.
+    pub fn segment_contact(&self, k: usize) -> [bool; LEGS] {
+        std::array::from_fn(|leg| {
+            self.spans(leg)
+                .iter()
+                .any(|p| p.contact && p.first <= k && k < p.end)
+        })
+    }
+
+    /// The phases of the whole robot: maximal runs of segments with the same stance legs (for
+    /// Appendix F's trot: one segment of four-leg stance, two of diagonal stance, …).
+    pub fn phases(&self) -> Vec<GaitPhase> {
+        let mut out: Vec<GaitPhase> = Vec::new();
+        for k in 0..self.segments() {
+            let contact = self.segment_contact(k);
+            match out.last_mut() {
+                Some(last) if last.contact == contact => last.end = k + 1,
+                _ => out.push(GaitPhase {
+                    contact,
+                    first: k,
+                    end: k + 1,
+                }),
+            }
+        }
+        out
     }
 
     /// Whether `leg` is in stance at time `t` (a touch-down or lift-off instant counts as
