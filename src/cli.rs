@@ -108,6 +108,20 @@ pub enum TerrainArg {
     Step,
 }
 
+fn parse_factors(s: &str) -> Result<[f64; 2], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("phase bounds `{s}`: {e}"))?;
+    match v[..] {
+        [lo, hi] => Ok([lo, hi]),
+        _ => Err(format!(
+            "phase bounds `{s}`: expected MIN,MAX (factors of h)"
+        )),
+    }
+}
+
 fn parse_push(s: &str) -> Result<[f64; 4], String> {
     let v: Vec<f64> = s
         .split(',')
@@ -385,6 +399,11 @@ pub enum Command {
         /// A step in the terrain at x = 1.2 m of this height [m] (0: flat).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         step_height: f64,
+        /// Free phase durations (thesis ref. [63]): each phase of the gait (a run of segments
+        /// with one contact set) lasts MIN..MAX times its nominal duration, the horizon fixed
+        /// (default 0.5,1.5).
+        #[arg(long, value_name = "MIN,MAX", num_args = 0..=1, default_missing_value = "0.5,1.5", value_parser = parse_factors)]
+        free_phases: Option<[f64; 2]>,
         /// A hard lower bound on the final CoM x [m] (Appendix F's x reference is only a
         /// cost); one out of reach of the horizon is reported as locally infeasible.
         #[arg(long, value_name = "X", allow_hyphen_values = true)]
@@ -1090,6 +1109,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             rotate_foot_box,
             force_continuity,
             step_height,
+            free_phases,
             final_x,
             track,
             hold,
@@ -1110,6 +1130,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 force_continuity: *force_continuity,
                 step_height: *step_height,
                 final_x: *final_x,
+                free_phases: *free_phases,
                 track: *track,
                 hold: *hold,
                 plan_json: plan_json.clone(),

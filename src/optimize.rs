@@ -53,6 +53,7 @@ pub fn solve_summary(setup: &TrotSetup, sol: &TrotSolution) -> Value {
         "mean_planned_vx": sol.mean_vx,
         "final_state": sol.plan.state(sol.plan.duration()).to_vec(),
         "final_x_min": setup.final_x_min,
+        "phase_durations": sol.plan.phase_durations(),
         "max_abs_roll": max_abs(6),
         "max_abs_pitch": max_abs(7),
         "max_abs_yaw": max_abs(8),
@@ -335,6 +336,8 @@ pub struct OptimizeArgs {
     pub step_height: f64,
     /// Hard lower bound on the final CoM x \[m\].
     pub final_x: Option<f64>,
+    /// Free phase durations: bounds as factors of the nominal durations.
+    pub free_phases: Option<[f64; 2]>,
     /// Track the plan in the simulator.
     pub track: bool,
     /// Standing time after the plan \[s\].
@@ -380,6 +383,13 @@ impl OptimizeArgs {
         s.rotate_foot_box = self.rotate_foot_box;
         s.force_continuity = self.force_continuity;
         s.final_x_min = self.final_x;
+        s.phase_durations =
+            self.free_phases.map(
+                |[min_factor, max_factor]| argos_to::trot::PhaseDurationBounds {
+                    min_factor,
+                    max_factor,
+                },
+            );
         if self.step_height != 0.0 {
             s.terrain = argos_to::trot::Terrain::Step {
                 x: 1.2,

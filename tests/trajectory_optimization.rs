@@ -217,3 +217,49 @@ fn final_x_is_a_hard_target() {
         "{err}"
     );
 }
+
+/// --free-phases: the phase durations become variables within 0.5–1.5 of their nominal ones,
+/// the horizon fixed; the optimum is below the fixed-h one (whose plan is feasible for it).
+#[test]
+fn free_phase_durations_from_the_cli() {
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["optimize", "--vx", "0.4", "--thesis", "--json"];
+        args.extend_from_slice(extra);
+        let out = argos(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let fixed = run(&[]);
+    let free = run(&["--free-phases"]);
+    let (j0, j) = (
+        fixed["objective"].as_f64().unwrap(),
+        free["objective"].as_f64().unwrap(),
+    );
+    assert!(j < j0 - 1.0, "free {j} vs fixed {j0}");
+    let d: Vec<f64> = free["phase_durations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let d0: Vec<f64> = fixed["phase_durations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(d.len(), 16);
+    assert!((d.iter().sum::<f64>() - 7.2).abs() < 1e-9);
+    for (a, b) in d.iter().zip(&d0) {
+        assert!(
+            *a >= 0.5 * b - 1e-9 && *a <= 1.5 * b + 1e-9,
+            "{a} vs nominal {b}"
+        );
+    }
+    let out = argos(&["optimize", "--free-phases", "1.2,1.5"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -224,12 +224,9 @@ impl PlanTracker {
         q
     }
 
-    /// If `leg` swings at plan time `t` \[s\]: the index of its swing span and the fraction of
-    /// that swing done, in [0, 1).
     /// The planned foot height at the start of `leg`'s last swing \[m\] (its lift-off point,
     /// on the terrain).
     fn final_liftoff_z(&self, leg: usize) -> f64 {
-        let h = self.plan.schedule.h;
         let first = self
             .plan
             .schedule
@@ -238,31 +235,46 @@ impl PlanTracker {
             .rev()
             .find(|p| !p.contact)
             .map_or(0, |p| p.first);
-        self.plan.foot(leg, first as f64 * h)[2]
+        self.plan.foot(leg, self.plan.segment_start(first))[2]
     }
 
-    /// The start and duration \[s\] of `leg`'s swing at plan time `t`, if it swings then.
-    fn swing_span(&self, leg: usize, t: f64) -> Option<(f64, f64)> {
-        let h = self.plan.schedule.h;
-        let s = t / h;
-        self.plan
-            .schedule
-            .spans(leg)
-            .iter()
-            .find(|p| !p.contact && s >= p.first as f64 && s < p.end as f64)
-            .map(|p| (p.first as f64 * h, (p.end - p.first) as f64 * h))
-    }
-
-    fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
-        let h = self.plan.schedule.h;
-        let s = t / h;
+    /// `leg`'s swing span at plan time `t` \[s\], if it swings then: its index, first segment
+    /// and end segment.
+    fn swing_span_at(&self, leg: usize, t: f64) -> Option<(usize, usize, usize)> {
+        // The fractional segment index of t: on the plan's own time grid (free phase durations
+        // make the segments unequal).
+        let s = self.plan.segment_position(t);
         self.plan
             .schedule
             .spans(leg)
             .iter()
             .enumerate()
             .find(|(_, p)| !p.contact && s >= p.first as f64 && s < p.end as f64)
-            .map(|(k, p)| (k, (s - p.first as f64) / (p.end - p.first) as f64))
+            .map(|(k, p)| (k, p.first, p.end))
+    }
+
+    /// The start and duration \[s\] of `leg`'s swing at plan time `t`, if it swings then.
+    fn swing_span(&self, leg: usize, t: f64) -> Option<(f64, f64)> {
+        self.swing_span_at(leg, t).map(|(_, first, end)| {
+            let t0 = self.plan.segment_start(first);
+            (t0, self.plan.segment_start(end) - t0)
+        })
+    }
+
+    /// If `leg` swings at plan time `t` \[s\]: the index of its swing span and the fraction of
+    /// that swing done, in [0, 1) (a swing lies within one phase, so its segments share one
+    /// duration and the fraction is linear in time).
+    fn swing_at(&self, leg: usize, t: f64) -> Option<(usize, f64)> {
+        let s = self.plan.segment_position(t);
+        self.swing_span_at(leg, t)
+            .map(|(k, first, end)| (k, (s - first as f64) / (end - first) as f64))
+    }
+
+    /// Where `leg`'s foot is planned to be next on the ground at plan time `t` \[s\]: the
+    /// touch-down time of its swing, or `t` itself in stance.
+    fn next_contact_time(&self, leg: usize, t: f64) -> f64 {
+        self.swing_span_at(leg, t)
+            .map_or(t, |(_, _, end)| self.plan.segment_start(end))
     }
 }
 
@@ -332,7 +344,7 @@ impl Controller for PlanTracker {
             feet_w[i] = obs.base_position + rot * lm.foot_position_body(&q);
             let swing = if t_rel < t_end {
                 self.swing_at(i, tp)
-            } else if !self.plan.schedule.in_contact(i, t_end) && !self.landed[i] {
+            } else if !self.plan.in_contact(i, t_end) && !self.landed[i] {
                 // The plan ended in this leg's swing: keep it at the touch-down point until it
                 // senses the ground.
                 Some((usize::MAX, 1.0))
@@ -483,15 +495,7 @@ impl Controller for PlanTracker {
                     (Vector3::new(end.x, end.y, z), Vector3::new(0.0, 0.0, vz))
                 };
                 desired_feet[i] = p_w;
-                footholds[i] = at(self.plan.schedule.h * {
-                    let s = tp / self.plan.schedule.h;
-                    self.plan
-                        .schedule
-                        .spans(i)
-                        .iter()
-                        .find(|sp| !sp.contact && s >= sp.first as f64 && s < sp.end as f64)
-                        .map_or(s, |sp| sp.end as f64)
-                });
+                footholds[i] = at(self.next_contact_time(i, tp));
                 // Relative to the hip, trunk axes; the velocity relative to the moving hip.
                 let hip_w = obs.base_position + rot * lm.hip_position;
                 let target = rot.transpose() * (p_w - hip_w);

@@ -215,13 +215,13 @@ fn evaluate<'py, const K: usize>(
     Ok(a.into_pyarray(py).into_any())
 }
 
+/// The times of the plan's points on its own grid (free phase durations: unequal segments).
 fn point_times(plan: &Plan) -> Vec<f64> {
-    let h = plan.schedule.h;
-    (0..plan.states.len()).map(|p| p as f64 * h / 2.0).collect()
+    (0..plan.states.len()).map(|p| plan.point_time(p)).collect()
 }
 
-fn contact_at(schedule: &ContactSchedule, ts: &[f64]) -> Array2<bool> {
-    Array2::from_shape_fn((ts.len(), LEGS), |(i, leg)| schedule.in_contact(leg, ts[i]))
+fn contact_at(plan: &Plan, ts: &[f64]) -> Array2<bool> {
+    Array2::from_shape_fn((ts.len(), LEGS), |(i, leg)| plan.in_contact(leg, ts[i]))
 }
 
 fn rows12(rows: &[[f64; 12]]) -> Array2<f64> {
@@ -240,7 +240,7 @@ fn plan_dict<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("states", rows12(&plan.states).into_pyarray(py))?;
     d.set_item("feet", legs3(&plan.feet).into_pyarray(py))?;
     d.set_item("forces", legs3(&plan.forces).into_pyarray(py))?;
-    d.set_item("contact", contact_at(&plan.schedule, &ts).into_pyarray(py))?;
+    d.set_item("contact", contact_at(plan, &ts).into_pyarray(py))?;
     Ok(d)
 }
 
@@ -285,7 +285,11 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 /// as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
 /// apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
 /// without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
-/// bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
+/// bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``phase_bounds``:
+/// ``(min_factor, max_factor)`` for free phase durations (thesis ref. [63]): each phase of the
+/// gait (a run of segments with one contact set) lasts between these factors of its nominal
+/// duration, 0 < min_factor <= 1 <= max_factor, the horizon fixed; ``t`` and the evaluators
+/// then follow the plan's unequal segments, ``phase_durations`` lists them. ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
 /// double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
 /// ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
 /// it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
@@ -314,6 +318,7 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
     terrain = None,
     robot = None,
     final_x_min = None,
+    phase_bounds = None,
     tol = 1e-8,
     max_iter = 3000,
     verbose = false
@@ -331,6 +336,7 @@ pub(crate) fn optimize(
     terrain: Option<Bound<'_, PyAny>>,
     robot: Option<PyRef<'_, crate::PyRobotModel>>,
     final_x_min: Option<f64>,
+    phase_bounds: Option<(f64, f64)>,
     tol: f64,
     max_iter: i64,
     verbose: bool,
@@ -354,6 +360,11 @@ pub(crate) fn optimize(
         None => TrotSetup::appendix_f(vx),
     };
     setup.final_x_min = final_x_min;
+    setup.phase_durations =
+        phase_bounds.map(|(min_factor, max_factor)| argos::to::trot::PhaseDurationBounds {
+            min_factor,
+            max_factor,
+        });
     setup.schedule = ContactSchedule::trot(steps, h, swing, double);
     setup.rotate_foot_box = rotate_foot_box;
     setup.force_continuity = force_continuity;
@@ -555,7 +566,7 @@ impl PyTrotPlan {
     #[getter]
     fn contact<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         let ts = point_times(self.plan());
-        contact_at(&self.plan().schedule, &ts)
+        contact_at(self.plan(), &ts)
             .into_pyarray(py)
             .into_any()
     }
@@ -574,7 +585,16 @@ impl PyTrotPlan {
         json_to_py(py, serde_json::to_value(&self.setup))
     }
 
-    /// Segment duration h [s].
+    /// The duration of each phase of the gait [s] (a run of segments with one contact set), in
+    /// order: the nominal ones (segments x h) unless the plan was made with ``phase_bounds``.
+    #[getter]
+    fn phase_durations<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        Array1::from(self.plan().phase_durations())
+            .into_pyarray(py)
+            .into_any()
+    }
+
+    /// Nominal segment duration h [s] (free phase durations scale it per phase).
     #[getter]
     fn h(&self) -> f64 {
         self.plan().schedule.h

@@ -52,3 +52,21 @@ def test_bad_track_arguments(robot_plan):
         robot_plan.track(hold=float("nan"))
     with pytest.raises(ValueError, match="final_x_min"):
         argos.optimize(0.4, final_x_min=float("inf"))
+
+
+def test_free_phase_durations():
+    fixed = argos.optimize(0.4)
+    free = argos.optimize(0.4, phase_bounds=(0.5, 1.5))
+    assert free.status == "optimal"
+    # The fixed plan is feasible for the free problem, so the free optimum is no worse.
+    assert free.objective <= fixed.objective + 1e-6
+    d, d0 = free.phase_durations, fixed.phase_durations
+    assert len(d) == len(d0) == 16
+    assert np.all(d >= 0.5 * d0 - 1e-9) and np.all(d <= 1.5 * d0 + 1e-9)
+    assert abs(d.sum() - 7.2) < 1e-9 and abs(free.duration - 7.2) < 1e-9
+    # The points' times follow the unequal segments, and the interpolant passes through them.
+    t = free.t
+    assert abs(t[-1] - 7.2) < 1e-9 and not np.allclose(np.diff(t), np.diff(t)[0])
+    assert np.allclose(free.state(t), free.states, atol=1e-9)
+    with pytest.raises(ValueError, match="min_factor"):
+        argos.optimize(0.4, phase_bounds=(1.2, 1.5))

@@ -1185,6 +1185,7 @@ def optimize(
     terrain: Literal["flat"] | _TrotTerrain | None = None,
     robot: RobotModel | None = None,
     final_x_min: float | None = None,
+    phase_bounds: tuple[float, float] | None = None,
     tol: float = 1e-8,
     max_iter: int = 3000,
     verbose: bool = False,
@@ -1202,7 +1203,11 @@ def optimize(
     as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
     apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
     without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
-    bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
+    bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``phase_bounds``:
+    ``(min_factor, max_factor)`` for free phase durations (thesis ref. [63]): each phase of the
+    gait (a run of segments with one contact set) lasts between these factors of its nominal
+    duration, 0 < min_factor <= 1 <= max_factor, the horizon fixed; ``t`` and the evaluators
+    then follow the plan's unequal segments, ``phase_durations`` lists them. ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
     double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
     ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
     it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
@@ -1292,9 +1297,17 @@ class TrotPlan:
         """The whole setup of the problem as a dict (mass, inertia, nominal feet, foot box,
         friction, force bounds, weights, schedule, terrain, ...), argos axes, SI units.
         """
+
+    @property
+    def phase_durations(self) -> _Array:
+        """The duration of each phase of the gait [s] (a run of segments with one contact set), in
+        order: the nominal ones (segments x h) unless the plan was made with ``phase_bounds``.
+        """
+
     @property
     def h(self) -> float:
-        """Segment duration h [s]."""
+        """Nominal segment duration h [s] (free phase durations scale it per phase)."""
+
     @property
     def num_segments(self) -> int:
         """Number of segments N."""
