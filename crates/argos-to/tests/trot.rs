@@ -291,7 +291,10 @@ fn a_step_terrain_is_walked_onto() {
     assert!((z_end - 0.9231).abs() <= 0.05 + 1e-7, "end height {z_end}");
     assert!(end[2] > 0.9231, "end height {}", end[2]);
     for foot in plan.feet.last().unwrap() {
-        assert!(terrain.height(foot[0], foot[1]) > 0.049, "a foot ends below the step");
+        assert!(
+            terrain.height(foot[0], foot[1]) > 0.049,
+            "a foot ends below the step"
+        );
     }
 }
 
@@ -331,7 +334,10 @@ fn an_unreachable_target_is_reported_as_infeasible() {
 fn bad_setups_are_typed_errors() {
     let mut s = TrotSetup::appendix_f(0.4);
     s.vx = f64::NAN;
-    assert!(matches!(s.solve(&IpmOptions::default()), Err(TrotError::InvalidSetup(_))));
+    assert!(matches!(
+        s.solve(&IpmOptions::default()),
+        Err(TrotError::InvalidSetup(_))
+    ));
     let mut s = TrotSetup::appendix_f(0.4);
     s.schedule.h = 0.0;
     assert!(matches!(s.problem(), Err(TrotError::InvalidSetup(_))));
@@ -404,7 +410,10 @@ fn free_phase_durations_lower_the_objective() {
         fixed.objective
     );
     for (group, v) in nlp.elements.violations(&z, &g) {
-        assert!(v < 1e-6, "the fixed plan violates {group} by {v} in the free problem");
+        assert!(
+            v < 1e-6,
+            "the fixed plan violates {group} by {v} in the free problem"
+        );
     }
 
     let sol = setup.solve(&IpmOptions::default()).unwrap();
@@ -445,9 +454,15 @@ fn free_phase_durations_lower_the_objective() {
             assert!((plan.segment_duration(k) - d / ph.segments() as f64).abs() < 1e-12);
         }
     }
-    assert!((plan.duration() - 7.2).abs() < 1e-9, "horizon {}", plan.duration());
     assert!(
-        durations.iter().any(|d| (d - 0.3 * (*d / 0.3).round()).abs() > 1e-3),
+        (plan.duration() - 7.2).abs() < 1e-9,
+        "horizon {}",
+        plan.duration()
+    );
+    assert!(
+        durations
+            .iter()
+            .any(|d| (d - 0.3 * (*d / 0.3).round()).abs() > 1e-3),
         "no phase moved: {durations:?}"
     );
     // Dynamics on the real grid: Simpson (4-58) and the Hermite midpoint (4-59) with h_k.
@@ -467,8 +482,14 @@ fn free_phase_durations_lower_the_objective() {
         for i in 0..12 {
             let simpson = xb[i] - xa[i] - h / 6.0 * (fa[i] + 4.0 * fm[i] + fb[i]);
             let hermite = xm[i] - 0.5 * (xa[i] + xb[i]) - h / 8.0 * (fa[i] - fb[i]);
-            assert!(simpson.abs() < 1e-6, "Simpson defect {simpson} at segment {k}, state {i}");
-            assert!(hermite.abs() < 1e-6, "midpoint defect {hermite} at segment {k}, state {i}");
+            assert!(
+                simpson.abs() < 1e-6,
+                "Simpson defect {simpson} at segment {k}, state {i}"
+            );
+            assert!(
+                hermite.abs() < 1e-6,
+                "midpoint defect {hermite} at segment {k}, state {i}"
+            );
         }
     }
     // The interpolants through the points at their real times, and the state interpolant's
@@ -479,7 +500,10 @@ fn free_phase_durations_lower_the_objective() {
         let dt = 1e-6;
         let (xp, xm) = (plan.state(t + dt), plan.state(t - dt));
         for i in 0..12 {
-            assert!((x[i] - plan.states[p][i]).abs() < 1e-7, "state {i} at point {p}");
+            assert!(
+                (x[i] - plan.states[p][i]).abs() < 1e-7,
+                "state {i} at point {p}"
+            );
             if p % 2 == 1 {
                 let d = (xp[i] - xm[i]) / (2.0 * dt);
                 assert!(
@@ -492,8 +516,14 @@ fn free_phase_durations_lower_the_objective() {
         for leg in 0..LEGS {
             let (f, q) = (plan.force(leg, t), plan.foot(leg, t));
             for i in 0..3 {
-                assert!((f[i] - plan.forces[p][leg][i]).abs() < 1e-7, "force at point {p}");
-                assert!((q[i] - plan.feet[p][leg][i]).abs() < 1e-9, "foot at point {p}");
+                assert!(
+                    (f[i] - plan.forces[p][leg][i]).abs() < 1e-7,
+                    "force at point {p}"
+                );
+                assert!(
+                    (q[i] - plan.feet[p][leg][i]).abs() < 1e-9,
+                    "foot at point {p}"
+                );
             }
             if plan.in_contact(leg, t) != setup.schedule.in_contact(leg, p as f64 * 0.15) {
                 panic!("contact of leg {leg} at point {p}");
@@ -506,12 +536,21 @@ fn free_phase_durations_lower_the_objective() {
         let e = 1e-9;
         let (a, b) = (plan.sample(t - e), plan.sample(t + e));
         for i in 0..12 {
-            assert!((a.state[i] - b.state[i]).abs() < 1e-6, "state {i} jumps at {t}");
+            assert!(
+                (a.state[i] - b.state[i]).abs() < 1e-6,
+                "state {i} jumps at {t}"
+            );
         }
         for leg in 0..LEGS {
             for i in 0..3 {
-                assert!((a.feet[leg][i] - b.feet[leg][i]).abs() < 1e-6, "foot jumps at {t}");
-                assert!((a.forces[leg][i] - b.forces[leg][i]).abs() < 1e-4, "force jumps at {t}");
+                assert!(
+                    (a.feet[leg][i] - b.feet[leg][i]).abs() < 1e-6,
+                    "foot jumps at {t}"
+                );
+                assert!(
+                    (a.forces[leg][i] - b.forces[leg][i]).abs() < 1e-4,
+                    "force jumps at {t}"
+                );
             }
         }
     }
@@ -519,10 +558,15 @@ fn free_phase_durations_lower_the_objective() {
     let v = plan.mean_velocity(1000)[0];
     let xs = plan.state(0.0)[0];
     let xe = plan.state(plan.duration())[0];
-    assert!((v - (xe - xs) / plan.duration()).abs() < 0.02, "mean v_x {v}");
+    assert!(
+        (v - (xe - xs) / plan.duration()).abs() < 0.02,
+        "mean v_x {v}"
+    );
 
     // Warm start from the fixed plan: no worse either.
-    let warm = setup.solve_from(&IpmOptions::default(), &fixed.plan).unwrap();
+    let warm = setup
+        .solve_from(&IpmOptions::default(), &fixed.plan)
+        .unwrap();
     eprintln!(
         "free durations from the fixed plan: J {:.6} in {} iterations, {:.2} s",
         warm.objective, warm.iterations, warm.solve_time
@@ -538,7 +582,10 @@ fn bad_phase_duration_bounds_are_typed_errors() {
             min_factor: lo,
             max_factor: hi,
         });
-        assert!(matches!(s.problem(), Err(TrotError::InvalidSetup(_))), "{lo} {hi}");
+        assert!(
+            matches!(s.problem(), Err(TrotError::InvalidSetup(_))),
+            "{lo} {hi}"
+        );
     }
 }
 
@@ -553,5 +600,39 @@ fn the_trot_has_sixteen_phases() {
     assert_eq!((phases[1].first, phases[1].end), (1, 3));
     assert_eq!(phases[1].contact, [false, true, true, false]);
     assert_eq!(phases.last().unwrap().end, 24);
-    assert!(phases.windows(2).all(|w| w[0].end == w[1].first && w[0].contact != w[1].contact));
+    assert!(
+        phases
+            .windows(2)
+            .all(|w| w[0].end == w[1].first && w[0].contact != w[1].contact)
+    );
+}
+
+/// A plan's JSON round trip: a free-duration plan comes back equal, segment durations
+/// included; a fixed-h plan writes none; JSON without them (a fixed plan, or one written
+/// before free durations existed) reads as uniform h.
+#[test]
+fn plans_round_trip_through_json() {
+    let opts = IpmOptions::default();
+    let fixed = TrotSetup::appendix_f(0.4).solve(&opts).unwrap().plan;
+    let free_plan = free(&TrotSetup::appendix_f(0.4)).solve(&opts).unwrap().plan;
+    for plan in [&fixed, &free_plan] {
+        let text = serde_json::to_string(plan).unwrap();
+        let back: argos_to::trot::Plan = serde_json::from_str(&text).unwrap();
+        assert_eq!(&back, plan);
+        for t in [0.0, 0.77, 3.3, 7.2] {
+            assert_eq!(back.state(t), plan.state(t));
+        }
+    }
+    let fixed_json = serde_json::to_value(&fixed).unwrap();
+    assert!(
+        fixed_json.get("segment_durations").is_none(),
+        "{fixed_json}"
+    );
+    let mut v = serde_json::to_value(&free_plan).unwrap();
+    assert!(v["segment_durations"].as_array().unwrap().len() == 24);
+    v.as_object_mut().unwrap().remove("segment_durations");
+    let uniform: argos_to::trot::Plan = serde_json::from_value(v).unwrap();
+    assert_eq!(uniform.segment_durations, None);
+    assert!((uniform.duration() - 7.2).abs() < 1e-12);
+    assert!((uniform.segment_start(5) - 1.5).abs() < 1e-12);
 }
