@@ -1,5 +1,5 @@
 //! A primal-dual interior-point method for [`Nlp`]s in the spirit of Wächter & Biegler (2006,
-//! "On the implementation of an interior-point filter line-search algorithm", thesis ref. [61]):
+//! "On the implementation of an interior-point filter line-search algorithm", thesis ref. \[61\]):
 //! slacks for the inequality rows, a log barrier on every finite bound with a monotone
 //! (Fiacco–McCormick) barrier update, the fraction-to-boundary rule, a filter line search with
 //! the switching condition, the Armijo rule and second-order corrections, and inertia

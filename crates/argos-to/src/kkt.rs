@@ -169,7 +169,7 @@ impl Kkt {
     /// The factorisation has no pivoting, so a zero pivot can be an artefact of the elimination
     /// order (a free variable the objective is linear in, W + Σ with a zero on its diagonal,
     /// eliminated before its constraint rows) or of cancellation, not a singular matrix: the
-    /// primal block is then shifted statically by the smallest of [`STATIC_PRIMAL`] that gives
+    /// primal block is then shifted statically by the smallest of `STATIC_PRIMAL` (0, 1e-12, 1e-9) that gives
     /// non-zero pivots (iterative refinement in [`Kkt::solve`] removes the shift from the step).
     /// No shift at all is tried first: a shift of 1e-9 is not small next to the barrier terms
     /// Σᵢ = vᵢ/sᵢ ≈ μ/sᵢ² of the inactive bounds once μ ≈ 1e-9, and the refinement cannot remove
