@@ -7,15 +7,15 @@
 //! ```
 //!
 //! over z = (x, s) (variables, slacks of the inequality rows) and the constraint multipliers,
-//! factored by LDLᵀ with an AMD fill-reducing ordering (Clarabel's QDLDL): the pattern and
-//! the ordering are computed once per problem, every iteration refactors the values. The
+//! factored by LDLᵀ with an AMD fill-reducing ordering ([`crate::ldl`]: QDLDL's algorithm with
+//! its symbolic work done once): the pattern, the ordering and the elimination tree are
+//! computed once per problem, every iteration refactors the values. The
 //! factorisation has no pivoting: static shifts of 1e-9 on both blocks (removed from the step
 //! by iterative refinement) keep a positive semi-definite W + Σ from producing zero pivots,
 //! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
 //! null space of J.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+use crate::ldl::Ldl;
 
 /// Static regularisations of the primal block tried in turn until no pivot is zero \[-\].
 const STATIC_PRIMAL: [f64; 3] = [0.0, 1e-12, 1e-9];
@@ -35,8 +35,7 @@ pub struct Kkt {
     /// Positions of the diagonal entries of the primal block and of the constraint block.
     diag_z: Vec<usize>,
     diag_c: Vec<usize>,
-    factor: Option<QDLDLFactorisation<f64>>,
-    all: Vec<usize>,
+    factor: Option<Ldl>,
     /// Work space of [`Kkt::factor`] and [`Kkt::solve`], kept so that refactorisations and
     /// solves allocate nothing after the first call.
     work: Work,
@@ -118,7 +117,6 @@ impl Kkt {
                 diag_z,
                 diag_c,
                 factor: None,
-                all: (0..nnz).collect(),
                 work: Work::default(),
                 counts: (0, 0),
                 static_level: 0,
@@ -200,37 +198,15 @@ impl Kkt {
         if self.factor.is_none() {
             // The symbolic factorisation (AMD ordering, elimination tree, pattern of L) once
             // per pattern; a zero pivot of the first numeric factorisation must not repeat it.
-            let a = CscMatrix::new(
-                dim,
-                dim,
-                self.colptr.clone(),
-                self.rowval.clone(),
-                v.clone(),
-            );
-            let settings = QDLDLSettings {
-                regularize_enable: false,
-                logical: true,
-                ..Default::default()
-            };
             self.counts.0 += 1;
-            self.factor = QDLDLFactorisation::new(&a, Some(settings)).ok();
+            self.factor = Ldl::new(dim, &self.colptr, &self.rowval, &v);
         }
-        let ok = match self.factor.as_mut() {
-            Some(f) => {
-                f.update_values(&self.all, &v);
-                f.refactor().is_ok()
-            }
-            None => false,
+        let r = match self.factor.as_mut() {
+            Some(f) => f.factor(&v).ok(),
+            None => None,
         };
         self.work.factored = v;
-        if !ok {
-            return None;
-        }
-        let f = self.factor.as_ref().expect("factored");
-        if f.D.iter().any(|d| !d.is_finite() || *d == 0.0) {
-            return None;
-        }
-        Some(f.positive_inertia())
+        r
     }
 
     /// y = K x for the symmetric matrix with the given diagonals (upper triangle stored).

@@ -21,6 +21,7 @@
 pub mod elements;
 pub mod ipm;
 pub mod kkt;
+pub mod ldl;
 pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
