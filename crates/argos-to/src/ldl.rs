@@ -228,9 +228,10 @@ impl Ldl {
                 let yc = y[c];
                 let (f, l) = (lp[c], next[c]);
                 for (&v, &r) in lx[f..l].iter().zip(&li[f..l]) {
-                    // SAFETY-free indexing: r < k ≤ n by construction; the bounds check is
-                    // cheap next to the load.
-                    y[r as usize] -= v * yc;
+                    debug_assert!((r as usize) < n);
+                    // SAFETY: every row index of L is below n by construction in `new`, and
+                    // `y` has length n.
+                    unsafe { *y.get_unchecked_mut(r as usize) -= v * yc };
                 }
                 let lkc = yc * self.d_inv[c];
                 lx[l] = lkc;
@@ -259,16 +260,18 @@ impl Ldl {
             x[k] = b[self.perm[k]];
         }
         let (lp, li, lx) = (&self.l_colptr, &self.l_row, &self.l_val);
+        // SAFETY (both loops): every row index of L is below n by construction in `new`, and
+        // `x` has length n.
         for i in 0..n {
             let xi = x[i];
             for (&v, &r) in lx[lp[i]..lp[i + 1]].iter().zip(&li[lp[i]..lp[i + 1]]) {
-                x[r as usize] -= v * xi;
+                unsafe { *x.get_unchecked_mut(r as usize) -= v * xi };
             }
         }
         for i in (0..n).rev() {
             let mut s = 0.0;
             for (&v, &r) in lx[lp[i]..lp[i + 1]].iter().zip(&li[lp[i]..lp[i + 1]]) {
-                s += v * x[r as usize];
+                s += v * unsafe { *x.get_unchecked(r as usize) };
             }
             x[i] *= self.d_inv[i];
             x[i] -= s;
