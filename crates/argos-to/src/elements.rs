@@ -71,6 +71,11 @@ pub struct ElementNlp<E> {
     jac_structure: Vec<(usize, usize)>,
     hess_structure: Vec<(usize, usize)>,
     start: Option<Vec<f64>>,
+    /// The constraint elements whose Jacobian [`Nlp::jacobian_values_varying`] evaluates: the
+    /// nonlinear ones and the linear ones sharing an entry with them.
+    varying: Vec<usize>,
+    /// The Jacobian entries of those elements (no other element adds to them).
+    varying_entries: Vec<usize>,
 }
 
 fn hessian_index(
@@ -153,6 +158,30 @@ impl<E: Elements> ElementNlp<E> {
                 rows,
             });
         }
+        // Elements with a constant Jacobian block: linear, and no entry shared with an element
+        // that is not (to the fixed point), so a constant entry is the same sum as in a full
+        // evaluation.
+        let mut varies: Vec<bool> = (0..con.len())
+            .map(|e| !elements.constraint_is_linear(e))
+            .collect();
+        let mut entry_varies = vec![false; jac_structure.len()];
+        loop {
+            for (e, b) in con.iter().enumerate() {
+                if varies[e] {
+                    b.jac.iter().for_each(|&k| entry_varies[k] = true);
+                }
+            }
+            let mut changed = false;
+            for (e, b) in con.iter().enumerate() {
+                if !varies[e] && b.jac.iter().any(|&k| entry_varies[k]) {
+                    varies[e] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
         ElementNlp {
             elements,
             obj,
@@ -160,6 +189,8 @@ impl<E: Elements> ElementNlp<E> {
             jac_structure,
             hess_structure,
             start: None,
+            varying: (0..varies.len()).filter(|&e| varies[e]).collect(),
+            varying_entries: (0..entry_varies.len()).filter(|&k| entry_varies[k]).collect(),
         }
     }
 }
@@ -432,6 +463,22 @@ impl<E: Elements> Nlp for ElementNlp<E> {
                 values: &mut *values,
             };
             dispatch(b.vars.len(), p);
+        }
+        Ok(())
+    }
+    fn jacobian_values_varying(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        for &k in &self.varying_entries {
+            values[k] = 0.0;
+        }
+        for &e in &self.varying {
+            let p = Jac {
+                el: &self.elements,
+                e,
+                b: &self.con[e],
+                x,
+                values: &mut *values,
+            };
+            dispatch(self.con[e].vars.len(), p);
         }
         Ok(())
     }

@@ -436,9 +436,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut jac_vals = vec![0.0; layout.jac];
     let mut hess_vals = vec![0.0; layout.hess];
     let mut lin_time = 0.0;
-    let eval_jac = |prob: &mut Problem, x: &[f64], out: &mut [f64]| -> Result<(), String> {
+    // The full Jacobian once (at the start); at the iterates only its entries that vary.
+    let eval_jac = |prob: &mut Problem, x: &[f64], out: &mut [f64], full: bool| -> Result<(), String> {
         let t = Instant::now();
-        prob.nlp.jacobian_values(x, out).map_err(|e| e.0)?;
+        if full {
+            prob.nlp.jacobian_values(x, out).map_err(|e| e.0)?;
+        } else {
+            prob.nlp.jacobian_values_varying(x, out).map_err(|e| e.0)?;
+        }
         prob.callback_time += t.elapsed().as_secs_f64();
         if finite(out) {
             Ok(())
@@ -458,7 +463,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let fix_sigma = 1e20;
 
     // Least-squares multipliers: [I Jᵀ; J 0] (w, λ) = (−(∇f − v_L + v_U), 0).
-    eval_jac(&mut prob, &z[..n], &mut jac_vals).map_err(SolveError::Start)?;
+    eval_jac(&mut prob, &z[..n], &mut jac_vals, true).map_err(SolveError::Start)?;
     input[layout.hess..layout.hess + layout.jac].copy_from_slice(&jac_vals);
     kkt.set(&input);
     let mut lambda = vec![0.0; m];
@@ -518,7 +523,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut dbg: (f64, f64, usize, char, f64, String) = (0.0, 0.0, 0, ' ', 0.0, String::new());
     loop {
         // Derivatives at the iterate.
-        if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals) {
+        if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals, false) {
             status = Status::InvalidNumber(e);
             break;
         }

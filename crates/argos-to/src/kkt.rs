@@ -30,12 +30,6 @@ pub struct Kkt {
     map: Vec<usize>,
     colptr: Vec<usize>,
     rowval: Vec<usize>,
-    /// The symmetric matrix by rows for [`Kkt::multiply`]: for row i, the columns and value
-    /// indices of its entries, in the order the column-wise product adds them up (so that the
-    /// row-wise product gives the same sums to the last bit).
-    row_ptr: Vec<usize>,
-    row_col: Vec<u32>,
-    row_src: Vec<u32>,
     /// Current values (without δ_w, δ_c, Σ: added at factorisation).
     pub values: Vec<f64>,
     /// Positions of the diagonal entries of the primal block and of the constraint block.
@@ -107,38 +101,6 @@ impl Kkt {
         for c in 0..dim {
             colptr[c + 1] += colptr[c];
         }
-        // Row i: the entries of column i (stored order), then row i of the later columns.
-        let mut row_ptr = vec![0usize; dim + 1];
-        for c in 0..dim {
-            for k in colptr[c]..colptr[c + 1] {
-                row_ptr[c + 1] += 1;
-                if rowval[k] != c {
-                    row_ptr[rowval[k] + 1] += 1;
-                }
-            }
-        }
-        for i in 0..dim {
-            row_ptr[i + 1] += row_ptr[i];
-        }
-        let mut fill = row_ptr[..dim].to_vec();
-        let total = row_ptr[dim];
-        let (mut row_col, mut row_src) = (vec![0u32; total], vec![0u32; total]);
-        for c in 0..dim {
-            for k in colptr[c]..colptr[c + 1] {
-                let r = rowval[k];
-                row_col[fill[c]] = r as u32;
-                row_src[fill[c]] = k as u32;
-                fill[c] += 1;
-            }
-            for k in colptr[c]..colptr[c + 1] {
-                let r = rowval[k];
-                if r != c {
-                    row_col[fill[r]] = c as u32;
-                    row_src[fill[r]] = k as u32;
-                    fill[r] += 1;
-                }
-            }
-        }
         let diag_z = (0..n_z).map(|i| map[n_input + i]).collect();
         let diag_c = (0..m).map(|i| map[n_input + n_z + i]).collect();
         let nnz = rowval.len();
@@ -149,9 +111,6 @@ impl Kkt {
                 map: map[..n_input].to_vec(),
                 colptr,
                 rowval,
-                row_ptr,
-                row_col,
-                row_src,
                 values: vec![0.0; nnz],
                 diag_z,
                 diag_c,
@@ -248,27 +207,32 @@ impl Kkt {
         r
     }
 
-    /// y = K x for the symmetric matrix with Σ + δ_w on the primal diagonal (δ_c = 0), row by
-    /// row over [`Kkt::row_ptr`] (the same sums as the column-wise product, to the last bit).
+    /// y = K x for the symmetric matrix with Σ + δ_w on the primal diagonal (δ_c = 0), column
+    /// by column over the stored upper triangle (the diagonal, the last entry of each column,
+    /// shifted on the fly instead of in a copy of the values).
     fn multiply(&self, sigma: &[f64], delta_w: f64, x: &[f64], y: &mut [f64]) {
-        let (vals, col, src) = (&self.values, &self.row_col, &self.row_src);
-        for i in 0..self.n_z + self.m {
-            let a = self.row_ptr[i];
-            // The diagonal is the last entry of column i (rows are sorted).
-            let d = a + self.colptr[i + 1] - self.colptr[i] - 1;
-            let mut s = 0.0;
-            for p in a..d {
-                s += vals[src[p] as usize] * x[col[p] as usize];
+        let (vals, rows) = (&self.values, &self.rowval);
+        let dim = self.n_z + self.m;
+        // Every stored row is below dim by construction in `Kkt::new`.
+        assert!(x.len() >= dim && y.len() >= dim);
+        y[..dim].iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..dim {
+            let (a, d) = (self.colptr[c], self.colptr[c + 1] - 1);
+            let xc = x[c];
+            let mut yc = 0.0;
+            for k in a..d {
+                let r = rows[k];
+                // SAFETY: r < dim ≤ x.len(), y.len() (asserted above).
+                unsafe {
+                    *y.get_unchecked_mut(r) += vals[k] * xc;
+                    yc += vals[k] * *x.get_unchecked(r);
+                }
             }
-            let mut dv = vals[src[d] as usize];
-            if i < self.n_z {
-                dv += sigma[i] + delta_w;
+            let mut dv = vals[d];
+            if c < self.n_z {
+                dv += sigma[c] + delta_w;
             }
-            s += dv * x[i];
-            for p in d + 1..self.row_ptr[i + 1] {
-                s += vals[src[p] as usize] * x[col[p] as usize];
-            }
-            y[i] = s;
+            y[c] += yc + dv * xc;
         }
     }
 

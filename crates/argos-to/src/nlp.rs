@@ -39,6 +39,14 @@ pub trait Nlp {
     fn jacobian_structure(&self) -> Vec<(usize, usize)>;
     /// The Jacobian entries at x, in the order of the structure.
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError>;
+    /// The entries of the Jacobian that depend on x, into `values`, which holds the result of
+    /// an earlier [`Nlp::jacobian_values`] of the same problem (at any x): entries that are
+    /// constant (e.g. of linear constraints) may be left as they are. The interior point calls
+    /// this at every iterate after one full evaluation per solve. By default the full
+    /// evaluation.
+    fn jacobian_values_varying(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        self.jacobian_values(x, values)
+    }
     /// Whether the problem gives the Hessian of the Lagrangian ([`Nlp::hessian_structure`],
     /// [`Nlp::hessian_values`]). A problem that returns false need not implement those two:
     /// the interior point then approximates the Hessian by limited-memory BFGS
