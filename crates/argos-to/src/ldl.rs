@@ -281,3 +281,68 @@ impl Ldl {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Upper-triangle CSC of a dense symmetric matrix (entries that are exactly zero off the
+    /// diagonal left out).
+    fn csc(a: &[&[f64]]) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
+        let n = a.len();
+        let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
+        for c in 0..n {
+            for r in 0..=c {
+                if r == c || a[r][c] != 0.0 {
+                    rowval.push(r);
+                    vals.push(a[r][c]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        (n, colptr, rowval, vals)
+    }
+
+    #[test]
+    fn solves_a_quasi_definite_matrix_and_counts_its_inertia() {
+        // [H Jᵀ; J −δ I] with H positive definite and two constraint rows (δ = 0.1: without
+        // pivoting a tiny δ eliminated first costs accuracy, which the KKT solve refines away).
+        let a: [&[f64]; 5] = [
+            &[2.0, 0.0, 0.5, 1.0, 0.0],
+            &[0.0, 3.0, 0.0, 1.0, 2.0],
+            &[0.5, 0.0, 1.0, 0.0, -1.0],
+            &[1.0, 1.0, 0.0, -0.1, 0.0],
+            &[0.0, 2.0, -1.0, 0.0, -0.1],
+        ];
+        let (n, colptr, rowval, vals) = csc(&a);
+        let mut l = Ldl::new(n, &colptr, &rowval, &vals).unwrap();
+        assert_eq!(l.factor(&vals), Ok(3));
+        assert_eq!(l.positive(), 3);
+        let b = [1.0, -2.0, 0.5, 3.0, -1.0];
+        let mut x = b;
+        l.solve(&mut x);
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[i][j] * x[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-9, "row {i}: {ax} vs {}", b[i]);
+        }
+        // Refactoring with other values of the same pattern.
+        let scaled: Vec<f64> = vals.iter().map(|v| 2.0 * v).collect();
+        assert_eq!(l.factor(&scaled), Ok(3));
+        let mut y = b;
+        l.solve(&mut y);
+        for i in 0..n {
+            assert!((y[i] - x[i] / 2.0).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_zero_pivot_is_reported() {
+        let a: [&[f64]; 2] = [&[0.0, 1.0], &[1.0, 0.0]];
+        let (n, colptr, rowval, vals) = csc(&a);
+        let mut l = Ldl::new(n, &colptr, &rowval, &vals).unwrap();
+        assert!(l.factor(&vals).is_err());
+        // With a diagonal it factors: inertia (1, 1).
+        let shifted = [1e-3, 1.0, -1e-3];
+        assert_eq!(l.factor(&shifted), Ok(1));
+    }
+}
