@@ -7,15 +7,15 @@
 //! ```
 //!
 //! over z = (x, s) (variables, slacks of the inequality rows) and the constraint multipliers,
-//! factored by LDLᵀ with an AMD fill-reducing ordering (Clarabel's QDLDL): the pattern and
-//! the ordering are computed once per problem, every iteration refactors the values. The
+//! factored by LDLᵀ with an AMD fill-reducing ordering ([`crate::ldl`]: QDLDL's algorithm with
+//! its symbolic work done once): the pattern, the ordering and the elimination tree are
+//! computed once per problem, every iteration refactors the values. The
 //! factorisation has no pivoting: static shifts of 1e-9 on both blocks (removed from the step
 //! by iterative refinement) keep a positive semi-definite W + Σ from producing zero pivots,
 //! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
 //! null space of J.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+use crate::ldl::Ldl;
 
 /// Static regularisations of the primal block tried in turn until no pivot is zero \[-\].
 const STATIC_PRIMAL: [f64; 3] = [0.0, 1e-12, 1e-9];
@@ -35,8 +35,7 @@ pub struct Kkt {
     /// Positions of the diagonal entries of the primal block and of the constraint block.
     diag_z: Vec<usize>,
     diag_c: Vec<usize>,
-    factor: Option<QDLDLFactorisation<f64>>,
-    all: Vec<usize>,
+    factor: Option<Ldl>,
     /// Work space of [`Kkt::factor`] and [`Kkt::solve`], kept so that refactorisations and
     /// solves allocate nothing after the first call.
     work: Work,
@@ -51,8 +50,6 @@ pub struct Kkt {
 struct Work {
     /// Values with the diagonals of the factored matrix.
     factored: Vec<f64>,
-    /// Values with the diagonals of the matrix the refinement targets.
-    exact: Vec<f64>,
     target: Vec<f64>,
     residual: Vec<f64>,
     product: Vec<f64>,
@@ -118,7 +115,6 @@ impl Kkt {
                 diag_z,
                 diag_c,
                 factor: None,
-                all: (0..nnz).collect(),
                 work: Work::default(),
                 counts: (0, 0),
                 static_level: 0,
@@ -200,50 +196,43 @@ impl Kkt {
         if self.factor.is_none() {
             // The symbolic factorisation (AMD ordering, elimination tree, pattern of L) once
             // per pattern; a zero pivot of the first numeric factorisation must not repeat it.
-            let a = CscMatrix::new(
-                dim,
-                dim,
-                self.colptr.clone(),
-                self.rowval.clone(),
-                v.clone(),
-            );
-            let settings = QDLDLSettings {
-                regularize_enable: false,
-                logical: true,
-                ..Default::default()
-            };
             self.counts.0 += 1;
-            self.factor = QDLDLFactorisation::new(&a, Some(settings)).ok();
+            self.factor = Ldl::new(dim, &self.colptr, &self.rowval, &v);
         }
-        let ok = match self.factor.as_mut() {
-            Some(f) => {
-                f.update_values(&self.all, &v);
-                f.refactor().is_ok()
-            }
-            None => false,
+        let r = match self.factor.as_mut() {
+            Some(f) => f.factor(&v).ok(),
+            None => None,
         };
         self.work.factored = v;
-        if !ok {
-            return None;
-        }
-        let f = self.factor.as_ref().expect("factored");
-        if f.D.iter().any(|d| !d.is_finite() || *d == 0.0) {
-            return None;
-        }
-        Some(f.positive_inertia())
+        r
     }
 
-    /// y = K x for the symmetric matrix with the given diagonals (upper triangle stored).
-    fn multiply(&self, vals: &[f64], x: &[f64], y: &mut [f64]) {
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for c in 0..self.n_z + self.m {
-            for k in self.colptr[c]..self.colptr[c + 1] {
-                let r = self.rowval[k];
-                y[r] += vals[k] * x[c];
-                if r != c {
-                    y[c] += vals[k] * x[r];
+    /// y = K x for the symmetric matrix with Σ + δ_w on the primal diagonal (δ_c = 0), column
+    /// by column over the stored upper triangle (the diagonal, the last entry of each column,
+    /// shifted on the fly instead of in a copy of the values).
+    fn multiply(&self, sigma: &[f64], delta_w: f64, x: &[f64], y: &mut [f64]) {
+        let (vals, rows) = (&self.values, &self.rowval);
+        let dim = self.n_z + self.m;
+        // Every stored row is below dim by construction in `Kkt::new`.
+        assert!(x.len() >= dim && y.len() >= dim);
+        y[..dim].iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..dim {
+            let (a, d) = (self.colptr[c], self.colptr[c + 1] - 1);
+            let xc = x[c];
+            let mut yc = 0.0;
+            for k in a..d {
+                let r = rows[k];
+                // SAFETY: r < dim ≤ x.len(), y.len() (asserted above).
+                unsafe {
+                    *y.get_unchecked_mut(r) += vals[k] * xc;
+                    yc += vals[k] * *x.get_unchecked(r);
                 }
             }
+            let mut dv = vals[d];
+            if c < self.n_z {
+                dv += sigma[c] + delta_w;
+            }
+            y[c] += yc + dv * xc;
         }
     }
 
@@ -256,13 +245,12 @@ impl Kkt {
         w.target.extend_from_slice(rhs);
         let f = self.factor.as_mut().expect("factor before solve");
         f.solve(rhs);
-        self.with_diagonals_into(sigma, delta_w, 0.0, &mut w.exact);
         let dim = rhs.len();
         w.residual.resize(dim, 0.0);
         w.product.resize(dim, 0.0);
         let scale = w.target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
         for _ in 0..3 {
-            self.multiply(&w.exact, rhs, &mut w.product);
+            self.multiply(sigma, delta_w, rhs, &mut w.product);
             let mut norm = 0.0f64;
             for i in 0..dim {
                 w.residual[i] = w.target[i] - w.product[i];
