@@ -471,7 +471,7 @@ impl PyTrotPlan {
         };
         let config = sim_config.map_or_else(argos::sim::SimConfig::default, |c| c.inner.clone());
         let plan = self.plan().clone();
-        let terrain = self.setup.terrain.clone();
+        let terrain = self.setup.terrain;
         let r = py
             .detach(|| {
                 let mut go_on = |_t: f64| argos::scenario::Flow::Continue;
