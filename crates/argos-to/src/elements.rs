@@ -40,6 +40,21 @@ pub trait Elements {
         let _ = e;
         false
     }
+    /// Whether element `e` is at most quadratic in its variables, so that the Hessian of each
+    /// of its rows is a constant: [`ElementNlp`] then computes those Hessians once and
+    /// assembles the Hessian of the Lagrangian from them with the multipliers, without an AD
+    /// pass. A wrong `true` gives a wrong Hessian: [`ElementNlp::constant_hessian_mismatch`]
+    /// checks the claim at a point.
+    fn constraint_hessian_is_constant(&self, e: usize) -> bool {
+        let _ = e;
+        false
+    }
+    /// Whether objective element `e` is at most quadratic in its variables (its Hessian is
+    /// computed once), as [`Elements::constraint_hessian_is_constant`].
+    fn objective_hessian_is_constant(&self, e: usize) -> bool {
+        let _ = e;
+        false
+    }
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
     /// Its values at its variables `v`.
@@ -60,6 +75,9 @@ struct Block {
     /// Global Hessian entry of every local lower-triangle pair (a ≥ b), in order.
     hess: Vec<usize>,
     rows: Vec<usize>,
+    /// For an element with a constant Hessian: its nonzero entries (local row, global Hessian
+    /// entry, value); the objective's have local row 0.
+    constant: Option<Vec<(u32, u32, f64)>>,
 }
 
 /// An [`Elements`] problem as a sparse [`Nlp`].
@@ -99,6 +117,87 @@ fn hessian_index(
 }
 
 impl<E: Elements> ElementNlp<E> {
+    /// The Hessian of the Lagrangian into `values` (constant Hessians from their cache).
+    fn hessian_into(&self, x: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]) {
+        values.fill(0.0);
+        let widest = self.con.iter().map(|b| b.hess.len()).max().unwrap_or(0);
+        let mut scratch = vec![0.0; widest];
+        if obj_factor != 0.0 {
+            for (e, b) in self.obj.iter().enumerate() {
+                if let Some(c) = &b.constant {
+                    for &(_, k, h) in c {
+                        values[b.hess[k as usize]] += obj_factor * h;
+                    }
+                    continue;
+                }
+                let p = Hess {
+                    el: &self.elements,
+                    e,
+                    b,
+                    x,
+                    weights: Ok(obj_factor),
+                    values: &mut *values,
+                };
+                dispatch(b.vars.len(), p);
+            }
+        }
+        for (e, b) in self.con.iter().enumerate() {
+            if b.hess.is_empty() || b.rows.iter().all(|&r| lambda[r] == 0.0) {
+                continue;
+            }
+            if let Some(c) = &b.constant {
+                // Summed per element first, in the order of an AD pass (the same rounding).
+                let local = &mut scratch[..b.hess.len()];
+                local.fill(0.0);
+                for &(r, k, h) in c {
+                    let l = lambda[b.rows[r as usize]];
+                    if l != 0.0 {
+                        local[k as usize] += h * l;
+                    }
+                }
+                for (k, &h) in local.iter().enumerate() {
+                    values[b.hess[k]] += h;
+                }
+                continue;
+            }
+            let p = Hess {
+                el: &self.elements,
+                e,
+                b,
+                x,
+                weights: Err(lambda),
+                values: &mut *values,
+            };
+            dispatch(b.vars.len(), p);
+        }
+    }
+
+    /// The largest difference, over the elements that claim a constant Hessian
+    /// ([`Elements::constraint_hessian_is_constant`], [`Elements::objective_hessian_is_constant`]),
+    /// between the Hessians of their rows evaluated by AD at `x` and the ones computed at the
+    /// starting point and used by [`Nlp::hessian_values`]: zero (to rounding) when the claims
+    /// hold.
+    pub fn constant_hessian_mismatch(&self, x: &[f64]) -> f64 {
+        let mut worst = 0.0f64;
+        let blocks = self.obj.iter().map(|b| (b, true)).enumerate();
+        let blocks = blocks.chain(self.con.iter().map(|b| (b, false)).enumerate());
+        for (e, (b, objective)) in blocks {
+            let Some(c) = &b.constant else { continue };
+            let rows = if objective { 1 } else { b.rows.len() };
+            let at_x = local_constants(&self.elements, e, &b.vars, rows, x, objective);
+            let ntri = b.hess.len();
+            let mut diff = vec![0.0; rows * ntri];
+            for &(r, k, h) in c {
+                diff[r as usize * ntri + k as usize] -= h;
+            }
+            for &(r, k, h) in &at_x {
+                diff[r as usize * ntri + k as usize] += h;
+            }
+            worst = diff.iter().fold(worst, |m, d| m.max(d.abs()));
+        }
+        worst
+    }
+
     /// Starts the solver at `x` instead of the problem's own guess (e.g. an interpolated
     /// coarser solution, or a piecewise-linear guess); `x` must have one entry per variable.
     pub fn with_initial_point(mut self, x: Vec<f64>) -> Result<Self, crate::nlp::ProblemError> {
@@ -117,15 +216,26 @@ impl<E: Elements> ElementNlp<E> {
     pub fn new(elements: E) -> Self {
         let mut hmap = HashMap::new();
         let mut hess_structure = Vec::new();
+        // Constant Hessians are computed at the starting point (their structure stays that
+        // of a full element: pruning it changed the KKT ordering's rounding and saved 1 %).
+        let nv = elements.num_variables();
+        let (mut x_l, mut x_u, mut x0) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+        elements.variables(&mut x_l, &mut x_u, &mut x0);
         let mut obj = Vec::new();
         for e in 0..elements.num_objective_elements() {
             let vars = elements.objective_vars(e);
-            let hess = hessian_index(&vars, &mut hmap, &mut hess_structure);
+            let (hess, constant) = if elements.objective_hessian_is_constant(e) {
+                let c = local_constants(&elements, e, &vars, 1, &x0, true);
+                (hessian_index(&vars, &mut hmap, &mut hess_structure), Some(c))
+            } else {
+                (hessian_index(&vars, &mut hmap, &mut hess_structure), None)
+            };
             obj.push(Block {
                 vars,
                 jac: Vec::new(),
                 hess,
                 rows: Vec::new(),
+                constant,
             });
         }
         let mut jac_structure = Vec::new();
@@ -146,16 +256,20 @@ impl<E: Elements> ElementNlp<E> {
                     jac.push(k);
                 }
             }
-            let hess = if elements.constraint_is_linear(e) {
-                Vec::new()
+            let (hess, constant) = if elements.constraint_is_linear(e) {
+                (Vec::new(), None)
+            } else if elements.constraint_hessian_is_constant(e) {
+                let c = local_constants(&elements, e, &vars, rows.len(), &x0, false);
+                (hessian_index(&vars, &mut hmap, &mut hess_structure), Some(c))
             } else {
-                hessian_index(&vars, &mut hmap, &mut hess_structure)
+                (hessian_index(&vars, &mut hmap, &mut hess_structure), None)
             };
             con.push(Block {
                 vars,
                 jac,
                 hess,
                 rows,
+                constant,
             });
         }
         // Elements with a constant Jacobian block: linear, and no entry shared with an element
@@ -193,6 +307,49 @@ impl<E: Elements> ElementNlp<E> {
             varying_entries: (0..entry_varies.len()).filter(|&k| entry_varies[k]).collect(),
         }
     }
+}
+
+/// The nonzero Hessian entries (local row, local lower-triangle pair, value) of every row of
+/// an element (an objective element has the one row 0) at `x`, by one AD pass per row.
+fn local_constants<E: Elements>(
+    el: &E,
+    e: usize,
+    vars: &[usize],
+    rows: usize,
+    x: &[f64],
+    objective: bool,
+) -> Vec<(u32, u32, f64)> {
+    let ntri = vars.len() * (vars.len() + 1) / 2;
+    let local = Block {
+        vars: vars.to_vec(),
+        jac: Vec::new(),
+        hess: (0..ntri).collect(),
+        rows: (0..rows).collect(),
+        constant: None,
+    };
+    let mut out = Vec::new();
+    let mut values = vec![0.0; ntri];
+    let mut unit = vec![0.0; rows];
+    for r in 0..rows {
+        values.fill(0.0);
+        unit.fill(0.0);
+        unit[r] = 1.0;
+        let p = Hess {
+            el,
+            e,
+            b: &local,
+            x,
+            weights: if objective { Ok(1.0) } else { Err(&unit) },
+            values: &mut values,
+        };
+        dispatch(vars.len(), p);
+        for (k, &v) in values.iter().enumerate() {
+            if v != 0.0 {
+                out.push((r as u32, k as u32, v));
+            }
+        }
+    }
+    out
 }
 
 fn local<T: Copy>(x: &[f64], vars: &[usize], f: impl Fn(usize, f64) -> T) -> Vec<T> {
@@ -492,34 +649,7 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        values.fill(0.0);
-        if obj_factor != 0.0 {
-            for (e, b) in self.obj.iter().enumerate() {
-                let p = Hess {
-                    el: &self.elements,
-                    e,
-                    b,
-                    x,
-                    weights: Ok(obj_factor),
-                    values: &mut *values,
-                };
-                dispatch(b.vars.len(), p);
-            }
-        }
-        for (e, b) in self.con.iter().enumerate() {
-            if b.hess.is_empty() || b.rows.iter().all(|&r| lambda[r] == 0.0) {
-                continue;
-            }
-            let p = Hess {
-                el: &self.elements,
-                e,
-                b,
-                x,
-                weights: Err(lambda),
-                values: &mut *values,
-            };
-            dispatch(b.vars.len(), p);
-        }
+        self.hessian_into(x, obj_factor, lambda, values);
         Ok(())
     }
 }

@@ -24,6 +24,11 @@ pub trait Ocp {
     fn dynamics<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D], xdot: &mut [D]);
     /// The running cost w(x, u).
     fn running_cost<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D]) -> D;
+    /// Whether w is at most quadratic in (x, u): with a fixed final time its Hessian is then
+    /// computed once ([`crate::elements::Elements::objective_hessian_is_constant`]).
+    fn running_cost_is_quadratic(&self) -> bool {
+        false
+    }
     /// State bounds (lower, upper).
     fn state_bounds(&self) -> (Vec<f64>, Vec<f64>);
     /// Control bounds (lower, upper).
@@ -269,6 +274,10 @@ impl<P: Ocp> Elements for Transcription<P> {
 
     fn constraint_is_linear(&self, e: usize) -> bool {
         e.is_multiple_of(self.parts())
+    }
+
+    fn objective_hessian_is_constant(&self, _: usize) -> bool {
+        self.time_var().is_none() && self.ocp.running_cost_is_quadratic()
     }
 
     fn constraint_bounds(&self, _: usize, lo: &mut [f64], hi: &mut [f64]) {

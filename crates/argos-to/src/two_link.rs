@@ -128,6 +128,10 @@ impl Ocp for TwoLink {
         }
     }
 
+    fn running_cost_is_quadratic(&self) -> bool {
+        true
+    }
+
     /// (3-40)–(3-41); the speeds are free.
     fn state_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         let pi = std::f64::consts::PI;

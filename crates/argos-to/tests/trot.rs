@@ -156,6 +156,9 @@ fn check_derivatives(setup: &TrotSetup) {
     for (i, v) in x.iter_mut().enumerate() {
         *v += 0.01 * ((i as f64 * 0.37).sin());
     }
+    // The terms that claim a constant Hessian have the same one here as at the start.
+    let mismatch = nlp.constant_hessian_mismatch(&x);
+    assert!(mismatch < 1e-9, "constant Hessians differ by {mismatch:e}");
     let js = nlp.jacobian_structure();
     let mut jv = vec![0.0; js.len()];
     nlp.jacobian_values(&x, &mut jv).unwrap();

@@ -25,26 +25,32 @@ fn derivatives_match_finite_differences() {
         Method::HermiteSimpson,
         Method::MultipleShooting,
     ] {
-        check_derivatives(method);
+        let free = FinalTime::Free {
+            min: 1.0,
+            max: 6.0,
+            guess: 3.0,
+        };
+        check_derivatives(method, free);
+        // A fixed final time: the quadratic cost's Hessian is computed once.
+        check_derivatives(method, FinalTime::Fixed(2.5));
     }
 }
 
-fn check_derivatives(method: Method) {
+fn check_derivatives(method: Method, final_time: FinalTime) {
     let mut nlp = Transcription {
         method,
         ocp: TwoLink::default().with_tracking_cost(),
         segments: 5,
-        final_time: FinalTime::Free {
-            min: 1.0,
-            max: 6.0,
-            guess: 3.0,
-        },
+        final_time,
         objective: Objective::Integral,
     }
     .nlp();
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let mut x = point(n, 7);
-    x[n - 1] = 2.5; // the final time
+    if let FinalTime::Free { .. } = final_time {
+        x[n - 1] = 2.5; // the final time
+    }
+    assert!(nlp.constant_hessian_mismatch(&x) < 1e-12);
     let lambda = point(m, 9);
     let h = 1e-6;
     let mut grad = vec![0.0; n];

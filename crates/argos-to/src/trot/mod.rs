@@ -1444,6 +1444,23 @@ impl Elements for TrotProblem {
         }
     }
 
+    /// With fixed durations on flat ground every term but the Euler-rate map (and the rotated
+    /// foot box) is at most quadratic: ω × Iω, (p − r) × f and the objective.
+    fn constraint_hessian_is_constant(&self, e: usize) -> bool {
+        if self.timing.is_some() || !self.setup.terrain.is_flat() {
+            return false;
+        }
+        match self.terms[e].0 {
+            Term::EulerRate { .. } => false,
+            Term::FootBox { .. } => !self.setup.rotate_foot_box,
+            _ => true,
+        }
+    }
+
+    fn objective_hessian_is_constant(&self, _: usize) -> bool {
+        self.timing.is_none() && self.setup.terrain.is_flat()
+    }
+
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]) {
         match self.terms[e].0 {
             Term::FootBox { leg, point } => {
