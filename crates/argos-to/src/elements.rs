@@ -9,7 +9,9 @@
 
 use std::collections::HashMap;
 
-use num_dual::{Dual2SVec64, Dual64, DualNum, DualSVec64, HyperDual64};
+use num_dual::{Dual64, HyperDual64};
+
+use crate::ad::{First, Scalar, Second};
 
 use crate::nlp::{EvalError, Nlp};
 
@@ -24,7 +26,7 @@ pub trait Elements {
     /// The global variables objective element `e` depends on.
     fn objective_vars(&self, e: usize) -> Vec<usize>;
     /// The value of objective element `e` at its variables `v`.
-    fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D;
+    fn objective_element<D: Scalar>(&self, e: usize, v: &[D]) -> D;
     /// Number of constraint elements.
     fn num_constraint_elements(&self) -> usize;
     /// The global variables constraint element `e` depends on.
@@ -58,7 +60,7 @@ pub trait Elements {
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
     /// Its values at its variables `v`.
-    fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
+    fn constraint_element<D: Scalar>(
         &self,
         e: usize,
         v: &[D],
@@ -379,12 +381,12 @@ fn dispatch<P: PerSize>(n: usize, p: P) {
     dispatch_sizes!(n, p, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
-fn duals<const N: usize>(x: &[f64], vars: &[usize]) -> [DualSVec64<N>; N] {
-    std::array::from_fn(|i| DualSVec64::<N>::from_re(x[vars[i]]).derivative(i))
+fn duals<const N: usize>(x: &[f64], vars: &[usize]) -> [First<N>; N] {
+    std::array::from_fn(|i| First::<N>::variable(x[vars[i]], i))
 }
 
-fn duals2<const N: usize>(x: &[f64], vars: &[usize]) -> [Dual2SVec64<N>; N] {
-    std::array::from_fn(|i| Dual2SVec64::<N>::from_re(x[vars[i]]).derivative(i))
+fn duals2<const N: usize>(x: &[f64], vars: &[usize]) -> [Second<N>; N] {
+    std::array::from_fn(|i| Second::<N>::variable(x[vars[i]], i))
 }
 
 /// The objective gradient of one element.
@@ -399,10 +401,8 @@ struct Grad<'a, E> {
 impl<E: Elements> PerSize for Grad<'_, E> {
     fn call<const N: usize>(self) {
         let f = self.el.objective_element(self.e, &duals::<N>(self.x, &self.b.vars));
-        if let Some(g) = f.eps.0 {
-            for (i, &v) in self.b.vars.iter().enumerate() {
-                self.grad[v] += g[i];
-            }
+        for (i, &v) in self.b.vars.iter().enumerate() {
+            self.grad[v] += f.g[i];
         }
     }
     fn fallback(self) {
@@ -428,14 +428,12 @@ struct Jac<'a, E> {
 impl<E: Elements> PerSize for Jac<'_, E> {
     fn call<const N: usize>(self) {
         let nr = self.b.rows.len();
-        let mut out = vec![DualSVec64::<N>::from_re(0.0); nr];
+        let mut out = vec![First::<N>::from(0.0); nr];
         self.el
             .constraint_element(self.e, &duals::<N>(self.x, &self.b.vars), &mut out);
         for (r, o) in out.iter().enumerate() {
-            if let Some(g) = &o.eps.0 {
-                for i in 0..N {
-                    self.values[self.b.jac[r * N + i]] += g[i];
-                }
+            for i in 0..N {
+                self.values[self.b.jac[r * N + i]] += o.g[i];
             }
         }
     }
@@ -476,20 +474,27 @@ impl<E: Elements> Hess<'_, E> {
 impl<E: Elements> PerSize for Hess<'_, E> {
     fn call<const N: usize>(mut self) {
         let v = duals2::<N>(self.x, &self.b.vars);
-        let mut h = nalgebra::SMatrix::<f64, N, N>::zeros();
+        let mut h = [[0.0; N]; N];
         match self.weights {
             Ok(sigma) => {
-                if let Some(m) = self.el.objective_element(self.e, &v).v2.0 {
-                    h += m * sigma;
+                let m = self.el.objective_element(self.e, &v).h;
+                for a in 0..N {
+                    for c in 0..=a {
+                        h[a][c] = m[a][c] * sigma;
+                    }
                 }
             }
             Err(lambda) => {
-                let mut out = vec![Dual2SVec64::<N>::from_re(0.0); self.b.rows.len()];
+                let mut out = vec![Second::<N>::from(0.0); self.b.rows.len()];
                 self.el.constraint_element(self.e, &v, &mut out);
                 for (o, &r) in out.iter().zip(&self.b.rows) {
                     let l = lambda[r];
-                    if let (Some(m), true) = (&o.v2.0, l != 0.0) {
-                        h += m * l;
+                    if l != 0.0 {
+                        for a in 0..N {
+                            for c in 0..=a {
+                                h[a][c] += o.h[a][c] * l;
+                            }
+                        }
                     }
                 }
             }
@@ -497,7 +502,7 @@ impl<E: Elements> PerSize for Hess<'_, E> {
         let mut k = 0;
         for a in 0..N {
             for c in 0..=a {
-                self.scatter(k, h[(a, c)]);
+                self.scatter(k, h[a][c]);
                 k += 1;
             }
         }

@@ -1,16 +1,22 @@
 //! # argos-to
 //!
-//! argos's own NLP solver and, in its issues, the direct transcriptions and the trajectory
-//! optimisation of thesis 4.4.
+//! argos's own NLP solver, the direct transcriptions of thesis chapter 3 and the trajectory
+//! optimisation of the Argos trot (thesis 4.4).
 //!
 //! - [`nlp`]: the problem interface, a sparse NLP with bounds, constraint Jacobian and
 //!   Hessian of the Lagrangian given as triplets with a structure fixed once;
 //! - [`ipm`]: a primal-dual interior-point method with a filter line search (Wächter & Biegler,
-//!   thesis ref. \[61\]) on a sparse LDLᵀ KKT factorisation (QDLDL with AMD ordering, from
-//!   Clarabel) with inertia correction;
+//!   thesis ref. \[61\]), inertia correction, second-order corrections and a feasibility
+//!   restoration phase;
+//! - [`sqp`]: sequential quadratic programming on the same KKT machinery, with a
+//!   real-time-iteration mode for NMPC;
+//! - [`kkt`] and [`ldl`]: the KKT matrix and its sparse LDLᵀ factorisation (AMD ordering,
+//!   symbolic work once per problem, inertia from the pivots);
 //! - [`problems`]: Hock–Schittkowski and other test problems with their known optima;
-//! - [`elements`]: NLPs assembled from small elements with exact derivatives by forward-mode AD;
-//! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal collocation so far);
+//! - [`ad`]: forward-mode automatic differentiation (value, gradient, Hessian) for elements;
+//! - [`elements`]: NLPs assembled from small elements with exact derivatives;
+//! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal, Hermite–Simpson,
+//!   RK4 multiple shooting);
 //! - [`single_shooting`]: RK4 single shooting (thesis 3.3.1) of an optimal-control problem;
 //! - [`nmpc`]: nonlinear model predictive control with shift-and-warm-start (thesis 3.4);
 //! - [`two_link`]: the two-link manipulator of thesis 3.6;
@@ -18,6 +24,7 @@
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
+pub mod ad;
 pub mod elements;
 pub mod ipm;
 pub mod kkt;

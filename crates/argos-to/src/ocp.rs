@@ -9,7 +9,7 @@
 //! Variable layout, point-major (so the KKT matrix is banded in time): [x₀, u₀, (x_½, u_½,) x₁,
 //! u₁, …, x_N, u_N, T], T only with a free final time.
 
-use num_dual::DualNum;
+use crate::ad::Scalar;
 
 use crate::elements::{ElementNlp, Elements};
 use crate::nlp::INF;
@@ -21,9 +21,9 @@ pub trait Ocp {
     /// Control dimension.
     fn nu(&self) -> usize;
     /// ẋ = f(x, u).
-    fn dynamics<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D], xdot: &mut [D]);
+    fn dynamics<D: Scalar>(&self, x: &[D], u: &[D], xdot: &mut [D]);
     /// The running cost w(x, u).
-    fn running_cost<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D]) -> D;
+    fn running_cost<D: Scalar>(&self, x: &[D], u: &[D]) -> D;
     /// Whether w is at most quadratic in (x, u): with a fixed final time its Hessian is then
     /// computed once ([`crate::elements::Elements::objective_hessian_is_constant`]).
     fn running_cost_is_quadratic(&self) -> bool {
@@ -154,7 +154,7 @@ impl<P: Ocp> Transcription<P> {
         (t, x, u)
     }
 
-    fn horizon<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D]) -> D {
+    fn horizon<D: Scalar>(&self, v: &[D]) -> D {
         match self.final_time {
             FinalTime::Fixed(t) => D::from(t),
             FinalTime::Free { .. } => *v.last().expect("T is the last local variable"),
@@ -209,7 +209,7 @@ impl<P: Ocp> Elements for Transcription<P> {
         v
     }
 
-    fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+    fn objective_element<D: Scalar>(&self, e: usize, v: &[D]) -> D {
         let nx = self.ocp.nx();
         let w = self.ocp.running_cost(&v[..nx], &v[nx..self.node()]);
         let last = self.num_points() - 1;
@@ -289,7 +289,7 @@ impl<P: Ocp> Elements for Transcription<P> {
     /// (3-14) x_{k+1} − x_k − h/6 (f_k + 4 f_{k+½} + f_{k+1}) = 0 and (3-15)
     /// x_{k+½} − ½ (x_k + x_{k+1}) − h/8 (f_k − f_{k+1}) = 0. Element 0 of a segment holds the
     /// state terms, element 1 + q the dynamics terms of the segment's point q.
-    fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
+    fn constraint_element<D: Scalar>(
         &self,
         e: usize,
         v: &[D],

@@ -23,7 +23,9 @@
 //! [`SingleShooting::exact_hessian`] false the problem has no Hessian and the interior point
 //! uses L-BFGS ([`crate::ipm::Hessian::LimitedMemory`]).
 
-use num_dual::{Dual64, DualNum, HyperDual64};
+use num_dual::{Dual64, HyperDual64};
+
+use crate::ad::Scalar;
 use thiserror::Error;
 
 use crate::nlp::{EvalError, INF, Nlp};
@@ -245,7 +247,7 @@ impl<P: Ocp> SingleShooting<P> {
         v
     }
 
-    fn horizon<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D]) -> D {
+    fn horizon<D: Scalar>(&self, v: &[D]) -> D {
         match self.final_time {
             FinalTime::Fixed(t) => D::from(t),
             FinalTime::Free { .. } => v[self.nx + self.nu],
@@ -253,7 +255,7 @@ impl<P: Ocp> SingleShooting<P> {
     }
 
     /// (3-2): x_{k+1} = x_k + h/6 (k₁ + 2k₂ + 2k₃ + k₄), u_k held over the segment.
-    fn step<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D]) -> Vec<D> {
+    fn step<D: Scalar>(&self, v: &[D]) -> Vec<D> {
         let nx = self.nx;
         let (x, u) = (&v[..nx], &v[nx..nx + self.nu]);
         let h = self.horizon(v) / self.segments as f64;
@@ -273,7 +275,7 @@ impl<P: Ocp> SingleShooting<P> {
     }
 
     /// ℓ_k: node k's share of the objective.
-    fn stage_cost<D: DualNum<Primitive = f64> + Copy>(&self, k: usize, v: &[D]) -> D {
+    fn stage_cost<D: Scalar>(&self, k: usize, v: &[D]) -> D {
         let (nx, nu) = (self.nx, self.nu);
         match self.objective {
             Objective::Integral if k < self.segments => {

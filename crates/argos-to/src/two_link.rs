@@ -8,7 +8,7 @@
 //! u = M q̈ + N, i.e. q̈ = M⁻¹(u − N), which argos uses (with it q = 0 is the stable hanging
 //! equilibrium, as the thesis says).
 
-use num_dual::DualNum;
+use crate::ad::Scalar;
 
 use crate::ocp::Ocp;
 
@@ -91,7 +91,7 @@ impl Ocp for TwoLink {
     }
 
     /// (3-35): q̈ = M⁻¹ (u − N).
-    fn dynamics<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D], xdot: &mut [D]) {
+    fn dynamics<D: Scalar>(&self, x: &[D], u: &[D], xdot: &mut [D]) {
         let [m1, m2] = self.m;
         let [l1, _] = self.l;
         let [c1, c2] = self.lc;
@@ -113,7 +113,7 @@ impl Ocp for TwoLink {
         xdot[3] = (b11 * r2 - b12 * r1) / det;
     }
 
-    fn running_cost<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], u: &[D]) -> D {
+    fn running_cost<D: Scalar>(&self, x: &[D], u: &[D]) -> D {
         match self.weights {
             None => u[0] * u[0] + u[1] * u[1],
             Some((q, r)) => {

@@ -41,7 +41,7 @@ mod schedule;
 pub use plan::{Plan, PlanJoints, PlanSample};
 pub use schedule::{ContactSchedule, GaitPhase, LEG_NAMES, LEGS, Phase, PhaseSpan};
 
-use num_dual::DualNum;
+use crate::ad::Scalar;
 use serde::{Deserialize, Serialize};
 
 use crate::elements::{ElementNlp, Elements};
@@ -93,7 +93,7 @@ pub enum Terrain {
 
 impl Terrain {
     /// The height at (x, y).
-    pub fn height<D: DualNum<Primitive = f64> + Copy>(&self, x: D, _y: D) -> D {
+    pub fn height<D: Scalar>(&self, x: D, _y: D) -> D {
         match *self {
             Terrain::Flat => D::from(0.0),
             Terrain::Step {
@@ -967,14 +967,14 @@ impl TrotProblem {
     }
 
     /// Segment k's duration from the boundary times.
-    fn seg_h<D: DualNum<Primitive = f64> + Copy>(&self, k: usize, c: &Clock<D>) -> D {
+    fn seg_h<D: Scalar>(&self, k: usize, c: &Clock<D>) -> D {
         let t = self.timing();
         let j = t.seg_phase[k];
         (c.tau(j + 1) - c.tau(j)) / t.phases[j].segments() as f64
     }
 
     /// Point p's time from the boundary times.
-    fn point_t<D: DualNum<Primitive = f64> + Copy>(&self, p: usize, c: &Clock<D>) -> D {
+    fn point_t<D: Scalar>(&self, p: usize, c: &Clock<D>) -> D {
         let t = self.timing();
         if p == 2 * self.n_seg {
             return c.tau(t.phases.len());
@@ -989,7 +989,7 @@ impl TrotProblem {
     }
 
     /// Simpson weight of point p with the real segment durations.
-    fn weight<D: DualNum<Primitive = f64> + Copy>(&self, p: usize, c: &Clock<D>) -> D {
+    fn weight<D: Scalar>(&self, p: usize, c: &Clock<D>) -> D {
         let segs = self.adjacent_segments(p);
         if p % 2 == 1 {
             return self.seg_h(segs[0], c) * (4.0 / 6.0);
@@ -1002,7 +1002,7 @@ impl TrotProblem {
     }
 
     /// The reference of component `comp` at point p (free durations).
-    fn reference_at<D: DualNum<Primitive = f64> + Copy>(
+    fn reference_at<D: Scalar>(
         &self,
         p: usize,
         comp: usize,
@@ -1142,7 +1142,7 @@ impl TrotProblem {
 
     /// An objective term with free durations: the Simpson weights, the reference and the swing
     /// progress from the boundary times.
-    fn objective_free<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+    fn objective_free<D: Scalar>(&self, e: usize, v: &[D]) -> D {
         let s = &self.setup;
         let bnd = &self.obj_bnd[e];
         let (v, tail) = v.split_at(v.len() - bnd.len());
@@ -1248,7 +1248,7 @@ fn srbd_rhs(
 }
 
 /// θ̇ = E(θ) ω of (2-29), θ = [roll, pitch, yaw], ω in the world frame.
-fn euler_rate<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], w: &[D; 3]) -> [D; 3] {
+fn euler_rate<D: Scalar>(th: &[D; 3], w: &[D; 3]) -> [D; 3] {
     let (sp, cp) = (th[1].sin(), th[1].cos());
     let (sy, cy) = (th[2].sin(), th[2].cos());
     let tp = sp / cp;
@@ -1260,7 +1260,7 @@ fn euler_rate<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], w: &[D; 3]) -> [D
 }
 
 /// ᴮR_I v = R(θ)ᵀ v for ZYX angles θ = [roll, pitch, yaw] (R = Rz Ry Rx body → world).
-fn to_body<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], v: &[D; 3]) -> [D; 3] {
+fn to_body<D: Scalar>(th: &[D; 3], v: &[D; 3]) -> [D; 3] {
     let (sr, cr) = (th[0].sin(), th[0].cos());
     let (sp, cp) = (th[1].sin(), th[1].cos());
     let (sy, cy) = (th[2].sin(), th[2].cos());
@@ -1274,7 +1274,7 @@ fn to_body<D: DualNum<Primitive = f64> + Copy>(th: &[D; 3], v: &[D; 3]) -> [D; 3
 }
 
 impl TrotProblem {
-    fn foot_local<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D]) -> [D; 3] {
+    fn foot_local<D: Scalar>(&self, v: &[D]) -> [D; 3] {
         if v.len() == 2 {
             [v[0], v[1], self.setup.terrain.height(v[0], v[1])]
         } else {
@@ -1387,7 +1387,7 @@ impl Elements for TrotProblem {
         self.objective_terms[e].1.clone()
     }
 
-    fn objective_element<D: DualNum<Primitive = f64> + Copy>(&self, e: usize, v: &[D]) -> D {
+    fn objective_element<D: Scalar>(&self, e: usize, v: &[D]) -> D {
         if self.timing.is_some() {
             return self.objective_free(e, v);
         }
@@ -1500,7 +1500,7 @@ impl Elements for TrotProblem {
         }
     }
 
-    fn constraint_element<D: DualNum<Primitive = f64> + Copy>(
+    fn constraint_element<D: Scalar>(
         &self,
         e: usize,
         v: &[D],
@@ -1643,7 +1643,7 @@ fn merge(lists: impl Iterator<Item = Vec<usize>>) -> Vec<usize> {
     v
 }
 
-fn cross<D: DualNum<Primitive = f64> + Copy>(a: &[D; 3], b: &[D; 3]) -> [D; 3] {
+fn cross<D: Scalar>(a: &[D; 3], b: &[D; 3]) -> [D; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -1652,7 +1652,7 @@ fn cross<D: DualNum<Primitive = f64> + Copy>(a: &[D; 3], b: &[D; 3]) -> [D; 3] {
 }
 
 impl TrotProblem {
-    fn apply_inv<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 3]) -> [D; 3] {
+    fn apply_inv<D: Scalar>(&self, v: &[D; 3]) -> [D; 3] {
         let m = &self.inertia_inv;
         std::array::from_fn(|a| v[0] * m[(a, 0)] + v[1] * m[(a, 1)] + v[2] * m[(a, 2)])
     }
