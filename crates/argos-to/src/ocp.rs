@@ -154,10 +154,31 @@ impl<P: Ocp> Transcription<P> {
         (t, x, u)
     }
 
-    fn horizon<D: Scalar>(&self, v: &[D]) -> D {
+    /// The segment length h = T/N: a number when T is fixed (so that products with it stay
+    /// products with a constant), the last local variable / N when it is free.
+    fn step_length<D: Scalar>(&self, v: &[D]) -> Step<D> {
         match self.final_time {
-            FinalTime::Fixed(t) => D::from(t),
-            FinalTime::Free { .. } => *v.last().expect("T is the last local variable"),
+            FinalTime::Fixed(t) => Step::Fixed(t / self.segments as f64),
+            FinalTime::Free { .. } => Step::Free(
+                *v.last().expect("T is the last local variable") / self.segments as f64,
+            ),
+        }
+    }
+}
+
+/// A segment length h, fixed or a variable.
+#[derive(Clone, Copy)]
+enum Step<D> {
+    Fixed(f64),
+    Free(D),
+}
+
+impl<D: Scalar> Step<D> {
+    /// h x c.
+    fn times(self, x: D, c: f64) -> D {
+        match self {
+            Step::Fixed(h) => x * (h * c),
+            Step::Free(h) => h * x * c,
         }
     }
 }
@@ -216,7 +237,7 @@ impl<P: Ocp> Elements for Transcription<P> {
         let is_node = e.is_multiple_of(self.stride());
         match self.objective {
             Objective::Integral => {
-                let h = self.horizon(v) / self.segments as f64;
+                let h = self.step_length(v);
                 // Trapezoid (3-6) or Simpson (3-13) weights.
                 let weight = match (self.method, is_node, e == 0 || e == last) {
                     // Controls constant over a segment: the rectangle rule.
@@ -233,7 +254,7 @@ impl<P: Ocp> Elements for Transcription<P> {
                     (Method::HermiteSimpson, true, false) => 2.0 / 6.0,
                     (Method::HermiteSimpson, false, _) => 4.0 / 6.0,
                 };
-                w * h * weight
+                h.times(w, weight)
             }
             Objective::NodeSum => {
                 if e == 0 || !is_node {
@@ -313,7 +334,7 @@ impl<P: Ocp> Elements for Transcription<P> {
             return;
         }
         let q = part - 1;
-        let h = self.horizon(v) / self.segments as f64;
+        let h = self.step_length(v);
         if self.method == Method::MultipleShooting {
             // (3-4)–(3-5): −RK4(x_k, u_k, h).
             let (x, u) = (&v[..nx], &v[nx..nn]);
@@ -323,13 +344,13 @@ impl<P: Ocp> Elements for Transcription<P> {
                 d
             };
             let step =
-                |k: &[D], a: f64| -> Vec<D> { (0..nx).map(|i| x[i] + h * k[i] * a).collect() };
+                |k: &[D], a: f64| -> Vec<D> { (0..nx).map(|i| x[i] + h.times(k[i], a)).collect() };
             let k1 = f(x);
             let k2 = f(&step(&k1, 0.5));
             let k3 = f(&step(&k2, 0.5));
             let k4 = f(&step(&k3, 1.0));
             for i in 0..nx {
-                out[i] = -(x[i] + h / 6.0 * (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]));
+                out[i] = -(x[i] + h.times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i], 1.0 / 6.0));
             }
             return;
         }
@@ -343,9 +364,9 @@ impl<P: Ocp> Elements for Transcription<P> {
             (Method::HermiteSimpson, _) => (-1.0 / 6.0, 1.0 / 8.0),
         };
         for i in 0..nx {
-            out[i] = h * f[i] * quad;
+            out[i] = h.times(f[i], quad);
             if s == 2 {
-                out[nx + i] = h * f[i] * hermite;
+                out[nx + i] = h.times(f[i], hermite);
             }
         }
     }

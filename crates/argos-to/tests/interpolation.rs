@@ -46,7 +46,12 @@ fn interpolants_pass_through_the_points_and_follow_the_dynamics() {
     let mut all = Vec::new();
     for method in [Method::Trapezoidal, Method::HermiteSimpson, Method::MultipleShooting] {
         let mut errors = Vec::new();
-        for n in [20, 40] {
+        // Multiple shooting on 20 segments (RK4 steps of 0.2 s through a 20 rad/s swing) is a
+        // wild NLP from the linear guess: 139 to 449 iterations with δ_w up to 1e15, and the
+        // optimum it ends at (or LocallyInfeasible) changes with the rounding of the
+        // derivatives. The interpolant is tested on 40 and 80 segments there.
+        let meshes = if method == Method::MultipleShooting { [40, 80] } else { [20, 40] };
+        for n in meshes {
             let t = transcription(method, n);
             let mut nlp = transcription(method, n).nlp();
             let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
@@ -68,9 +73,13 @@ fn interpolants_pass_through_the_points_and_follow_the_dynamics() {
             }
             errors.push(segment_error(&t, &sol.x));
         }
-        eprintln!("{method:?}: segment error N=20 {:.2e}, N=40 {:.2e}", errors[0], errors[1]);
+        eprintln!(
+            "{method:?}: segment error N={} {:.2e}, N={} {:.2e}",
+            meshes[0], errors[0], meshes[1], errors[1]
+        );
         // Finer mesh, smaller error. Measured (max over segments, rad or rad/s): trapezoidal
-        // 16.4 → 8.9, Hermite–Simpson 7.6 → 3.3, shooting 44 → 4.8 for N = 20 → 40. That large
+        // 16.4 → 8.9, Hermite–Simpson 7.6 → 3.3 for N = 20 → 40, shooting 4.8 → 1.9 for
+        // N = 40 → 80. That large
         // is real: at the swing's 20 rad/s one RK4 step of 0.1 s is far from the plant, so the
         // N = 40 optima of every method (and IPOPT's on the same transcriptions) exploit their
         // discretisation; the interpolants show it, and refining the mesh is the cure.
