@@ -64,6 +64,24 @@ pub struct Layout {
     pub jac: usize,
 }
 
+/// `items` stably sorted by `key` (< `keys`).
+fn counting_sort(items: Vec<usize>, keys: usize, key: impl Fn(usize) -> usize) -> Vec<usize> {
+    let mut start = vec![0usize; keys + 1];
+    for &k in &items {
+        start[key(k) + 1] += 1;
+    }
+    for i in 0..keys {
+        start[i + 1] += start[i];
+    }
+    let mut out = vec![0usize; items.len()];
+    for &k in &items {
+        let slot = &mut start[key(k)];
+        out[*slot] = k;
+        *slot += 1;
+    }
+    out
+}
+
 impl Kkt {
     /// The pattern for a Hessian (lower triangle of the x block, (row, col) with row ≥ col),
     /// a Jacobian of g (row, col) and the inequality rows with their slack index.
@@ -84,9 +102,10 @@ impl Kkt {
         trip.extend(slack_rows.iter().map(|&(row, k)| (n + k, n_z + row)));
         let n_input = trip.len();
         trip.extend((0..dim).map(|i| (i, i)));
-        // Sort by (col, row), merge duplicates.
-        let mut order: Vec<usize> = (0..trip.len()).collect();
-        order.sort_by_key(|&k| (trip[k].1, trip[k].0));
+        // Sort by (col, row) (two stable counting sorts: by row, then by column), merge
+        // duplicates.
+        let by_row = counting_sort((0..trip.len()).collect(), dim, |k| trip[k].0);
+        let order = counting_sort(by_row, dim, |k| trip[k].1);
         let mut map = vec![0; trip.len()];
         let (mut colptr, mut rowval) = (vec![0usize; dim + 1], Vec::new());
         let mut last: Option<(usize, usize)> = None;

@@ -1,7 +1,7 @@
 //! Sparse LDLᵀ factorisation without pivoting for the KKT matrices of [`crate::kkt`], with the
 //! symbolic work done once per pattern.
 //!
-//! The elimination order is AMD's (computed by Clarabel's QDLDL in a logical factorisation), and
+//! The elimination order is AMD's (the `amd` crate, as Clarabel's QDLDL orders), and
 //! the numeric algorithm is QDLDL's up-looking one with the same order of operations, so the
 //! factors are the same to the last bit. What differs is that everything that depends on the
 //! pattern only is computed once in [`Ldl::new`]: the permuted matrix and where each input value
@@ -10,8 +10,6 @@
 //! tree (with its markers and index writes) in every refactorisation. Indices are `u32` to halve
 //! the index traffic of the inner loops.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
 /// A pivot was exactly zero (or not finite) at this position of the elimination order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,14 +47,9 @@ impl Ldl {
     /// pattern (`colptr`, `rowval`, rows sorted or not, no duplicates); `values` only serve the
     /// ordering call. None if the pattern has an empty column.
     pub fn new(n: usize, colptr: &[usize], rowval: &[usize], values: &[f64]) -> Option<Ldl> {
-        let a = CscMatrix::new(n, n, colptr.to_vec(), rowval.to_vec(), values.to_vec());
-        let settings = QDLDLSettings {
-            regularize_enable: false,
-            logical: true,
-            ..Default::default()
-        };
-        let q = QDLDLFactorisation::new(&a, Some(settings)).ok()?;
-        let perm = q.perm.clone();
+        // AMD with default parameters on the upper triangle, as Clarabel's QDLDL orders.
+        let _ = values;
+        let (perm, _, _) = amd::order(n, colptr, rowval, &amd::Control::default()).ok()?;
         let mut iperm = vec![0usize; n];
         for (k, &p) in perm.iter().enumerate() {
             iperm[p] = k;
