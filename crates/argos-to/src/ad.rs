@@ -138,7 +138,7 @@ impl<const N: usize> First<N> {
     }
 
     /// f(self) from f, f′ at the value.
-    #[inline]
+    #[inline(always)]
     fn chain(self, f: f64, d1: f64) -> Self {
         let mut g = self.g;
         g.iter_mut().for_each(|v| *v *= d1);
@@ -159,7 +159,7 @@ impl<const N: usize> Second<N> {
     }
 
     /// f(self) from f, f′, f″ at the value: ∇f = f′ ∇x, ∇²f = f′ ∇²x + f″ ∇x ∇xᵀ.
-    #[inline]
+    #[inline(always)]
     fn chain(self, f: f64, d1: f64, d2: f64) -> Self {
         let mut out = self;
         out.re = f;
@@ -190,7 +190,7 @@ macro_rules! common {
         }
         impl<const N: usize> Add<f64> for $t<N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn add(mut self, b: f64) -> Self {
                 self.re += b;
                 self
@@ -198,7 +198,7 @@ macro_rules! common {
         }
         impl<const N: usize> Sub<f64> for $t<N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn sub(mut self, b: f64) -> Self {
                 self.re -= b;
                 self
@@ -206,62 +206,62 @@ macro_rules! common {
         }
         impl<const N: usize> Div<f64> for $t<N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn div(self, b: f64) -> Self {
                 self * (1.0 / b)
             }
         }
         impl<const N: usize> Div for $t<N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn div(self, b: Self) -> Self {
                 self * b.recip()
             }
         }
         impl<const N: usize> AddAssign for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn add_assign(&mut self, b: Self) {
                 *self = *self + b;
             }
         }
         impl<const N: usize> SubAssign for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn sub_assign(&mut self, b: Self) {
                 *self = *self - b;
             }
         }
         impl<const N: usize> MulAssign for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn mul_assign(&mut self, b: Self) {
                 *self = *self * b;
             }
         }
         impl<const N: usize> DivAssign for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn div_assign(&mut self, b: Self) {
                 *self = *self / b;
             }
         }
         impl<const N: usize> AddAssign<f64> for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn add_assign(&mut self, b: f64) {
                 self.re += b;
             }
         }
         impl<const N: usize> SubAssign<f64> for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn sub_assign(&mut self, b: f64) {
                 self.re -= b;
             }
         }
         impl<const N: usize> MulAssign<f64> for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn mul_assign(&mut self, b: f64) {
                 *self = *self * b;
             }
         }
         impl<const N: usize> DivAssign<f64> for $t<N> {
-            #[inline]
+            #[inline(always)]
             fn div_assign(&mut self, b: f64) {
                 *self = *self / b;
             }
@@ -331,14 +331,14 @@ impl<const N: usize> Zero for Second<N> {
 }
 
 impl<const N: usize> First<N> {
-    #[inline]
+    #[inline(always)]
     fn chain2(self, f: f64, d1: f64, _d2: f64) -> Self {
         self.chain(f, d1)
     }
 }
 
 impl<const N: usize> Second<N> {
-    #[inline]
+    #[inline(always)]
     fn chain2(self, f: f64, d1: f64, d2: f64) -> Self {
         self.chain(f, d1, d2)
     }
@@ -349,7 +349,7 @@ common!(Second);
 
 impl<const N: usize> Neg for First<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(mut self) -> Self {
         self.re = -self.re;
         self.g.iter_mut().for_each(|v| *v = -*v);
@@ -359,7 +359,7 @@ impl<const N: usize> Neg for First<N> {
 
 impl<const N: usize> Add for First<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(mut self, b: Self) -> Self {
         self.re += b.re;
         for i in 0..N {
@@ -371,7 +371,7 @@ impl<const N: usize> Add for First<N> {
 
 impl<const N: usize> Sub for First<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(mut self, b: Self) -> Self {
         self.re -= b.re;
         for i in 0..N {
@@ -383,7 +383,7 @@ impl<const N: usize> Sub for First<N> {
 
 impl<const N: usize> Mul for First<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, b: Self) -> Self {
         let mut g = [0.0; N];
         for (i, gi) in g.iter_mut().enumerate() {
@@ -398,7 +398,7 @@ impl<const N: usize> Mul for First<N> {
 
 impl<const N: usize> Mul<f64> for First<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(mut self, b: f64) -> Self {
         self.re *= b;
         self.g.iter_mut().for_each(|v| *v *= b);
@@ -408,7 +408,7 @@ impl<const N: usize> Mul<f64> for First<N> {
 
 impl<const N: usize> Neg for Second<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         self * -1.0
     }
@@ -416,7 +416,7 @@ impl<const N: usize> Neg for Second<N> {
 
 impl<const N: usize> Add for Second<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(mut self, b: Self) -> Self {
         self.re += b.re;
         for i in 0..N {
@@ -431,7 +431,7 @@ impl<const N: usize> Add for Second<N> {
 
 impl<const N: usize> Sub for Second<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(mut self, b: Self) -> Self {
         self.re -= b.re;
         for i in 0..N {
@@ -447,7 +447,7 @@ impl<const N: usize> Sub for Second<N> {
 impl<const N: usize> Mul for Second<N> {
     type Output = Self;
     /// (a b)″ = a b″ + b a″ + a′ b′ᵀ + b′ a′ᵀ.
-    #[inline]
+    #[inline(always)]
     fn mul(self, b: Self) -> Self {
         let mut out = self;
         out.re = self.re * b.re;
@@ -465,7 +465,7 @@ impl<const N: usize> Mul for Second<N> {
 
 impl<const N: usize> Mul<f64> for Second<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(mut self, b: f64) -> Self {
         self.re *= b;
         for i in 0..N {
