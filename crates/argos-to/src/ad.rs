@@ -207,13 +207,16 @@ macro_rules! common {
         impl<const N: usize> Div<f64> for $t<N> {
             type Output = Self;
             #[inline(always)]
+            #[allow(clippy::suspicious_arithmetic_impl)]
             fn div(self, b: f64) -> Self {
                 self * (1.0 / b)
             }
         }
         impl<const N: usize> Div for $t<N> {
             type Output = Self;
+            /// a / b = a · (1/b).
             #[inline(always)]
+            #[allow(clippy::suspicious_arithmetic_impl)]
             fn div(self, b: Self) -> Self {
                 self * b.recip()
             }
