@@ -179,6 +179,24 @@ impl<const N: usize> Second<N> {
     }
 }
 
+/// `a op= b` as `a = a op b`, for b of the type and for f64.
+macro_rules! assign {
+    ($t:ident, $tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for $t<N> {
+            #[inline(always)]
+            fn $f(&mut self, b: Self) {
+                *self = *self $op b;
+            }
+        }
+        impl<const N: usize> $tr<f64> for $t<N> {
+            #[inline(always)]
+            fn $f(&mut self, b: f64) {
+                *self = *self $op b;
+            }
+        }
+    };
+}
+
 macro_rules! common {
     ($t:ident) => {
         impl<const N: usize> From<f64> for $t<N> {
@@ -221,54 +239,10 @@ macro_rules! common {
                 self * b.recip()
             }
         }
-        impl<const N: usize> AddAssign for $t<N> {
-            #[inline(always)]
-            fn add_assign(&mut self, b: Self) {
-                *self = *self + b;
-            }
-        }
-        impl<const N: usize> SubAssign for $t<N> {
-            #[inline(always)]
-            fn sub_assign(&mut self, b: Self) {
-                *self = *self - b;
-            }
-        }
-        impl<const N: usize> MulAssign for $t<N> {
-            #[inline(always)]
-            fn mul_assign(&mut self, b: Self) {
-                *self = *self * b;
-            }
-        }
-        impl<const N: usize> DivAssign for $t<N> {
-            #[inline(always)]
-            fn div_assign(&mut self, b: Self) {
-                *self = *self / b;
-            }
-        }
-        impl<const N: usize> AddAssign<f64> for $t<N> {
-            #[inline(always)]
-            fn add_assign(&mut self, b: f64) {
-                self.re += b;
-            }
-        }
-        impl<const N: usize> SubAssign<f64> for $t<N> {
-            #[inline(always)]
-            fn sub_assign(&mut self, b: f64) {
-                self.re -= b;
-            }
-        }
-        impl<const N: usize> MulAssign<f64> for $t<N> {
-            #[inline(always)]
-            fn mul_assign(&mut self, b: f64) {
-                *self = *self * b;
-            }
-        }
-        impl<const N: usize> DivAssign<f64> for $t<N> {
-            #[inline(always)]
-            fn div_assign(&mut self, b: f64) {
-                *self = *self / b;
-            }
-        }
+        assign!($t, AddAssign, add_assign, +);
+        assign!($t, SubAssign, sub_assign, -);
+        assign!($t, MulAssign, mul_assign, *);
+        assign!($t, DivAssign, div_assign, /);
         impl<const N: usize> Scalar for $t<N> {
             fn re(&self) -> f64 {
                 self.re
@@ -350,6 +324,40 @@ impl<const N: usize> Second<N> {
 common!(First);
 common!(Second);
 
+/// Addition and subtraction, entry by entry.
+macro_rules! additive {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for First<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(mut self, b: Self) -> Self {
+                self.re $op b.re;
+                for i in 0..N {
+                    self.g[i] $op b.g[i];
+                }
+                self
+            }
+        }
+        impl<const N: usize> $tr for Second<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(mut self, b: Self) -> Self {
+                self.re $op b.re;
+                for i in 0..N {
+                    self.g[i] $op b.g[i];
+                    for j in 0..=i {
+                        self.h[i][j] $op b.h[i][j];
+                    }
+                }
+                self
+            }
+        }
+    };
+}
+
+additive!(Add, add, +=);
+additive!(Sub, sub, -=);
+
 impl<const N: usize> Neg for First<N> {
     type Output = Self;
     #[inline(always)]
@@ -360,29 +368,7 @@ impl<const N: usize> Neg for First<N> {
     }
 }
 
-impl<const N: usize> Add for First<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(mut self, b: Self) -> Self {
-        self.re += b.re;
-        for i in 0..N {
-            self.g[i] += b.g[i];
-        }
-        self
-    }
-}
 
-impl<const N: usize> Sub for First<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(mut self, b: Self) -> Self {
-        self.re -= b.re;
-        for i in 0..N {
-            self.g[i] -= b.g[i];
-        }
-        self
-    }
-}
 
 impl<const N: usize> Mul for First<N> {
     type Output = Self;
@@ -417,35 +403,7 @@ impl<const N: usize> Neg for Second<N> {
     }
 }
 
-impl<const N: usize> Add for Second<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(mut self, b: Self) -> Self {
-        self.re += b.re;
-        for i in 0..N {
-            self.g[i] += b.g[i];
-            for j in 0..=i {
-                self.h[i][j] += b.h[i][j];
-            }
-        }
-        self
-    }
-}
 
-impl<const N: usize> Sub for Second<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(mut self, b: Self) -> Self {
-        self.re -= b.re;
-        for i in 0..N {
-            self.g[i] -= b.g[i];
-            for j in 0..=i {
-                self.h[i][j] -= b.h[i][j];
-            }
-        }
-        self
-    }
-}
 
 impl<const N: usize> Mul for Second<N> {
     type Output = Self;

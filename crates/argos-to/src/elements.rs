@@ -122,55 +122,47 @@ impl<E: Elements> ElementNlp<E> {
     /// The Hessian of the Lagrangian into `values` (constant Hessians from their cache).
     fn hessian_into(&self, x: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]) {
         values.fill(0.0);
-        let widest = self.con.iter().map(|b| b.hess.len()).max().unwrap_or(0);
-        let mut scratch = vec![0.0; widest];
-        if obj_factor != 0.0 {
-            for (e, b) in self.obj.iter().enumerate() {
-                if let Some(c) = &b.constant {
-                    for &(_, k, h) in c {
-                        values[b.hess[k as usize]] += obj_factor * h;
-                    }
-                    continue;
-                }
+        let widest = self.obj.iter().chain(&self.con).map(|b| b.hess.len()).max();
+        let mut scratch = vec![0.0; widest.unwrap_or(0)];
+        // One block: σ f_e (`Ok(σ)`) or Σ_r λ_r g_{e,r} (`Err(λ)`).
+        let mut block = |e: usize, b: &Block, weights: Result<f64, &[f64]>, values: &mut [f64]| {
+            let Some(c) = &b.constant else {
                 let p = Hess {
                     el: &self.elements,
                     e,
                     b,
                     x,
-                    weights: Ok(obj_factor),
-                    values: &mut *values,
+                    weights,
+                    values,
                 };
                 dispatch(b.vars.len(), p);
+                return;
+            };
+            // Summed per element first, in the order of an AD pass (the same rounding).
+            let local = &mut scratch[..b.hess.len()];
+            local.fill(0.0);
+            for &(r, k, h) in c {
+                let w = match weights {
+                    Ok(sigma) => sigma,
+                    Err(lambda) => lambda[b.rows[r as usize]],
+                };
+                if w != 0.0 {
+                    local[k as usize] += h * w;
+                }
+            }
+            for (k, &h) in local.iter().enumerate() {
+                values[b.hess[k]] += h;
+            }
+        };
+        if obj_factor != 0.0 {
+            for (e, b) in self.obj.iter().enumerate() {
+                block(e, b, Ok(obj_factor), values);
             }
         }
         for (e, b) in self.con.iter().enumerate() {
-            if b.hess.is_empty() || b.rows.iter().all(|&r| lambda[r] == 0.0) {
-                continue;
+            if !b.hess.is_empty() && b.rows.iter().any(|&r| lambda[r] != 0.0) {
+                block(e, b, Err(lambda), values);
             }
-            if let Some(c) = &b.constant {
-                // Summed per element first, in the order of an AD pass (the same rounding).
-                let local = &mut scratch[..b.hess.len()];
-                local.fill(0.0);
-                for &(r, k, h) in c {
-                    let l = lambda[b.rows[r as usize]];
-                    if l != 0.0 {
-                        local[k as usize] += h * l;
-                    }
-                }
-                for (k, &h) in local.iter().enumerate() {
-                    values[b.hess[k]] += h;
-                }
-                continue;
-            }
-            let p = Hess {
-                el: &self.elements,
-                e,
-                b,
-                x,
-                weights: Err(lambda),
-                values: &mut *values,
-            };
-            dispatch(b.vars.len(), p);
         }
     }
 
