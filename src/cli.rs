@@ -76,6 +76,24 @@ pub enum TwoLinkMethod {
     SingleShooting,
 }
 
+/// The interior point's barrier-parameter strategy (IPOPT's `mu_strategy`).
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum BarrierArg {
+    /// Fiacco–McCormick: μ decreases once each barrier problem is solved (IPOPT's default).
+    Monotone,
+    /// μ from Mehrotra's probing heuristic every iteration, globalised by the KKT error.
+    Adaptive,
+}
+
+impl From<BarrierArg> for argos_to::Barrier {
+    fn from(b: BarrierArg) -> Self {
+        match b {
+            BarrierArg::Monotone => argos_to::Barrier::Monotone,
+            BarrierArg::Adaptive => argos_to::Barrier::Adaptive,
+        }
+    }
+}
+
 /// NMPC solvers of `argos two-link --mpc`.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
 pub enum MpcSolverArg {
@@ -339,6 +357,9 @@ pub enum Command {
         /// Number of segments N.
         #[arg(long, default_value_t = 40)]
         segments: usize,
+        /// The interior point's barrier strategy (IPOPT's mu_strategy).
+        #[arg(long, value_enum, default_value = "monotone", conflicts_with_all = ["table", "mpc"])]
+        barrier: BarrierArg,
         /// Tables 3-2 and 3-3: every method and setup (N = 40) by argos, CasADi+IPOPT on the
         /// identical transcriptions (benches/reference/two_link_vs_casadi.py, if a Python
         /// with casadi is found) and the thesis's numbers.
@@ -430,6 +451,9 @@ pub enum Command {
         /// Print the solver's iterations.
         #[arg(long)]
         verbose: bool,
+        /// The interior point's barrier strategy (IPOPT's mu_strategy).
+        #[arg(long, value_enum, default_value = "monotone")]
+        barrier: BarrierArg,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -1046,6 +1070,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             free_time,
             final_time,
             segments,
+            barrier,
             table,
             no_casadi,
             repeats,
@@ -1087,7 +1112,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             }
             let p =
                 crate::two_link::Problem::new(*method, *setup, *free_time, *final_time, *segments)?;
-            let r = crate::two_link::solve(&p)?;
+            let r = crate::two_link::solve_with(&p, (*barrier).into())?;
             crate::two_link::require_optimal(&r)?;
             let summary = crate::two_link::summary(&r);
             if let Some(path) = csv {
@@ -1118,6 +1143,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             report,
             plots,
             verbose,
+            barrier,
             json,
         } => crate::optimize::command(
             &model,
@@ -1138,6 +1164,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 report: report.clone(),
                 plots: plots.clone(),
                 verbose: *verbose,
+                barrier: (*barrier).into(),
                 json: *json,
             },
             &urdf_text(&cli.urdf)?,

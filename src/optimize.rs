@@ -17,10 +17,15 @@ use crate::record::{Recorder, plan_messages, schemas};
 use crate::scenario::{self, Flow, RunSummary};
 use crate::walk::Progress;
 
-/// Solves `setup` with argos's interior point (tolerance 1e-8).
-pub fn optimize(setup: &TrotSetup, verbose: bool) -> Result<TrotSolution, CliError> {
+/// Solves `setup` with argos's interior point (tolerance 1e-8) and barrier strategy `barrier`.
+pub fn optimize(
+    setup: &TrotSetup,
+    verbose: bool,
+    barrier: argos_to::Barrier,
+) -> Result<TrotSolution, CliError> {
     let options = argos_to::IpmOptions {
         verbose,
+        barrier,
         ..Default::default()
     };
     Ok(setup.solve(&options)?)
@@ -352,6 +357,8 @@ pub struct OptimizeArgs {
     pub plots: Option<std::path::PathBuf>,
     /// Print the iterations.
     pub verbose: bool,
+    /// The interior point's barrier strategy.
+    pub barrier: argos_to::Barrier,
     /// Print JSON.
     pub json: bool,
 }
@@ -404,8 +411,9 @@ impl OptimizeArgs {
 /// Runs `argos optimize`; `progress` is called during a tracked run.
 pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<String, CliError> {
     let setup = args.setup(model)?;
-    let sol = optimize(&setup, args.verbose)?;
+    let sol = optimize(&setup, args.verbose, args.barrier)?;
     let mut summary = solve_summary(&setup, &sol);
+    summary["barrier"] = serde_json::to_value(args.barrier)?;
     if let Some(p) = &args.plan_json {
         std::fs::write(p, serde_json::to_string_pretty(&sol.plan)?).map_err(|e| CliError::Io {
             path: p.display().to_string(),

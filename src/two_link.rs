@@ -18,7 +18,7 @@ use argos_to::nmpc::{self, NmpcOptions, NmpcRun, NmpcSolver};
 use argos_to::ocp::{FinalTime, Method, Objective};
 use argos_to::single_shooting::SingleShooting;
 use argos_to::two_link::{SwingUp, TwoLink};
-use argos_to::{IpmOptions, Solution, Status};
+use argos_to::{Barrier, IpmOptions, Solution, Status};
 use serde::Serialize;
 use serde_json::{Value, json};
 
@@ -164,6 +164,8 @@ pub struct Solved {
     pub model: TwoLink,
     /// The interior point's result.
     pub solution: Solution,
+    /// The interior point's barrier strategy.
+    pub barrier: Barrier,
     /// The node trajectory.
     pub trajectory: Trajectory,
 }
@@ -173,8 +175,17 @@ pub struct Solved {
 /// Hessian, tol 1e-8). A solve that ends without convergence is returned with its status (see
 /// [`require_optimal`]); an invalid problem is an error.
 pub fn solve(p: &Problem) -> Result<Solved, CliError> {
+    solve_with(p, Barrier::Monotone)
+}
+
+/// [`solve`] with the interior point's barrier strategy `barrier` (`argos two-link
+/// --barrier`).
+pub fn solve_with(p: &Problem, barrier: Barrier) -> Result<Solved, CliError> {
     let model = p.model();
-    let options = IpmOptions::default();
+    let options = IpmOptions {
+        barrier,
+        ..IpmOptions::default()
+    };
     let (solution, trajectory) = match p.transcription() {
         Some(method) => {
             let r = SwingUp {
@@ -207,6 +218,7 @@ pub fn solve(p: &Problem) -> Result<Solved, CliError> {
         problem: *p,
         model,
         solution,
+        barrier,
         trajectory,
     })
 }
@@ -268,6 +280,7 @@ pub fn summary(r: &Solved) -> Value {
         "final_time_setting": r.problem.final_time,
         "objective_kind": r.problem.objective(),
         "model": r.model,
+        "barrier": r.barrier,
         "status": s.status,
         "iterations": s.iterations,
         "objective": s.objective,

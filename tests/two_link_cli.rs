@@ -149,6 +149,48 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
 }
 
 #[test]
+fn the_adaptive_barrier_is_an_option() {
+    // Single shooting, setup 1, T = 1 s, N = 20 with IPOPT's adaptive barrier strategy: the
+    // same goal, feasibility and local optimum as the monotone default.
+    let args = [
+        "two-link",
+        "--method",
+        "single-shooting",
+        "--setup",
+        "1",
+        "--final-time",
+        "1",
+        "--segments",
+        "20",
+        "--json",
+    ];
+    let monotone = json_of(&argos(&args));
+    let mut adaptive_args = args.to_vec();
+    adaptive_args.extend(["--barrier", "adaptive"]);
+    let adaptive = json_of(&argos(&adaptive_args));
+    assert_eq!(monotone["barrier"], "monotone");
+    assert_eq!(adaptive["barrier"], "adaptive");
+    assert_eq!(adaptive["status"]["kind"], "optimal", "{adaptive}");
+    assert!(
+        adaptive["final_state_error"].as_f64().unwrap() < 1e-8,
+        "{adaptive}"
+    );
+    assert!(adaptive["max_constraint_violation"].as_f64().unwrap() < 1e-8);
+    let (ja, jm) = (
+        adaptive["objective"].as_f64().unwrap(),
+        monotone["objective"].as_f64().unwrap(),
+    );
+    assert!(
+        (ja - jm).abs() < 1e-6 * jm,
+        "adaptive J {ja}, monotone J {jm}"
+    );
+    println!(
+        "iterations: adaptive {}, monotone {}",
+        adaptive["iterations"], monotone["iterations"]
+    );
+}
+
+#[test]
 fn a_failed_solve_names_its_status_and_exits_non_zero() {
     // One segment: four final-state equalities on two controls, no feasible point.
     let out = argos(&[
@@ -354,6 +396,11 @@ fn bad_input_is_an_error_not_a_panic() {
     );
     check(&["two-link", "--method", "rk4"], "invalid value 'rk4'");
     check(&["two-link", "--setup", "3"], "3 is not in 1..=2");
+    check(&["two-link", "--barrier", "fast"], "invalid value 'fast'");
+    check(
+        &["two-link", "--mpc", "--barrier", "adaptive"],
+        "cannot be used with",
+    );
     check(
         &["two-link", "--table", "--method", "trapezoidal"],
         "cannot be used with",

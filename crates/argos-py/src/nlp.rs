@@ -350,7 +350,7 @@ fn bound_vector(
     Ok(v.into_iter().map(|x| x.clamp(-INF, INF)).collect())
 }
 
-fn options(tol: f64, max_iter: usize, verbose: bool) -> PyResult<IpmOptions> {
+fn options(tol: f64, max_iter: usize, verbose: bool, barrier: &str) -> PyResult<IpmOptions> {
     if !(tol.is_finite() && tol > 0.0) {
         return Err(invalid(format!(
             "tol must be positive and finite, got {tol}"
@@ -360,8 +360,20 @@ fn options(tol: f64, max_iter: usize, verbose: bool) -> PyResult<IpmOptions> {
         tol,
         max_iter,
         verbose,
+        barrier: barrier_of(barrier)?,
         ..IpmOptions::default()
     })
+}
+
+/// The barrier strategy named "monotone" or "adaptive" (IPOPT's `mu_strategy` values).
+pub(crate) fn barrier_of(name: &str) -> PyResult<to::Barrier> {
+    match name {
+        "monotone" => Ok(to::Barrier::Monotone),
+        "adaptive" => Ok(to::Barrier::Adaptive),
+        other => Err(invalid(format!(
+            "barrier must be \"monotone\" or \"adaptive\", got {other:?}"
+        ))),
+    }
 }
 
 /// The status as its snake-case name and its message (for `invalid_number` and
@@ -446,7 +458,8 @@ fn failure_error(py: Python<'_>, message: String, exception: Option<PyErr>) -> P
         cu = None,
         tol = 1e-8,
         max_iter = 3000,
-        verbose = false
+        verbose = false,
+        barrier = "monotone"
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -467,8 +480,9 @@ pub(crate) fn nlp_solve<'py>(
     tol: f64,
     max_iter: usize,
     verbose: bool,
+    barrier: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose)?;
+    let opts = options(tol, max_iter, verbose, barrier)?;
     let objective = callable(objective, "objective")?;
     let gradient = callable(gradient, "gradient")?;
     let constraints = opt_callable(constraints, "constraints")?;
@@ -604,7 +618,7 @@ pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
 #[pyfunction]
 #[pyo3(
     name = "_nlp_solve_test_problem",
-    signature = (name, *, tol = 1e-8, max_iter = 3000, verbose = false)
+    signature = (name, *, tol = 1e-8, max_iter = 3000, verbose = false, barrier = "monotone")
 )]
 pub(crate) fn nlp_solve_test_problem<'py>(
     py: Python<'py>,
@@ -612,8 +626,9 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     tol: f64,
     max_iter: usize,
     verbose: bool,
+    barrier: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose)?;
+    let opts = options(tol, max_iter, verbose, barrier)?;
     let problems = all_problems();
     let Some(&problem) = problems
         .iter()
@@ -815,7 +830,8 @@ fn solve_swing_up_from(
         initial_guess = None,
         tol = 1e-8,
         max_iter = 3000,
-        verbose = false
+        verbose = false,
+        barrier = "monotone"
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -830,8 +846,9 @@ pub(crate) fn nlp_two_link<'py>(
     tol: f64,
     max_iter: usize,
     verbose: bool,
+    barrier: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose)?;
+    let opts = options(tol, max_iter, verbose, barrier)?;
     let m = two_link_method(method)?;
     // The setup's segments, final time and objective (`SwingUp`'s method is not used for
     // single shooting).

@@ -296,11 +296,13 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 /// between the quadratic pieces of a stance (4.4.13). ``terrain``: None or "flat", or
 /// ``{"kind": "step", "x": x_step, "height": height, "width": width}`` [m], a step smoothed by a
 /// logistic of length ``width``. ``tol``, ``max_iter``, ``verbose``: the interior point's
-/// tolerance, iteration limit and per-iteration log (stderr).
+/// tolerance, iteration limit and per-iteration log (stderr); ``barrier``: its barrier strategy,
+/// "monotone" (IPOPT's default) or "adaptive" (IPOPT's ``mu_strategy adaptive``; on the trot
+/// 20 iterations instead of 25, each with one more linear solve).
 ///
 /// Returns the ``TrotPlan``. Raises ValueError for an invalid setup (NaN or infinite ``vx``,
 /// ``h`` <= 0, ``steps`` = 0, a swing of zero segments, a negative count, an unknown or invalid
-/// terrain, ``tol`` <= 0) and OptimizeError when the solver stops without an optimal point.
+/// terrain, ``tol`` <= 0, an unknown ``barrier``) and OptimizeError when the solver stops without an optimal point.
 ///
 /// >>> plan = argos.optimize(0.4)
 /// >>> plan.objective, plan.iterations, plan.mean_vx  # 799.28, 41, 0.3878
@@ -321,7 +323,8 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
     phase_bounds = None,
     tol = 1e-8,
     max_iter = 3000,
-    verbose = false
+    verbose = false,
+    barrier = "monotone"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn optimize(
@@ -340,7 +343,17 @@ pub(crate) fn optimize(
     tol: f64,
     max_iter: i64,
     verbose: bool,
+    barrier: &str,
 ) -> PyResult<PyTrotPlan> {
+    let barrier = match barrier {
+        "monotone" => argos::to::Barrier::Monotone,
+        "adaptive" => argos::to::Barrier::Adaptive,
+        other => {
+            return Err(value_error(format!(
+                "barrier must be \"monotone\" or \"adaptive\", got {other:?}"
+            )));
+        }
+    };
     let steps = count(steps, "steps")?;
     let swing = count(swing_segments, "swing_segments")?;
     let double = count(double_support_segments, "double_support_segments")?;
@@ -361,10 +374,12 @@ pub(crate) fn optimize(
     };
     setup.final_x_min = final_x_min;
     setup.phase_durations =
-        phase_bounds.map(|(min_factor, max_factor)| argos::to::trot::PhaseDurationBounds {
-            min_factor,
-            max_factor,
-        });
+        phase_bounds.map(
+            |(min_factor, max_factor)| argos::to::trot::PhaseDurationBounds {
+                min_factor,
+                max_factor,
+            },
+        );
     setup.schedule = ContactSchedule::trot(steps, h, swing, double);
     setup.rotate_foot_box = rotate_foot_box;
     setup.force_continuity = force_continuity;
@@ -373,6 +388,7 @@ pub(crate) fn optimize(
         tol,
         max_iter,
         verbose,
+        barrier,
         ..IpmOptions::default()
     };
     let result = py.detach(|| setup.solve(&options));
@@ -463,7 +479,9 @@ impl PyTrotPlan {
         record: Option<std::path::PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         if !(hold.is_finite() && hold >= 0.0) {
-            return Err(value_error(format!("hold must be finite and >= 0, got {hold}")));
+            return Err(value_error(format!(
+                "hold must be finite and >= 0, got {hold}"
+            )));
         }
         let model = match &self.model {
             Some(m) => m.clone(),
@@ -507,13 +525,19 @@ impl PyTrotPlan {
         )?;
         let n = r.trace.len();
         let tr = &r.trace;
-        d.set_item("t", Array1::from_iter(tr.iter().map(|s| s.t)).into_pyarray(py))?;
+        d.set_item(
+            "t",
+            Array1::from_iter(tr.iter().map(|s| s.t)).into_pyarray(py),
+        )?;
         let planned: Vec<[f64; 12]> = tr.iter().map(|s| s.planned).collect();
         d.set_item("planned", rows12(&planned).into_pyarray(py))?;
         let tau: Vec<[f64; 12]> = tr.iter().map(|s| s.tau).collect();
         d.set_item("tau", rows12(&tau).into_pyarray(py))?;
         for (key, f) in [
-            ("com", (|s: &argos::optimize::TrackSample| s.com) as fn(&_) -> [f64; 3]),
+            (
+                "com",
+                (|s: &argos::optimize::TrackSample| s.com) as fn(&_) -> [f64; 3],
+            ),
             ("euler", |s| s.euler),
             ("velocity", |s| s.velocity),
         ] {
@@ -566,9 +590,7 @@ impl PyTrotPlan {
     #[getter]
     fn contact<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         let ts = point_times(self.plan());
-        contact_at(self.plan(), &ts)
-            .into_pyarray(py)
-            .into_any()
+        contact_at(self.plan(), &ts).into_pyarray(py).into_any()
     }
 
     /// The contact schedule: ``{"h": h, "legs": [[{"contact": bool, "segments": n}, ...] x 4]}``,

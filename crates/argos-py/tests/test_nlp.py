@@ -331,6 +331,26 @@ def test_nan_at_a_trial_point_cuts_the_step():
 # ---------------------------------------------------------------------------------------------
 
 
+def test_the_adaptive_barrier_reaches_the_same_hs071_point():
+    # IPOPT's mu_strategy="adaptive": Mehrotra's probing oracle for the barrier parameter.
+    res = solve_kw({**hs071(), "barrier": "adaptive"})
+    assert res["status"] == "optimal", res["status_message"]
+    np.testing.assert_allclose(res["x"], HS071_X, atol=1e-6)
+    np.testing.assert_allclose(res["lambda"], HS071_LAMBDA, atol=1e-6)
+    # mu changes every iteration (the monotone strategy keeps it for several).
+    mu = res["log"]["mu"]
+    assert len(set(mu.tolist())) > len(mu) // 2
+    for name in nlp.test_problem_names():
+        r = nlp.solve_test_problem(name, barrier="adaptive")
+        assert r["status"] == "optimal", name
+        tol = 1e-6 * max(1.0, abs(r["optimum"]))
+        assert r["objective"] == pytest.approx(r["optimum"], abs=tol), name
+    with pytest.raises(argos.InvalidInputError, match='barrier must be "monotone" or "adaptive"'):
+        solve_kw({**hs071(), "barrier": "probing"})
+    with pytest.raises(argos.InvalidInputError, match="barrier must be"):
+        nlp.two_link(barrier="fast")
+
+
 def test_inconsistent_bounds_raise_the_solvers_message():
     with pytest.raises(argos.InvalidInputError) as e:
         solve_kw(hs071(lb=[2.0, 1.0, 1.0, 1.0], ub=[1.0, 5.0, 5.0, 5.0]))

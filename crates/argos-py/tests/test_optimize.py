@@ -207,6 +207,16 @@ def test_step_terrain() -> None:
     )
 
 
+def test_the_adaptive_barrier_plans_the_same_trot() -> None:
+    monotone = argos.optimize(0.4)
+    adaptive = argos.optimize(0.4, barrier="adaptive")
+    assert adaptive.objective == pytest.approx(monotone.objective, rel=1e-9)
+    assert adaptive.mean_vx == pytest.approx(monotone.mean_vx, abs=1e-6)
+    assert adaptive.max_violation < 1e-6
+    with pytest.raises(ValueError, match='barrier must be "monotone" or "adaptive", got "mehrotra"'):
+        argos.optimize(0.4, barrier="mehrotra")
+
+
 def test_invalid_arguments_raise_value_error() -> None:
     with pytest.raises(ValueError, match="NaN or infinite"):
         argos.optimize(math.nan)

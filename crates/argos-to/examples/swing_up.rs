@@ -1,9 +1,9 @@
 //! The two-link swing-up of thesis 3.6 by any transcription, printing the solver's progress.
 //! `cargo run --release -p argos-to --example swing_up -- [trapezoidal|hermite-simpson|multiple-shooting] [1|2] [free|fixed]` (setup 1 fixed: T = 4 s)
 
-use argos_to::IpmOptions;
 use argos_to::ocp::Method;
 use argos_to::two_link::SwingUp;
+use argos_to::{Barrier, IpmOptions};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -22,7 +22,12 @@ fn main() {
     }
     let r = setup
         .solve(&IpmOptions {
-            verbose: true,
+            verbose: !args.iter().any(|a| a == "-q"),
+            barrier: if args.iter().any(|a| a == "--adaptive") {
+                Barrier::Adaptive
+            } else {
+                Barrier::Monotone
+            },
             ..Default::default()
         })
         .expect("the setup is well posed");

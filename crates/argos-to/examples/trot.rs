@@ -1,14 +1,20 @@
 //! The trajectory optimisation of the Argos trot (thesis 4.4, Appendix F) for a target
 //! velocity: `cargo run --release -p argos-to --example trot -- 0.4`.
-use argos_to::IpmOptions;
 use argos_to::trot::TrotSetup;
+use argos_to::{Barrier, IpmOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vx: f64 = std::env::args().nth(1).map_or(Ok(0.4), |a| a.parse())?;
     let verbose = std::env::args().any(|a| a == "-v");
     let setup = TrotSetup::appendix_f(vx);
+    let adaptive = std::env::args().any(|a| a == "--adaptive");
     let options = IpmOptions {
         verbose,
+        barrier: if adaptive {
+            Barrier::Adaptive
+        } else {
+            Barrier::Monotone
+        },
         ..Default::default()
     };
     let sol = setup.solve(&options)?;

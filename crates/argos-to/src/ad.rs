@@ -368,8 +368,6 @@ impl<const N: usize> Neg for First<N> {
     }
 }
 
-
-
 impl<const N: usize> Mul for First<N> {
     type Output = Self;
     #[inline(always)]
@@ -402,8 +400,6 @@ impl<const N: usize> Neg for Second<N> {
         self * -1.0
     }
 }
-
-
 
 impl<const N: usize> Mul for Second<N> {
     type Output = Self;

@@ -60,12 +60,7 @@ pub trait Elements {
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
     /// Its values at its variables `v`.
-    fn constraint_element<D: Scalar>(
-        &self,
-        e: usize,
-        v: &[D],
-        out: &mut [D],
-    );
+    fn constraint_element<D: Scalar>(&self, e: usize, v: &[D], out: &mut [D]);
     /// Total number of constraint rows.
     fn num_constraints(&self) -> usize;
 }
@@ -220,7 +215,10 @@ impl<E: Elements> ElementNlp<E> {
             let vars = elements.objective_vars(e);
             let (hess, constant) = if elements.objective_hessian_is_constant(e) {
                 let c = local_constants(&elements, e, &vars, 1, &x0, true);
-                (hessian_index(&vars, &mut hmap, &mut hess_structure), Some(c))
+                (
+                    hessian_index(&vars, &mut hmap, &mut hess_structure),
+                    Some(c),
+                )
             } else {
                 (hessian_index(&vars, &mut hmap, &mut hess_structure), None)
             };
@@ -254,7 +252,10 @@ impl<E: Elements> ElementNlp<E> {
                 (Vec::new(), None)
             } else if elements.constraint_hessian_is_constant(e) {
                 let c = local_constants(&elements, e, &vars, rows.len(), &x0, false);
-                (hessian_index(&vars, &mut hmap, &mut hess_structure), Some(c))
+                (
+                    hessian_index(&vars, &mut hmap, &mut hess_structure),
+                    Some(c),
+                )
             } else {
                 (hessian_index(&vars, &mut hmap, &mut hess_structure), None)
             };
@@ -298,7 +299,9 @@ impl<E: Elements> ElementNlp<E> {
             hess_structure,
             start: None,
             varying: (0..varies.len()).filter(|&e| varies[e]).collect(),
-            varying_entries: (0..entry_varies.len()).filter(|&k| entry_varies[k]).collect(),
+            varying_entries: (0..entry_varies.len())
+                .filter(|&k| entry_varies[k])
+                .collect(),
         }
     }
 }
@@ -392,7 +395,9 @@ struct Grad<'a, E> {
 
 impl<E: Elements> PerSize for Grad<'_, E> {
     fn call<const N: usize>(self) {
-        let f = self.el.objective_element(self.e, &duals::<N>(self.x, &self.b.vars));
+        let f = self
+            .el
+            .objective_element(self.e, &duals::<N>(self.x, &self.b.vars));
         for (i, &v) in self.b.vars.iter().enumerate() {
             self.grad[v] += f.g[i];
         }

@@ -89,6 +89,27 @@ pub struct IpmOptions {
     /// Consecutive acceptable iterates before [`Status::Acceptable`] (IPOPT `acceptable_iter`
     /// is 15; here the default is 0, the test off, until every caller accepts the status).
     pub acceptable_iter: usize,
+    /// How the barrier parameter μ is driven to zero (default [`Barrier::Monotone`], IPOPT's
+    /// default `mu_strategy monotone`).
+    pub barrier: Barrier,
+}
+
+/// The barrier-parameter update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Barrier {
+    /// Fiacco–McCormick: μ stays until the barrier problem is solved to 10 μ, then
+    /// μ ← max(tol/10, min(0.2 μ, μ^1.5)) (IPOPT `mu_strategy monotone`).
+    #[default]
+    Monotone,
+    /// A new μ every iteration from Mehrotra's probing heuristic, μ = σ · (average
+    /// complementarity) with σ = (complementarity after the affine-scaling step / average)³,
+    /// which costs one more solve with the iteration's factorisation; globalised by the
+    /// decrease of the primal-dual KKT error over the last 4 accepted iterates and, where it
+    /// stalls, a monotone phase from 0.8 × the average complementarity until it decreases
+    /// again (IPOPT `mu_strategy adaptive`, `mu_oracle probing`,
+    /// `adaptive_mu_globalization kkt-error`; Nocedal, Wächter & Waltz 2009).
+    Adaptive,
 }
 
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
@@ -117,6 +138,7 @@ impl Default for IpmOptions {
             hessian: Hessian::Exact,
             acceptable_tol: 1e-6,
             acceptable_iter: 0,
+            barrier: Barrier::Monotone,
         }
     }
 }
@@ -335,11 +357,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut lbfgs = memory.map(Lbfgs::new);
     // With L-BFGS the sparse part of W is ξ I: the KKT pattern has the x diagonal only.
     let diagonal: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
-    let hess_pattern: &[(usize, usize)] = if lbfgs.is_some() {
-        &diagonal
-    } else {
-        &c.hess
-    };
+    let hess_pattern: &[(usize, usize)] = if lbfgs.is_some() { &diagonal } else { &c.hess };
     // The restoration phase uses the problem's Hessian terms only when the solve does.
     let resto_hess: &[(usize, usize)] = if lbfgs.is_some() { &[] } else { &c.hess };
     // Fixed variables (x_L = x_U) stay at their value: bounds l = u are handled by keeping the
@@ -437,20 +455,21 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut hess_vals = vec![0.0; layout.hess];
     let mut lin_time = 0.0;
     // The full Jacobian once (at the start); at the iterates only its entries that vary.
-    let eval_jac = |prob: &mut Problem, x: &[f64], out: &mut [f64], full: bool| -> Result<(), String> {
-        let t = Instant::now();
-        if full {
-            prob.nlp.jacobian_values(x, out).map_err(|e| e.0)?;
-        } else {
-            prob.nlp.jacobian_values_varying(x, out).map_err(|e| e.0)?;
-        }
-        prob.callback_time += t.elapsed().as_secs_f64();
-        if finite(out) {
-            Ok(())
-        } else {
-            Err("non-finite Jacobian value".into())
-        }
-    };
+    let eval_jac =
+        |prob: &mut Problem, x: &[f64], out: &mut [f64], full: bool| -> Result<(), String> {
+            let t = Instant::now();
+            if full {
+                prob.nlp.jacobian_values(x, out).map_err(|e| e.0)?;
+            } else {
+                prob.nlp.jacobian_values_varying(x, out).map_err(|e| e.0)?;
+            }
+            prob.callback_time += t.elapsed().as_secs_f64();
+            if finite(out) {
+                Ok(())
+            } else {
+                Err("non-finite Jacobian value".into())
+            }
+        };
     let jt_times = |jac: &[f64], lambda: &[f64], out: &mut [f64]| {
         out.iter_mut().for_each(|v| *v = 0.0);
         for (k, &(r, col)) in c.jac.iter().enumerate() {
@@ -521,6 +540,15 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     // The last iterate's x, ∇f and Jacobian, for the L-BFGS pair of the step from it.
     let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     let mut dbg: (f64, f64, usize, char, f64, String) = (0.0, 0.0, 0, ' ', 0.0, String::new());
+    let n_bounds = has_l.iter().chain(&has_u).filter(|h| **h).count();
+    // Barrier::Adaptive: free mode (μ from the probing oracle) while the KKT error decreases,
+    // `refs` the errors of the last accepted iterates; a monotone phase otherwise.
+    let mut free_mode = options.barrier == Barrier::Adaptive && n_bounds > 0;
+    let mut refs: Vec<f64> = Vec::new();
+    // The same floor as the monotone update's (IPOPT's adaptive default is 1e-11: on the trot
+    // that took 22 iterations against 20).
+    let mu_min = options.tol / 10.0;
+    let mut mu_max = f64::INFINITY;
     loop {
         // Derivatives at the iterate.
         if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals, false) {
@@ -579,7 +607,12 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 "{iter:4} f {:+.8e} inf_pr {primal_inf:.2e} inf_du {:.2e} mu {mu:.1e} a_pr {:.2e} a_du {:.2e} ls {} {} dw {:.1e} lim {}",
                 p.f,
                 dual_inf / s_d,
-                dbg.0, dbg.1, dbg.2, dbg.3, dbg.4, dbg.5
+                dbg.0,
+                dbg.1,
+                dbg.2,
+                dbg.3,
+                dbg.4,
+                dbg.5
             );
         }
         if err0 <= options.tol {
@@ -615,16 +648,61 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             status = Status::Diverging;
             break;
         }
-        // Monotone barrier update.
-        loop {
-            let err_mu = (dual_inf / s_d).max(primal_inf).max(compl(mu) / s_c);
-            if err_mu > 10.0 * mu || mu <= options.tol / 10.0 {
-                break;
+        if options.barrier == Barrier::Adaptive && n_bounds > 0 {
+            // The primal-dual KKT error, squared 2-norms over the dimensions (IPOPT's
+            // quality_function_pd_system), and the average complementarity.
+            let (mut c2, mut csum) = (0.0, 0.0);
+            for i in 0..nz {
+                if has_l[i] {
+                    let v = (z[i] - prob.l[i]) * vl[i];
+                    c2 += v * v;
+                    csum += v;
+                }
+                if has_u[i] {
+                    let v = (prob.u[i] - z[i]) * vu[i];
+                    c2 += v * v;
+                    csum += v;
+                }
             }
-            mu = (options.tol / 10.0).max((0.2 * mu).min(mu.powf(1.5)));
-            filter.clear();
+            let n_free = (0..nz).filter(|&i| !fixed[i]).count().max(1);
+            let d2: f64 = (0..nz)
+                .filter(|&i| !fixed[i])
+                .map(|i| grad_l[i] * grad_l[i])
+                .sum();
+            let p2: f64 = cz.iter().map(|v| v * v).sum();
+            let e = d2 / n_free as f64 + p2 / m.max(1) as f64 + c2 / n_bounds as f64;
+            let avg_compl = csum / n_bounds as f64;
+            if mu_max.is_infinite() {
+                // IPOPT adaptive_mu_max_fact: 1e3 × the first average complementarity.
+                mu_max = 1e3 * avg_compl.max(options.tol);
+            }
+            let progress = refs.len() < 4 || refs.iter().any(|r| e <= 0.9999 * r);
+            if free_mode && !progress {
+                free_mode = false;
+                mu = (0.8 * avg_compl).clamp(mu_min, mu_max);
+                filter.clear();
+            } else if !free_mode && progress {
+                free_mode = true;
+            }
+            if free_mode {
+                refs.push(e);
+                if refs.len() > 4 {
+                    refs.remove(0);
+                }
+            }
         }
-        let tau = 0.99f64.max(1.0 - mu);
+        // Monotone barrier update (in the adaptive strategy's monotone phase too).
+        if !free_mode {
+            loop {
+                let err_mu = (dual_inf / s_d).max(primal_inf).max(compl(mu) / s_c);
+                if err_mu > 10.0 * mu || mu <= options.tol / 10.0 {
+                    break;
+                }
+                mu = (options.tol / 10.0).max((0.2 * mu).min(mu.powf(1.5)));
+                filter.clear();
+            }
+        }
+        let mut tau = 0.99f64.max(1.0 - mu);
 
         // KKT values.
         let obj_factor = 1.0;
@@ -709,6 +787,71 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             status = Status::StepComputationFailed;
             break;
         }
+        let mut jtl = vec![0.0; nz];
+        jt_times(&jac_vals, &lambda, &mut jtl);
+        if free_mode {
+            // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
+            let mut rhs = vec![0.0; nz + m];
+            for i in 0..nz {
+                let gi = if i < n { p.grad[i] } else { 0.0 };
+                rhs[i] = if fixed[i] { 0.0 } else { -(gi + jtl[i]) };
+            }
+            for i in 0..m {
+                rhs[nz + i] = -cz[i];
+            }
+            solve_kkt(
+                &mut kkt,
+                lbfgs.as_ref(),
+                low_rank.as_ref(),
+                &sigma,
+                delta_w,
+                n,
+                &mut rhs,
+            );
+            let (mut a_p, mut a_d) = (1.0f64, 1.0f64);
+            let (mut csum, mut dl, mut du) = (0.0, vec![0.0; nz], vec![0.0; nz]);
+            for i in 0..nz {
+                let d = if fixed[i] { 0.0 } else { rhs[i] };
+                if has_l[i] {
+                    let g = z[i] - prob.l[i];
+                    csum += g * vl[i];
+                    dl[i] = -vl[i] - vl[i] / g * d;
+                    if d < 0.0 {
+                        a_p = a_p.min(-g / d);
+                    }
+                    if dl[i] < 0.0 {
+                        a_d = a_d.min(-vl[i] / dl[i]);
+                    }
+                }
+                if has_u[i] {
+                    let g = prob.u[i] - z[i];
+                    csum += g * vu[i];
+                    du[i] = -vu[i] + vu[i] / g * d;
+                    if d > 0.0 {
+                        a_p = a_p.min(g / d);
+                    }
+                    if du[i] < 0.0 {
+                        a_d = a_d.min(-vu[i] / du[i]);
+                    }
+                }
+            }
+            let mut caff = 0.0;
+            for i in 0..nz {
+                let d = if fixed[i] { 0.0 } else { rhs[i] };
+                if has_l[i] {
+                    caff += (z[i] + a_p * d - prob.l[i]) * (vl[i] + a_d * dl[i]);
+                }
+                if has_u[i] {
+                    caff += (prob.u[i] - z[i] - a_p * d) * (vu[i] + a_d * du[i]);
+                }
+            }
+            // σ at most IPOPT's sigma_max (100); τ from the optimality error as in IPOPT's
+            // free mode.
+            let sigma_c = (caff / csum).powi(3).min(100.0);
+            mu = (sigma_c * csum / n_bounds as f64).clamp(mu_min, mu_max);
+            tau = 0.99f64.max(1.0 - err0);
+            filter.clear();
+        }
         // Right-hand side −(∇φ_μ + Jᵀλ; c).
         let mut grad_phi = vec![0.0; nz];
         for i in 0..nz {
@@ -722,8 +865,6 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             grad_phi[i] = b;
         }
-        let mut jtl = vec![0.0; nz];
-        jt_times(&jac_vals, &lambda, &mut jtl);
         let mut rhs = vec![0.0; nz + m];
         for i in 0..nz {
             rhs[i] = if fixed[i] {
@@ -798,7 +939,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 };
                 if ai < a {
                     a = ai;
-                    lim = format!("{}{} d {:.1e} gap {:.1e}", if i < n { "x" } else { "s" }, if i < n { i } else { i - n }, dz[i], (z[i] - prob.l[i]).min(prob.u[i] - z[i]));
+                    lim = format!(
+                        "{}{} d {:.1e} gap {:.1e}",
+                        if i < n { "x" } else { "s" },
+                        if i < n { i } else { i - n },
+                        dz[i],
+                        (z[i] - prob.l[i]).min(prob.u[i] - z[i])
+                    );
                 }
             }
             dbg.5 = lim;
@@ -978,7 +1125,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             filter.push(((1.0 - g_theta) * theta, phi - g_phi * theta));
         }
         dbg.2 = ls_count;
-        dbg.3 = if soc.is_some() { 'S' } else if augment { 'h' } else { 'f' };
+        dbg.3 = if soc.is_some() {
+            'S'
+        } else if augment {
+            'h'
+        } else {
+            'f'
+        };
         // After a second-order correction the multipliers follow its direction, as in IPOPT.
         let (dlam, dvl, dvu, alpha_z) = match soc {
             None => (dlam, dvl, dvu, alpha_z),
@@ -1275,6 +1428,7 @@ fn restore(
         objective_target: Some(0.5 * 0.01 * start),
         max_iter: 500,
         hessian: Hessian::Exact,
+        barrier: Barrier::Monotone,
         ..options.clone()
     };
     let sol = solve(&mut r, &opts).ok()?;

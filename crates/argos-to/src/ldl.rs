@@ -10,7 +10,6 @@
 //! tree (with its markers and index writes) in every refactorisation. Indices are `u32` to halve
 //! the index traffic of the inner loops.
 
-
 /// A pivot was exactly zero (or not finite) at this position of the elimination order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ZeroPivot(pub usize);

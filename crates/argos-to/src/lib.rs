@@ -33,10 +33,10 @@ pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
 pub mod problems;
-pub mod sqp;
 pub mod single_shooting;
+pub mod sqp;
 pub mod trot;
 pub mod two_link;
 
-pub use ipm::{IpmOptions, Solution, SolveError, Status, WarmStart, solve};
+pub use ipm::{Barrier, IpmOptions, Solution, SolveError, Status, WarmStart, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};

@@ -159,9 +159,9 @@ impl<P: Ocp> Transcription<P> {
     fn step_length<D: Scalar>(&self, v: &[D]) -> Step<D> {
         match self.final_time {
             FinalTime::Fixed(t) => Step::Fixed(t / self.segments as f64),
-            FinalTime::Free { .. } => Step::Free(
-                *v.last().expect("T is the last local variable") / self.segments as f64,
-            ),
+            FinalTime::Free { .. } => {
+                Step::Free(*v.last().expect("T is the last local variable") / self.segments as f64)
+            }
         }
     }
 }
@@ -310,12 +310,7 @@ impl<P: Ocp> Elements for Transcription<P> {
     /// (3-14) x_{k+1} − x_k − h/6 (f_k + 4 f_{k+½} + f_{k+1}) = 0 and (3-15)
     /// x_{k+½} − ½ (x_k + x_{k+1}) − h/8 (f_k − f_{k+1}) = 0. Element 0 of a segment holds the
     /// state terms, element 1 + q the dynamics terms of the segment's point q.
-    fn constraint_element<D: Scalar>(
-        &self,
-        e: usize,
-        v: &[D],
-        out: &mut [D],
-    ) {
+    fn constraint_element<D: Scalar>(&self, e: usize, v: &[D], out: &mut [D]) {
         let (nx, nn, s) = (self.ocp.nx(), self.node(), self.stride());
         let part = e % self.parts();
         if part == 0 {
@@ -426,7 +421,8 @@ impl<P: Ocp + Clone> Transcription<P> {
                         x0[i]
                             + f0[i] * tau
                             + (-3.0 * f0[i] + 4.0 * fm[i] - f1[i]) * tau * tau / (2.0 * h)
-                            + (2.0 * f0[i] - 4.0 * fm[i] + 2.0 * f1[i]) * tau.powi(3) / (3.0 * h * h)
+                            + (2.0 * f0[i] - 4.0 * fm[i] + 2.0 * f1[i]) * tau.powi(3)
+                                / (3.0 * h * h)
                     })
                     .collect();
                 let r = tau / h;
@@ -439,7 +435,9 @@ impl<P: Ocp + Clone> Transcription<P> {
                     .collect();
                 (x, u)
             }
-            Method::MultipleShooting => (crate::nmpc::rk4_step(&self.ocp, x0, u0, tau), u0.to_vec()),
+            Method::MultipleShooting => {
+                (crate::nmpc::rk4_step(&self.ocp, x0, u0, tau), u0.to_vec())
+            }
         }
     }
 
@@ -465,12 +463,19 @@ impl<P: Ocp + Clone> Transcription<P> {
         }
         pts.push((1.0, xf));
         let nlp_vars = self.num_variables();
-        let (mut l, mut u, mut z) = (vec![0.0; nlp_vars], vec![0.0; nlp_vars], vec![0.0; nlp_vars]);
+        let (mut l, mut u, mut z) = (
+            vec![0.0; nlp_vars],
+            vec![0.0; nlp_vars],
+            vec![0.0; nlp_vars],
+        );
         self.variables(&mut l, &mut u, &mut z);
         let np = self.num_points();
         for p in 0..np {
             let s = p as f64 / (np - 1) as f64;
-            let j = pts.windows(2).position(|w| s <= w[1].0).unwrap_or(pts.len() - 2);
+            let j = pts
+                .windows(2)
+                .position(|w| s <= w[1].0)
+                .unwrap_or(pts.len() - 2);
             let (a, b) = (&pts[j], &pts[j + 1]);
             let r = (s - a.0) / (b.0 - a.0);
             for i in 0..nx {

@@ -124,13 +124,21 @@ impl<P: Ocp> SingleShooting<P> {
                 "{what} has length {got}, expected {want}"
             )));
         }
-        if x_init.iter().chain(x_final.iter().flatten()).any(|v| !v.is_finite()) {
+        if x_init
+            .iter()
+            .chain(x_final.iter().flatten())
+            .any(|v| !v.is_finite())
+        {
             return Err(ShootingError::Data(
                 "the initial and final states must be finite".into(),
             ));
         }
         for (lo, hi) in [(&sl, &su), (&ul, &uu)] {
-            if lo.iter().zip(hi.iter()).any(|(l, h)| l.is_nan() || h.is_nan() || l > h) {
+            if lo
+                .iter()
+                .zip(hi.iter())
+                .any(|(l, h)| l.is_nan() || h.is_nan() || l > h)
+            {
                 return Err(ShootingError::Data(format!(
                     "bounds out of order or NaN: {lo:?} > {hi:?}"
                 )));
@@ -510,7 +518,11 @@ impl<P: Ocp> Nlp for SingleShooting<P> {
         let mut r = 0;
         if self.x_final.is_some() {
             for i in 0..self.nx {
-                s.extend(self.state_columns(self.segments).into_iter().map(|c| (i, c)));
+                s.extend(
+                    self.state_columns(self.segments)
+                        .into_iter()
+                        .map(|c| (i, c)),
+                );
             }
             r = self.nx;
         }

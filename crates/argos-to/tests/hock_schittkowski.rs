@@ -2,13 +2,36 @@
 #![allow(clippy::needless_range_loop)]
 
 use argos_to::problems::{AdNlp, TestProblem};
-use argos_to::{IpmOptions, Status, solve};
+use argos_to::{Barrier, IpmOptions, Status, solve};
 
 #[test]
 fn solves_the_test_set_to_its_known_optima() {
+    test_set(&IpmOptions::default());
+}
+
+#[test]
+fn the_adaptive_barrier_solves_the_test_set_too() {
+    // IPOPT's `mu_strategy adaptive` (probing oracle, KKT-error globalisation): the same optima,
+    // and the infeasible problem still ends locally infeasible.
+    let options = IpmOptions {
+        barrier: Barrier::Adaptive,
+        ..Default::default()
+    };
+    let iterations = test_set(&options);
+    let monotone = test_set(&IpmOptions::default());
+    println!("iterations over the set: adaptive {iterations}, monotone {monotone}");
+    let sol = solve(&mut AdNlp(TestProblem::Infeasible), &options).unwrap();
+    assert_eq!(sol.status, Status::LocallyInfeasible);
+}
+
+/// Solves every problem of the set with `options`, asserts the known optima; the total
+/// number of iterations.
+fn test_set(options: &IpmOptions) -> usize {
     let mut failures = Vec::new();
+    let mut iterations = 0;
     for p in TestProblem::SOLVABLE {
-        let sol = solve(&mut AdNlp(p), &IpmOptions::default()).unwrap();
+        let sol = solve(&mut AdNlp(p), options).unwrap();
+        iterations += sol.iterations;
         let f_star = p.optimum().unwrap();
         let ok = sol.status == Status::Optimal
             && (sol.objective - f_star).abs() <= 1e-6 * f_star.abs().max(1.0)
@@ -22,6 +45,7 @@ fn solves_the_test_set_to_its_known_optima() {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+    iterations
 }
 
 #[test]

@@ -44,30 +44,48 @@ fn segment_error(t: &Transcription<TwoLink>, z: &[f64]) -> f64 {
 #[test]
 fn interpolants_pass_through_the_points_and_follow_the_dynamics() {
     let mut all = Vec::new();
-    for method in [Method::Trapezoidal, Method::HermiteSimpson, Method::MultipleShooting] {
+    for method in [
+        Method::Trapezoidal,
+        Method::HermiteSimpson,
+        Method::MultipleShooting,
+    ] {
         let mut errors = Vec::new();
         // Multiple shooting on 20 segments (RK4 steps of 0.2 s through a 20 rad/s swing) is a
         // wild NLP from the linear guess: 139 to 449 iterations with δ_w up to 1e15, and the
         // optimum it ends at (or LocallyInfeasible) changes with the rounding of the
         // derivatives. The interpolant is tested on 40 and 80 segments there.
-        let meshes = if method == Method::MultipleShooting { [40, 80] } else { [20, 40] };
+        let meshes = if method == Method::MultipleShooting {
+            [40, 80]
+        } else {
+            [20, 40]
+        };
         for n in meshes {
             let t = transcription(method, n);
             let mut nlp = transcription(method, n).nlp();
             let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
             assert_eq!(sol.status, Status::Optimal);
             // Through the points (nodes, and Hermite–Simpson's midpoints).
-            let stride = if method == Method::HermiteSimpson { 2 } else { 1 };
+            let stride = if method == Method::HermiteSimpson {
+                2
+            } else {
+                1
+            };
             let np = stride * n + 1;
             for p in 0..np {
                 let (x, u) = t.interpolate(&sol.x, 4.0 * p as f64 / (np - 1) as f64);
                 for i in 0..4 {
-                    assert!((x[i] - sol.x[6 * p + i]).abs() < 1e-9, "{method:?} x at {p}");
+                    assert!(
+                        (x[i] - sol.x[6 * p + i]).abs() < 1e-9,
+                        "{method:?} x at {p}"
+                    );
                 }
                 // Shooting holds u_k over the segment; at a node it is that segment's.
                 if method != Method::MultipleShooting || p < np - 1 {
                     for i in 0..2 {
-                        assert!((u[i] - sol.x[6 * p + 4 + i]).abs() < 1e-9, "{method:?} u at {p}");
+                        assert!(
+                            (u[i] - sol.x[6 * p + 4 + i]).abs() < 1e-9,
+                            "{method:?} u at {p}"
+                        );
                     }
                 }
             }
@@ -138,6 +156,10 @@ fn a_piecewise_linear_guess_passes_through_its_waypoints() {
     // Bad waypoints are typed errors.
     assert!(t.piecewise_linear_guess(&[(1.5, mid.clone())]).is_err());
     assert!(t.piecewise_linear_guess(&[(0.5, vec![0.0])]).is_err());
-    assert!(transcription(Method::Trapezoidal, 40).nlp().with_initial_point(vec![0.0; 3]).is_err());
+    assert!(
+        transcription(Method::Trapezoidal, 40)
+            .nlp()
+            .with_initial_point(vec![0.0; 3])
+            .is_err()
+    );
 }
-

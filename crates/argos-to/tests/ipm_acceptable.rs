@@ -15,8 +15,17 @@ fn an_unreachable_tolerance_ends_acceptable() {
         ..Default::default()
     };
     let sol = solve(&mut AdNlp(TestProblem::Hs071), &options).unwrap();
-    assert_eq!(sol.status, Status::Acceptable, "{} iterations", sol.iterations);
-    assert!((sol.objective - 17.014017145).abs() < 1e-6, "{}", sol.objective);
+    assert_eq!(
+        sol.status,
+        Status::Acceptable,
+        "{} iterations",
+        sol.iterations
+    );
+    assert!(
+        (sol.objective - 17.014017145).abs() < 1e-6,
+        "{}",
+        sol.objective
+    );
     assert!(sol.max_violation < 1e-6);
     // Off: the iteration limit instead.
     let sol = solve(
@@ -46,5 +55,9 @@ fn the_trapezoidal_swing_up_takes_22_iterations() {
     let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Optimal);
     assert_eq!(sol.iterations, 22);
-    assert!((sol.objective - 4.51475821).abs() < 1e-7, "{}", sol.objective);
+    assert!(
+        (sol.objective - 4.51475821).abs() < 1e-7,
+        "{}",
+        sol.objective
+    );
 }

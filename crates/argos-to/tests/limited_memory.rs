@@ -86,7 +86,11 @@ fn forced_limited_memory_matches_the_exact_solution_of_hs071() {
         );
         assert_eq!(sol.status, Status::Optimal);
         for i in 0..4 {
-            assert!((sol.x[i] - exact.x[i]).abs() < 1e-6, "x[{i}] = {}", sol.x[i]);
+            assert!(
+                (sol.x[i] - exact.x[i]).abs() < 1e-6,
+                "x[{i}] = {}",
+                sol.x[i]
+            );
         }
         for i in 0..2 {
             assert!(

@@ -7,7 +7,7 @@ use argos_to::elements::ElementNlp;
 use argos_to::trot::{
     ContactSchedule, LEGS, Phase, PhaseDurationBounds, SwingShaping, Terrain, TrotError, TrotSetup,
 };
-use argos_to::{IpmOptions, Nlp, Status};
+use argos_to::{Barrier, IpmOptions, Nlp, Status};
 
 fn phases(legs: &[(bool, usize)]) -> Vec<Phase> {
     legs.iter()
@@ -96,6 +96,34 @@ fn table_4_7_is_reproduced() {
             }
         }
     }
+}
+
+/// IPOPT's adaptive barrier strategy (probing oracle, KKT-error globalisation) ends at the
+/// monotone strategy's optimum of the 0.4 m/s trot (measured: 20 iterations against 25).
+#[test]
+fn the_adaptive_barrier_reaches_the_same_plan() {
+    let setup = TrotSetup::appendix_f(0.4);
+    let monotone = setup.solve(&IpmOptions::default()).unwrap();
+    let adaptive = setup
+        .solve(&IpmOptions {
+            barrier: Barrier::Adaptive,
+            ..Default::default()
+        })
+        .unwrap();
+    assert_eq!(adaptive.status, Status::Optimal);
+    let rel = (adaptive.objective - monotone.objective).abs() / monotone.objective;
+    assert!(
+        rel < 1e-9,
+        "J {} vs {}",
+        adaptive.objective,
+        monotone.objective
+    );
+    assert!(adaptive.max_violation < 1e-6);
+    assert!((adaptive.mean_vx - monotone.mean_vx).abs() < 1e-6);
+    println!(
+        "iterations: adaptive {}, monotone {}",
+        adaptive.iterations, monotone.iterations
+    );
 }
 
 /// The collocation defects vanish, and the plan's interpolants pass through the points: the

@@ -193,6 +193,7 @@ def solve(
     tol: float = 1e-8,
     max_iter: int = 3000,
     verbose: bool = False,
+    barrier: str = "monotone",
 ) -> NlpResult:
     """Solves min f(x) s.t. cl <= g(x) <= cu, lb <= x <= ub from ``x0`` with argos's interior
     point, calling back into Python for every function and derivative (cyipopt's conventions).
@@ -220,7 +221,11 @@ def solve(
     (``inf`` included) are infinite.
 
     ``tol`` is the tolerance on IPOPT's scaled optimality error (IPOPT's ``tol``), ``max_iter``
-    the iteration limit; ``verbose`` prints one line per iteration to stderr.
+    the iteration limit; ``verbose`` prints one line per iteration to stderr. ``barrier`` is
+    IPOPT's ``mu_strategy``: "monotone" (Fiacco-McCormick, the default, IPOPT's too) or
+    "adaptive" (a new barrier parameter every iteration from Mehrotra's probing heuristic,
+    globalised by the decrease of the KKT error, falling back to a monotone phase where it
+    stalls; one more linear solve per iteration, often fewer iterations on hard problems).
 
     Returns a dict: ``x`` (n,), ``objective``, ``constraints`` g(x) (m,), ``lambda`` (m,) the
     constraint multipliers (cyipopt's ``mult_g``; the Lagrangian is f + lambda^T g),
@@ -237,7 +242,8 @@ def solve(
     ``cu`` that do not match, bounds with lower > upper or NaN, a structure whose ``rows`` and
     ``cols`` differ in length, with a negative or out-of-range index or (Hessian) an entry above
     the diagonal, a non-finite ``x0``, a ``hessian_structure`` without ``hessian``, ``constraints`` without
-    ``jacobian`` or bounds, or a non-positive ``tol``; TypeError for a callback that is not
+    ``jacobian`` or bounds, a non-positive ``tol`` or a ``barrier`` other than "monotone" and
+    "adaptive"; TypeError for a callback that is not
     callable. Raises NlpError if the solve cannot start (a callback returns NaN or infinity at
     the starting point) or a callback fails: it raises (the NlpError names the callback, carries
     the exception's message and is chained from it) or returns a value of the wrong type or
@@ -267,6 +273,7 @@ def solve(
             tol=tol,
             max_iter=max_iter,
             verbose=verbose,
+            barrier=barrier,
         ),
     )
 
@@ -284,16 +291,23 @@ test_problem_names.__test__ = False  # type: ignore[attr-defined]
 
 
 def solve_test_problem(
-    name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False
+    name: str,
+    *,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    verbose: bool = False,
+    barrier: str = "monotone",
 ) -> TestProblemResult:
     """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
     ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
     released), with the options of :func:`solve`. Returns :func:`solve`'s dict with ``name`` and
     the known optimal objective ``optimum`` (None for "Infeasible"). Raises InvalidInputError
-    for an unknown name or a non-positive ``tol``."""
+    for an unknown name, a non-positive ``tol`` or an unknown ``barrier``."""
     return cast(
         TestProblemResult,
-        _nlp_solve_test_problem(name, tol=tol, max_iter=max_iter, verbose=verbose),
+        _nlp_solve_test_problem(
+            name, tol=tol, max_iter=max_iter, verbose=verbose, barrier=barrier
+        ),
     )
 
 
@@ -308,6 +322,7 @@ def two_link(
     tol: float = 1e-8,
     max_iter: int = 3000,
     verbose: bool = False,
+    barrier: str = "monotone",
 ) -> TwoLinkResult:
     """The two-link swing-up of thesis 3.6 (``argos::to::two_link::SwingUp``): from hanging,
     x = (q1, q2, q1dot, q2dot) = 0, to upright, (pi, 0, 0, 0), transcribed and solved entirely in
@@ -351,8 +366,8 @@ def two_link(
     them; for single shooting the final-state and bound rows). Raises InvalidInputError for an
     unknown ``method``, a ``setup`` other than 1 or 2,
     ``segments`` < 1, a non-positive or non-finite ``final_time``, setup 1 without a free or
-    given final time, an ``initial_guess`` of the wrong length or not finite, or a non-positive
-    ``tol``; TypeError for arguments of the wrong type."""
+    given final time, an ``initial_guess`` of the wrong length or not finite, a non-positive
+    ``tol`` or an unknown ``barrier``; TypeError for arguments of the wrong type."""
     return cast(
         TwoLinkResult,
         _nlp_two_link(
@@ -365,6 +380,7 @@ def two_link(
             tol=tol,
             max_iter=max_iter,
             verbose=verbose,
+            barrier=barrier,
         ),
     )
 

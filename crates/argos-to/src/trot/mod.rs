@@ -268,14 +268,16 @@ impl TrotSetup {
     /// CoM. This is the plan a simulated or real robot can track: its CoM height and footholds
     /// are the robot's.
     pub fn for_robot(model: &argos_kin::RobotModel, vx: f64) -> TrotSetup {
-        let q = argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let q =
+            argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
         let c = model.composite_inertial(&q);
         let feet = model.foot_positions_body(&q);
         let mut setup = TrotSetup::appendix_f(vx);
         setup.mass = c.mass;
         setup.inertia = std::array::from_fn(|r| std::array::from_fn(|k| c.inertia[(r, k)]));
         setup.nominal_feet = std::array::from_fn(|leg| {
-            let p = feet[leg] - c.com - nalgebra::Vector3::new(0.0, 0.0, model.legs[leg].foot_radius);
+            let p =
+                feet[leg] - c.com - nalgebra::Vector3::new(0.0, 0.0, model.legs[leg].foot_radius);
             [p.x, p.y, p.z]
         });
         setup.com_height = -setup.nominal_feet.iter().map(|f| f[2]).sum::<f64>() / LEGS as f64;
@@ -354,17 +356,18 @@ impl TrotSetup {
             && ![sw.height, sw.weight, sw.retraction]
                 .iter()
                 .all(|v| v.is_finite() && *v >= 0.0)
-            {
-                return Err(TrotError::InvalidSetup(
-                    "swing shaping: height, weight and retraction must be finite and ≥ 0".into(),
-                ));
-            }
+        {
+            return Err(TrotError::InvalidSetup(
+                "swing shaping: height, weight and retraction must be finite and ≥ 0".into(),
+            ));
+        }
         if let Terrain::Step { x, height, width } = self.terrain
-            && !(x.is_finite() && height.is_finite() && width.is_finite() && width > 0.0) {
-                return Err(TrotError::InvalidSetup(format!(
-                    "step terrain: x, height must be finite and width positive, got {x}, {height}, {width}"
-                )));
-            }
+            && !(x.is_finite() && height.is_finite() && width.is_finite() && width > 0.0)
+        {
+            return Err(TrotError::InvalidSetup(format!(
+                "step terrain: x, height must be finite and width positive, got {x}, {height}, {width}"
+            )));
+        }
         if self.q.iter().any(|v| *v < 0.0) || self.r < 0.0 || self.tangential_force_weight < 0.0 {
             return Err(TrotError::InvalidSetup(
                 "the weights Q and R must be ≥ 0".into(),
@@ -412,7 +415,11 @@ impl TrotSetup {
 
     /// [`TrotSetup::solve`] started at a plan of the same schedule (e.g. the fixed-h plan for
     /// the free-duration problem) instead of Appendix F's guess.
-    pub fn solve_from(&self, options: &IpmOptions, start: &Plan) -> Result<TrotSolution, TrotError> {
+    pub fn solve_from(
+        &self,
+        options: &IpmOptions,
+        start: &Plan,
+    ) -> Result<TrotSolution, TrotError> {
         self.run(options, Some(start))
     }
 
@@ -728,7 +735,8 @@ impl TrotProblem {
         }
         groups.push(("dynamics (4-58)-(4-59)".into(), (0..24 * n_seg).collect()));
         let mut row = 24 * n_seg;
-        let mut group = |name: &str, terms: &mut Vec<(Term, Vec<usize>, Vec<usize>)>,
+        let mut group = |name: &str,
+                         terms: &mut Vec<(Term, Vec<usize>, Vec<usize>)>,
                          items: Vec<(Term, Vec<usize>)>,
                          rows_per: usize| {
             let first = row;
@@ -745,7 +753,10 @@ impl TrotProblem {
         let mut heights = Vec::new();
         for p in 0..n_pts {
             if !setup.terrain.is_flat() {
-                heights.push((Term::HeightBand { point: p }, (0..3).map(|i| sv(p, i)).collect()));
+                heights.push((
+                    Term::HeightBand { point: p },
+                    (0..3).map(|i| sv(p, i)).collect(),
+                ));
             }
             for leg in 0..LEGS {
                 let mut v: Vec<usize> = Vec::new();
@@ -785,7 +796,12 @@ impl TrotProblem {
         group("CoM height above the terrain", &mut terms, heights, 1);
         if let Some(t) = &timing {
             let items = (0..t.phases.len())
-                .map(|j| (Term::PhaseDuration { phase: j }, vec![t.vars[j], t.vars[j + 1]]))
+                .map(|j| {
+                    (
+                        Term::PhaseDuration { phase: j },
+                        vec![t.vars[j], t.vars[j + 1]],
+                    )
+                })
                 .collect();
             group("phase durations", &mut terms, items, 1);
         }
@@ -808,31 +824,32 @@ impl TrotProblem {
             }
         }
         if let Some(sw) = &setup.swing
-            && sw.weight > 0.0 {
-                for leg in 0..LEGS {
-                    for span in setup.schedule.spans(leg).iter().filter(|s| !s.contact) {
-                        let (a, b) = (2 * span.first, 2 * span.end);
-                        for p in a + 1..b {
-                            let lift = feet[a][leg].vars();
-                            let mut v = feet[p][leg].vars();
-                            let n_lift = lift.len();
-                            v.extend(lift);
-                            v.extend(feet[b][leg].vars());
-                            let u = (p - a) as f64 / (b - a) as f64;
-                            objective_terms.push((
-                                ObjTerm::Swing {
-                                    point: p,
-                                    u,
-                                    n_lift,
-                                    lift: a,
-                                    land: b,
-                                },
-                                v,
-                            ));
-                        }
+            && sw.weight > 0.0
+        {
+            for leg in 0..LEGS {
+                for span in setup.schedule.spans(leg).iter().filter(|s| !s.contact) {
+                    let (a, b) = (2 * span.first, 2 * span.end);
+                    for p in a + 1..b {
+                        let lift = feet[a][leg].vars();
+                        let mut v = feet[p][leg].vars();
+                        let n_lift = lift.len();
+                        v.extend(lift);
+                        v.extend(feet[b][leg].vars());
+                        let u = (p - a) as f64 / (b - a) as f64;
+                        objective_terms.push((
+                            ObjTerm::Swing {
+                                point: p,
+                                u,
+                                n_lift,
+                                lift: a,
+                                land: b,
+                            },
+                            v,
+                        ));
                     }
                 }
             }
+        }
         let inertia = nalgebra::Matrix3::from_fn(|r, c| setup.inertia[r][c]);
         let terms: Vec<_> = terms
             .into_iter()
@@ -862,7 +879,11 @@ impl TrotProblem {
 
     /// Appends to every term the boundary times it depends on.
     fn attach_times(&mut self) {
-        let tb: Vec<Vec<usize>> = self.terms.iter().map(|t| self.term_boundaries(&t.0)).collect();
+        let tb: Vec<Vec<usize>> = self
+            .terms
+            .iter()
+            .map(|t| self.term_boundaries(&t.0))
+            .collect();
         let ob: Vec<Vec<usize>> = self
             .objective_terms
             .iter()
@@ -896,7 +917,11 @@ impl TrotProblem {
             return vec![t.phases.len()];
         }
         let j = t.seg_phase[p / 2];
-        if p == 2 * t.phases[j].first { vec![j] } else { vec![j, j + 1] }
+        if p == 2 * t.phases[j].first {
+            vec![j]
+        } else {
+            vec![j, j + 1]
+        }
     }
 
     /// The segments whose Simpson rule weighs point p.
@@ -917,7 +942,11 @@ impl TrotProblem {
     }
 
     fn weight_bnd(&self, p: usize) -> Vec<usize> {
-        merge(self.adjacent_segments(p).into_iter().map(|k| self.seg_bnd(k)))
+        merge(
+            self.adjacent_segments(p)
+                .into_iter()
+                .map(|k| self.seg_bnd(k)),
+        )
     }
 
     fn term_boundaries(&self, term: &Term) -> Vec<usize> {
@@ -1002,12 +1031,7 @@ impl TrotProblem {
     }
 
     /// The reference of component `comp` at point p (free durations).
-    fn reference_at<D: Scalar>(
-        &self,
-        p: usize,
-        comp: usize,
-        c: &Clock<D>,
-    ) -> D {
+    fn reference_at<D: Scalar>(&self, p: usize, comp: usize, c: &Clock<D>) -> D {
         if !self.reference_moves(comp) {
             return D::from(self.reference(p)[comp]);
         }
@@ -1054,9 +1078,7 @@ impl TrotProblem {
     /// A foot's world position at a point from a solution vector.
     fn foot_at(&self, z: &[f64], p: usize, leg: usize) -> [f64; 3] {
         match self.feet[p][leg] {
-            FootVars::Stance([a, b]) => {
-                [z[a], z[b], self.setup.terrain.height(z[a], z[b])]
-            }
+            FootVars::Stance([a, b]) => [z[a], z[b], self.setup.terrain.height(z[a], z[b])],
             FootVars::Free([a, b, c]) => [z[a], z[b], z[c]],
         }
     }
@@ -1078,7 +1100,15 @@ impl TrotProblem {
             .map(|p| std::array::from_fn(|leg| self.force_at(z, p, leg)))
             .collect();
         let derivatives = (0..np)
-            .map(|p| srbd_rhs(&self.setup, &self.inertia_inv, &states[p], &feet[p], &forces[p]))
+            .map(|p| {
+                srbd_rhs(
+                    &self.setup,
+                    &self.inertia_inv,
+                    &states[p],
+                    &feet[p],
+                    &forces[p],
+                )
+            })
             .collect();
         let segment_durations = self.timing.as_ref().map(|t| {
             (0..self.n_seg)
@@ -1211,7 +1241,10 @@ impl TrotProblem {
         let bound = (0..n)
             .map(|i| (xl[i] - z[i]).max(z[i] - xu[i]).max(0.0))
             .fold(0.0, f64::max);
-        out.push(("variable bounds (forces, v_z, height, final v_x)".into(), bound));
+        out.push((
+            "variable bounds (forces, v_z, height, final v_x)".into(),
+            bound,
+        ));
         out
     }
 }
@@ -1368,7 +1401,11 @@ impl Elements for TrotProblem {
             // The boundaries start at the nominal times; t_0 = 0 and t_J = T are fixed.
             let last = t.phases.len();
             for (j, &v) in t.vars.iter().enumerate() {
-                let seg = if j == last { self.n_seg } else { t.phases[j].first };
+                let seg = if j == last {
+                    self.n_seg
+                } else {
+                    t.phases[j].first
+                };
                 x0[v] = seg as f64 * s.schedule.h;
                 (x_l[v], x_u[v]) = if j == 0 || j == last {
                     (x0[v], x0[v])
@@ -1399,7 +1436,8 @@ impl Elements for TrotProblem {
             }
             ObjTerm::NormalForce { point } => v[0] * v[0] * (self.simpson_weight(point) * s.r),
             ObjTerm::TangentialForce { point } => {
-                (v[0] * v[0] + v[1] * v[1]) * (self.simpson_weight(point) * s.tangential_force_weight)
+                (v[0] * v[0] + v[1] * v[1])
+                    * (self.simpson_weight(point) * s.tangential_force_weight)
             }
             ObjTerm::Swing {
                 point, u, n_lift, ..
@@ -1500,12 +1538,7 @@ impl Elements for TrotProblem {
         }
     }
 
-    fn constraint_element<D: Scalar>(
-        &self,
-        e: usize,
-        v: &[D],
-        out: &mut [D],
-    ) {
+    fn constraint_element<D: Scalar>(&self, e: usize, v: &[D], out: &mut [D]) {
         let s = &self.setup;
         let h = s.schedule.h;
         let bnd = &self.term_bnd[e];
@@ -1553,9 +1586,12 @@ impl Elements for TrotProblem {
                 let m = s.mass;
                 put(out, seg, q, [v[0] / m, v[1] / m, v[2] / m]);
             }
-            Term::EulerRate { seg, q } => {
-                put(out, seg, q, euler_rate(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]))
-            }
+            Term::EulerRate { seg, q } => put(
+                out,
+                seg,
+                q,
+                euler_rate(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]),
+            ),
             Term::Gyro { seg, q } => {
                 let w = [v[0], v[1], v[2]];
                 let i = &s.inertia;

@@ -78,7 +78,11 @@ impl Plan {
             Some(_) => {
                 let k = p / 2;
                 let t = self.segment_start(k);
-                if p % 2 == 1 { t + 0.5 * self.segment_duration(k) } else { t }
+                if p % 2 == 1 {
+                    t + 0.5 * self.segment_duration(k)
+                } else {
+                    t
+                }
             }
         }
     }
@@ -168,7 +172,9 @@ impl Plan {
             self.forces[2 * k + 2][leg],
         );
         std::array::from_fn(|i| {
-            (2.0 * a[i] - 4.0 * b[i] + 2.0 * c[i]) * s * s + (-3.0 * a[i] + 4.0 * b[i] - c[i]) * s + a[i]
+            (2.0 * a[i] - 4.0 * b[i] + 2.0 * c[i]) * s * s
+                + (-3.0 * a[i] + 4.0 * b[i] - c[i]) * s
+                + a[i]
         })
     }
 
@@ -303,11 +309,8 @@ impl Plan {
         let s = self.sample(t);
         let x = &s.state;
         let rot = argos_kin::frames::rotation_from_euler(&Vector3::new(x[6], x[7], x[8]));
-        let q_nom = argos_kin::robot::same_on_all_legs(
-            0.0,
-            (-36.0f64).to_radians(),
-            72.0f64.to_radians(),
-        );
+        let q_nom =
+            argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
         let origin = Vector3::new(x[0], x[1], x[2]) - rot * model.com_body(&q_nom);
         let mut out = PlanJoints {
             t,

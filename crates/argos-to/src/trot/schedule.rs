@@ -125,7 +125,9 @@ impl ContactSchedule {
         }
         let n = self.segments();
         if n == 0 {
-            return Err(TrotError::InvalidSetup("the schedule has no segments".into()));
+            return Err(TrotError::InvalidSetup(
+                "the schedule has no segments".into(),
+            ));
         }
         for (leg, phases) in self.legs.iter().enumerate() {
             if phases.iter().any(|p| p.segments == 0) {
