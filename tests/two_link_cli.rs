@@ -6,6 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// The largest violation a solution may show: the interior point relaxes every bound by
+/// 1e-8 × max(1, |bound|), as IPOPT does, so |u| ≤ 20 N m may end 2e-7 beyond (the
+/// collocation defects themselves are below 1e-8).
+const RELAXED_BOUNDS: f64 = 2.5e-7;
+
 fn argos(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_argos"))
         .args(args)
@@ -76,7 +81,7 @@ fn two_link_prints_json_and_writes_csv_and_mcap() {
     ]));
     assert_eq!(v["status"]["kind"], "optimal", "{v}");
     assert_eq!(v["method"], "hermite-simpson");
-    assert!(v["max_constraint_violation"].as_f64().unwrap() < 1e-8);
+    assert!(v["max_constraint_violation"].as_f64().unwrap() < RELAXED_BOUNDS);
     assert!(v["final_state_error"].as_f64().unwrap() < 1e-8);
     assert!(v["iterations"].as_u64().unwrap() > 0);
     assert_eq!(v["variables"], 41 * 6);
@@ -124,7 +129,7 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
     assert_eq!(ss["variables"], 20 * 2);
     assert_eq!(ss["final_time"], 1.0);
     assert!(ss["final_state_error"].as_f64().unwrap() < 1e-8, "{ss}");
-    assert!(ss["max_constraint_violation"].as_f64().unwrap() < 1e-8);
+    assert!(ss["max_constraint_violation"].as_f64().unwrap() < RELAXED_BOUNDS);
     let rows = csv_rows(&csv);
     assert_eq!(rows.len(), 21);
     let last = rows.last().unwrap();
@@ -175,7 +180,7 @@ fn the_adaptive_barrier_is_an_option() {
         adaptive["final_state_error"].as_f64().unwrap() < 1e-8,
         "{adaptive}"
     );
-    assert!(adaptive["max_constraint_violation"].as_f64().unwrap() < 1e-8);
+    assert!(adaptive["max_constraint_violation"].as_f64().unwrap() < RELAXED_BOUNDS);
     let (ja, jm) = (
         adaptive["objective"].as_f64().unwrap(),
         monotone["objective"].as_f64().unwrap(),
@@ -251,7 +256,7 @@ fn table_json_has_every_row_with_finite_numbers() {
         }
         assert!(a["iterations"].as_u64().unwrap() > 0);
         assert!(
-            a["max_constraint_violation"].as_f64().unwrap() < 1e-8,
+            a["max_constraint_violation"].as_f64().unwrap() < RELAXED_BOUNDS,
             "{r}"
         );
         let t_f = a["final_time"].as_f64().unwrap();

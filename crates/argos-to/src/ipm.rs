@@ -92,6 +92,13 @@ pub struct IpmOptions {
     /// How the barrier parameter μ is driven to zero (default [`Barrier::Monotone`], IPOPT's
     /// default `mu_strategy monotone`).
     pub barrier: Barrier,
+    /// Relative relaxation of the bounds (IPOPT's `bound_relax_factor`: 1e-8): every finite
+    /// bound of a variable that is not fixed and of an inequality row is moved outwards by
+    /// this × max(1, |bound|) (at most 1e-4), so that an active bound never pins an iterate to
+    /// the boundary of the barrier's domain. The solution may then violate an active bound by
+    /// that much; `Solution::max_violation` measures against the unrelaxed bounds. 0 turns it
+    /// off.
+    pub bound_relax_factor: f64,
 }
 
 /// The barrier-parameter update.
@@ -139,6 +146,7 @@ impl Default for IpmOptions {
             acceptable_tol: 1e-6,
             acceptable_iter: 0,
             barrier: Barrier::Monotone,
+            bound_relax_factor: 1e-8,
         }
     }
 }
@@ -152,7 +160,9 @@ pub enum Status {
     /// A feasible iterate reached `IpmOptions::objective_target`.
     TargetReached,
     /// `IpmOptions::acceptable_iter` consecutive iterates met `IpmOptions::acceptable_tol` but
-    /// not `tol` (IPOPT's Solved_To_Acceptable_Level); the last one is returned.
+    /// not `tol`, or the line search failed at such an iterate (IPOPT's
+    /// Solved_To_Acceptable_Level, which it also reports instead of starting its restoration
+    /// phase at an acceptable point); the last one is returned.
     Acceptable,
     /// The iteration limit was reached.
     MaxIterations,
@@ -216,6 +226,47 @@ pub struct Solution {
     pub callback_time: f64,
     /// Of which in KKT factorisations and solves \[s\].
     pub linear_solver_time: f64,
+}
+
+/// The filter of the line search, (θ, φ) pairs, with IPOPT's filter-reset heuristic: after 5
+/// successive iterations whose last rejected trial was rejected by the filter alone, the filter
+/// is emptied, at most 5 times per solve (IPOPT's `filter_reset_trigger`, `max_filter_resets`).
+#[derive(Default)]
+struct Filter {
+    entries: Vec<(f64, f64)>,
+    last_rejected_by_filter: bool,
+    successive: usize,
+    resets: usize,
+}
+
+impl Filter {
+    /// Whether (θ, φ) is not dominated by an entry.
+    fn acceptable(&self, th: f64, ph: f64) -> bool {
+        !self.entries.iter().any(|&(ft, fp)| th >= ft && ph >= fp)
+    }
+
+    /// A trial point was accepted: the reset heuristic.
+    fn accepted(&mut self) {
+        if self.resets < 5 {
+            if self.last_rejected_by_filter {
+                self.successive += 1;
+                if self.successive >= 5 {
+                    self.reset();
+                    self.resets += 1;
+                }
+            } else {
+                self.successive = 0;
+            }
+        }
+        self.last_rejected_by_filter = false;
+    }
+
+    /// Empties the filter (a new barrier problem, or after the restoration phase).
+    fn reset(&mut self) {
+        self.entries.clear();
+        self.last_rejected_by_filter = false;
+        self.successive = 0;
+    }
 }
 
 /// An accepted trial: the point, its evaluation, whether to augment the filter, the primal step,
@@ -344,6 +395,12 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let start = Instant::now();
     let c = check(nlp)?;
     let (n, m) = (c.n, c.m);
+    if !(options.bound_relax_factor.is_finite() && options.bound_relax_factor >= 0.0) {
+        return Err(SolveError::Options(format!(
+            "bound_relax_factor must be finite and non-negative, got {}",
+            options.bound_relax_factor
+        )));
+    }
     let memory = match options.hessian {
         Hessian::LimitedMemory { memory: 0 } => {
             return Err(SolveError::Options(
@@ -379,6 +436,21 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         u.push(c.g_u[row]);
     }
     let fixed: Vec<bool> = (0..nz).map(|i| l[i] == u[i]).collect();
+    // IPOPT's bound relaxation: every finite bound of a variable that is not fixed, and of an
+    // inequality row, moves outwards by bound_relax_factor × max(1, |bound|), at most 1e-4
+    // (IPOPT's constr_viol_tol).
+    let relax = options.bound_relax_factor;
+    for i in 0..nz {
+        if fixed[i] || relax == 0.0 {
+            continue;
+        }
+        if l[i] > -INF {
+            l[i] -= (relax * l[i].abs().max(1.0)).min(1e-4);
+        }
+        if u[i] < INF {
+            u[i] += (relax * u[i].abs().max(1.0)).min(1e-4);
+        }
+    }
     let mut prob = Problem {
         nlp,
         n,
@@ -525,7 +597,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     }
 
     let mut mu = options.mu_init;
-    let mut filter: Vec<(f64, f64)> = Vec::new();
+    let mut filter = Filter::default();
     let mut cz = prob.residual(&p, &z);
     let theta0 = norm1(&cz);
     let theta_max = 1e4 * theta0.max(1.0);
@@ -621,11 +693,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         }
         // IPOPT's acceptable point test (acceptable_constr_viol_tol and
         // acceptable_compl_inf_tol 1e-2, acceptable_dual_inf_tol 1e10).
-        if err0 <= options.acceptable_tol
+        let acceptable_here = err0 <= options.acceptable_tol
             && primal_inf <= 1e-2
             && compl(0.0) <= 1e-2
-            && dual_inf <= 1e10
-        {
+            && dual_inf <= 1e10;
+        if acceptable_here {
             acceptable_count += 1;
         } else {
             acceptable_count = 0;
@@ -680,7 +752,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             if free_mode && !progress {
                 free_mode = false;
                 mu = (0.8 * avg_compl).clamp(mu_min, mu_max);
-                filter.clear();
+                filter.reset();
             } else if !free_mode && progress {
                 free_mode = true;
             }
@@ -699,7 +771,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                     break;
                 }
                 mu = (options.tol / 10.0).max((0.2 * mu).min(mu.powf(1.5)));
-                filter.clear();
+                filter.reset();
             }
         }
         let mut tau = 0.99f64.max(1.0 - mu);
@@ -850,7 +922,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             let sigma_c = (caff / csum).powi(3).min(100.0);
             mu = (sigma_c * csum / n_bounds as f64).clamp(mu_min, mu_max);
             tau = 0.99f64.max(1.0 - err0);
-            filter.clear();
+            filter.reset();
         }
         // Right-hand side −(∇φ_μ + Jᵀλ; c).
         let mut grad_phi = vec![0.0; nz];
@@ -983,20 +1055,43 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             let ph = prob.barrier(&pt, zt, mu);
             ph.is_finite().then_some((pt, th, ph))
         };
-        // Some(augment the filter) if the trial point (θ, φ) at step a is accepted.
-        let decide = |th: f64, ph: f64, a: f64, filter: &[(f64, f64)]| -> Option<bool> {
-            let in_filter = filter.iter().any(|&(ft, fp)| th >= ft && ph >= fp);
-            if th > theta_max || in_filter {
+        // IPOPT's Compare_le: a ≤ b up to 10 ε |base|.
+        let le = |a: f64, b: f64, base: f64| a - b <= 10.0 * f64::EPSILON * base.abs();
+        let switching =
+            |a: f64| dphi < 0.0 && a * (-dphi).powf(s_phi) > delta * theta.powf(s_theta);
+        let armijo = |ph: f64, a: f64| le(ph - phi, eta * a * dphi, phi);
+        // Some(augment the filter) if the trial point (θ, φ), tested with the step a, is
+        // accepted (IPOPT's FilterLSAcceptor): the Armijo condition where θ ≤ θ_min and the
+        // switching condition holds, else a sufficient decrease of θ or φ (and no increase of φ
+        // by more than 10^5 of its magnitude, IPOPT's obj_max_inc); then acceptable to the
+        // filter. The filter is augmented unless the step is of f-type (switching condition and
+        // Armijo at the point), whatever θ_min.
+        let decide = |th: f64, ph: f64, a: f64, filter: &mut Filter| -> Option<bool> {
+            if th > theta_max {
                 return None;
             }
-            let switching = dphi < 0.0 && a * (-dphi).powf(s_phi) > delta * theta.powf(s_theta);
-            if theta <= theta_min && switching {
-                (ph <= phi + eta * a * dphi).then_some(false)
-            } else if th <= (1.0 - g_theta) * theta || ph <= phi - g_phi * theta {
-                Some(true)
+            let current = if theta <= theta_min && switching(a) {
+                armijo(ph, a)
             } else {
-                None
+                let base = if phi.abs() > 10.0 {
+                    phi.abs().log10()
+                } else {
+                    1.0
+                };
+                let too_fast = ph > phi && (ph - phi).log10() > 5.0 + base;
+                !too_fast
+                    && (le(th, (1.0 - g_theta) * theta, theta) || le(ph - phi, -g_phi * theta, phi))
+            };
+            if !current {
+                filter.last_rejected_by_filter = false;
+                return None;
             }
+            if !filter.acceptable(th, ph) {
+                filter.last_rejected_by_filter = true;
+                return None;
+            }
+            filter.accepted();
+            Some(!(switching(a) && armijo(ph, a)))
         };
         let mut alpha = alpha_max;
         let mut accepted: Option<Accepted> = None;
@@ -1005,7 +1100,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             ls_count += 1;
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
             if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
-                if let Some(augment) = decide(th, ph, alpha, &filter) {
+                if let Some(augment) = decide(th, ph, alpha, &mut filter) {
                     accepted = Some((zt, pt, augment, alpha, None));
                     break;
                 }
@@ -1048,7 +1143,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                         let Some((ps, ths, phs)) = trial(&mut prob, &zs) else {
                             break;
                         };
-                        if let Some(augment) = decide(ths, phs, alpha, &filter) {
+                        if let Some(augment) = decide(ths, phs, alpha, &mut filter) {
                             accepted = Some((zs, ps, augment, alpha_soc, Some(r.clone())));
                             break;
                         }
@@ -1070,6 +1165,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             alpha *= 0.5;
         }
         let Some((zt, pt, augment, a, soc)) = accepted else {
+            // IPOPT calls no restoration at an acceptable point: the line search fails there
+            // when the step is dominated by rounding, and minimising the infeasibility from a
+            // feasible point can only move away from it.
+            if acceptable_here {
+                status = Status::Acceptable;
+                break;
+            }
             // No acceptable step: the feasibility restoration phase minimises the
             // infeasibility from here; a minimum with ‖c‖ > 0 is a locally infeasible point.
             restorations += 1;
@@ -1098,8 +1200,8 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                             vu[i] = (mu / (prob.u[i] - z[i])).min(1e3);
                         }
                     }
-                    filter.clear();
-                    filter.push((theta_here, f64::INFINITY));
+                    filter.reset();
+                    filter.entries.push((theta_here, f64::INFINITY));
                     iter += 1;
                     log.push(IterationLog {
                         objective: p.f,
@@ -1122,7 +1224,9 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
         };
         if augment {
-            filter.push(((1.0 - g_theta) * theta, phi - g_phi * theta));
+            filter
+                .entries
+                .push(((1.0 - g_theta) * theta, phi - g_phi * theta));
         }
         dbg.2 = ls_count;
         dbg.3 = if soc.is_some() {
@@ -1429,6 +1533,8 @@ fn restore(
         max_iter: 500,
         hessian: Hessian::Exact,
         barrier: Barrier::Monotone,
+        // The restoration problem's bounds are the relaxed ones already.
+        bound_relax_factor: 0.0,
         ..options.clone()
     };
     let sol = solve(&mut r, &opts).ok()?;

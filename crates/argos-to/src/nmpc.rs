@@ -103,7 +103,9 @@ pub enum NmpcSolver {
 pub struct NmpcOptions {
     /// The solver.
     pub solver: NmpcSolver,
-    /// Options of [`NmpcSolver::Ipm`] (its `warm_start` is set by the controller).
+    /// Options of [`NmpcSolver::Ipm`] (its `warm_start` is set by the controller). The default
+    /// has no bound relaxation (`bound_relax_factor` 0), so that the controls applied to the
+    /// plant stay within the actuator limits exactly.
     pub ipm: IpmOptions,
     /// Options of [`NmpcSolver::Sqp`] and [`NmpcSolver::Rti`] (the QP options are the RTI's).
     pub sqp: SqpOptions,
@@ -117,7 +119,10 @@ impl Default for NmpcOptions {
     fn default() -> Self {
         NmpcOptions {
             solver: NmpcSolver::Ipm,
-            ipm: IpmOptions::default(),
+            ipm: IpmOptions {
+                bound_relax_factor: 0.0,
+                ..IpmOptions::default()
+            },
             sqp: SqpOptions::default(),
             rti_converge_first: true,
         }
@@ -405,7 +410,9 @@ impl<P: Ocp> Nmpc<P> {
 /// Runs NMPC with the interior point ([`NmpcSolver::Ipm`]): `make(x)` is the problem from state
 /// x (its objective the tracking cost, no terminal constraint), transcribed by `method` over
 /// `horizon` intervals of `dt`, the node-sum objective (3-53); the plant is one RK4 step of the
-/// same model per interval. See [`run_with`] for the other solvers.
+/// same model per interval. The solves use `options` without bound relaxation
+/// (`bound_relax_factor` 0), so that the applied controls stay within their limits exactly. See
+/// [`run_with`] for the other solvers.
 #[allow(clippy::too_many_arguments)]
 pub fn run<P: Ocp>(
     make: impl Fn(&[f64]) -> P,
@@ -420,7 +427,10 @@ pub fn run<P: Ocp>(
 ) -> Result<NmpcRun, SolveError> {
     let opts = NmpcOptions {
         solver: NmpcSolver::Ipm,
-        ipm: options.clone(),
+        ipm: IpmOptions {
+            bound_relax_factor: 0.0,
+            ..options.clone()
+        },
         ..Default::default()
     };
     run_with(

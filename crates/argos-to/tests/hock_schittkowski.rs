@@ -35,7 +35,9 @@ fn test_set(options: &IpmOptions) -> usize {
         let f_star = p.optimum().unwrap();
         let ok = sol.status == Status::Optimal
             && (sol.objective - f_star).abs() <= 1e-6 * f_star.abs().max(1.0)
-            && sol.max_violation <= 1e-7;
+            // IPOPT's bound relaxation (1e-8 × max(1, |bound|)): HS071's active g ≥ 25 ends
+            // 2.5e-7 below 25, as in IPOPT.
+            && sol.max_violation <= 1e-6;
         println!(
             "{p:?}: {:?} in {} iterations, f = {:.10} (f* = {f_star:.10}), violation {:.1e}",
             sol.status, sol.iterations, sol.objective, sol.max_violation
@@ -65,6 +67,27 @@ fn hs071_matches_ipopt_point_and_multipliers() {
     // multipliers, with the same sign convention (Lagrangian f + λᵀg).
     let sol = solve(&mut AdNlp(TestProblem::Hs071), &IpmOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Optimal);
+    // IPOPT's printed objective, 1.7014017140224134e+01: below f* = 17.0140172890 because
+    // both relax the bounds by 1e-8 (the active g ≥ 25 and x₀ ≥ 1).
+    assert!(
+        (sol.objective - 17.014_017_140_224_134).abs() < 1e-8,
+        "f = {:.15}",
+        sol.objective
+    );
+    let unrelaxed = solve(
+        &mut AdNlp(TestProblem::Hs071),
+        &IpmOptions {
+            bound_relax_factor: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!((unrelaxed.objective - 17.014_017_289).abs() < 1e-8);
+    assert!(
+        unrelaxed.max_violation < 1e-8,
+        "{}",
+        unrelaxed.max_violation
+    );
     let x = [1.0, 4.742_999_64, 3.821_149_98, 1.379_408_29];
     let lam = [-0.552_293_66, 0.161_468_56];
     for i in 0..4 {

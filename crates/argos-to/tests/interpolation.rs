@@ -7,6 +7,11 @@ use argos_to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos_to::two_link::TwoLink;
 use argos_to::{IpmOptions, Status, solve};
 
+/// The largest violation a solution may show: the interior point relaxes every bound by
+/// 1e-8 × max(1, |bound|), as IPOPT does, so |u| ≤ 20 N m may end 2e-7 beyond (the
+/// collocation defects themselves are below 1e-8).
+const RELAXED_BOUNDS: f64 = 2.5e-7;
+
 fn transcription(method: Method, segments: usize) -> Transcription<TwoLink> {
     Transcription {
         ocp: TwoLink::default(),
@@ -127,7 +132,7 @@ fn mesh_refinement_resolves_warm() {
             sol.objective, sol.iterations, w.objective, w.iterations, c.objective, c.iterations
         );
         assert_eq!(w.status, Status::Optimal);
-        assert!(w.max_violation < 1e-8);
+        assert!(w.max_violation < RELAXED_BOUNDS);
         // The swing-up has many local optima (measured, trapezoidal: coarse 0.845, refined
         // 2.362, cold 4.515); the refined solve is a feasible optimum of the fine mesh.
         assert!(w.objective.is_finite() && w.objective > 0.0);
@@ -152,7 +157,7 @@ fn a_piecewise_linear_guess_passes_through_its_waypoints() {
         .unwrap();
     let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Optimal);
-    assert!(sol.max_violation < 1e-8);
+    assert!(sol.max_violation < RELAXED_BOUNDS);
     // Bad waypoints are typed errors.
     assert!(t.piecewise_linear_guess(&[(1.5, mid.clone())]).is_err());
     assert!(t.piecewise_linear_guess(&[(0.5, vec![0.0])]).is_err());

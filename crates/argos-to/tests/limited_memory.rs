@@ -55,7 +55,8 @@ fn problems_without_a_hessian_reach_their_known_optima() {
         let f_star = p.optimum().unwrap();
         let ok = sol.status == Status::Optimal
             && (sol.objective - f_star).abs() <= 1e-6 * f_star.abs().max(1.0)
-            && sol.max_violation <= 1e-7
+            // (the bounds are relaxed by 1e-8 × max(1, |bound|), as IPOPT's)
+            && sol.max_violation <= 1e-6
             && sol.iterations <= 200;
         println!(
             "{p:?}: L-BFGS {:?} in {} iterations (exact Hessian: {}), f = {:.10} (f* = {f_star:.10}), violation {:.1e}",

@@ -6,6 +6,11 @@ use argos_to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos_to::two_link::TwoLink;
 use argos_to::{IpmOptions, Nlp, Status, solve};
 
+/// The largest violation a solution may show: the interior point relaxes every bound by
+/// 1e-8 × max(1, |bound|), as IPOPT does, so |u| ≤ 20 N m may end 2e-7 beyond (the
+/// collocation defects themselves are below 1e-8).
+const RELAXED_BOUNDS: f64 = 2.5e-7;
+
 fn point(n: usize, seed: u64) -> Vec<f64> {
     let mut s = seed;
     (0..n)
@@ -136,7 +141,7 @@ fn swing_up_by_trapezoidal_collocation() {
     );
     assert_eq!(sol.status, Status::Optimal);
     // The collocation defects (3-9) vanish: the dynamics hold at the collocation points.
-    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
+    assert!(sol.max_violation < RELAXED_BOUNDS, "{}", sol.max_violation);
     let (t, x, u) = nlp.elements.unpack(&sol.x);
     assert_eq!(t.len(), 41);
     assert!((x[40][0] - std::f64::consts::PI).abs() < 1e-12 && x[0][0] == 0.0);
@@ -172,8 +177,9 @@ fn swing_up_by_trapezoidal_collocation() {
         sol.status, sol.iterations, sol.objective, sol.max_violation
     );
     assert_eq!(sol.status, Status::Optimal);
-    assert!(sol.max_violation < 1e-8);
-    assert!((1.0..=6.0).contains(&t_f));
+    assert!(sol.max_violation < RELAXED_BOUNDS);
+    // (T ≤ 6 s relaxed by 6e-8, see RELAXED_BOUNDS)
+    assert!((1.0 - 1e-7..=6.0 + 1e-7).contains(&t_f), "{t_f}");
 }
 
 #[test]
@@ -198,7 +204,7 @@ fn swing_up_by_hermite_simpson_collocation() {
         sol.solve_time * 1e3
     );
     assert_eq!(sol.status, Status::Optimal);
-    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
+    assert!(sol.max_violation < RELAXED_BOUNDS, "{}", sol.max_violation);
     let (_, x, _) = nlp.elements.unpack(&sol.x);
     assert!((x[40][0] - std::f64::consts::PI).abs() < 1e-12);
 }
@@ -225,7 +231,7 @@ fn swing_up_by_multiple_shooting() {
         sol.solve_time * 1e3
     );
     assert_eq!(sol.status, Status::Optimal);
-    assert!(sol.max_violation < 1e-8, "{}", sol.max_violation);
+    assert!(sol.max_violation < RELAXED_BOUNDS, "{}", sol.max_violation);
 }
 
 #[test]
@@ -256,7 +262,7 @@ fn the_setups_of_tables_3_2_and_3_3_solve() {
             sol.solve_time * 1e3
         );
         assert_eq!(sol.status, Status::Optimal, "{name} {:?}", s.method);
-        assert!(sol.max_violation < 1e-8);
+        assert!(sol.max_violation < RELAXED_BOUNDS);
         assert!((r.x.last().unwrap()[0] - std::f64::consts::PI).abs() < 1e-12);
     }
 }
