@@ -254,9 +254,10 @@ fn free_phase_durations_from_the_cli() {
         .collect();
     assert_eq!(d.len(), 16);
     assert!((d.iter().sum::<f64>() - 7.2).abs() < 1e-9);
+    // (the bounds are relaxed by 1e-8 × max(1, |bound|), as IPOPT's)
     for (a, b) in d.iter().zip(&d0) {
         assert!(
-            *a >= 0.5 * b - 1e-9 && *a <= 1.5 * b + 1e-9,
+            *a >= 0.5 * b - 2e-8 && *a <= 1.5 * b + 2e-8,
             "{a} vs nominal {b}"
         );
     }

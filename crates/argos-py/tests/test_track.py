@@ -62,11 +62,14 @@ def test_free_phase_durations():
     assert free.objective <= fixed.objective + 1e-6
     d, d0 = free.phase_durations, fixed.phase_durations
     assert len(d) == len(d0) == 16
-    assert np.all(d >= 0.5 * d0 - 1e-9) and np.all(d <= 1.5 * d0 + 1e-9)
+    # (bounds relaxed by 1e-8 x max(1, |bound|), as IPOPT's)
+    assert np.all(d >= 0.5 * d0 - 2e-8) and np.all(d <= 1.5 * d0 + 2e-8)
     assert abs(d.sum() - 7.2) < 1e-9 and abs(free.duration - 7.2) < 1e-9
     # The points' times follow the unequal segments, and the interpolant passes through them.
     t = free.t
     assert abs(t[-1] - 7.2) < 1e-9 and not np.allclose(np.diff(t), np.diff(t)[0])
-    assert np.allclose(free.state(t), free.states, atol=1e-9)
+    # (at the midpoints the cubic (4-72) misses the point by the residual of (4-59), at most
+    # the solver's tol: 4e-9 measured)
+    assert np.allclose(free.state(t), free.states, atol=1e-8)
     with pytest.raises(ValueError, match="min_factor"):
         argos.optimize(0.4, phase_bounds=(1.2, 1.5))

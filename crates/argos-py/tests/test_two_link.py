@@ -12,6 +12,10 @@ import pytest
 import argos
 from argos import nlp
 
+# The interior point relaxes every bound by 1e-8 x max(1, |bound|), as IPOPT does: |u| <= 20 N m
+# may end 2e-7 beyond (the collocation defects stay below 1e-8).
+RELAXED_BOUNDS = 2.5e-7
+
 METHODS = ["trapezoidal", "hermite-simpson", "multiple-shooting"]
 GOAL = np.array([math.pi, 0.0, 0.0, 0.0])
 
@@ -43,7 +47,7 @@ def test_reference_problem_result(reference_solve: nlp.TwoLinkResult) -> None:
     assert r["status_message"] is None
     assert r["setup"] == 1 and r["segments"] == 40 and not r["free_time"]
     assert r["final_time"] == 4.0
-    assert r["max_violation"] < 1e-8
+    assert r["max_violation"] < RELAXED_BOUNDS
     assert 0 < r["iterations"] < 100
     assert r["solve_time"] > 0 and r["objective"] > 0
     # Shapes: nodes, and the point-major decision vector.
@@ -61,7 +65,7 @@ def test_reference_problem_result(reference_solve: nlp.TwoLinkResult) -> None:
     np.testing.assert_array_equal(r["x"][0], np.zeros(4))
     np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-12)
     u_all = r["z"].reshape(n, 6)[:, 4:]
-    assert np.all(np.abs(u_all) <= 20.0 + 1e-8)
+    assert np.all(np.abs(u_all) <= 20.0 + RELAXED_BOUNDS)
     assert np.all(np.abs(r["z"].reshape(n, 6)[:, 0]) <= 1.5 * math.pi + 1e-8)
     assert np.all(np.abs(r["z"].reshape(n, 6)[:, 1]) <= math.pi + 1e-8)
     assert np.max(np.abs(r["constraints"])) < 1e-8
@@ -92,17 +96,17 @@ def test_the_setups_of_tables_3_2_and_3_3(method: str, setup: int, free_time: bo
     r = nlp.two_link(method, setup=setup, free_time=free_time)
     assert r["status"] == "optimal", r["status_message"]
     assert r["setup"] == setup and r["free_time"] == free_time
-    assert r["max_violation"] < 1e-8
+    assert r["max_violation"] < RELAXED_BOUNDS
     n = points(method)
     assert r["z"].shape == (6 * n + int(free_time),)
     if free_time:
-        assert 1.0 <= r["final_time"] <= 6.0 and r["z"][-1] == r["final_time"]
+        assert 1.0 - 1e-7 <= r["final_time"] <= 6.0 + 1e-7 and r["z"][-1] == r["final_time"]
     else:
         assert r["final_time"] == 6.0
     assert r["t"][-1] == pytest.approx(r["final_time"], abs=1e-12)
     np.testing.assert_array_equal(r["x"][0], np.zeros(4))
     np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-12)
-    assert np.all(np.abs(r["u"]) <= 20.0 + 1e-8)
+    assert np.all(np.abs(r["u"]) <= 20.0 + RELAXED_BOUNDS)
     if setup == 2:
         # (3-49) with (3-50): the node sum over k = 1..N.
         q, rr = np.array([0.1, 0.01, 0.1, 0.1]), np.array([0.08, 0.08])
@@ -233,11 +237,11 @@ def test_single_shooting_on_a_short_horizon() -> None:
     assert r["constraints"].shape == r["lambda"].shape == (4 + 2 * 19,)
     np.testing.assert_allclose(r["constraints"][:4], GOAL, rtol=0, atol=1e-8)
     np.testing.assert_allclose(r["x"][-1], GOAL, rtol=0, atol=1e-8)
-    assert r["max_violation"] < 1e-8
+    assert r["max_violation"] < RELAXED_BOUNDS
     # The controls are z, piecewise constant; the last node's is 0 (the (3-49) cost's minimum).
     np.testing.assert_array_equal(r["u"][:-1].ravel(), r["z"])
     np.testing.assert_array_equal(r["u"][-1], [0.0, 0.0])
-    assert np.all(np.abs(r["z"]) <= 20.0 + 1e-8)
+    assert np.all(np.abs(r["z"]) <= 20.0 + RELAXED_BOUNDS)
     # The states are the RK4 rollout of the controls, recomputed here.
     np.testing.assert_allclose(r["x"], rk4_rollout(r["u"][:-1], 1.5), rtol=0, atol=1e-9)
     # (3-49) with (3-50) over the nodes k = 1..N.

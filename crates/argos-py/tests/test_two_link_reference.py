@@ -2,13 +2,12 @@
 ``benches/reference/two_link_vs_casadi.py`` (the shared reference, T = 4 s fixed, objective
 (3-37), N = 40, the three methods), one solve per solver and method.
 
-Issue #5 asks for objectives within 0.1 % of IPOPT's. The swing-up is nonconvex. Trapezoidal
-collocation and multiple shooting reach IPOPT's optimum; trapezoidal also takes its exact path,
-22 iterations each. On Hermite–Simpson the two solvers' iterates part at iteration 17 and reach
-different local optima. So for Hermite–Simpson the test asserts only that each solver started at
-the other's solution stays there: both answers are local optima of the same problem. For every
-method it checks that the dynamics hold at argos's solution (defects < 1e-8) and that argos's
-multipliers make CasADi's Lagrangian stationary."""
+Issue #5 asks for objectives within 0.1 % of IPOPT's. The swing-up is nonconvex, so this holds
+only where the two solvers take the same path: argos follows IPOPT's filter line search, its
+filter rules and its bound relaxation (docs/solver.md), and every method reaches IPOPT's optimum;
+trapezoidal and Hermite–Simpson collocation take its exact path (22 and 38 iterations). For every
+method the test checks that the dynamics hold at argos's solution (defects < 1e-8) and that
+argos's multipliers make CasADi's Lagrangian stationary."""
 
 import numpy as np
 import pytest
@@ -28,15 +27,12 @@ def test_case_a_against_ipopt(method: str) -> None:
     # multipliers make the CasADi Lagrangian stationary there.
     assert row.f_check <= 1e-9, report
     assert row.kkt <= 1e-6, report
-    assert row.bound_violation <= 1e-8, report
+    # (argos and IPOPT relax the bounds by 1e-8 x max(1, |bound|): |u| <= 20 by 2e-7)
+    assert row.bound_violation <= 2.5e-7, report
     # The dynamics hold at the collocation points.
     assert row.defect < reference.DEFECT_TOLERANCE, report
-    verdict = row.verdict()
-    if method == "hermite-simpson":
-        assert verdict == "agree" or verdict.startswith("different local optima"), report
-    else:
-        assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
-    if method == "trapezoidal":
+    assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
+    if method in ("trapezoidal", "hermite-simpson"):
         assert row.argos_iterations == row.ipopt_iterations, report
 
 
@@ -66,15 +62,9 @@ def test_table_mode_rows_against_argos() -> None:
         else:
             assert row["final_time"] == case.final_time, label
         ours = nlp.two_link(case.method, segments=40, **case.argos_kwargs())
-        assert ours["status"] == "optimal" and ours["max_violation"] < 1e-8, label
+        assert ours["status"] == "optimal" and ours["max_violation"] < 2.5e-7, label  # relaxed bounds
         rel = abs(ours["objective"] - row["objective"]) / abs(row["objective"])
-        if (case.method, case.setup, case.final_time) == ("multiple-shooting", 2, 6.0):
-            # Known: argos stops at a poorer local optimum (J 85.6 against 29.6). Both are
-            # local optima of the same problem: each solver restarted at the other's solution
-            # stays there.
-            verdict = reference.compare_case(case, repeats=1).verdict()
-            assert verdict.startswith("different local optima"), (label, verdict)
-        elif case.method == reference.SHOOTING and case.setup == 1:
+        if case.method == reference.SHOOTING and case.setup == 1:
             # argos's exact Hessian finds a lower local optimum (J 14.96) than IPOPT (17.08,
             # multiple shooting's optimum); started at IPOPT's controls argos stays there.
             assert ours["objective"] < row["objective"], (label, ours["objective"])
@@ -85,6 +75,7 @@ def test_table_mode_rows_against_argos() -> None:
             assert back["status"] == "optimal", label
             assert back["objective"] == pytest.approx(row["objective"], rel=1e-6), label
         else:
-            # Issue #5: the objectives agree within 0.1 % (measured: <= 3e-8).
+            # Issue #5: the objectives agree within 0.1 % (measured 2026-12-17: every row,
+            # multiple shooting setup 2 T = 6 s included, 29.569072 in IPOPT's 76 iterations).
             assert rel <= reference.OBJECTIVE_TOLERANCE, (label, ours["objective"], row)
             assert ours["final_time"] == pytest.approx(row["final_time"], abs=1e-4), label
