@@ -861,18 +861,18 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         }
         let mut jtl = vec![0.0; nz];
         jt_times(&jac_vals, &lambda, &mut jtl);
-        if free_mode {
-            // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
+        // The Newton step for the gradient `grad` of the (barrier) objective in z: the solution
+        // of K (dz, dλ) = −(grad + Jᵀλ; c), fixed variables not moving.
+        let newton = |kkt: &mut Kkt, grad: &dyn Fn(usize) -> f64| -> Vec<f64> {
             let mut rhs = vec![0.0; nz + m];
             for i in 0..nz {
-                let gi = if i < n { p.grad[i] } else { 0.0 };
-                rhs[i] = if fixed[i] { 0.0 } else { -(gi + jtl[i]) };
+                rhs[i] = if fixed[i] { 0.0 } else { -(grad(i) + jtl[i]) };
             }
             for i in 0..m {
                 rhs[nz + i] = -cz[i];
             }
             solve_kkt(
-                &mut kkt,
+                kkt,
                 lbfgs.as_ref(),
                 low_rank.as_ref(),
                 &sigma,
@@ -880,6 +880,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 n,
                 &mut rhs,
             );
+            rhs
+        };
+        if free_mode {
+            // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
+            let rhs = newton(&mut kkt, &|i| if i < n { p.grad[i] } else { 0.0 });
             let (mut a_p, mut a_d) = (1.0f64, 1.0f64);
             let (mut csum, mut dl, mut du) = (0.0, vec![0.0; nz], vec![0.0; nz]);
             for i in 0..nz {
@@ -937,26 +942,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             grad_phi[i] = b;
         }
-        let mut rhs = vec![0.0; nz + m];
-        for i in 0..nz {
-            rhs[i] = if fixed[i] {
-                0.0
-            } else {
-                -(grad_phi[i] + jtl[i])
-            };
-        }
-        for i in 0..m {
-            rhs[nz + i] = -cz[i];
-        }
-        solve_kkt(
-            &mut kkt,
-            lbfgs.as_ref(),
-            low_rank.as_ref(),
-            &sigma,
-            delta_w,
-            n,
-            &mut rhs,
-        );
+        let rhs = newton(&mut kkt, &|i| grad_phi[i]);
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
         let (mut dz, dlam) = (dz.to_vec(), dlam.to_vec());
