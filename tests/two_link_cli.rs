@@ -260,7 +260,8 @@ fn table_json_has_every_row_with_finite_numbers() {
             "{r}"
         );
         let t_f = a["final_time"].as_f64().unwrap();
-        assert!((1.0 - 1e-9..=6.0 + 1e-9).contains(&t_f), "{r}");
+        // Within [1, 6] s as the solver relaxes them (1e-8 × max(1, |bound|)).
+        assert!((1.0 - 1e-8..=6.0 + 6e-8).contains(&t_f), "{r}");
         assert!(r["casadi"].is_null() && r["objective_rel_diff"].is_null());
         let single = r["problem"]["method"] == "single-shooting";
         assert_eq!(r["thesis"].is_null(), single, "{r}");

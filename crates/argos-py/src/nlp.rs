@@ -350,7 +350,13 @@ fn bound_vector(
     Ok(v.into_iter().map(|x| x.clamp(-INF, INF)).collect())
 }
 
-fn options(tol: f64, max_iter: usize, verbose: bool, barrier: &str) -> PyResult<IpmOptions> {
+fn options(
+    tol: f64,
+    max_iter: usize,
+    verbose: bool,
+    barrier: &str,
+    watchdog: usize,
+) -> PyResult<IpmOptions> {
     if !(tol.is_finite() && tol > 0.0) {
         return Err(invalid(format!(
             "tol must be positive and finite, got {tol}"
@@ -361,6 +367,7 @@ fn options(tol: f64, max_iter: usize, verbose: bool, barrier: &str) -> PyResult<
         max_iter,
         verbose,
         barrier: barrier_of(barrier)?,
+        watchdog_shortened_iter_trigger: watchdog,
         ..IpmOptions::default()
     })
 }
@@ -459,7 +466,8 @@ fn failure_error(py: Python<'_>, message: String, exception: Option<PyErr>) -> P
         tol = 1e-8,
         max_iter = 3000,
         verbose = false,
-        barrier = "monotone"
+        barrier = "monotone",
+        watchdog = 10
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -481,8 +489,9 @@ pub(crate) fn nlp_solve<'py>(
     max_iter: usize,
     verbose: bool,
     barrier: &str,
+    watchdog: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
     let objective = callable(objective, "objective")?;
     let gradient = callable(gradient, "gradient")?;
     let constraints = opt_callable(constraints, "constraints")?;
@@ -618,7 +627,15 @@ pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
 #[pyfunction]
 #[pyo3(
     name = "_nlp_solve_test_problem",
-    signature = (name, *, tol = 1e-8, max_iter = 3000, verbose = false, barrier = "monotone")
+    signature = (
+        name,
+        *,
+        tol = 1e-8,
+        max_iter = 3000,
+        verbose = false,
+        barrier = "monotone",
+        watchdog = 10
+    )
 )]
 pub(crate) fn nlp_solve_test_problem<'py>(
     py: Python<'py>,
@@ -627,8 +644,9 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     max_iter: usize,
     verbose: bool,
     barrier: &str,
+    watchdog: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
     let problems = all_problems();
     let Some(&problem) = problems
         .iter()
@@ -831,7 +849,8 @@ fn solve_swing_up_from(
         tol = 1e-8,
         max_iter = 3000,
         verbose = false,
-        barrier = "monotone"
+        barrier = "monotone",
+        watchdog = 10
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -847,8 +866,9 @@ pub(crate) fn nlp_two_link<'py>(
     max_iter: usize,
     verbose: bool,
     barrier: &str,
+    watchdog: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
     let m = two_link_method(method)?;
     // The setup's segments, final time and objective (`SwingUp`'s method is not used for
     // single shooting).

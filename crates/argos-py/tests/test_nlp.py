@@ -355,6 +355,20 @@ def test_the_adaptive_barrier_reaches_the_same_hs071_point():
         nlp.two_link(barrier="fast")
 
 
+def test_the_watchdog_gives_ipopts_iteration_count():
+    # IPOPT's watchdog (watchdog_shortened_iter_trigger 10): multiple shooting of setup 1 (T
+    # free) takes IPOPT 3.14's 93 iterations to J = 8.416885; without it argos takes more.
+    on = nlp.two_link("multiple-shooting", setup=1)
+    off = nlp.two_link("multiple-shooting", setup=1, watchdog=0)
+    assert on["status"] == off["status"] == "optimal"
+    assert on["iterations"] == 93
+    assert off["iterations"] > 93
+    assert on["objective"] == pytest.approx(8.416885, abs=1e-6)
+    assert off["objective"] == pytest.approx(on["objective"], rel=1e-9)
+    with pytest.raises(OverflowError):
+        nlp.two_link(watchdog=-1)
+
+
 def test_inconsistent_bounds_raise_the_solvers_message():
     with pytest.raises(argos.InvalidInputError) as e:
         solve_kw(hs071(lb=[2.0, 1.0, 1.0, 1.0], ub=[1.0, 5.0, 5.0, 5.0]))

@@ -99,6 +99,17 @@ pub struct IpmOptions {
     /// that much; `Solution::max_violation` measures against the unrelaxed bounds. 0 turns it
     /// off.
     pub bound_relax_factor: f64,
+    /// IPOPT's watchdog (`watchdog_shortened_iter_trigger`: 10): after this many successive
+    /// iterations whose line search cut the step, the next steps are taken in full as long as
+    /// the line search of the iterate where the watchdog started would have accepted none (at
+    /// most `watchdog_trial_iter_max` of them); if none of them is acceptable to that
+    /// iterate's filter and merit values the solver returns there and backtracks along its
+    /// direction. It lets the iterates leave a region where the filter and the barrier cut
+    /// every step short (Chamberlain et al.'s watchdog technique). 0 turns it off.
+    pub watchdog_shortened_iter_trigger: usize,
+    /// The full steps the watchdog may take before it returns (IPOPT's
+    /// `watchdog_trial_iter_max`: 3).
+    pub watchdog_trial_iter_max: usize,
 }
 
 /// The barrier-parameter update.
@@ -147,6 +158,8 @@ impl Default for IpmOptions {
             acceptable_iter: 0,
             barrier: Barrier::Monotone,
             bound_relax_factor: 1e-8,
+            watchdog_shortened_iter_trigger: 10,
+            watchdog_trial_iter_max: 3,
         }
     }
 }
@@ -272,6 +285,28 @@ impl Filter {
 /// An accepted trial: the point, its evaluation, whether to augment the filter, the primal step,
 /// and the second-order-correction direction if the point is one.
 type Accepted = (Vec<f64>, Point, bool, f64, Option<Vec<f64>>);
+
+/// Where IPOPT's watchdog started: the iterate, its search direction and the reference values
+/// of its line search, to return to if the full steps it lets through lead nowhere.
+struct Watchdog {
+    z: Vec<f64>,
+    p: Point,
+    cz: Vec<f64>,
+    lambda: Vec<f64>,
+    vl: Vec<f64>,
+    vu: Vec<f64>,
+    dz: Vec<f64>,
+    dlam: Vec<f64>,
+    dvl: Vec<f64>,
+    dvu: Vec<f64>,
+    alpha_z: f64,
+    alpha_max: f64,
+    theta: f64,
+    phi: f64,
+    dphi: f64,
+    /// Full steps taken so far without the reference accepting one.
+    trials: usize,
+}
 
 /// Everything the callbacks give at one point.
 #[derive(Clone)]
@@ -621,6 +656,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     // that took 22 iterations against 20).
     let mu_min = options.tol / 10.0;
     let mut mu_max = f64::INFINITY;
+    // IPOPT's watchdog: the active one, the successive shortened steps, and the μ it belongs
+    // to (a new μ ends it where it is, as in IPOPT).
+    let mut watchdog: Option<Watchdog> = None;
+    let mut shortened = 0usize;
+    let mut watchdog_mu = f64::NAN;
     loop {
         // Derivatives at the iterate.
         if let Err(e) = eval_jac(&mut prob, &z[..n], &mut jac_vals, false) {
@@ -945,14 +985,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let rhs = newton(&mut kkt, &|i| grad_phi[i]);
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
-        let (mut dz, dlam) = (dz.to_vec(), dlam.to_vec());
+        let (mut dz, mut dlam) = (dz.to_vec(), dlam.to_vec());
         // Fixed variables do not move (their huge Σ makes the step ~1e-20; make it exact).
         for i in 0..nz {
             if fixed[i] {
                 dz[i] = 0.0;
             }
         }
-        let dvl: Vec<f64> = (0..nz)
+        let mut dvl: Vec<f64> = (0..nz)
             .map(|i| {
                 if has_l[i] {
                     mu / (z[i] - prob.l[i]) - vl[i] - vl[i] / (z[i] - prob.l[i]) * dz[i]
@@ -961,7 +1001,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 }
             })
             .collect();
-        let dvu: Vec<f64> = (0..nz)
+        let mut dvu: Vec<f64> = (0..nz)
             .map(|i| {
                 if has_u[i] {
                     mu / (prob.u[i] - z[i]) - vu[i] + vu[i] / (prob.u[i] - z[i]) * dz[i]
@@ -983,7 +1023,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             a
         };
-        let alpha_max = frac(&z, &dz, &prob.l, &prob.u);
+        let mut alpha_max = frac(&z, &dz, &prob.l, &prob.u);
         if options.verbose {
             let mut lim = String::new();
             let mut a = 1.0f64;
@@ -1023,6 +1063,39 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let theta = norm1(&cz);
         let phi = prob.barrier(&p, &z, mu);
         let dphi: f64 = (0..nz).map(|i| grad_phi[i] * dz[i]).sum();
+        // The watchdog (IPOPT's BacktrackingLineSearch): a new μ ends it; after
+        // `watchdog_shortened_iter_trigger` successive shortened steps it starts here.
+        if mu != watchdog_mu {
+            watchdog = None;
+            shortened = 0;
+            watchdog_mu = mu;
+        }
+        let trigger = options.watchdog_shortened_iter_trigger;
+        if watchdog.is_none() && trigger > 0 && shortened >= trigger {
+            watchdog = Some(Watchdog {
+                z: z.clone(),
+                p: p.clone(),
+                cz: cz.clone(),
+                lambda: lambda.clone(),
+                vl: vl.clone(),
+                vu: vu.clone(),
+                dz: dz.clone(),
+                dlam: dlam.clone(),
+                dvl: dvl.clone(),
+                dvu: dvu.clone(),
+                alpha_z,
+                alpha_max,
+                theta,
+                phi,
+                dphi,
+                trials: 0,
+            });
+        }
+        // The reference values of the acceptance tests: the iterate's, or while the watchdog
+        // is active (and after it returned) those of the iterate where it started.
+        let (theta, phi, dphi) = watchdog
+            .as_ref()
+            .map_or((theta, phi, dphi), |w| (w.theta, w.phi, w.dphi));
         let (s_phi, s_theta, delta, eta, g_theta, g_phi): (f64, f64, f64, f64, f64, f64) =
             (2.3, 1.1, 1.0, 1e-8, 1e-5, 1e-8);
         let alpha_min = {
@@ -1082,7 +1155,59 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         let mut alpha = alpha_max;
         let mut accepted: Option<Accepted> = None;
         let mut first = true;
-        while alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
+        // Backtracking cuts of the accepted step (IPOPT's n_steps), and the watchdog's mark
+        // for the log ('w' a full step let through, 'W' the watchdog's success).
+        let mut n_steps = 0usize;
+        let mut watchdog_mark = None;
+        if let Some(mut w) = watchdog.take() {
+            // One trial, the full step, tested against the watchdog's reference with its
+            // step α (IPOPT's watchdog_alpha_primal_test); no second-order correction.
+            ls_count += 1;
+            let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
+            let ev = trial(&mut prob, &zt);
+            let mut back = ev.is_none();
+            let mut keep = false;
+            if let Some((pt, th, ph)) = ev {
+                if let Some(augment) = decide(th, ph, w.alpha_max, &mut filter) {
+                    accepted = Some((zt, pt, augment, alpha, None));
+                    watchdog_mark = Some('W');
+                } else {
+                    w.trials += 1;
+                    if w.trials > options.watchdog_trial_iter_max {
+                        back = true;
+                    } else {
+                        // Taken although not acceptable; the filter stays as it is.
+                        accepted = Some((zt, pt, false, alpha, None));
+                        watchdog_mark = Some('w');
+                        keep = true;
+                    }
+                }
+            }
+            if keep {
+                watchdog = Some(w);
+            } else if back {
+                // Return to where the watchdog started and backtrack along its direction
+                // from half its step (IPOPT's StopWatchDog and skip_first_trial_point).
+                z = w.z;
+                p = w.p;
+                cz = w.cz;
+                lambda = w.lambda;
+                vl = w.vl;
+                vu = w.vu;
+                dz = w.dz;
+                dlam = w.dlam;
+                dvl = w.dvl;
+                dvu = w.dvu;
+                alpha_z = w.alpha_z;
+                alpha_max = w.alpha_max;
+                alpha = 0.5 * alpha_max;
+                first = false;
+                shortened = 0;
+                // The step is from the watchdog's start, not from this iterate.
+                previous = None;
+            }
+        }
+        while accepted.is_none() && alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
             ls_count += 1;
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
             if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
@@ -1149,6 +1274,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             first = false;
             alpha *= 0.5;
+            n_steps += 1;
         }
         let Some((zt, pt, augment, a, soc)) = accepted else {
             // IPOPT calls no restoration at an acceptable point: the line search fails there
@@ -1188,6 +1314,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                     }
                     filter.reset();
                     filter.entries.push((theta_here, f64::INFINITY));
+                    shortened = 0;
                     iter += 1;
                     log.push(IterationLog {
                         objective: p.f,
@@ -1214,8 +1341,12 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 .entries
                 .push(((1.0 - g_theta) * theta, phi - g_phi * theta));
         }
+        // IPOPT counts the successive iterations whose step was cut.
+        shortened = if n_steps == 0 { 0 } else { shortened + 1 };
         dbg.2 = ls_count;
-        dbg.3 = if soc.is_some() {
+        dbg.3 = if let Some(mark) = watchdog_mark {
+            mark
+        } else if soc.is_some() {
             'S'
         } else if augment {
             'h'

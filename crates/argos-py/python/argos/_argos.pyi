@@ -1396,6 +1396,7 @@ def _nlp_solve(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve`` (which documents it)."""
 
@@ -1405,6 +1406,7 @@ def _nlp_test_problem_names(*, include_infeasible: bool = False) -> list[str]:
 def _nlp_solve_test_problem(
     name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve_test_problem`` (which documents it)."""
 
@@ -1420,6 +1422,7 @@ def _nlp_two_link(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.two_link`` (which documents it)."""
 

@@ -194,6 +194,7 @@ def solve(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> NlpResult:
     """Solves min f(x) s.t. cl <= g(x) <= cu, lb <= x <= ub from ``x0`` with argos's interior
     point, calling back into Python for every function and derivative (cyipopt's conventions).
@@ -226,6 +227,10 @@ def solve(
     "adaptive" (a new barrier parameter every iteration from Mehrotra's probing heuristic,
     globalised by the decrease of the KKT error, falling back to a monotone phase where it
     stalls; one more linear solve per iteration, often fewer iterations on hard problems).
+    ``watchdog`` is IPOPT's ``watchdog_shortened_iter_trigger``: after that many successive
+    iterations with a shortened step the next up to 3 steps are taken in full, and if none of
+    them is acceptable to the iterate where that began, the solver returns there and
+    backtracks (IPOPT's watchdog; 0 turns it off).
 
     Returns a dict: ``x`` (n,), ``objective``, ``constraints`` g(x) (m,), ``lambda`` (m,) the
     constraint multipliers (cyipopt's ``mult_g``; the Lagrangian is f + lambda^T g),
@@ -274,6 +279,7 @@ def solve(
             max_iter=max_iter,
             verbose=verbose,
             barrier=barrier,
+            watchdog=watchdog,
         ),
     )
 
@@ -297,6 +303,7 @@ def solve_test_problem(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> TestProblemResult:
     """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
     ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
@@ -306,7 +313,12 @@ def solve_test_problem(
     return cast(
         TestProblemResult,
         _nlp_solve_test_problem(
-            name, tol=tol, max_iter=max_iter, verbose=verbose, barrier=barrier
+            name,
+            tol=tol,
+            max_iter=max_iter,
+            verbose=verbose,
+            barrier=barrier,
+            watchdog=watchdog,
         ),
     )
 
@@ -323,6 +335,7 @@ def two_link(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: str = "monotone",
+    watchdog: int = 10,
 ) -> TwoLinkResult:
     """The two-link swing-up of thesis 3.6 (``argos::to::two_link::SwingUp``): from hanging,
     x = (q1, q2, q1dot, q2dot) = 0, to upright, (pi, 0, 0, 0), transcribed and solved entirely in
@@ -381,6 +394,7 @@ def two_link(
             max_iter=max_iter,
             verbose=verbose,
             barrier=barrier,
+            watchdog=watchdog,
         ),
     )
 
