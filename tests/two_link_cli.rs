@@ -155,8 +155,10 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
 
 #[test]
 fn the_adaptive_barrier_is_an_option() {
-    // Single shooting, setup 1, T = 1 s, N = 20 with IPOPT's adaptive barrier strategy: the
-    // same goal, feasibility and local optimum as the monotone default.
+    // Single shooting, setup 1, T = 1 s, N = 40 with IPOPT's adaptive barrier strategy: the
+    // same goal, feasibility and local optimum as the monotone default (J = 14.963832; IPOPT's
+    // adaptive strategy too, in 269 iterations; with N = 20 IPOPT's adaptive run exceeds 3000
+    // iterations and argos's ends locally infeasible).
     let args = [
         "two-link",
         "--method",
@@ -165,8 +167,6 @@ fn the_adaptive_barrier_is_an_option() {
         "1",
         "--final-time",
         "1",
-        "--segments",
-        "20",
         "--json",
     ];
     let monotone = json_of(&argos(&args));

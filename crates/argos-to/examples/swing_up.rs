@@ -23,7 +23,11 @@ fn main() {
         let setup2 = args.get(2).map(String::as_str) == Some("2");
         let segments = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(40);
         let (model, t, objective) = if setup2 {
-            (TwoLink::default().with_tracking_cost(), 1.5, Objective::NodeSum)
+            (
+                TwoLink::default().with_tracking_cost(),
+                1.5,
+                Objective::NodeSum,
+            )
         } else {
             (TwoLink::default(), 1.0, Objective::Integral)
         };
@@ -53,9 +57,7 @@ fn main() {
     if args.get(2).map(String::as_str) != Some("2") && !free {
         setup.final_time = argos_to::ocp::FinalTime::Fixed(4.0);
     }
-    let r = setup
-        .solve(&options)
-        .expect("the setup is well posed");
+    let r = setup.solve(&options).expect("the setup is well posed");
     let s = &r.solution;
     println!(
         "{:?}: {:?} after {} iterations, J = {:.6}, T = {:.3} s, max violation {:.1e}, {:.1} ms",

@@ -644,6 +644,8 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut grad_l = vec![0.0; nz];
     let mut restorations = 0usize;
     let mut acceptable_count = 0usize;
+    // IPOPT's soft restoration phase: Some(iterations in it).
+    let mut soft_resto: Option<usize> = None;
     // The last iterate's x, ∇f and Jacobian, for the L-BFGS pair of the step from it.
     let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     let mut dbg: (f64, f64, usize, char, f64, String) = (0.0, 0.0, 0, ' ', 0.0, String::new());
@@ -869,32 +871,40 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             &mut low_rank,
         );
         if !ok {
-            delta_w = if delta_w_last == 0.0 {
+            // IPOPT's perturbation for wrong inertia: start at 1e-4 or δ_w_last / 3, grow by 100
+            // the first time (or when far above δ_w_last) and by 8 after, never beyond IPOPT's
+            // max_hessian_perturbation 1e20.
+            let mut trial = if delta_w_last == 0.0 {
                 1e-4
             } else {
                 (delta_w_last / 3.0).max(1e-20)
             };
-            loop {
+            while trial <= 1e20 {
                 if factor_kkt(
                     &mut kkt,
                     lbfgs.as_mut(),
                     &sigma,
-                    delta_w,
+                    trial,
                     delta_c,
                     n,
                     &mut low_rank,
                 ) {
                     ok = true;
-                    delta_w_last = delta_w;
+                    delta_w = trial;
+                    delta_w_last = trial;
                     break;
                 }
-                delta_w *= if delta_w_last == 0.0 { 100.0 } else { 8.0 };
-                if delta_w > 1e40 {
-                    break;
-                }
+                trial *= if delta_w_last == 0.0 || 1e5 * delta_w_last < trial {
+                    100.0
+                } else {
+                    8.0
+                };
             }
         }
-        if !ok {
+        // No step (δ_w beyond 1e20): with constraints, IPOPT's fallback is the restoration
+        // phase (below, through an empty line search; an active watchdog returns to its start
+        // instead), without them the solve ends.
+        if !ok && m == 0 {
             lin_time += t.elapsed().as_secs_f64();
             status = Status::StepComputationFailed;
             break;
@@ -922,7 +932,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             );
             rhs
         };
-        if free_mode {
+        if free_mode && ok {
             // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
             let rhs = newton(&mut kkt, &|i| if i < n { p.grad[i] } else { 0.0 });
             let (mut a_p, mut a_d) = (1.0f64, 1.0f64);
@@ -982,7 +992,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             grad_phi[i] = b;
         }
-        let rhs = newton(&mut kkt, &|i| grad_phi[i]);
+        let rhs = if ok {
+            newton(&mut kkt, &|i| grad_phi[i])
+        } else {
+            vec![0.0; nz + m]
+        };
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
         let (mut dz, mut dlam) = (dz.to_vec(), dlam.to_vec());
@@ -1023,7 +1037,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             a
         };
-        let mut alpha_max = frac(&z, &dz, &prob.l, &prob.u);
+        let mut alpha_max = if ok {
+            frac(&z, &dz, &prob.l, &prob.u)
+        } else {
+            0.0
+        };
         if options.verbose {
             let mut lim = String::new();
             let mut a = 1.0f64;
@@ -1071,7 +1089,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             watchdog_mu = mu;
         }
         let trigger = options.watchdog_shortened_iter_trigger;
-        if watchdog.is_none() && trigger > 0 && shortened >= trigger {
+        if watchdog.is_none() && soft_resto.is_none() && trigger > 0 && shortened >= trigger {
             watchdog = Some(Watchdog {
                 z: z.clone(),
                 p: p.clone(),
@@ -1164,7 +1182,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             // step α (IPOPT's watchdog_alpha_primal_test); no second-order correction.
             ls_count += 1;
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
-            let ev = trial(&mut prob, &zt);
+            let ev = if ok { trial(&mut prob, &zt) } else { None };
             let mut back = ev.is_none();
             let mut keep = false;
             if let Some((pt, th, ph)) = ev {
@@ -1207,7 +1225,12 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 previous = None;
             }
         }
-        while accepted.is_none() && alpha >= alpha_min.min(alpha_max) && alpha > 1e-16 {
+        // In the soft restoration phase the step is the soft restoration step, no backtracking.
+        while soft_resto.is_none()
+            && accepted.is_none()
+            && alpha >= alpha_min.min(alpha_max)
+            && alpha > 1e-16
+        {
             ls_count += 1;
             let zt: Vec<f64> = (0..nz).map(|i| z[i] + alpha * dz[i]).collect();
             if let Some((pt, th, ph)) = trial(&mut prob, &zt) {
@@ -1277,6 +1300,104 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             n_steps += 1;
         }
         let Some((zt, pt, augment, a, soc)) = accepted else {
+            // IPOPT's soft restoration phase: before the restoration phase (with the current
+            // point added to the filter), and for at most 10 iterations, the primal-dual step
+            // with the common step min(α_max, α_z) is taken if it is acceptable to the filter
+            // (then the phase ends) or reduces the primal-dual error of the barrier problem by
+            // a factor 0.9999 (IPOPT's soft_resto_pderror_reduction_factor).
+            if soft_resto.is_none() {
+                filter
+                    .entries
+                    .push(((1.0 - g_theta) * theta, phi - g_phi * theta));
+            }
+            let mu_pd = if free_mode { 0.0 } else { mu };
+            let (bl, bu) = (prob.l.clone(), prob.u.clone());
+            let pd_error = |zz: &[f64], gl: &[f64], cc: &[f64], l: &[f64], u: &[f64]| -> f64 {
+                let dual: f64 = (0..nz).filter(|&i| !fixed[i]).map(|i| gl[i].abs()).sum();
+                let mut compl_sum = 0.0;
+                for i in 0..nz {
+                    if has_l[i] {
+                        compl_sum += ((zz[i] - bl[i]) * l[i] - mu_pd).abs();
+                    }
+                    if has_u[i] {
+                        compl_sum += ((bu[i] - zz[i]) * u[i] - mu_pd).abs();
+                    }
+                }
+                let n_free = (0..nz).filter(|&i| !fixed[i]).count().max(1);
+                dual / n_free as f64
+                    + norm1(cc) / m.max(1) as f64
+                    + compl_sum / n_bounds.max(1) as f64
+            };
+            let soft = if soft_resto.is_none_or(|k| k < 10) {
+                let a_s = alpha_max.min(alpha_z);
+                let zs: Vec<f64> = (0..nz).map(|i| z[i] + a_s * dz[i]).collect();
+                let lam_s: Vec<f64> = (0..m).map(|i| lambda[i] + a_s * dlam[i]).collect();
+                let vl_s: Vec<f64> = (0..nz).map(|i| vl[i] + a_s * dvl[i]).collect();
+                let vu_s: Vec<f64> = (0..nz).map(|i| vu[i] + a_s * dvu[i]).collect();
+                trial(&mut prob, &zs).and_then(|(ps, ths, phs)| {
+                    if decide(ths, phs, 0.0, &mut filter).is_some() {
+                        return Some((zs, ps, lam_s, vl_s, vu_s, true));
+                    }
+                    let mut jac_s = jac_vals.clone();
+                    eval_jac(&mut prob, &zs[..n], &mut jac_s, false).ok()?;
+                    let mut gl = vec![0.0; nz];
+                    jt_times(&jac_s, &lam_s, &mut gl);
+                    for i in 0..n {
+                        gl[i] += ps.grad[i];
+                    }
+                    for i in 0..nz {
+                        gl[i] += -vl_s[i] + vu_s[i];
+                    }
+                    let cs = prob.residual(&ps, &zs);
+                    let reduced = pd_error(&zs, &gl, &cs, &vl_s, &vu_s)
+                        <= 0.9999 * pd_error(&z, &grad_l, &cz, &vl, &vu);
+                    reduced.then_some((zs, ps, lam_s, vl_s, vu_s, false))
+                })
+            } else {
+                None
+            };
+            if let Some((zs, ps, mut lam_s, mut vl_s, mut vu_s, original)) = soft {
+                if original && soft_resto.is_some() {
+                    // IPOPT, leaving the soft restoration phase through its original criterion,
+                    // takes the iteration's regular dual step once more over the soft one:
+                    // λ with the (never set, zero) primal step, the bound multipliers with α_z.
+                    lam_s = lambda.clone();
+                    vl_s = (0..nz).map(|i| vl[i] + alpha_z * dvl[i]).collect();
+                    vu_s = (0..nz).map(|i| vu[i] + alpha_z * dvu[i]).collect();
+                }
+                soft_resto = if original {
+                    None
+                } else {
+                    Some(soft_resto.map_or(1, |k| k + 1))
+                };
+                z = zs;
+                p = ps;
+                cz = prob.residual(&p, &z);
+                lambda = lam_s;
+                for i in 0..nz {
+                    if has_l[i] {
+                        let d = z[i] - prob.l[i];
+                        vl[i] = vl_s[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+                    }
+                    if has_u[i] {
+                        let d = prob.u[i] - z[i];
+                        vu[i] = vu_s[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+                    }
+                }
+                dbg.2 = ls_count;
+                dbg.3 = if original { 'S' } else { 's' };
+                iter += 1;
+                log.push(IterationLog {
+                    objective: p.f,
+                    primal_infeasibility: norm_inf(&cz),
+                    dual_infeasibility: dual_inf / s_d,
+                    mu,
+                    alpha: alpha_max.min(alpha_z),
+                    delta_w,
+                });
+                continue;
+            }
+            soft_resto = None;
             // IPOPT calls no restoration at an acceptable point: the line search fails there
             // when the step is dominated by rounding, and minimising the infeasibility from a
             // feasible point can only move away from it.

@@ -257,7 +257,11 @@ impl Kkt {
 
     /// Solves K d = rhs in place with the last factorisation, refined iteratively against the
     /// matrix with δ_c = 0 (the regularisation of the constraint block is not part of the
-    /// Newton step).
+    /// Newton step): until the residual is below 1e-14 of the right-hand side, at most 10
+    /// steps (IPOPT's max_refinement_steps), and after the third only while each step at
+    /// least halves the residual. Where the Schur complement J (W + Σ + δ_w)⁻¹ Jᵀ has
+    /// eigenvalues near δ_c (huge δ_w, nearly dependent constraints) the refinement contracts
+    /// slowly, and three steps left the step visibly different from IPOPT's.
     pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) {
         let mut w = std::mem::take(&mut self.work);
         w.target.clear();
@@ -268,16 +272,18 @@ impl Kkt {
         w.residual.resize(dim, 0.0);
         w.product.resize(dim, 0.0);
         let scale = w.target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
-        for _ in 0..3 {
+        let mut last = f64::INFINITY;
+        for step in 0..10 {
             self.multiply(sigma, delta_w, rhs, &mut w.product);
             let mut norm = 0.0f64;
             for i in 0..dim {
                 w.residual[i] = w.target[i] - w.product[i];
                 norm = norm.max(w.residual[i].abs());
             }
-            if norm <= 1e-14 * scale {
+            if norm <= 1e-14 * scale || (step >= 3 && norm > 0.5 * last) {
                 break;
             }
+            last = norm;
             let f = self.factor.as_mut().expect("factored");
             f.solve(&mut w.residual);
             for i in 0..dim {

@@ -1,4 +1,5 @@
-//! IPOPT's watchdog (`IpmOptions::watchdog_shortened_iter_trigger`) against IPOPT's own log.
+//! argos's line search (IPOPT's watchdog, soft restoration phase, perturbation for wrong
+//! inertia and its fallback to the restoration phase) against IPOPT's own log.
 //!
 //! The reference numbers are IPOPT 3.14's `print_level 5` output (CasADi 3.8 SX, MUMPS,
 //! IPOPT's defaults, `benches/reference/two_link_vs_casadi.py`'s identical transcriptions): on
@@ -19,6 +20,7 @@ const IPOPT_OBJECTIVES: [(usize, f64); 4] = [
 ];
 
 fn single_shooting_log(options: &IpmOptions) -> Vec<f64> {
+    let iterations = 15;
     let mut nlp = SingleShooting::new(
         TwoLink::default(),
         40,
@@ -27,11 +29,11 @@ fn single_shooting_log(options: &IpmOptions) -> Vec<f64> {
     )
     .unwrap();
     let options = IpmOptions {
-        max_iter: 15,
+        max_iter: iterations,
         ..options.clone()
     };
     let sol = solve(&mut nlp, &options).unwrap();
-    assert_eq!(sol.iterations, 15);
+    assert_eq!(sol.iterations, iterations);
     // log[k - 1] is iterate k.
     sol.log.iter().map(|l| l.objective).collect()
 }
@@ -69,4 +71,16 @@ fn multiple_shooting_setup_1_takes_ipopts_iterations() {
     assert_eq!(r.solution.status, Status::Optimal);
     assert_eq!(r.solution.iterations, 93);
     assert!((r.solution.objective - 8.416885).abs() < 1e-6);
+}
+
+#[test]
+fn multiple_shooting_case_a_takes_ipopts_iterations() {
+    // IPOPT: 46 iterations to J = 5.581875 (T = 4 s), through its soft restoration phase at
+    // iteration 27; argos took 62 without it (a restoration phase instead).
+    let mut setup = SwingUp::setup1(Method::MultipleShooting);
+    setup.final_time = FinalTime::Fixed(4.0);
+    let r = setup.solve(&IpmOptions::default()).unwrap();
+    assert_eq!(r.solution.status, Status::Optimal);
+    assert_eq!(r.solution.iterations, 46);
+    assert!((r.solution.objective - 5.581875).abs() < 1e-6);
 }
