@@ -4,12 +4,12 @@
 
 Issue #5 asks for objectives within 0.1 % of IPOPT's. The swing-up is nonconvex, so this holds
 only where the two solvers take the same path: argos follows IPOPT's filter line search, its
-filter rules and its bound relaxation (docs/solver.md), and every method reaches IPOPT's optimum;
-trapezoidal and Hermite–Simpson collocation take its exact path (22 and 38 iterations). For every
+filter rules, its watchdog, its soft restoration phase and its bound relaxation (docs/solver.md),
+and every method reaches IPOPT's optimum along its path, in its iteration count (trapezoidal 22,
+Hermite–Simpson 38, multiple shooting 46 through IPOPT's soft restoration phase). For every
 method the test checks that the dynamics hold at argos's solution (defects < 1e-8) and that
 argos's multipliers make CasADi's Lagrangian stationary."""
 
-import numpy as np
 import pytest
 from conftest import load_reference_script
 
@@ -32,8 +32,7 @@ def test_case_a_against_ipopt(method: str) -> None:
     # The dynamics hold at the collocation points.
     assert row.defect < reference.DEFECT_TOLERANCE, report
     assert row.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
-    if method in ("trapezoidal", "hermite-simpson"):
-        assert row.argos_iterations == row.ipopt_iterations, report
+    assert row.argos_iterations == row.ipopt_iterations, report
 
 
 def test_table_mode_rows_against_argos() -> None:
@@ -64,18 +63,13 @@ def test_table_mode_rows_against_argos() -> None:
         ours = nlp.two_link(case.method, segments=40, **case.argos_kwargs())
         assert ours["status"] == "optimal" and ours["max_violation"] < 2.5e-7, label  # relaxed bounds
         rel = abs(ours["objective"] - row["objective"]) / abs(row["objective"])
-        if case.method == reference.SHOOTING and case.setup == 1:
-            # argos's exact Hessian finds a lower local optimum (J 14.96) than IPOPT (17.08,
-            # multiple shooting's optimum); started at IPOPT's controls argos stays there.
-            assert ours["objective"] < row["objective"], (label, ours["objective"])
-            ipopt_u = np.asarray(row["z"], float)
-            back = nlp.two_link(
-                case.method, segments=40, initial_guess=ipopt_u, **case.argos_kwargs()
-            )
-            assert back["status"] == "optimal", label
-            assert back["objective"] == pytest.approx(row["objective"], rel=1e-6), label
-        else:
-            # Issue #5: the objectives agree within 0.1 % (measured 2026-12-17: every row,
-            # multiple shooting setup 2 T = 6 s included, 29.569072 in IPOPT's 76 iterations).
-            assert rel <= reference.OBJECTIVE_TOLERANCE, (label, ours["objective"], row)
-            assert ours["final_time"] == pytest.approx(row["final_time"], abs=1e-4), label
+        # Issue #5: the objectives agree within 0.1 % on every row (measured 2026-12-17:
+        # single shooting setup 1 too, 17.079074 as IPOPT, since argos regularises the
+        # numerically singular factorisations as IPOPT does; multiple shooting setup 2
+        # T = 6 s, 29.569072 in IPOPT's 76 iterations).
+        assert rel <= reference.OBJECTIVE_TOLERANCE, (label, ours["objective"], row)
+        assert ours["final_time"] == pytest.approx(row["final_time"], abs=1e-4), label
+        if case.method != reference.SHOOTING:
+            # IPOPT's path: the same iteration count on every collocation and multiple-shooting
+            # row (2026-12-17, with the watchdog and the soft restoration phase).
+            assert ours["iterations"] == row["iterations"], (label, ours["iterations"], row)

@@ -858,7 +858,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             })
             .collect();
         // Inertia correction (IPOPT Algorithm IC).
-        let delta_c = 1e-9;
+        let mut delta_c = 1e-9;
         let mut delta_w = 0.0;
         let mut low_rank: Option<LowRank> = None;
         let mut ok = factor_kkt(
@@ -913,7 +913,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         jt_times(&jac_vals, &lambda, &mut jtl);
         // The Newton step for the gradient `grad` of the (barrier) objective in z: the solution
         // of K (dz, dλ) = −(grad + Jᵀλ; c), fixed variables not moving.
-        let newton = |kkt: &mut Kkt, grad: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        // Also IPOPT's residual ratio of the refined solve.
+        let newton = |kkt: &mut Kkt,
+                      lbfgs: Option<&Lbfgs>,
+                      low_rank: Option<&LowRank>,
+                      delta_w: f64,
+                      grad: &dyn Fn(usize) -> f64|
+         -> (Vec<f64>, f64) {
             let mut rhs = vec![0.0; nz + m];
             for i in 0..nz {
                 rhs[i] = if fixed[i] { 0.0 } else { -(grad(i) + jtl[i]) };
@@ -921,20 +927,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             for i in 0..m {
                 rhs[nz + i] = -cz[i];
             }
-            solve_kkt(
-                kkt,
-                lbfgs.as_ref(),
-                low_rank.as_ref(),
-                &sigma,
-                delta_w,
-                n,
-                &mut rhs,
-            );
-            rhs
+            let ratio = solve_kkt(kkt, lbfgs, low_rank, &sigma, delta_w, n, &mut rhs);
+            (rhs, ratio)
         };
         if free_mode && ok {
             // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
-            let rhs = newton(&mut kkt, &|i| if i < n { p.grad[i] } else { 0.0 });
+            let (rhs, _) = newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
+                if i < n { p.grad[i] } else { 0.0 }
+            });
             let (mut a_p, mut a_d) = (1.0f64, 1.0f64);
             let (mut csum, mut dl, mut du) = (0.0, vec![0.0; nz], vec![0.0; nz]);
             for i in 0..nz {
@@ -992,11 +992,65 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             }
             grad_phi[i] = b;
         }
-        let rhs = if ok {
-            newton(&mut kkt, &|i| grad_phi[i])
+        let (mut rhs, mut ratio) = if ok {
+            newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
+                grad_phi[i]
+            })
         } else {
-            vec![0.0; nz + m]
+            (vec![0.0; nz + m], 0.0)
         };
+        // A solve that stays inaccurate after the refinement (IPOPT's residual ratio above
+        // residual_ratio_singular, 1e-5) comes from a factorisation that is numerically
+        // singular for the pivot-free LDLᵀ, whatever its inertia. As IPOPT does for a singular
+        // matrix: regularise the constraint block (δ_c = 1e-8 μ^¼, IPOPT's
+        // jacobian_regularization_value and _exponent) and raise δ_w along the inertia
+        // correction's ladder until the solve is accurate (beyond 1e20: no step).
+        while ok && ratio > 1e-5 {
+            delta_c = delta_c.max(1e-8 * mu.powf(0.25));
+            let mut trial = if delta_w == 0.0 {
+                if delta_w_last == 0.0 {
+                    1e-4
+                } else {
+                    (delta_w_last / 3.0).max(1e-20)
+                }
+            } else {
+                delta_w
+                    * if delta_w_last == 0.0 || 1e5 * delta_w_last < delta_w {
+                        100.0
+                    } else {
+                        8.0
+                    }
+            };
+            ok = false;
+            while trial <= 1e20 {
+                if factor_kkt(
+                    &mut kkt,
+                    lbfgs.as_mut(),
+                    &sigma,
+                    trial,
+                    delta_c,
+                    n,
+                    &mut low_rank,
+                ) {
+                    ok = true;
+                    break;
+                }
+                trial *= if delta_w_last == 0.0 || 1e5 * delta_w_last < trial {
+                    100.0
+                } else {
+                    8.0
+                };
+            }
+            if ok {
+                delta_w = trial;
+                delta_w_last = trial;
+                (rhs, ratio) = newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
+                    grad_phi[i]
+                });
+            } else {
+                rhs.iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
         lin_time += t.elapsed().as_secs_f64();
         let (dz, dlam) = rhs.split_at(nz);
         let (mut dz, mut dlam) = (dz.to_vec(), dlam.to_vec());
@@ -2011,8 +2065,8 @@ fn solve_kkt(
     delta_w: f64,
     n: usize,
     rhs: &mut [f64],
-) {
-    kkt.solve(sigma, delta_w, rhs);
+) -> f64 {
+    let ratio = kkt.solve(sigma, delta_w, rhs);
     if let (Some(lb), Some(lr)) = (lbfgs, low_rank) {
         let vt_y = lb.v.tr_mul(&DVector::from_column_slice(&rhs[..n]));
         let w = &lr.z * (&lr.cap_inv * vt_y);
@@ -2020,4 +2074,5 @@ fn solve_kkt(
             rhs[i] -= w[i];
         }
     }
+    ratio
 }

@@ -262,7 +262,7 @@ impl Kkt {
     /// least halves the residual. Where the Schur complement J (W + Σ + δ_w)⁻¹ Jᵀ has
     /// eigenvalues near δ_c (huge δ_w, nearly dependent constraints) the refinement contracts
     /// slowly, and three steps left the step visibly different from IPOPT's.
-    pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) {
+    pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) -> f64 {
         let mut w = std::mem::take(&mut self.work);
         w.target.clear();
         w.target.extend_from_slice(rhs);
@@ -273,23 +273,43 @@ impl Kkt {
         w.product.resize(dim, 0.0);
         let scale = w.target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
         let mut last = f64::INFINITY;
-        for step in 0..10 {
+        let mut norm = f64::INFINITY;
+        for step in 0..=10 {
             self.multiply(sigma, delta_w, rhs, &mut w.product);
-            let mut norm = 0.0f64;
+            norm = 0.0f64;
             for i in 0..dim {
-                w.residual[i] = w.target[i] - w.product[i];
-                norm = norm.max(w.residual[i].abs());
+                w.product[i] = w.target[i] - w.product[i];
+                norm = norm.max(w.product[i].abs());
             }
-            if norm <= 1e-14 * scale || (step >= 3 && norm > 0.5 * last) {
+            if norm > last {
+                // The last correction made it worse (an unstable factorisation): undo it.
+                for i in 0..dim {
+                    rhs[i] -= w.residual[i];
+                }
+                norm = last;
+                break;
+            }
+            if step == 10 || norm <= 1e-14 * scale || (step >= 3 && norm > 0.5 * last) {
                 break;
             }
             last = norm;
+            std::mem::swap(&mut w.residual, &mut w.product);
             let f = self.factor.as_mut().expect("factored");
             f.solve(&mut w.residual);
             for i in 0..dim {
                 rhs[i] += w.residual[i];
             }
         }
+        // IPOPT's residual ratio ‖r‖ / (min(‖x‖, 1e6 ‖b‖) + ‖b‖), max-norms.
+        let (nb, nx) = (
+            w.target.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+            rhs.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+        );
         self.work = w;
+        if nb + nx == 0.0 {
+            norm
+        } else {
+            norm / (nx.min(1e6 * nb) + nb)
+        }
     }
 }

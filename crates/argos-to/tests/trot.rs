@@ -667,3 +667,47 @@ fn plans_round_trip_through_json() {
     assert!((uniform.duration() - 7.2).abs() < 1e-12);
     assert!((uniform.segment_start(5) - 1.5).abs() < 1e-12);
 }
+
+/// Force continuity between the stance pieces (4.4.13's suggestion) on the robot's own trot
+/// (`TrotSetup::for_robot`, the CLI's default). The pivot-free LDLᵀ of its KKT matrices meets
+/// numerically singular factorisations there (a refined solve that stays off by 1e-5 and
+/// grows under refinement); treated as IPOPT treats a singular matrix (δ_c = 1e-8 μ^¼ and δ_w
+/// raised until the solve is accurate) the solve converges (measured: 44, 57, 68 iterations at
+/// 0.4, 0.2, 0.6 m/s), where before it wandered for 520 iterations and ended locally
+/// infeasible.
+#[test]
+fn force_continuity_on_the_robots_trot_converges() {
+    let model = argos_kin::RobotModel::argos().unwrap();
+    let mut setup = TrotSetup::for_robot(&model, 0.4);
+    setup.force_continuity = true;
+    let sol = setup.solve(&IpmOptions::default()).unwrap();
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(sol.max_violation < 1e-7, "violation {}", sol.max_violation);
+    for (group, v) in &sol.violations {
+        assert!(*v < 1e-7, "{group}: {v}");
+    }
+    assert!(sol.iterations < 100, "{} iterations", sol.iterations);
+    // C¹ forces: at every node inside a stance the slopes from both sides agree.
+    let plan = &sol.plan;
+    let h = setup.schedule.h;
+    let dt = 1e-6;
+    let mut joints = 0;
+    for leg in 0..LEGS {
+        for span in setup.schedule.spans(leg).iter().filter(|s| s.contact) {
+            for k in span.first + 1..span.end {
+                let t = k as f64 * h;
+                let f = plan.force(leg, t);
+                let (l, r) = (plan.force(leg, t - dt), plan.force(leg, t + dt));
+                for i in 0..3 {
+                    let (sl, sr) = ((f[i] - l[i]) / dt, (r[i] - f[i]) / dt);
+                    assert!(
+                        (sl - sr).abs() <= 1e-3 * sl.abs().max(1.0) + 1e-2,
+                        "leg {leg} node {k} axis {i}: slopes {sl} and {sr}"
+                    );
+                }
+                joints += 1;
+            }
+        }
+    }
+    assert!(joints > 0);
+}
