@@ -156,9 +156,9 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
 #[test]
 fn the_adaptive_barrier_is_an_option() {
     // Single shooting, setup 1, T = 1 s, N = 40 with IPOPT's adaptive barrier strategy: the
-    // same goal, feasibility and local optimum as the monotone default (J = 14.963832; IPOPT's
-    // adaptive strategy too, in 269 iterations; with N = 20 IPOPT's adaptive run exceeds 3000
-    // iterations and argos's ends locally infeasible).
+    // same goal, feasibility and local optimum as the monotone default (J = 17.079074, IPOPT's
+    // too; measured 262 and 230 iterations; with N = 20 IPOPT's adaptive run exceeds 3000
+    // iterations).
     let args = [
         "two-link",
         "--method",

@@ -223,8 +223,9 @@ fn short_swing_ups_solve_by_single_shooting() {
             assert!(sol.max_violation < 2.5e-7, "{}", sol.max_violation);
             assert!(u.iter().flatten().all(|v| v.abs() <= 20.0 * (1.0 + 1e-8)));
             // The same discretisation with the states eliminated: multiple shooting's optimum is
-            // a KKT point here too, and single shooting ends there or at a better local
-            // optimum (exact Hessian, setup 1: J = 14.96 against 17.08).
+            // a KKT point here too, and single shooting ends there (setup 1: 17.08, as IPOPT;
+            // 14.96, another local optimum, before argos treated numerically singular
+            // factorisations as IPOPT does).
             assert!(rel < 1e-6, "{name}: ΔJ = {rel}");
         }
     }
