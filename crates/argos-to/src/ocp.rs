@@ -333,17 +333,25 @@ impl<P: Ocp> Elements for Transcription<P> {
         if self.method == Method::MultipleShooting {
             // (3-4)–(3-5): −RK4(x_k, u_k, h).
             let (x, u) = (&v[..nx], &v[nx..nn]);
-            let f = |x: &[D]| {
-                let mut d = vec![D::from(0.0); nx];
-                self.ocp.dynamics(x, u, &mut d);
-                d
-            };
-            let step =
-                |k: &[D], a: f64| -> Vec<D> { (0..nx).map(|i| x[i] + h.times(k[i], a)).collect() };
-            let k1 = f(x);
-            let k2 = f(&step(&k1, 0.5));
-            let k3 = f(&step(&k2, 0.5));
-            let k4 = f(&step(&k3, 1.0));
+            // One scratch allocation for the four stages and the stage point.
+            let mut buf = vec![D::from(0.0); 5 * nx];
+            let (k1, rest) = buf.split_at_mut(nx);
+            let (k2, rest) = rest.split_at_mut(nx);
+            let (k3, rest) = rest.split_at_mut(nx);
+            let (k4, xs) = rest.split_at_mut(nx);
+            self.ocp.dynamics(x, u, k1);
+            for i in 0..nx {
+                xs[i] = x[i] + h.times(k1[i], 0.5);
+            }
+            self.ocp.dynamics(xs, u, k2);
+            for i in 0..nx {
+                xs[i] = x[i] + h.times(k2[i], 0.5);
+            }
+            self.ocp.dynamics(xs, u, k3);
+            for i in 0..nx {
+                xs[i] = x[i] + h.times(k3[i], 1.0);
+            }
+            self.ocp.dynamics(xs, u, k4);
             for i in 0..nx {
                 out[i] = -(x[i] + h.times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i], 1.0 / 6.0));
             }
