@@ -248,9 +248,11 @@ def test_single_shooting_on_a_short_horizon() -> None:
     q, rr = np.array([0.1, 0.01, 0.1, 0.1]), np.array([0.08, 0.08])
     j = np.sum((r["x"][1:] - GOAL) ** 2 @ q + r["u"][1:] ** 2 @ rr)
     assert math.isclose(j, r["objective"], rel_tol=1e-12)
-    # From u = 0 it ends at a local optimum of its own (measured J = 55.74537); multiple
-    # shooting (the same discretisation with the states as variables) finds 54.87412 here.
-    assert r["objective"] == pytest.approx(55.74537, rel=1e-5)
+    # From u = 0 it ends at multiple shooting's optimum (the same discretisation with the
+    # states as variables), J = 54.87412, as IPOPT does (IPOPT 3.14: 54.8741161 in 394
+    # iterations; argos ended at a local optimum of its own, 55.74537, before it treated
+    # numerically singular factorisations as IPOPT does).
+    assert r["objective"] == pytest.approx(54.87412, rel=1e-5)
     ms = nlp.two_link("multiple-shooting", setup=2, final_time=1.5, segments=20)
     assert ms["status"] == "optimal"
     assert ms["objective"] == pytest.approx(54.87412, rel=1e-5)
