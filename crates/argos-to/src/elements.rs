@@ -57,6 +57,13 @@ pub trait Elements {
         let _ = e;
         false
     }
+    /// Rows per block of element `e`'s Hessian: Some(b) adds Σ_r λ_r ∇²g_{e,r} into the
+    /// Hessian of the Lagrangian one block of b consecutive rows at a time, as b-row elements
+    /// would (the same additions in the same order), None all rows at once.
+    fn constraint_row_block(&self, e: usize) -> Option<usize> {
+        let _ = e;
+        None
+    }
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
     /// Its values at its variables `v`.
@@ -122,6 +129,13 @@ impl<E: Elements> ElementNlp<E> {
         // One block: σ f_e (`Ok(σ)`) or Σ_r λ_r g_{e,r} (`Err(λ)`).
         let mut block = |e: usize, b: &Block, weights: Result<f64, &[f64]>, values: &mut [f64]| {
             let Some(c) = &b.constant else {
+                let block = match weights {
+                    Ok(_) => 1,
+                    Err(_) => self
+                        .elements
+                        .constraint_row_block(e)
+                        .unwrap_or(b.rows.len()),
+                };
                 let p = Hess {
                     el: &self.elements,
                     e,
@@ -129,6 +143,7 @@ impl<E: Elements> ElementNlp<E> {
                     x,
                     weights,
                     values,
+                    block: block.max(1),
                 };
                 dispatch(b.vars.len(), p);
                 return;
@@ -338,6 +353,7 @@ fn local_constants<E: Elements>(
             x,
             weights: if objective { Ok(1.0) } else { Err(&unit) },
             values: &mut values,
+            block: rows.max(1),
         };
         dispatch(vars.len(), p);
         for (k, &v) in values.iter().enumerate() {
@@ -460,6 +476,8 @@ struct Hess<'a, E> {
     /// `Ok(σ)`: an objective element with factor σ; `Err(λ)`: the multipliers of all rows.
     weights: Result<f64, &'a [f64]>,
     values: &'a mut [f64],
+    /// Rows per separately added block ([`Elements::constraint_row_block`]).
+    block: usize,
 }
 
 impl<E: Elements> Hess<'_, E> {
@@ -484,16 +502,28 @@ impl<E: Elements> PerSize for Hess<'_, E> {
             Err(lambda) => {
                 let mut out = vec![Second::<N>::from(0.0); self.b.rows.len()];
                 self.el.constraint_element(self.e, &v, &mut out);
-                for (o, &r) in out.iter().zip(&self.b.rows) {
-                    let l = lambda[r];
-                    if l != 0.0 {
-                        for a in 0..N {
-                            for c in 0..=a {
-                                h[a][c] += o.h[a][c] * l;
+                let block = self.block;
+                for (oc, rc) in out.chunks(block).zip(self.b.rows.chunks(block)) {
+                    let mut h = [[0.0; N]; N];
+                    for (o, &r) in oc.iter().zip(rc) {
+                        let l = lambda[r];
+                        if l != 0.0 {
+                            for a in 0..N {
+                                for c in 0..=a {
+                                    h[a][c] += o.h[a][c] * l;
+                                }
                             }
                         }
                     }
+                    let mut k = 0;
+                    for a in 0..N {
+                        for c in 0..=a {
+                            self.scatter(k, h[a][c]);
+                            k += 1;
+                        }
+                    }
                 }
+                return;
             }
         }
         let mut k = 0;
@@ -518,22 +548,44 @@ impl<E: Elements> PerSize for Hess<'_, E> {
             })
         };
         let mut out = vec![HyperDual64::from(0.0); b.rows.len()];
+        let nb = b.rows.len().div_ceil(self.block).max(1);
+        let mut blocks = vec![0.0; nb];
+        let ntri = b.vars.len() * (b.vars.len() + 1) / 2;
+        let mut h_of = vec![0.0; nb * ntri];
         let mut k = 0;
         for a in 0..b.vars.len() {
             for c in 0..=a {
-                let h = match self.weights {
-                    Ok(sigma) => sigma * self.el.objective_element(self.e, &hd(a, c)).eps1eps2,
+                match self.weights {
+                    Ok(sigma) => {
+                        blocks[0] = sigma * self.el.objective_element(self.e, &hd(a, c)).eps1eps2;
+                    }
                     Err(lambda) => {
                         out.iter_mut().for_each(|o| *o = HyperDual64::from(0.0));
                         self.el.constraint_element(self.e, &hd(a, c), &mut out);
-                        out.iter()
-                            .zip(&b.rows)
-                            .map(|(o, &r)| lambda[r] * o.eps1eps2)
-                            .sum()
+                        for (j, (oc, rc)) in out
+                            .chunks(self.block)
+                            .zip(b.rows.chunks(self.block))
+                            .enumerate()
+                        {
+                            blocks[j] = oc
+                                .iter()
+                                .zip(rc)
+                                .map(|(o, &r)| lambda[r] * o.eps1eps2)
+                                .sum();
+                        }
                     }
-                };
-                self.scatter(k, h);
+                }
+                for j in 0..nb {
+                    h_of[j * ntri + k] = blocks[j];
+                }
                 k += 1;
+            }
+        }
+        // Block by block, as separate elements would add them.
+        let used = if self.weights.is_ok() { 1 } else { nb };
+        for j in 0..used {
+            for k in 0..ntri {
+                self.scatter(k, h_of[j * ntri + k]);
             }
         }
     }

@@ -111,13 +111,32 @@ impl<P: Ocp> Transcription<P> {
         }
     }
 
-    /// Constraint elements per segment: the state terms, then one dynamics term per point
-    /// (collocation) or the RK4 step from the segment's first point (shooting).
-    fn parts(&self) -> usize {
-        match self.method {
-            Method::MultipleShooting => 2,
-            _ => self.stride() + 2,
+    /// Constraint element `e` (the order of [`Elements::num_constraint_elements`]).
+    fn element(&self, e: usize) -> Part {
+        if self.method == Method::MultipleShooting {
+            return if e.is_multiple_of(2) {
+                Part::State(e / 2)
+            } else {
+                Part::Step(e / 2)
+            };
         }
+        let s = self.stride();
+        let (k, j) = (e / (s + 1), e % (s + 1));
+        if k == self.segments {
+            Part::Point(s * k)
+        } else if j == 0 {
+            Part::State(k)
+        } else {
+            Part::Point(s * k + j - 1)
+        }
+    }
+
+    /// The segments point `p` belongs to, in order, with its position q in each (0 ..= s).
+    fn segments_of(&self, p: usize) -> impl Iterator<Item = (usize, usize)> {
+        let (s, n) = (self.stride(), self.segments);
+        let before = (p % s == 0 && p >= s).then(|| (p / s - 1, s));
+        let own = (p / s < n).then(|| (p / s, p % s));
+        before.into_iter().chain(own)
     }
 
     /// Number of points (nodes and, for Hermite–Simpson, midpoints).
@@ -164,6 +183,17 @@ impl<P: Ocp> Transcription<P> {
             }
         }
     }
+}
+
+/// A constraint element of a transcription.
+#[derive(Clone, Copy)]
+enum Part {
+    /// The terms of segment k linear in the states.
+    State(usize),
+    /// The dynamics term of point p in the row blocks of its segments (collocation).
+    Point(usize),
+    /// The RK4 step of segment k (multiple shooting).
+    Step(usize),
 }
 
 /// A segment length h, fixed or a variable.
@@ -266,35 +296,49 @@ impl<P: Ocp> Elements for Transcription<P> {
         }
     }
 
-    /// Per segment, one element for the terms linear in the states and one per point of the
-    /// segment for its dynamics term (which depends only on that point's x, u and T): the
-    /// Hessian then costs a few passes per point instead of one per pair of segment variables.
+    /// Per segment, one element for the terms linear in the states; for collocation one
+    /// element per point for its dynamics term in every row block it appears in (a node in
+    /// the blocks of both its segments, so its dynamics is evaluated once per pass, not twice),
+    /// for shooting one per segment for its RK4 step. The elements are ordered so that every
+    /// value, Jacobian and Hessian entry is summed in the same order as with one dynamics
+    /// element per (segment, point): point-major, each segment's state element before its
+    /// first point.
     fn num_constraint_elements(&self) -> usize {
-        self.segments * self.parts()
+        match self.method {
+            Method::MultipleShooting => 2 * self.segments,
+            _ => self.segments + self.num_points(),
+        }
     }
 
     fn constraint_vars(&self, e: usize) -> Vec<usize> {
         let (s, nx) = (self.stride(), self.ocp.nx());
-        let (k, part) = (e / self.parts(), e % self.parts());
-        if part == 0 {
-            (s * k..=s * k + s)
+        match self.element(e) {
+            Part::State(k) => (s * k..=s * k + s)
                 .flat_map(|p| self.point_vars(p).into_iter().take(nx))
-                .collect()
-        } else {
-            let mut v = self.point_vars(s * k + part - 1);
-            v.extend(self.time_var());
-            v
+                .collect(),
+            Part::Point(p) | Part::Step(p) => {
+                let mut v = self.point_vars(p);
+                v.extend(self.time_var());
+                v
+            }
         }
     }
 
     fn constraint_rows(&self, e: usize) -> Vec<usize> {
         let rows = self.stride() * self.ocp.nx();
-        let r0 = e / self.parts() * rows;
-        (r0..r0 + rows).collect()
+        let block = |k: usize| k * rows..(k + 1) * rows;
+        match self.element(e) {
+            Part::State(k) | Part::Step(k) => block(k).collect(),
+            Part::Point(p) => self.segments_of(p).flat_map(|(k, _)| block(k)).collect(),
+        }
+    }
+
+    fn constraint_row_block(&self, e: usize) -> Option<usize> {
+        matches!(self.element(e), Part::Point(_)).then(|| self.stride() * self.ocp.nx())
     }
 
     fn constraint_is_linear(&self, e: usize) -> bool {
-        e.is_multiple_of(self.parts())
+        matches!(self.element(e), Part::State(_))
     }
 
     fn objective_hessian_is_constant(&self, _: usize) -> bool {
@@ -312,64 +356,71 @@ impl<P: Ocp> Elements for Transcription<P> {
     /// state terms, element 1 + q the dynamics terms of the segment's point q.
     fn constraint_element<D: Scalar>(&self, e: usize, v: &[D], out: &mut [D]) {
         let (nx, nn, s) = (self.ocp.nx(), self.node(), self.stride());
-        let part = e % self.parts();
-        if part == 0 {
-            // v holds the states of the segment's points in order.
-            let x = |p: usize, i: usize| v[p * nx + i];
-            for i in 0..nx {
-                match self.method {
-                    Method::Trapezoidal => out[i] = x(1, i) - x(0, i),
-                    Method::MultipleShooting => out[i] = x(1, i),
-                    Method::HermiteSimpson => {
-                        out[i] = x(2, i) - x(0, i);
-                        out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5;
+        let p = match self.element(e) {
+            Part::State(_) => {
+                // v holds the states of the segment's points in order.
+                let x = |p: usize, i: usize| v[p * nx + i];
+                for i in 0..nx {
+                    match self.method {
+                        Method::Trapezoidal => out[i] = x(1, i) - x(0, i),
+                        Method::MultipleShooting => out[i] = x(1, i),
+                        Method::HermiteSimpson => {
+                            out[i] = x(2, i) - x(0, i);
+                            out[nx + i] = x(1, i) - (x(0, i) + x(2, i)) * 0.5;
+                        }
                     }
                 }
+                return;
             }
-            return;
-        }
-        let q = part - 1;
+            Part::Point(p) => p,
+            Part::Step(_) => {
+                // (3-4)–(3-5): −RK4(x_k, u_k, h).
+                let h = self.step_length(v);
+                let (x, u) = (&v[..nx], &v[nx..nn]);
+                // One scratch allocation for the four stages and the stage point.
+                let mut buf = vec![D::from(0.0); 5 * nx];
+                let (k1, rest) = buf.split_at_mut(nx);
+                let (k2, rest) = rest.split_at_mut(nx);
+                let (k3, rest) = rest.split_at_mut(nx);
+                let (k4, xs) = rest.split_at_mut(nx);
+                self.ocp.dynamics(x, u, k1);
+                for i in 0..nx {
+                    xs[i] = x[i] + h.times(k1[i], 0.5);
+                }
+                self.ocp.dynamics(xs, u, k2);
+                for i in 0..nx {
+                    xs[i] = x[i] + h.times(k2[i], 0.5);
+                }
+                self.ocp.dynamics(xs, u, k3);
+                for i in 0..nx {
+                    xs[i] = x[i] + h.times(k3[i], 1.0);
+                }
+                self.ocp.dynamics(xs, u, k4);
+                for i in 0..nx {
+                    out[i] =
+                        -(x[i] + h.times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i], 1.0 / 6.0));
+                }
+                return;
+            }
+        };
         let h = self.step_length(v);
-        if self.method == Method::MultipleShooting {
-            // (3-4)–(3-5): −RK4(x_k, u_k, h).
-            let (x, u) = (&v[..nx], &v[nx..nn]);
-            // One scratch allocation for the four stages and the stage point.
-            let mut buf = vec![D::from(0.0); 5 * nx];
-            let (k1, rest) = buf.split_at_mut(nx);
-            let (k2, rest) = rest.split_at_mut(nx);
-            let (k3, rest) = rest.split_at_mut(nx);
-            let (k4, xs) = rest.split_at_mut(nx);
-            self.ocp.dynamics(x, u, k1);
-            for i in 0..nx {
-                xs[i] = x[i] + h.times(k1[i], 0.5);
-            }
-            self.ocp.dynamics(xs, u, k2);
-            for i in 0..nx {
-                xs[i] = x[i] + h.times(k2[i], 0.5);
-            }
-            self.ocp.dynamics(xs, u, k3);
-            for i in 0..nx {
-                xs[i] = x[i] + h.times(k3[i], 1.0);
-            }
-            self.ocp.dynamics(xs, u, k4);
-            for i in 0..nx {
-                out[i] = -(x[i] + h.times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i], 1.0 / 6.0));
-            }
-            return;
-        }
         let mut f = vec![D::from(0.0); nx];
         self.ocp.dynamics(&v[..nx], &v[nx..nn], &mut f);
-        // Coefficients of f in the quadrature rows and in the Hermite-interpolation rows.
-        let (quad, hermite) = match (self.method, q) {
-            (Method::Trapezoidal | Method::MultipleShooting, _) => (-0.5, 0.0),
-            (Method::HermiteSimpson, 0) => (-1.0 / 6.0, -1.0 / 8.0),
-            (Method::HermiteSimpson, 1) => (-4.0 / 6.0, 0.0),
-            (Method::HermiteSimpson, _) => (-1.0 / 6.0, 1.0 / 8.0),
-        };
-        for i in 0..nx {
-            out[i] = h.times(f[i], quad);
-            if s == 2 {
-                out[nx + i] = h.times(f[i], hermite);
+        // In the block of each of its segments, the point's (position q's) coefficients of f
+        // in the quadrature rows and in the Hermite-interpolation rows.
+        for (b, (_, q)) in self.segments_of(p).enumerate() {
+            let (quad, hermite) = match (self.method, q) {
+                (Method::Trapezoidal | Method::MultipleShooting, _) => (-0.5, 0.0),
+                (Method::HermiteSimpson, 0) => (-1.0 / 6.0, -1.0 / 8.0),
+                (Method::HermiteSimpson, 1) => (-4.0 / 6.0, 0.0),
+                (Method::HermiteSimpson, _) => (-1.0 / 6.0, 1.0 / 8.0),
+            };
+            let o = b * s * nx;
+            for i in 0..nx {
+                out[o + i] = h.times(f[i], quad);
+                if s == 2 {
+                    out[o + nx + i] = h.times(f[i], hermite);
+                }
             }
         }
     }
