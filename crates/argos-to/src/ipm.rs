@@ -286,6 +286,20 @@ impl Filter {
 /// and the second-order-correction direction if the point is one.
 type Accepted = (Vec<f64>, Point, bool, f64, Option<Vec<f64>>);
 
+impl IterationLog {
+    /// The log entry of an iterate with objective f and constraint residual c.
+    fn of(f: f64, c: &[f64], dual: f64, mu: f64, alpha: f64, delta_w: f64) -> Self {
+        IterationLog {
+            objective: f,
+            primal_infeasibility: norm_inf(c),
+            dual_infeasibility: dual,
+            mu,
+            alpha,
+            delta_w,
+        }
+    }
+}
+
 /// Where IPOPT's watchdog started: the iterate, its search direction and the reference values
 /// of its line search, to return to if the full steps it lets through lead nowhere.
 struct Watchdog {
@@ -870,36 +884,21 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             n,
             &mut low_rank,
         );
-        if !ok {
-            // IPOPT's perturbation for wrong inertia: start at 1e-4 or δ_w_last / 3, grow by 100
-            // the first time (or when far above δ_w_last) and by 8 after, never beyond IPOPT's
-            // max_hessian_perturbation 1e20.
-            let mut trial = if delta_w_last == 0.0 {
-                1e-4
-            } else {
-                (delta_w_last / 3.0).max(1e-20)
-            };
-            while trial <= 1e20 {
-                if factor_kkt(
-                    &mut kkt,
-                    lbfgs.as_mut(),
-                    &sigma,
-                    trial,
-                    delta_c,
-                    n,
-                    &mut low_rank,
-                ) {
-                    ok = true;
-                    delta_w = trial;
-                    delta_w_last = trial;
-                    break;
-                }
-                trial *= if delta_w_last == 0.0 || 1e5 * delta_w_last < trial {
-                    100.0
-                } else {
-                    8.0
-                };
-            }
+        if !ok
+            && let Some(dw) = perturb(
+                &mut kkt,
+                lbfgs.as_mut(),
+                &sigma,
+                first_perturbation(delta_w_last),
+                delta_w_last,
+                delta_c,
+                n,
+                &mut low_rank,
+            )
+        {
+            ok = true;
+            delta_w = dw;
+            delta_w_last = dw;
         }
         // No step (δ_w beyond 1e20): with constraints, IPOPT's fallback is the restoration
         // phase (below, through an empty line search; an active watchdog returns to its start
@@ -1007,43 +1006,25 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         // correction's ladder until the solve is accurate (beyond 1e20: no step).
         while ok && ratio > 1e-5 {
             delta_c = delta_c.max(1e-8 * mu.powf(0.25));
-            let mut trial = if delta_w == 0.0 {
-                if delta_w_last == 0.0 {
-                    1e-4
-                } else {
-                    (delta_w_last / 3.0).max(1e-20)
-                }
+            let start = if delta_w == 0.0 {
+                first_perturbation(delta_w_last)
             } else {
-                delta_w
-                    * if delta_w_last == 0.0 || 1e5 * delta_w_last < delta_w {
-                        100.0
-                    } else {
-                        8.0
-                    }
+                delta_w * perturbation_growth(delta_w_last, delta_w)
             };
-            ok = false;
-            while trial <= 1e20 {
-                if factor_kkt(
-                    &mut kkt,
-                    lbfgs.as_mut(),
-                    &sigma,
-                    trial,
-                    delta_c,
-                    n,
-                    &mut low_rank,
-                ) {
-                    ok = true;
-                    break;
-                }
-                trial *= if delta_w_last == 0.0 || 1e5 * delta_w_last < trial {
-                    100.0
-                } else {
-                    8.0
-                };
-            }
-            if ok {
-                delta_w = trial;
-                delta_w_last = trial;
+            let found = perturb(
+                &mut kkt,
+                lbfgs.as_mut(),
+                &sigma,
+                start,
+                delta_w_last,
+                delta_c,
+                n,
+                &mut low_rank,
+            );
+            ok = found.is_some();
+            if let Some(dw) = found {
+                delta_w = dw;
+                delta_w_last = dw;
                 (rhs, ratio) = newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
                     grad_phi[i]
                 });
@@ -1260,18 +1241,21 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             } else if back {
                 // Return to where the watchdog started and backtrack along its direction
                 // from half its step (IPOPT's StopWatchDog and skip_first_trial_point).
-                z = w.z;
-                p = w.p;
-                cz = w.cz;
-                lambda = w.lambda;
-                vl = w.vl;
-                vu = w.vu;
-                dz = w.dz;
-                dlam = w.dlam;
-                dvl = w.dvl;
-                dvu = w.dvu;
-                alpha_z = w.alpha_z;
-                alpha_max = w.alpha_max;
+                Watchdog {
+                    z,
+                    p,
+                    cz,
+                    lambda,
+                    vl,
+                    vu,
+                    dz,
+                    dlam,
+                    dvl,
+                    dvu,
+                    alpha_z,
+                    alpha_max,
+                    ..
+                } = w;
                 alpha = 0.5 * alpha_max;
                 first = false;
                 shortened = 0;
@@ -1441,14 +1425,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                 dbg.2 = ls_count;
                 dbg.3 = if original { 'S' } else { 's' };
                 iter += 1;
-                log.push(IterationLog {
-                    objective: p.f,
-                    primal_infeasibility: norm_inf(&cz),
-                    dual_infeasibility: dual_inf / s_d,
+                log.push(IterationLog::of(
+                    p.f,
+                    &cz,
+                    dual_inf / s_d,
                     mu,
-                    alpha: alpha_max.min(alpha_z),
+                    alpha_max.min(alpha_z),
                     delta_w,
-                });
+                ));
                 continue;
             }
             soft_resto = None;
@@ -1588,14 +1572,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         dbg.1 = alpha_z;
         dbg.4 = delta_w;
         iter += 1;
-        log.push(IterationLog {
-            objective: p.f,
-            primal_infeasibility: norm_inf(&cz),
-            dual_infeasibility: dual_inf / s_d,
-            mu,
-            alpha: a,
-            delta_w,
-        });
+        log.push(IterationLog::of(p.f, &cz, dual_inf / s_d, mu, a, delta_w));
     }
     let x = z[..n].to_vec();
     let mut viol = norm_inf(&cz);
@@ -2001,6 +1978,56 @@ struct LowRank {
 /// Factors the KKT matrix with Hessian regularisation δ_w and, under L-BFGS, forms the
 /// low-rank correction into `low_rank`; true if the whole matrix (with B) has the inertia
 /// (n_z, m, 0) that the step needs.
+/// The first δ_w of IPOPT's perturbation for wrong inertia: 1e-4, or δ_w_last / 3.
+fn first_perturbation(delta_w_last: f64) -> f64 {
+    if delta_w_last == 0.0 {
+        1e-4
+    } else {
+        (delta_w_last / 3.0).max(1e-20)
+    }
+}
+
+/// IPOPT's growth of δ_w: ×100 the first time (or while far above δ_w_last), ×8 after.
+fn perturbation_growth(delta_w_last: f64, delta_w: f64) -> f64 {
+    if delta_w_last == 0.0 || 1e5 * delta_w_last < delta_w {
+        100.0
+    } else {
+        8.0
+    }
+}
+
+/// IPOPT's perturbation ladder from δ_w = `start`, growing by [`perturbation_growth`], never
+/// beyond its max_hessian_perturbation 1e20: the first δ_w whose factorisation has the right
+/// inertia, or None.
+#[allow(clippy::too_many_arguments)]
+fn perturb(
+    kkt: &mut Kkt,
+    mut lbfgs: Option<&mut Lbfgs>,
+    sigma: &[f64],
+    start: f64,
+    delta_w_last: f64,
+    delta_c: f64,
+    n: usize,
+    low_rank: &mut Option<LowRank>,
+) -> Option<f64> {
+    let mut trial = start;
+    while trial <= 1e20 {
+        if factor_kkt(
+            kkt,
+            lbfgs.as_deref_mut(),
+            sigma,
+            trial,
+            delta_c,
+            n,
+            low_rank,
+        ) {
+            return Some(trial);
+        }
+        trial *= perturbation_growth(delta_w_last, trial);
+    }
+    None
+}
+
 fn factor_kkt(
     kkt: &mut Kkt,
     lbfgs: Option<&mut Lbfgs>,

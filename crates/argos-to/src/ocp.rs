@@ -134,7 +134,7 @@ impl<P: Ocp> Transcription<P> {
     /// The segments point `p` belongs to, in order, with its position q in each (0 ..= s).
     fn segments_of(&self, p: usize) -> impl Iterator<Item = (usize, usize)> {
         let (s, n) = (self.stride(), self.segments);
-        let before = (p % s == 0 && p >= s).then(|| (p / s - 1, s));
+        let before = (p.is_multiple_of(s) && p >= s).then(|| (p / s - 1, s));
         let own = (p / s < n).then(|| (p / s, p % s));
         before.into_iter().chain(own)
     }
