@@ -1,5 +1,6 @@
 //! The NLP solver's costs: one KKT factorisation of the two-link Hermite–Simpson problem
-//! (N = 40, at its solution), and whole solves of HS071 and of the two-link swing-up by each
+//! (N = 40, at its solution) by the up-looking factorisation and by the supernodal one with
+//! 2 × 2 pairs, and whole solves of HS071 and of the two-link swing-up by each
 //! transcription (N = 40, T = 4 s, objective (3-37)).
 //! `cargo bench -p argos-to --bench solver`
 
@@ -29,7 +30,7 @@ fn bench(c: &mut Criterion) {
     let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let (hs, js) = (nlp.hessian_structure(), nlp.jacobian_structure());
-    let (mut kkt, layout) = Kkt::new(n, 0, m, &hs, &js, &[]);
+    let (mut kkt, layout) = Kkt::new(n, 0, m, &hs, &js, &[], &[]);
     let mut input = vec![0.0; layout.hess + layout.jac];
     nlp.hessian_values(&sol.x, 1.0, &sol.lambda, &mut input[..layout.hess])
         .unwrap();
@@ -45,6 +46,21 @@ fn bench(c: &mut Criterion) {
             n + m
         ),
         |b| b.iter(|| black_box(kkt.factor(&sigma, 0.0, 1e-9))),
+    );
+    // The same matrix by the supernodal factorisation, every variable paired with a
+    // constraint row (every variable of this problem has a Hessian diagonal, so the solver
+    // would pair none; here the factorisation chooses 1 × 1 or 2 × 2 for each pair).
+    let all: Vec<usize> = (0..n).collect();
+    let (mut paired, _) = Kkt::new(n, 0, m, &hs, &js, &[], &all);
+    paired.set(&input);
+    paired.factor(&sigma, 0.0, 1e-9).expect("factors");
+    assert!(paired.pivots_pairs());
+    c.bench_function(
+        &format!(
+            "KKT supernodal refactorisation with {} pairs, two-link Hermite-Simpson N = 40",
+            paired.pairs().len()
+        ),
+        |b| b.iter(|| black_box(paired.factor(&sigma, 0.0, 1e-9))),
     );
     c.bench_function("solve HS071", |b| {
         b.iter(|| {

@@ -566,7 +566,17 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             .collect::<Vec<_>>(),
     );
 
-    let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq);
+    // Variables whose diagonal of W + Σ can be zero or tiny: not fixed, no Hessian diagonal
+    // (Σ alone, which vanishes far from the bounds as μ → 0). The KKT factorisation pairs
+    // each with a constraint row (2 × 2 pivots where the diagonal is small).
+    let mut hess_diag = vec![false; n];
+    for &(r, col) in hess_pattern {
+        if r == col {
+            hess_diag[r] = true;
+        }
+    }
+    let unpivoted: Vec<usize> = (0..n).filter(|&i| !fixed[i] && !hess_diag[i]).collect();
+    let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq, &unpivoted);
     let n_in = layout.hess + layout.jac + ns;
     let mut input = vec![0.0; n_in];
     for v in &mut input[layout.hess + layout.jac..] {

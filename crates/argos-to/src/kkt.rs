@@ -13,9 +13,35 @@
 //! factorisation has no pivoting: static shifts of 1e-9 on both blocks (removed from the step
 //! by iterative refinement) keep a positive semi-definite W + Σ from producing zero pivots,
 //! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
-//! null space of J.
+//! null space of J. Where some variables have no Hessian diagonal, each is paired with one of
+//! its constraint rows and the matrix is factored by [`crate::supernodal`], which takes a pair
+//! as a 2 × 2 pivot where its diagonal is small ([`Kkt::new`], [`Kkt::factor`]).
 
 use crate::ldl::Ldl;
+use crate::supernodal::Supernodal;
+
+/// The factorisation of [`Kkt`]: QDLDL's up-looking one, or the supernodal one where some
+/// variables are paired with a constraint row for 2 × 2 pivots.
+enum Factor {
+    UpLooking(Box<Ldl>),
+    Supernodal(Box<Supernodal>),
+}
+
+impl Factor {
+    fn factor(&mut self, values: &[f64]) -> Option<usize> {
+        match self {
+            Factor::UpLooking(f) => f.factor(values).ok(),
+            Factor::Supernodal(f) => f.factor(values).ok(),
+        }
+    }
+
+    fn solve(&mut self, b: &mut [f64]) {
+        match self {
+            Factor::UpLooking(f) => f.solve(b),
+            Factor::Supernodal(f) => f.solve(b),
+        }
+    }
+}
 
 /// Static regularisations of the primal block tried in turn until no pivot is zero \[-\].
 const STATIC_PRIMAL: [f64; 3] = [0.0, 1e-12, 1e-9];
@@ -35,7 +61,10 @@ pub struct Kkt {
     /// Positions of the diagonal entries of the primal block and of the constraint block.
     diag_z: Vec<usize>,
     diag_c: Vec<usize>,
-    factor: Option<Ldl>,
+    factor: Option<Factor>,
+    /// Variables paired with a constraint row (KKT indices), eliminated together as possible
+    /// 2 × 2 pivots.
+    pairs: Vec<(usize, usize)>,
     /// Work space of [`Kkt::factor`] and [`Kkt::solve`], kept so that refactorisations and
     /// solves allocate nothing after the first call.
     work: Work,
@@ -85,6 +114,14 @@ fn counting_sort(items: Vec<usize>, keys: usize, key: impl Fn(usize) -> usize) -
 impl Kkt {
     /// The pattern for a Hessian (lower triangle of the x block, (row, col) with row ≥ col),
     /// a Jacobian of g (row, col) and the inequality rows with their slack index.
+    ///
+    /// `unpivoted` lists variables whose diagonal of W + Σ may be zero or tiny (no Hessian
+    /// diagonal: Σ alone, zero without bounds, tiny far from them): a factorisation without pivoting meets zero or tiny pivots on them
+    /// when they are eliminated before their constraint rows, and the fill of a tiny pivot can
+    /// flip the signs of others. Each is paired with the constraint row of fewest entries among
+    /// its rows (not already taken), and the pair is eliminated together, as a 2 × 2 pivot where
+    /// the diagonal is small ([`crate::supernodal`]); without such variables the factorisation
+    /// is QDLDL's ([`crate::ldl`]).
     pub fn new(
         n: usize,
         n_slack: usize,
@@ -92,6 +129,7 @@ impl Kkt {
         hess: &[(usize, usize)],
         jac: &[(usize, usize)],
         slack_rows: &[(usize, usize)],
+        unpivoted: &[usize],
     ) -> (Kkt, Layout) {
         let n_z = n + n_slack;
         let dim = n_z + m;
@@ -120,6 +158,30 @@ impl Kkt {
         for c in 0..dim {
             colptr[c + 1] += colptr[c];
         }
+        let mut row_len = vec![0usize; m];
+        for &(r, _) in jac {
+            row_len[r] += 1;
+        }
+        let mut candidate = vec![false; n];
+        for &v in unpivoted {
+            candidate[v] = true;
+        }
+        let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(r, c) in jac {
+            if candidate[c] {
+                rows_of[c].push(r);
+            }
+        }
+        let mut taken = vec![false; m];
+        let mut pairs = Vec::new();
+        for &v in unpivoted {
+            let rows = &mut rows_of[v];
+            rows.sort_by_key(|&r| (row_len[r], r));
+            if let Some(&r) = rows.iter().find(|&&r| !taken[r]) {
+                taken[r] = true;
+                pairs.push((v, n_z + r));
+            }
+        }
         let diag_z = (0..n_z).map(|i| map[n_input + i]).collect();
         let diag_c = (0..m).map(|i| map[n_input + n_z + i]).collect();
         let nnz = rowval.len();
@@ -134,6 +196,7 @@ impl Kkt {
                 diag_z,
                 diag_c,
                 factor: None,
+                pairs,
                 work: Work::default(),
                 counts: (0, 0),
                 static_level: 0,
@@ -167,6 +230,11 @@ impl Kkt {
         }
     }
 
+    /// The (variable, constraint row) pairs eliminated together (KKT indices).
+    pub fn pairs(&self) -> &[(usize, usize)] {
+        &self.pairs
+    }
+
     /// How many symbolic factorisations (ordering and elimination tree: once per pattern) and
     /// numeric factorisations this matrix has had.
     pub fn factorisation_counts(&self) -> (usize, usize) {
@@ -191,6 +259,15 @@ impl Kkt {
     /// a shift larger than the curvature it hides (it converges with the ratio δ/(λ + δ)); the
     /// Newton step then shrinks along those directions, which made the trot crawl for 15
     /// iterations with full steps.
+    ///
+    /// With variables to pair ([`Kkt::new`]) the factorisation is the supernodal one with
+    /// 2 × 2 pivots, otherwise QDLDL's up-looking one. Without pivoting, a static shift leaves
+    /// tiny pivots whose fill can flip the signs of others and report negative curvature that
+    /// the matrix does not have, which the interior point then answers with a needlessly large
+    /// δ_w (Appendix F's trot with force continuity: 102 iterations with the up-looking
+    /// factorisation, 53 with pairs). Switching only once the up-looking one meets a zero
+    /// pivot or a wrong inertia was measured too: one of the six force-continuity trots then
+    /// ended locally infeasible.
     pub fn factor(&mut self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Option<usize> {
         for (level, &shift) in STATIC_PRIMAL.iter().enumerate() {
             if let Some(pos) = self.factor_shifted(sigma, delta_w + shift, delta_c) {
@@ -199,6 +276,11 @@ impl Kkt {
             }
         }
         None
+    }
+
+    /// Whether the factorisation with 2 × 2 pivots is in use.
+    pub fn pivots_pairs(&self) -> bool {
+        matches!(self.factor, Some(Factor::Supernodal(_)))
     }
 
     /// The static primal shift of the last successful factorisation.
@@ -216,10 +298,22 @@ impl Kkt {
             // The symbolic factorisation (AMD ordering, elimination tree, pattern of L) once
             // per pattern; a zero pivot of the first numeric factorisation must not repeat it.
             self.counts.0 += 1;
-            self.factor = Ldl::new(dim, &self.colptr, &self.rowval, &v);
+            self.factor = if self.pairs.is_empty() {
+                Ldl::new(dim, &self.colptr, &self.rowval, &v)
+                    .map(|f| Factor::UpLooking(Box::new(f)))
+            } else {
+                // A pairing that is not valid (not reached for those of `Kkt::new`) falls back
+                // to the up-looking factorisation.
+                Supernodal::new(dim, &self.colptr, &self.rowval, &self.pairs)
+                    .map(|f| Factor::Supernodal(Box::new(f)))
+                    .or_else(|| {
+                        Ldl::new(dim, &self.colptr, &self.rowval, &v)
+                            .map(|f| Factor::UpLooking(Box::new(f)))
+                    })
+            };
         }
         let r = match self.factor.as_mut() {
-            Some(f) => f.factor(&v).ok(),
+            Some(f) => f.factor(&v),
             None => None,
         };
         self.work.factored = v;

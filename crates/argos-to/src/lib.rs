@@ -35,6 +35,7 @@ pub mod ocp;
 pub mod problems;
 pub mod single_shooting;
 pub mod sqp;
+pub mod supernodal;
 pub mod trot;
 pub mod two_link;
 

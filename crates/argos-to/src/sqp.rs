@@ -352,7 +352,7 @@ impl Qp {
     ) -> Qp {
         let ns = ineq.len();
         let nz = n + ns;
-        let (kkt, layout) = Kkt::new(n, ns, m, &hess, &jac, &ineq);
+        let (kkt, layout) = Kkt::new(n, ns, m, &hess, &jac, &ineq, &[]);
         let mut input = vec![0.0; layout.hess + layout.jac + ns];
         input[layout.hess + layout.jac..].fill(-1.0);
         Qp {

@@ -686,7 +686,8 @@ fn force_continuity_on_the_robots_trot_converges() {
     for (group, v) in &sol.violations {
         assert!(*v < 1e-7, "{group}: {v}");
     }
-    assert!(sol.iterations < 100, "{} iterations", sol.iterations);
+    // 24 with the 2 × 2 pivots of the paired factorisation, 44 without.
+    assert!(sol.iterations < 35, "{} iterations", sol.iterations);
     // C¹ forces: at every node inside a stance the slopes from both sides agree.
     let plan = &sol.plan;
     let h = setup.schedule.h;
@@ -710,4 +711,24 @@ fn force_continuity_on_the_robots_trot_converges() {
         }
     }
     assert!(joints > 0);
+}
+
+/// Appendix F's trot with force continuity, where a factorisation without pivoting reports
+/// negative curvature the KKT matrix does not have (tangential-force columns without a Hessian
+/// diagonal eliminated before their rows): 102 iterations before the paired factorisation with
+/// 2 × 2 pivots, 53 now, IPOPT (MUMPS) 24; the objective is IPOPT's, 801.28536
+/// (`benches/reference/trot_vs_casadi.py`, `Case(vx=0.4, force_continuity=True)`).
+#[test]
+fn force_continuity_on_appendix_fs_trot_takes_2x2_pivots() {
+    let mut setup = TrotSetup::appendix_f(0.4);
+    setup.force_continuity = true;
+    let sol = setup.solve(&IpmOptions::default()).unwrap();
+    assert_eq!(sol.status, Status::Optimal);
+    assert!(sol.max_violation < 1e-7, "violation {}", sol.max_violation);
+    assert!(sol.iterations < 70, "{} iterations", sol.iterations);
+    assert!(
+        (sol.objective - 801.28536).abs() < 1e-3 * 801.28536,
+        "J = {}",
+        sol.objective
+    );
 }

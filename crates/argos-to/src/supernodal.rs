@@ -1,0 +1,1052 @@
+//! Supernodal multifrontal LDLᵀ factorisation without pivoting, with relaxed amalgamation, for
+//! the KKT matrices of [`crate::kkt`].
+//!
+//! The elimination order is AMD's (the `amd` crate), postordered along the elimination tree so
+//! that every supernode is a run of consecutive columns. Columns whose structures nest
+//! (fundamental supernodes) are grouped, and a child group is merged into its parent while the
+//! explicit zeros this adds stay few (CHOLMOD's relaxation rules). Each supernode is then
+//! factored as a dense frontal matrix: its entries of the matrix and the update matrices of its
+//! children are assembled (extend-add), its columns are eliminated by dense rank-one updates,
+//! and the Schur complement of the rest (the update matrix) goes to the parent. The dense inner
+//! loops run over contiguous memory, so the compiler vectorises them; the scalar up-looking
+//! kernel of [`crate::ldl`] spends about eight instructions per multiply-add on indexed loads
+//! and stores instead.
+//!
+//! There is no pivoting: the pivots are those of the up-looking factorisation in the same order,
+//! up to rounding, and their signs give the inertia.
+
+use crate::ldl::ZeroPivot;
+
+/// CHOLMOD's relaxed-amalgamation parameters: a child is merged into its parent if the merged
+/// supernode has at most `NRELAX[0]` columns, or at most `NRELAX[i]` columns and a fraction of
+/// explicit zeros below `ZRELAX[i - 1]`, or any size and a fraction below `ZRELAX[2]`.
+const NRELAX: [usize; 3] = [4, 16, 48];
+const ZRELAX: [f64; 3] = [0.8, 0.1, 0.05];
+
+/// The symbolic and numeric supernodal LDLᵀ factorisation of a symmetric matrix with a fixed
+/// pattern.
+pub struct Supernodal {
+    n: usize,
+    /// Elimination order: position k eliminates original index `perm[k]`.
+    perm: Vec<usize>,
+    /// Supernode s holds the columns `start[s]..start[s + 1]`.
+    start: Vec<usize>,
+    /// Row structure of each supernode (`rows[rows_ptr[s]..rows_ptr[s + 1]]`, in elimination
+    /// positions): its own columns first, then the rows below, increasing.
+    rows_ptr: Vec<usize>,
+    rows: Vec<u32>,
+    /// Dense m × k column-major block of L of each supernode (unit diagonal not stored
+    /// separately: the diagonal slots hold D during factorisation and are not read by the
+    /// solves).
+    l_ptr: Vec<usize>,
+    l_val: Vec<f64>,
+    /// Matrix entries of each supernode: index into the input values and offset in the front.
+    a_ptr: Vec<usize>,
+    a_src: Vec<u32>,
+    a_dst: Vec<u32>,
+    /// For each supernode, the local positions in its parent's front of its update rows.
+    rel_ptr: Vec<usize>,
+    rel: Vec<u32>,
+    /// Number of children of each supernode (their update matrices are on top of the stack).
+    children: Vec<u32>,
+    /// Elimination positions that may start a 2 × 2 pivot with the next one.
+    pair_first: Vec<bool>,
+    /// D: its diagonal, and e[j] ≠ 0 where positions j, j + 1 form a 2 × 2 pivot
+    /// [d_j e_j; e_j d_{j+1}] (e[j] = 0 otherwise).
+    d: Vec<f64>,
+    e: Vec<f64>,
+    /// D⁻¹ in the same layout (diagonal and 2 × 2 off-diagonals), for the solves.
+    d_inv: Vec<f64>,
+    e_inv: Vec<f64>,
+    positive: usize,
+    fw: FrontWork,
+    stack: Vec<f64>,
+    stack_top: Vec<(usize, usize)>,
+    work: Vec<f64>,
+    /// Whether the dense kernels run with AVX2 and fused multiply-adds.
+    fma: bool,
+}
+
+/// `dst -= Σ_p w[p] · src[p · ld + row0 ..][..dst.len()]`: the columns of a panel with leading
+/// dimension `ld`, four at a time so that `dst` is loaded and stored once per four columns.
+#[inline(always)]
+fn rank_update<const FMA: bool>(dst: &mut [f64], src: &[f64], ld: usize, row0: usize, w: &[f64]) {
+    let len = dst.len();
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let mut p = 0;
+    while p + 4 <= w.len() {
+        let (w0, w1, w2, w3) = (w[p], w[p + 1], w[p + 2], w[p + 3]);
+        if w0 != 0.0 || w1 != 0.0 || w2 != 0.0 || w3 != 0.0 {
+            let c0 = &src[p * ld + row0..][..len];
+            let c1 = &src[(p + 1) * ld + row0..][..len];
+            let c2 = &src[(p + 2) * ld + row0..][..len];
+            let c3 = &src[(p + 3) * ld + row0..][..len];
+            for i in 0..len {
+                let s = madd(w3, c3[i], madd(w2, c2[i], madd(w1, c1[i], w0 * c0[i])));
+                dst[i] -= s;
+            }
+        }
+        p += 4;
+    }
+    while p < w.len() {
+        let w0 = w[p];
+        if w0 != 0.0 {
+            let c0 = &src[p * ld + row0..][..len];
+            for i in 0..len {
+                dst[i] = madd(-w0, c0[i], dst[i]);
+            }
+        }
+        p += 1;
+    }
+}
+
+/// Rows of the update matrices are padded to a multiple of this for the Schur-complement
+/// micro-kernel.
+const PAD: usize = 8;
+
+/// Work space of one front.
+#[derive(Default)]
+struct FrontWork {
+    /// The Schur complement (update matrix) of the front, `up` × `up` column-major.
+    upd: Vec<f64>,
+    /// The rows below the pivots of the front's columns of L, zero-padded to `up` rows.
+    lp: Vec<f64>,
+    /// d_p L(c + j, p) for column blocks of four: `wp[(cb · k + p) · 4 + j]`.
+    wp: Vec<f64>,
+    /// d_p L(j, p) of the column being updated in the panel.
+    w: Vec<f64>,
+}
+
+/// Bunch–Kaufman's threshold: a candidate pair is taken as a 2 × 2 pivot when its first
+/// diagonal is below this fraction of its off-diagonal entry.
+const BK_ALPHA: f64 = 0.6404;
+
+/// The pivots of one front: D's diagonal, its 2 × 2 off-diagonals, and the positions that may
+/// start a 2 × 2 pivot (all local to the front).
+struct Pivots<'a> {
+    d: &'a mut [f64],
+    e: &'a mut [f64],
+    pair_first: &'a [bool],
+}
+
+/// Row `row` of L D over the panel's first `j` columns into `w` (D block diagonal).
+#[inline(always)]
+fn ld_row(w: &mut [f64], panel: &[f64], m: usize, j: usize, row: usize, d: &[f64], e: &[f64]) {
+    let mut p = 0;
+    while p < j {
+        let lp = panel[p * m + row];
+        if e[p] != 0.0 {
+            let lq = panel[(p + 1) * m + row];
+            w[p] = d[p] * lp + e[p] * lq;
+            w[p + 1] = e[p] * lp + d[p + 1] * lq;
+            p += 2;
+        } else {
+            w[p] = d[p] * lp;
+            p += 1;
+        }
+    }
+}
+
+/// A 1 × 1 pivot on `col[0]` (the column from its diagonal down): checked, counted, stored,
+/// the column below it scaled.
+#[inline(always)]
+fn pivot_1x1(col: &mut [f64], d: &mut f64, positive: &mut usize) -> bool {
+    let dj = col[0];
+    if dj == 0.0 || !dj.is_finite() {
+        return false;
+    }
+    if dj > 0.0 {
+        *positive += 1;
+    }
+    *d = dj;
+    let dinv = 1.0 / dj;
+    for v in &mut col[1..] {
+        *v *= dinv;
+    }
+    true
+}
+
+/// The dense part of one supernode: LDLᵀ of its m × k panel `l` (column-major, the matrix and
+/// the children's contributions assembled; L overwrites it, D in `piv`), and the Schur
+/// complement of the rows below, subtracted from the `up` × `up` update matrix in `fw.upd`
+/// (u = m − k rows used). A candidate pair (j, j + 1) becomes a 2 × 2 pivot when
+/// |A(j, j)| < α |A(j + 1, j)| after the updates (α of Bunch–Kaufman). The number of positive
+/// pivots, or the local position of a zero (or non-finite, or singular 2 × 2) one.
+#[inline(always)]
+fn factor_front<const FMA: bool>(
+    l: &mut [f64],
+    m: usize,
+    k: usize,
+    piv: Pivots<'_>,
+    fw: &mut FrontWork,
+) -> Result<usize, usize> {
+    let Pivots { d, e, pair_first } = piv;
+    let mut positive = 0;
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    fw.w.resize(k, 0.0);
+    let w = &mut fw.w;
+    // The panel, left-looking: column j is updated by the columns before it, then pivoted.
+    let mut j = 0;
+    while j < k {
+        let (panel, rest) = l.split_at_mut(j * m);
+        ld_row(w, panel, m, j, j, d, e);
+        rank_update::<FMA>(&mut rest[j..m], panel, m, j, &w[..j]);
+        e[j] = 0.0;
+        if !pair_first[j] {
+            if !pivot_1x1(&mut rest[j..m], &mut d[j], &mut positive) {
+                return Err(j);
+            }
+            j += 1;
+            continue;
+        }
+        ld_row(w, panel, m, j, j + 1, d, e);
+        rank_update::<FMA>(&mut rest[m + j + 1..2 * m], panel, m, j + 1, &w[..j]);
+        let (cj, cn) = rest.split_at_mut(m);
+        let (a, b, c) = (cj[j], cj[j + 1], cn[j + 1]);
+        e[j + 1] = 0.0;
+        if a.abs() < BK_ALPHA * b.abs() {
+            let det = a * c - b * b;
+            if det == 0.0 || !det.is_finite() {
+                return Err(j);
+            }
+            positive += if det < 0.0 {
+                1
+            } else if a + c > 0.0 {
+                2
+            } else {
+                0
+            };
+            (d[j], d[j + 1], e[j]) = (a, c, b);
+            for i in j + 2..m {
+                let (x, y) = (cj[i], cn[i]);
+                cj[i] = (x * c - y * b) / det;
+                cn[i] = (y * a - x * b) / det;
+            }
+            cj[j + 1] = 0.0;
+        } else {
+            // Two 1 × 1 pivots; the second column still needs the first one's update.
+            if !pivot_1x1(&mut cj[j..m], &mut d[j], &mut positive) {
+                return Err(j);
+            }
+            let wj = d[j] * cj[j + 1];
+            for (x, &v) in cn[j + 1..m].iter_mut().zip(&cj[j + 1..m]) {
+                *x = madd(-wj, v, *x);
+            }
+            if !pivot_1x1(&mut cn[j + 1..m], &mut d[j + 1], &mut positive) {
+                return Err(j + 1);
+            }
+        }
+        j += 2;
+    }
+    let u = m - k;
+    if u == 0 {
+        return Ok(positive);
+    }
+    let up = u.div_ceil(PAD) * PAD;
+    // The rows below the pivots, padded, and d_p L packed by blocks of four columns.
+    fw.lp.clear();
+    fw.lp.resize(up * k, 0.0);
+    fw.wp.clear();
+    fw.wp.resize(up * k, 0.0);
+    for p in 0..k {
+        fw.lp[p * up..p * up + u].copy_from_slice(&l[p * m + k..(p + 1) * m]);
+    }
+    // (L D)(i, p), D block diagonal.
+    let mut p = 0;
+    while p < k {
+        let lp = &l[p * m + k..(p + 1) * m];
+        if e[p] != 0.0 {
+            let lq = &l[(p + 1) * m + k..(p + 2) * m];
+            for i in 0..u {
+                let at = ((i / 4) * k + p) * 4 + i % 4;
+                fw.wp[at] = d[p] * lp[i] + e[p] * lq[i];
+                fw.wp[at + 4] = e[p] * lp[i] + d[p + 1] * lq[i];
+            }
+            p += 2;
+        } else {
+            for (i, &v) in lp.iter().enumerate() {
+                fw.wp[((i / 4) * k + p) * 4 + i % 4] = d[p] * v;
+            }
+            p += 1;
+        }
+    }
+    let (lp, wp, upd) = (&fw.lp, &fw.wp, &mut fw.upd);
+    // Blocks of 4 columns; in each, blocks of 8 (then 4) rows from the diagonal block down.
+    for cb in 0..up / 4 {
+        let c = cb * 4;
+        let wb = &wp[cb * k * 4..(cb + 1) * k * 4];
+        let mut r = c;
+        while r + 8 <= up {
+            let mut acc = [[0.0f64; 8]; 4];
+            for p in 0..k {
+                let lv: &[f64; 8] = lp[p * up + r..p * up + r + 8].try_into().unwrap();
+                let wv: &[f64; 4] = wb[p * 4..p * 4 + 4].try_into().unwrap();
+                for jj in 0..4 {
+                    for ii in 0..8 {
+                        acc[jj][ii] = madd(lv[ii], wv[jj], acc[jj][ii]);
+                    }
+                }
+            }
+            for jj in 0..4 {
+                let dst: &mut [f64; 8] = (&mut upd[(c + jj) * up + r..(c + jj) * up + r + 8])
+                    .try_into()
+                    .unwrap();
+                for ii in 0..8 {
+                    dst[ii] -= acc[jj][ii];
+                }
+            }
+            r += 8;
+        }
+        if r < up {
+            let mut acc = [[0.0f64; 4]; 4];
+            for p in 0..k {
+                let lv: &[f64; 4] = lp[p * up + r..p * up + r + 4].try_into().unwrap();
+                let wv: &[f64; 4] = wb[p * 4..p * 4 + 4].try_into().unwrap();
+                for jj in 0..4 {
+                    for ii in 0..4 {
+                        acc[jj][ii] = madd(lv[ii], wv[jj], acc[jj][ii]);
+                    }
+                }
+            }
+            for jj in 0..4 {
+                let dst: &mut [f64; 4] = (&mut upd[(c + jj) * up + r..(c + jj) * up + r + 4])
+                    .try_into()
+                    .unwrap();
+                for ii in 0..4 {
+                    dst[ii] -= acc[jj][ii];
+                }
+            }
+        }
+    }
+    Ok(positive)
+}
+
+fn factor_front_plain(
+    l: &mut [f64],
+    m: usize,
+    k: usize,
+    piv: Pivots<'_>,
+    fw: &mut FrontWork,
+) -> Result<usize, usize> {
+    factor_front::<false>(l, m, k, piv, fw)
+}
+
+/// [`factor_front`] compiled for AVX2 with fused multiply-adds.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn factor_front_fma(
+    l: &mut [f64],
+    m: usize,
+    k: usize,
+    piv: Pivots<'_>,
+    fw: &mut FrontWork,
+) -> Result<usize, usize> {
+    factor_front::<true>(l, m, k, piv, fw)
+}
+
+/// Not reached (`has_fma` is false off x86-64).
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn factor_front_fma(
+    l: &mut [f64],
+    m: usize,
+    k: usize,
+    piv: Pivots<'_>,
+    fw: &mut FrontWork,
+) -> Result<usize, usize> {
+    factor_front::<false>(l, m, k, piv, fw)
+}
+
+/// Whether this CPU runs the AVX2 + FMA kernels (`ARGOS_NO_FMA` set: never, for comparisons).
+fn has_fma() -> bool {
+    if std::env::var_os("ARGOS_NO_FMA").is_some() {
+        return false;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Elimination tree and the number of entries below the diagonal in each column of L of the
+/// matrix whose upper triangle, permuted, has in column k the rows `upper[k]` (< k).
+fn etree_counts(n: usize, upper: &[Vec<usize>]) -> (Vec<usize>, Vec<usize>) {
+    let mut parent = vec![usize::MAX; n];
+    let mut count = vec![0usize; n];
+    let mut mark = vec![usize::MAX; n];
+    for k in 0..n {
+        mark[k] = k;
+        for &r in &upper[k] {
+            let mut i = r;
+            while mark[i] != k {
+                if parent[i] == usize::MAX {
+                    parent[i] = k;
+                }
+                count[i] += 1;
+                mark[i] = k;
+                i = parent[i];
+            }
+        }
+    }
+    (parent, count)
+}
+
+/// Strictly upper entries of each column of the matrix permuted by `iperm` (rows < column),
+/// with the input value index of each, and the diagonal's input index.
+type Permuted = (Vec<Vec<usize>>, Vec<Vec<(usize, usize)>>);
+fn permuted(n: usize, colptr: &[usize], rowval: &[usize], iperm: &[usize]) -> Permuted {
+    let mut upper = vec![Vec::new(); n];
+    // Lower-triangle columns: (row ≥ column, input index), diagonal included.
+    let mut lower = vec![Vec::new(); n];
+    for c in 0..n {
+        for k in colptr[c]..colptr[c + 1] {
+            let r = rowval[k];
+            if r <= c {
+                let (pr, pc) = (iperm[r], iperm[c]);
+                let (lo, hi) = (pr.min(pc), pr.max(pc));
+                if lo != hi {
+                    upper[hi].push(lo);
+                }
+                lower[lo].push((hi, k));
+            }
+        }
+    }
+    (upper, lower)
+}
+
+/// AMD's order of the graph in which each pair is one node, the pairs expanded (first index,
+/// then second).
+fn order(
+    n: usize,
+    colptr: &[usize],
+    rowval: &[usize],
+    pairs: &[(usize, usize)],
+) -> Option<Vec<usize>> {
+    if pairs.is_empty() {
+        return amd::order(n, colptr, rowval, &amd::Control::default())
+            .ok()
+            .map(|r| r.0);
+    }
+    // Node of each index: pairs first (node of (i, j) = its position), then the others.
+    let mut node = vec![usize::MAX; n];
+    for (q, &(i, j)) in pairs.iter().enumerate() {
+        if i == j || i >= n || j >= n || node[i] != usize::MAX || node[j] != usize::MAX {
+            return None;
+        }
+        node[i] = q;
+        node[j] = q;
+    }
+    let mut members: Vec<Vec<usize>> = pairs.iter().map(|&(i, j)| vec![i, j]).collect();
+    for i in 0..n {
+        if node[i] == usize::MAX {
+            node[i] = members.len();
+            members.push(vec![i]);
+        }
+    }
+    let nn = members.len();
+    // The compressed upper triangle: column b holds the nodes a ≤ b adjacent to it.
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); nn];
+    for c in 0..n {
+        for &r in &rowval[colptr[c]..colptr[c + 1]] {
+            let (a, b) = (node[r].min(node[c]), node[r].max(node[c]));
+            adj[b].push(a);
+        }
+    }
+    let (mut cp, mut rv) = (vec![0usize], Vec::new());
+    for (b, col) in adj.iter_mut().enumerate() {
+        col.push(b);
+        col.sort_unstable();
+        col.dedup();
+        rv.extend_from_slice(col);
+        cp.push(rv.len());
+    }
+    let (node_order, _, _) = amd::order(nn, &cp, &rv, &amd::Control::default()).ok()?;
+    Some(
+        node_order
+            .iter()
+            .flat_map(|&q| members[q].iter().copied())
+            .collect(),
+    )
+}
+
+impl Supernodal {
+    /// The symbolic factorisation of the symmetric matrix whose upper triangle has the CSC
+    /// pattern (`colptr`, `rowval`, no duplicates). None if AMD rejects the pattern.
+    ///
+    /// Each `pairs` entry (i, j) (distinct indices, A(i, j) structurally non-zero, every index
+    /// in at most one pair) is eliminated as i immediately followed by j, in one supernode, so
+    /// that the factorisation may take them as a 2 × 2 pivot: AMD orders the graph in which each
+    /// pair is one node.
+    pub fn new(
+        n: usize,
+        colptr: &[usize],
+        rowval: &[usize],
+        pairs: &[(usize, usize)],
+    ) -> Option<Supernodal> {
+        let amd_perm = order(n, colptr, rowval, pairs)?;
+        let mut iperm = vec![0usize; n];
+        for (k, &p) in amd_perm.iter().enumerate() {
+            iperm[p] = k;
+        }
+        // Postorder the elimination tree (children in increasing order: AMD's order is kept
+        // where it already is a postorder).
+        let (upper, _) = permuted(n, colptr, rowval, &iperm);
+        let (parent, _) = etree_counts(n, &upper);
+        let mut head = vec![usize::MAX; n];
+        let mut next = vec![usize::MAX; n];
+        for j in (0..n).rev() {
+            if parent[j] != usize::MAX {
+                next[j] = head[parent[j]];
+                head[parent[j]] = j;
+            }
+        }
+        let mut post = Vec::with_capacity(n);
+        let mut stack = Vec::new();
+        for root in (0..n).filter(|&j| parent[j] == usize::MAX) {
+            stack.push(root);
+            while let Some(&j) = stack.last() {
+                let c = head[j];
+                if c == usize::MAX {
+                    post.push(j);
+                    stack.pop();
+                } else {
+                    head[j] = next[c];
+                    stack.push(c);
+                }
+            }
+        }
+        let perm: Vec<usize> = post.iter().map(|&k| amd_perm[k]).collect();
+        for (k, &p) in perm.iter().enumerate() {
+            iperm[p] = k;
+        }
+        let (upper, lower) = permuted(n, colptr, rowval, &iperm);
+        let (parent, count) = etree_counts(n, &upper);
+        // Elimination positions that start a pair (the second follows it).
+        let mut pair_first = vec![false; n];
+        for &(i, j) in pairs {
+            if iperm[j] != iperm[i] + 1 || parent[iperm[i]] != iperm[j] {
+                return None;
+            }
+            pair_first[iperm[i]] = true;
+        }
+        let mut nchild = vec![0usize; n];
+        for j in 0..n {
+            if parent[j] != usize::MAX {
+                nchild[parent[j]] += 1;
+            }
+        }
+        // Fundamental supernodes.
+        let mut fund = vec![0usize];
+        for j in 1..n {
+            let chain = parent[j - 1] == j && count[j - 1] == count[j] + 1 && nchild[j] == 1;
+            if !chain {
+                fund.push(j);
+            }
+        }
+        fund.push(n);
+        // Relaxed amalgamation, bottom up: the group just before a fundamental supernode is its
+        // last child if the tree parent of the group's last column is its first column.
+        let mut start = vec![0usize];
+        // True (structurally non-zero) entries of the current last group.
+        let mut g_true = 0usize;
+        for f in 0..fund.len() - 1 {
+            let (a, b) = (fund[f], fund[f + 1]);
+            let k = b - a;
+            let m = count[a] + 1;
+            let true_entries: usize = (a..b).map(|j| count[j] + 1).sum();
+            let last = *start.last().unwrap();
+            let merge = f > 0
+                && parent[a - 1] == a
+                && (pair_first[a - 1] || {
+                    let kk = (a - last) + k;
+                    let mm = (a - last) + m;
+                    let total = kk * mm - kk * (kk - 1) / 2;
+                    let zeros = total.saturating_sub(g_true + true_entries);
+                    let z = zeros as f64 / total as f64;
+                    kk <= NRELAX[0]
+                        || (kk <= NRELAX[1] && z < ZRELAX[0])
+                        || (kk <= NRELAX[2] && z < ZRELAX[1])
+                        || z < ZRELAX[2]
+                });
+            if merge {
+                g_true += true_entries;
+            } else {
+                if f > 0 {
+                    start.push(a);
+                }
+                g_true = true_entries;
+            }
+        }
+        start.push(n);
+        let ns = start.len() - 1;
+        let mut col_sn = vec![0u32; n];
+        for s in 0..ns {
+            for j in start[s]..start[s + 1] {
+                col_sn[j] = s as u32;
+            }
+        }
+        // Row structures: own columns, then the rows of the matrix and of the children below.
+        let mut rows_ptr = vec![0usize];
+        let mut rows: Vec<u32> = Vec::new();
+        let mut mark = vec![usize::MAX; n];
+        let mut kids: Vec<Vec<usize>> = vec![Vec::new(); ns];
+        let mut sparent = vec![usize::MAX; ns];
+        for s in 0..ns {
+            let (a, b) = (start[s], start[s + 1]);
+            let mut below = Vec::new();
+            for j in a..b {
+                mark[j] = s;
+            }
+            for j in a..b {
+                for &(i, _) in &lower[j] {
+                    if mark[i] != s {
+                        mark[i] = s;
+                        below.push(i);
+                    }
+                }
+            }
+            for &c in &kids[s] {
+                let (ca, cb) = (start[c], start[c + 1]);
+                let ck = cb - ca;
+                for &i in &rows[rows_ptr[c] + ck..rows_ptr[c + 1]] {
+                    let i = i as usize;
+                    if mark[i] != s {
+                        mark[i] = s;
+                        below.push(i);
+                    }
+                }
+            }
+            below.sort_unstable();
+            rows.extend((a..b).map(|j| j as u32));
+            rows.extend(below.iter().map(|&i| i as u32));
+            rows_ptr.push(rows.len());
+            if let Some(&first) = below.first() {
+                let p = col_sn[first] as usize;
+                sparent[s] = p;
+                kids[p].push(s);
+            }
+        }
+        // Local positions, matrix entries, extend-add maps.
+        let mut pos = vec![0u32; n];
+        let (mut a_ptr, mut a_src, mut a_dst) = (vec![0usize], Vec::new(), Vec::new());
+        let mut l_ptr = vec![0usize];
+        let mut rel_ptr = vec![0usize];
+        let mut rel = Vec::new();
+        for s in 0..ns {
+            let (a, b) = (start[s], start[s + 1]);
+            let r = &rows[rows_ptr[s]..rows_ptr[s + 1]];
+            let m = r.len();
+            l_ptr.push(l_ptr[s] + m * (b - a));
+            for (li, &i) in r.iter().enumerate() {
+                pos[i as usize] = li as u32;
+            }
+            for j in a..b {
+                for &(i, src) in &lower[j] {
+                    a_src.push(src as u32);
+                    // Every entry of the supernode's columns lies in its panel (i ≥ j).
+                    a_dst.push((pos[i] as usize + (j - a) * m) as u32);
+                }
+            }
+            a_ptr.push(a_src.len());
+        }
+        for s in 0..ns {
+            let k = start[s + 1] - start[s];
+            if sparent[s] != usize::MAX {
+                let p = sparent[s];
+                let pr = &rows[rows_ptr[p]..rows_ptr[p + 1]];
+                for (li, &i) in pr.iter().enumerate() {
+                    pos[i as usize] = li as u32;
+                }
+                for &i in &rows[rows_ptr[s] + k..rows_ptr[s + 1]] {
+                    rel.push(pos[i as usize]);
+                }
+            }
+            rel_ptr.push(rel.len());
+        }
+        let children = kids.iter().map(|c| c.len() as u32).collect();
+        let total = l_ptr[ns];
+        Some(Supernodal {
+            n,
+            perm,
+            start,
+            rows_ptr,
+            rows,
+            l_ptr,
+            l_val: vec![0.0; total],
+            a_ptr,
+            a_src,
+            a_dst,
+            rel_ptr,
+            rel,
+            children,
+            pair_first,
+            d: vec![0.0; n],
+            e: vec![0.0; n],
+            d_inv: vec![0.0; n],
+            e_inv: vec![0.0; n],
+            positive: 0,
+            fw: FrontWork::default(),
+            stack: Vec::new(),
+            stack_top: Vec::new(),
+            work: vec![0.0; n],
+            fma: has_fma(),
+        })
+    }
+
+    /// Number of supernodes.
+    pub fn supernodes(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Number of stored entries of L below the diagonal (explicit zeros of the amalgamation
+    /// included).
+    pub fn nnz_l(&self) -> usize {
+        (0..self.supernodes())
+            .map(|s| {
+                let k = self.start[s + 1] - self.start[s];
+                let m = self.rows_ptr[s + 1] - self.rows_ptr[s];
+                k * m - k * (k + 1) / 2
+            })
+            .sum()
+    }
+
+    /// Multiply-adds of one numeric factorisation (explicit zeros included).
+    pub fn multiply_adds(&self) -> usize {
+        (0..self.supernodes())
+            .map(|s| {
+                let k = self.start[s + 1] - self.start[s];
+                let m = self.rows_ptr[s + 1] - self.rows_ptr[s];
+                (0..k).map(|j| (m - j - 1) * (m - j) / 2).sum::<usize>()
+            })
+            .sum()
+    }
+
+    /// The off-diagonals of D's 2 × 2 pivots (`e[j]` ≠ 0: positions j, j + 1).
+    pub fn offdiag(&self) -> &[f64] {
+        &self.e
+    }
+
+    /// The elimination order: position k eliminates original index `perm()[k]`.
+    pub fn perm(&self) -> &[usize] {
+        &self.perm
+    }
+
+    /// Number of positive pivots of the last successful factorisation.
+    pub fn positive(&self) -> usize {
+        self.positive
+    }
+
+    /// The pivots D in elimination order.
+    pub fn pivots(&self) -> &[f64] {
+        &self.d
+    }
+
+    /// Factors the matrix with these values of the pattern given to [`Supernodal::new`]; the
+    /// number of positive pivots, or the position of a zero one.
+    pub fn factor(&mut self, values: &[f64]) -> Result<usize, ZeroPivot> {
+        let ns = self.supernodes();
+        self.stack.clear();
+        self.stack_top.clear();
+        let mut positive = 0;
+        for s in 0..ns {
+            let c0 = self.start[s];
+            let k = self.start[s + 1] - c0;
+            let m = self.rows_ptr[s + 1] - self.rows_ptr[s];
+            let u = m - k;
+            let up = u.div_ceil(PAD) * PAD;
+            let l = &mut self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
+            l.iter_mut().for_each(|v| *v = 0.0);
+            let upd = &mut self.fw.upd;
+            upd.clear();
+            upd.resize(up * up, 0.0);
+            for p in self.a_ptr[s]..self.a_ptr[s + 1] {
+                l[self.a_dst[p] as usize] += values[self.a_src[p] as usize];
+            }
+            // Extend-add of the children's update matrices (packed lower triangles).
+            for _ in 0..self.children[s] {
+                let (off, c) = self
+                    .stack_top
+                    .pop()
+                    .expect("children's updates on the stack");
+                let rel = &self.rel[self.rel_ptr[c]..self.rel_ptr[c + 1]];
+                let uc = rel.len();
+                let mut q = off;
+                for cc in 0..uc {
+                    let lc = rel[cc] as usize;
+                    let col = &self.stack[q..q + uc - cc];
+                    q += uc - cc;
+                    let (dst, base) = if lc < k {
+                        (&mut l[lc * m..(lc + 1) * m], 0)
+                    } else {
+                        (&mut upd[(lc - k) * up..(lc - k + 1) * up], k)
+                    };
+                    for (&r, &v) in rel[cc..].iter().zip(col) {
+                        dst[r as usize - base] += v;
+                    }
+                }
+                self.stack.truncate(off);
+            }
+            let piv = Pivots {
+                d: &mut self.d[c0..c0 + k],
+                e: &mut self.e[c0..c0 + k],
+                pair_first: &self.pair_first[c0..c0 + k],
+            };
+            let r = if self.fma {
+                // SAFETY: `fma` is set only where the CPU has AVX2 and FMA (checked in `new`).
+                unsafe { factor_front_fma(l, m, k, piv, &mut self.fw) }
+            } else {
+                factor_front_plain(l, m, k, piv, &mut self.fw)
+            };
+            match r {
+                Ok(p) => positive += p,
+                Err(j) => return Err(ZeroPivot(c0 + j)),
+            }
+            if u > 0 {
+                let off = self.stack.len();
+                for c in 0..u {
+                    self.stack
+                        .extend_from_slice(&self.fw.upd[c * up + c..c * up + u]);
+                }
+                self.stack_top.push((off, s));
+            }
+        }
+        let mut j = 0;
+        while j < self.n {
+            if self.e[j] != 0.0 {
+                let (a, b, c) = (self.d[j], self.e[j], self.d[j + 1]);
+                let det = a * c - b * b;
+                (self.d_inv[j], self.e_inv[j], self.d_inv[j + 1]) = (c / det, -b / det, a / det);
+                self.e_inv[j + 1] = 0.0;
+                j += 2;
+            } else {
+                (self.d_inv[j], self.e_inv[j]) = (1.0 / self.d[j], 0.0);
+                j += 1;
+            }
+        }
+        self.positive = positive;
+        Ok(positive)
+    }
+
+    /// Solves A x = b in place with the last factorisation.
+    pub fn solve(&mut self, b: &mut [f64]) {
+        let n = self.n;
+        let x = &mut self.work;
+        for k in 0..n {
+            x[k] = b[self.perm[k]];
+        }
+        let ns = self.start.len() - 1;
+        // Column by column over each supernode's rows (the explicit zeros of the amalgamation
+        // included): for the trot's small supernodes this beats gathering into a dense vector.
+        for s in 0..ns {
+            let c0 = self.start[s];
+            let k = self.start[s + 1] - c0;
+            let r = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
+            let m = r.len();
+            let l = &self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
+            for j in 0..k {
+                let xj = x[c0 + j];
+                let col = &l[j * m..(j + 1) * m];
+                for (&lv, &ri) in col[j + 1..].iter().zip(&r[j + 1..]) {
+                    x[ri as usize] -= lv * xj;
+                }
+            }
+        }
+        let mut j = 0;
+        while j < n {
+            let b = self.e_inv[j];
+            if b != 0.0 {
+                let (u, v) = (x[j], x[j + 1]);
+                x[j] = self.d_inv[j] * u + b * v;
+                x[j + 1] = b * u + self.d_inv[j + 1] * v;
+                j += 2;
+            } else {
+                x[j] *= self.d_inv[j];
+                j += 1;
+            }
+        }
+        for s in (0..ns).rev() {
+            let c0 = self.start[s];
+            let k = self.start[s + 1] - c0;
+            let r = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
+            let m = r.len();
+            let l = &self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
+            for j in (0..k).rev() {
+                let col = &l[j * m..(j + 1) * m];
+                let mut acc = 0.0;
+                for (&lv, &ri) in col[j + 1..].iter().zip(&r[j + 1..]) {
+                    acc += lv * x[ri as usize];
+                }
+                x[c0 + j] -= acc;
+            }
+        }
+        for k in 0..n {
+            b[self.perm[k]] = x[k];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ldl::Ldl;
+
+    /// A random sparse symmetric quasi-definite matrix (upper CSC): a positive definite block
+    /// of size n1 and a negative one of size n2 coupled by a sparse J.
+    fn random_kkt(n1: usize, n2: usize, seed: u64) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
+        let mut state = seed;
+        let mut rnd = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let n = n1 + n2;
+        let mut dense = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            dense[i][i] = if i < n1 { 4.0 + rnd() } else { -0.5 - rnd() };
+        }
+        for i in 0..n {
+            for j in 0..i {
+                let both_primal = i < n1;
+                let p = if both_primal {
+                    0.02
+                } else if j < n1 {
+                    0.06
+                } else {
+                    0.0
+                };
+                if rnd() < p {
+                    let v = rnd() - 0.5;
+                    dense[i][j] = v;
+                    dense[j][i] = v;
+                }
+            }
+        }
+        let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
+        for c in 0..n {
+            for r in 0..=c {
+                if r == c || dense[r][c] != 0.0 {
+                    rowval.push(r);
+                    vals.push(dense[r][c]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        (n, colptr, rowval, vals)
+    }
+
+    #[test]
+    fn agrees_with_the_up_looking_factorisation() {
+        for seed in 1..6 {
+            let (n, colptr, rowval, vals) = random_kkt(120, 70, seed);
+            let mut sn = Supernodal::new(n, &colptr, &rowval, &[]).unwrap();
+            let mut up = Ldl::new(n, &colptr, &rowval, &vals).unwrap();
+            assert_eq!(sn.factor(&vals), up.factor(&vals));
+            assert_eq!(sn.positive(), 120);
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let (mut x1, mut x2) = (b.clone(), b.clone());
+            sn.solve(&mut x1);
+            up.solve(&mut x2);
+            for i in 0..n {
+                assert!(
+                    (x1[i] - x2[i]).abs() < 1e-10 * (1.0 + x2[i].abs()),
+                    "{seed} {i}"
+                );
+            }
+            // The residual of the supernodal solve, with the symmetric product of the upper CSC.
+            let mut ax = vec![0.0; n];
+            for c in 0..n {
+                for p in colptr[c]..colptr[c + 1] {
+                    let r = rowval[p];
+                    ax[r] += vals[p] * x1[c];
+                    if r != c {
+                        ax[c] += vals[p] * x1[r];
+                    }
+                }
+            }
+            for i in 0..n {
+                assert!((ax[i] - b[i]).abs() < 1e-11, "{seed} {i}: {}", ax[i] - b[i]);
+            }
+            assert!(sn.supernodes() < n);
+        }
+    }
+
+    /// The upper CSC of a dense symmetric matrix (zero off-diagonal entries left out, the
+    /// diagonal always stored), and A x.
+    fn csc(a: &[Vec<f64>]) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        let n = a.len();
+        let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
+        for c in 0..n {
+            for r in 0..=c {
+                if r == c || a[r][c] != 0.0 {
+                    rowval.push(r);
+                    vals.push(a[r][c]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        (colptr, rowval, vals)
+    }
+
+    #[test]
+    fn pairs_take_2x2_pivots_where_the_diagonal_vanishes() {
+        // KKT matrix of min ½ Σ h_i x_i² subject to x_0 + x_1 = 1, x_2 − x_3 = 0, x_1 + x_2 = 0
+        // with h_0 = h_2 = 0 (variables the objective does not see: zero diagonals) and no
+        // constraint regularisation. Without pivoting x_0 is a zero pivot whatever the order.
+        let h = [0.0, 2.0, 0.0, 1.0];
+        let rows = [
+            [1.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, -1.0],
+            [0.0, 1.0, 1.0, 0.0],
+        ];
+        let n = 7;
+        let mut a = vec![vec![0.0; n]; n];
+        for i in 0..4 {
+            a[i][i] = h[i];
+        }
+        for (r, row) in rows.iter().enumerate() {
+            for (i, &v) in row.iter().enumerate() {
+                a[4 + r][i] = v;
+                a[i][4 + r] = v;
+            }
+        }
+        let (colptr, rowval, vals) = csc(&a);
+        // x_0 with the first constraint, x_2 with the second.
+        let mut sn = Supernodal::new(n, &colptr, &rowval, &[(0, 4), (2, 5)]).unwrap();
+        // Inertia (4, 3, 0): the Hessian is positive definite on the null space of the
+        // constraints (x = t (1, -1, 1, 1) up to the particular solution: 2 + 1 > 0).
+        assert_eq!(sn.factor(&vals), Ok(4));
+        let b = [0.3, -1.0, 0.5, 2.0, 1.0, 0.0, 0.25];
+        let mut x = b;
+        sn.solve(&mut x);
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[i][j] * x[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-12, "row {i}: {ax} vs {}", b[i]);
+        }
+        // The same matrix without pairs meets a zero pivot.
+        let mut plain = Supernodal::new(n, &colptr, &rowval, &[]).unwrap();
+        assert!(plain.factor(&vals).is_err());
+        // With a large diagonal the pairs fall back to 1 × 1 pivots, the same inertia.
+        let mut big = vals.clone();
+        for c in [0usize, 2] {
+            big[colptr[c + 1] - 1] = 10.0;
+        }
+        assert_eq!(sn.factor(&big), plain.factor(&big));
+        // A pair whose entry is structurally zero is rejected.
+        assert!(Supernodal::new(n, &colptr, &rowval, &[(0, 5)]).is_none());
+    }
+
+    #[test]
+    fn a_zero_pivot_is_reported() {
+        let (colptr, rowval) = (vec![0, 1, 3], vec![0, 0, 1]);
+        let mut sn = Supernodal::new(2, &colptr, &rowval, &[]).unwrap();
+        assert!(sn.factor(&[0.0, 1.0, 0.0]).is_err());
+        assert_eq!(sn.factor(&[1e-3, 1.0, -1e-3]), Ok(1));
+    }
+}
