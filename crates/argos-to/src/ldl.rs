@@ -275,19 +275,20 @@ impl Ldl {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Upper-triangle CSC of a dense symmetric matrix (entries that are exactly zero off the
-    /// diagonal left out).
-    fn csc(a: &[&[f64]]) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
+    /// diagonal left out, the diagonal always stored).
+    pub(crate) fn csc<R: AsRef<[f64]>>(a: &[R]) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
         let n = a.len();
         let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
         for c in 0..n {
             for r in 0..=c {
-                if r == c || a[r][c] != 0.0 {
+                let v = a[r].as_ref()[c];
+                if r == c || v != 0.0 {
                     rowval.push(r);
-                    vals.push(a[r][c]);
+                    vals.push(v);
                 }
             }
             colptr.push(rowval.len());

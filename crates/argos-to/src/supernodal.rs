@@ -147,6 +147,40 @@ fn ld_row(w: &mut [f64], panel: &[f64], m: usize, j: usize, row: usize, d: &[f64
     }
 }
 
+/// The R × 4 block of the update matrix at rows r.., columns c.. (leading dimension `up`)
+/// minus Σ_p L(r + i, p) (L D)(c + j, p): `lp` holds L by columns, `wb` (L D) for these four
+/// columns packed by p.
+#[inline(always)]
+fn schur_block<const R: usize, const FMA: bool>(
+    lp: &[f64],
+    wb: &[f64],
+    upd: &mut [f64],
+    up: usize,
+    k: usize,
+    r: usize,
+    c: usize,
+) {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let mut acc = [[0.0f64; R]; 4];
+    for p in 0..k {
+        let lv: &[f64; R] = lp[p * up + r..p * up + r + R].try_into().unwrap();
+        let wv: &[f64; 4] = wb[p * 4..p * 4 + 4].try_into().unwrap();
+        for jj in 0..4 {
+            for ii in 0..R {
+                acc[jj][ii] = madd(lv[ii], wv[jj], acc[jj][ii]);
+            }
+        }
+    }
+    for (jj, a) in acc.iter().enumerate() {
+        let dst: &mut [f64; R] = (&mut upd[(c + jj) * up + r..(c + jj) * up + r + R])
+            .try_into()
+            .unwrap();
+        for ii in 0..R {
+            dst[ii] -= a[ii];
+        }
+    }
+}
+
 /// A 1 × 1 pivot on `col[0]` (the column from its diagonal down): checked, counted, stored,
 /// the column below it scaled.
 #[inline(always)]
@@ -277,57 +311,32 @@ fn factor_front<const FMA: bool>(
         let wb = &wp[cb * k * 4..(cb + 1) * k * 4];
         let mut r = c;
         while r + 8 <= up {
-            let mut acc = [[0.0f64; 8]; 4];
-            for p in 0..k {
-                let lv: &[f64; 8] = lp[p * up + r..p * up + r + 8].try_into().unwrap();
-                let wv: &[f64; 4] = wb[p * 4..p * 4 + 4].try_into().unwrap();
-                for jj in 0..4 {
-                    for ii in 0..8 {
-                        acc[jj][ii] = madd(lv[ii], wv[jj], acc[jj][ii]);
-                    }
-                }
-            }
-            for jj in 0..4 {
-                let dst: &mut [f64; 8] = (&mut upd[(c + jj) * up + r..(c + jj) * up + r + 8])
-                    .try_into()
-                    .unwrap();
-                for ii in 0..8 {
-                    dst[ii] -= acc[jj][ii];
-                }
-            }
+            schur_block::<8, FMA>(lp, wb, upd, up, k, r, c);
             r += 8;
         }
         if r < up {
-            let mut acc = [[0.0f64; 4]; 4];
-            for p in 0..k {
-                let lv: &[f64; 4] = lp[p * up + r..p * up + r + 4].try_into().unwrap();
-                let wv: &[f64; 4] = wb[p * 4..p * 4 + 4].try_into().unwrap();
-                for jj in 0..4 {
-                    for ii in 0..4 {
-                        acc[jj][ii] = madd(lv[ii], wv[jj], acc[jj][ii]);
-                    }
-                }
-            }
-            for jj in 0..4 {
-                let dst: &mut [f64; 4] = (&mut upd[(c + jj) * up + r..(c + jj) * up + r + 4])
-                    .try_into()
-                    .unwrap();
-                for ii in 0..4 {
-                    dst[ii] -= acc[jj][ii];
-                }
-            }
+            schur_block::<4, FMA>(lp, wb, upd, up, k, r, c);
         }
     }
     Ok(positive)
 }
 
-fn factor_front_plain(
+/// [`factor_front`] with the AVX2 + FMA kernels where `fma` (the CPU has them), the portable
+/// ones otherwise.
+fn factor_front_best(
+    fma: bool,
     l: &mut [f64],
     m: usize,
     k: usize,
     piv: Pivots<'_>,
     fw: &mut FrontWork,
 ) -> Result<usize, usize> {
+    #[cfg(target_arch = "x86_64")]
+    if fma {
+        // SAFETY: `fma` is set only where the CPU has AVX2 and FMA (`has_fma`).
+        return unsafe { factor_front_fma(l, m, k, piv, fw) };
+    }
+    let _ = fma;
     factor_front::<false>(l, m, k, piv, fw)
 }
 
@@ -345,18 +354,6 @@ unsafe fn factor_front_fma(
     fw: &mut FrontWork,
 ) -> Result<usize, usize> {
     factor_front::<true>(l, m, k, piv, fw)
-}
-
-/// Not reached (`has_fma` is false off x86-64).
-#[cfg(not(target_arch = "x86_64"))]
-unsafe fn factor_front_fma(
-    l: &mut [f64],
-    m: usize,
-    k: usize,
-    piv: Pivots<'_>,
-    fw: &mut FrontWork,
-) -> Result<usize, usize> {
-    factor_front::<false>(l, m, k, piv, fw)
 }
 
 /// Whether this CPU runs the AVX2 + FMA kernels (`ARGOS_NO_FMA` set: never, for comparisons).
@@ -797,12 +794,7 @@ impl Supernodal {
                 e: &mut self.e[c0..c0 + k],
                 pair_first: &self.pair_first[c0..c0 + k],
             };
-            let r = if self.fma {
-                // SAFETY: `fma` is set only where the CPU has AVX2 and FMA (checked in `new`).
-                unsafe { factor_front_fma(l, m, k, piv, &mut self.fw) }
-            } else {
-                factor_front_plain(l, m, k, piv, &mut self.fw)
-            };
+            let r = factor_front_best(self.fma, l, m, k, piv, &mut self.fw);
             match r {
                 Ok(p) => positive += p,
                 Err(j) => return Err(ZeroPivot(c0 + j)),
@@ -895,6 +887,7 @@ impl Supernodal {
 mod tests {
     use super::*;
     use crate::ldl::Ldl;
+    use crate::ldl::tests::csc;
 
     /// A random sparse symmetric quasi-definite matrix (upper CSC): a positive definite block
     /// of size n1 and a negative one of size n2 coupled by a sparse J.
@@ -928,17 +921,7 @@ mod tests {
                 }
             }
         }
-        let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
-        for c in 0..n {
-            for r in 0..=c {
-                if r == c || dense[r][c] != 0.0 {
-                    rowval.push(r);
-                    vals.push(dense[r][c]);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        (n, colptr, rowval, vals)
+        csc(&dense)
     }
 
     #[test]
@@ -977,23 +960,6 @@ mod tests {
         }
     }
 
-    /// The upper CSC of a dense symmetric matrix (zero off-diagonal entries left out, the
-    /// diagonal always stored), and A x.
-    fn csc(a: &[Vec<f64>]) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
-        let n = a.len();
-        let (mut colptr, mut rowval, mut vals) = (vec![0], Vec::new(), Vec::new());
-        for c in 0..n {
-            for r in 0..=c {
-                if r == c || a[r][c] != 0.0 {
-                    rowval.push(r);
-                    vals.push(a[r][c]);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        (colptr, rowval, vals)
-    }
-
     #[test]
     fn pairs_take_2x2_pivots_where_the_diagonal_vanishes() {
         // KKT matrix of min ½ Σ h_i x_i² subject to x_0 + x_1 = 1, x_2 − x_3 = 0, x_1 + x_2 = 0
@@ -1016,7 +982,7 @@ mod tests {
                 a[i][4 + r] = v;
             }
         }
-        let (colptr, rowval, vals) = csc(&a);
+        let (_, colptr, rowval, vals) = csc(&a);
         // x_0 with the first constraint, x_2 with the second.
         let mut sn = Supernodal::new(n, &colptr, &rowval, &[(0, 4), (2, 5)]).unwrap();
         // Inertia (4, 3, 0): the Hessian is positive definite on the null space of the
