@@ -147,9 +147,10 @@ fn ld_row(w: &mut [f64], panel: &[f64], m: usize, j: usize, row: usize, d: &[f64
     }
 }
 
-/// The R × 4 block of the update matrix at rows r.., columns c.. (leading dimension `up`)
-/// minus Σ_p L(r + i, p) (L D)(c + j, p): `lp` holds L by columns, `wb` (L D) for these four
-/// columns packed by p.
+/// The R × 4 block of the update matrix at rows r.., columns c.. (leading dimension `up`) set
+/// to −Σ_p L(r + i, p) (L D)(c + j, p): `lp` holds L by columns, `wb` (L D) for these four
+/// columns packed by p. Written, not accumulated: the children's contributions to these rows
+/// are added afterwards, so the update matrix needs no zeroing.
 #[inline(always)]
 fn schur_block<const R: usize, const FMA: bool>(
     lp: &[f64],
@@ -176,7 +177,7 @@ fn schur_block<const R: usize, const FMA: bool>(
             .try_into()
             .unwrap();
         for ii in 0..R {
-            dst[ii] -= a[ii];
+            dst[ii] = -a[ii];
         }
     }
 }
@@ -277,13 +278,18 @@ fn factor_front<const FMA: bool>(
         return Ok(positive);
     }
     let up = u.div_ceil(PAD) * PAD;
-    // The rows below the pivots, padded, and d_p L packed by blocks of four columns.
-    fw.lp.clear();
-    fw.lp.resize(up * k, 0.0);
-    fw.wp.clear();
-    fw.wp.resize(up * k, 0.0);
+    // The rows below the pivots, padded with zeros, and d_p L packed by blocks of four
+    // columns (its padding rows zero too).
+    if fw.lp.len() < up * k {
+        fw.lp.resize(up * k, 0.0);
+        fw.wp.resize(up * k, 0.0);
+    }
     for p in 0..k {
         fw.lp[p * up..p * up + u].copy_from_slice(&l[p * m + k..(p + 1) * m]);
+        fw.lp[p * up + u..(p + 1) * up].fill(0.0);
+        for i in u..up {
+            fw.wp[((i / 4) * k + p) * 4 + i % 4] = 0.0;
+        }
     }
     // (L D)(i, p), D block diagonal.
     let mut p = 0;
@@ -758,37 +764,38 @@ impl Supernodal {
             let u = m - k;
             let up = u.div_ceil(PAD) * PAD;
             let l = &mut self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
-            l.iter_mut().for_each(|v| *v = 0.0);
-            let upd = &mut self.fw.upd;
-            upd.clear();
-            upd.resize(up * up, 0.0);
+            l.fill(0.0);
+            if self.fw.upd.len() < up * up {
+                self.fw.upd.resize(up * up, 0.0);
+            }
             for p in self.a_ptr[s]..self.a_ptr[s + 1] {
                 l[self.a_dst[p] as usize] += values[self.a_src[p] as usize];
             }
-            // Extend-add of the children's update matrices (packed lower triangles).
-            for _ in 0..self.children[s] {
-                let (off, c) = self
-                    .stack_top
-                    .pop()
-                    .expect("children's updates on the stack");
-                let rel = &self.rel[self.rel_ptr[c]..self.rel_ptr[c + 1]];
-                let uc = rel.len();
-                let mut q = off;
-                for cc in 0..uc {
-                    let lc = rel[cc] as usize;
-                    let col = &self.stack[q..q + uc - cc];
-                    q += uc - cc;
-                    let (dst, base) = if lc < k {
-                        (&mut l[lc * m..(lc + 1) * m], 0)
-                    } else {
-                        (&mut upd[(lc - k) * up..(lc - k + 1) * up], k)
-                    };
-                    for (&r, &v) in rel[cc..].iter().zip(col) {
-                        dst[r as usize - base] += v;
+            // Extend-add of the children's update matrices (packed lower triangles, on top of
+            // the stack): their columns that fall in the panel now, the others into the
+            // update matrix once the front has written it.
+            let kids = self.stack_top.len() - self.children[s] as usize;
+            let extend_add = |into_panel: bool, l: &mut [f64], upd: &mut [f64]| {
+                for &(off, c) in &self.stack_top[kids..] {
+                    let rel = &self.rel[self.rel_ptr[c]..self.rel_ptr[c + 1]];
+                    let uc = rel.len();
+                    let mut q = off;
+                    for cc in 0..uc {
+                        let lc = rel[cc] as usize;
+                        let col = &self.stack[q..q + uc - cc];
+                        q += uc - cc;
+                        let (dst, base) = match (lc < k, into_panel) {
+                            (true, true) => (&mut l[lc * m..(lc + 1) * m], 0),
+                            (false, false) => (&mut upd[(lc - k) * up..(lc - k + 1) * up], k),
+                            _ => continue,
+                        };
+                        for (&r, &v) in rel[cc..].iter().zip(col) {
+                            dst[r as usize - base] += v;
+                        }
                     }
                 }
-                self.stack.truncate(off);
-            }
+            };
+            extend_add(true, l, &mut self.fw.upd);
             let piv = Pivots {
                 d: &mut self.d[c0..c0 + k],
                 e: &mut self.e[c0..c0 + k],
@@ -799,6 +806,11 @@ impl Supernodal {
                 Ok(p) => positive += p,
                 Err(j) => return Err(ZeroPivot(c0 + j)),
             }
+            extend_add(false, l, &mut self.fw.upd);
+            if let Some(&(off, _)) = self.stack_top.get(kids) {
+                self.stack.truncate(off);
+            }
+            self.stack_top.truncate(kids);
             if u > 0 {
                 let off = self.stack.len();
                 for c in 0..u {
