@@ -6,7 +6,7 @@
 
 use std::hint::black_box;
 
-use argos_to::kkt::Kkt;
+use argos_to::kkt::{Kkt, KktOptions};
 use argos_to::ocp::{FinalTime, Method, Objective, Transcription};
 use argos_to::problems::{AdNlp, TestProblem};
 use argos_to::two_link::TwoLink;
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
     let sol = solve(&mut nlp, &IpmOptions::default()).unwrap();
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let (hs, js) = (nlp.hessian_structure(), nlp.jacobian_structure());
-    let (mut kkt, layout) = Kkt::new(n, 0, m, &hs, &js, &[], &[]);
+    let (mut kkt, layout) = Kkt::new(n, 0, m, &hs, &js, &[], &KktOptions::default());
     let mut input = vec![0.0; layout.hess + layout.jac];
     nlp.hessian_values(&sol.x, 1.0, &sol.lambda, &mut input[..layout.hess])
         .unwrap();
@@ -51,7 +51,18 @@ fn bench(c: &mut Criterion) {
     // constraint row (every variable of this problem has a Hessian diagonal, so the solver
     // would pair none; here the factorisation chooses 1 × 1 or 2 × 2 for each pair).
     let all: Vec<usize> = (0..n).collect();
-    let (mut paired, _) = Kkt::new(n, 0, m, &hs, &js, &[], &all);
+    let (mut paired, _) = Kkt::new(
+        n,
+        0,
+        m,
+        &hs,
+        &js,
+        &[],
+        &KktOptions {
+            unpivoted: all,
+            condense_slacks: false,
+        },
+    );
     paired.set(&input);
     paired.factor(&sigma, 0.0, 1e-9).expect("factors");
     assert!(paired.pivots_pairs());

@@ -37,7 +37,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use crate::kkt::Kkt;
+use crate::kkt::{Kkt, KktOptions};
 use crate::nlp::{EvalError, INF, Nlp, ProblemError, check};
 
 /// How the interior point obtains the Hessian of the Lagrangian.
@@ -576,7 +576,11 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
         }
     }
     let unpivoted: Vec<usize> = (0..n).filter(|&i| !fixed[i] && !hess_diag[i]).collect();
-    let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq, &unpivoted);
+    let kkt_options = KktOptions {
+        unpivoted,
+        condense_slacks: true,
+    };
+    let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq, &kkt_options);
     let n_in = layout.hess + layout.jac + ns;
     let mut input = vec![0.0; n_in];
     for v in &mut input[layout.hess + layout.jac..] {

@@ -15,7 +15,9 @@
 //! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
 //! null space of J. Where some variables have no Hessian diagonal, each is paired with one of
 //! its constraint rows and the matrix is factored by [`crate::supernodal`], which takes a pair
-//! as a 2 × 2 pivot where its diagonal is small ([`Kkt::new`], [`Kkt::factor`]).
+//! as a 2 × 2 pivot where its diagonal is small ([`Kkt::new`], [`Kkt::factor`]). The interior
+//! point condenses the slacks out before factoring ([`KktOptions::condense_slacks`]): the
+//! factored matrix is then over (x, y) only, and the slacks' steps follow from the rows'.
 
 use crate::ldl::Ldl;
 use crate::supernodal::Supernodal;
@@ -52,6 +54,17 @@ pub struct Kkt {
     pub n_z: usize,
     /// Number of constraints.
     pub m: usize,
+    /// Number of variables (the slacks follow them in the primal block).
+    n: usize,
+    /// Size of the primal block of the factored matrix: n_z, or n with the slacks condensed.
+    nf: usize,
+    /// Whether the slacks are eliminated before factoring ([`KktOptions::condense_slacks`]).
+    condensed: bool,
+    /// The slack entries (constraint row, slack index) in input order, and their values.
+    slacks: Vec<(usize, usize)>,
+    slack_val: Vec<f64>,
+    /// Number of Hessian and Jacobian input values (the slack entries follow).
+    n_main: usize,
     /// For every input triplet, its position in the CSC values.
     map: Vec<usize>,
     colptr: Vec<usize>,
@@ -82,6 +95,28 @@ struct Work {
     target: Vec<f64>,
     residual: Vec<f64>,
     product: Vec<f64>,
+    /// With condensed slacks: the reduced right-hand side and solution, and the constraint
+    /// block's diagonal −Σ v²/(Σ_s + δ_w) of the matrix the refinement is against.
+    reduced: Vec<f64>,
+    row_diag: Vec<f64>,
+}
+
+/// How [`Kkt::new`] sets up the factorisation.
+#[derive(Debug, Clone, Default)]
+pub struct KktOptions {
+    /// Variables whose diagonal of W + Σ may be zero or tiny: each is paired with one of its
+    /// constraint rows for a possible 2 × 2 pivot ([`Kkt::new`]).
+    pub unpivoted: Vec<usize>,
+    /// Eliminate the slacks before factoring. A slack s of inequality row i has the diagonal
+    /// Σ_s + δ_w and one entry v = −1 in row i, so it is a leaf of the elimination tree that any
+    /// fill-reducing order takes first, at the cost of a front of its own: condensed, its pivot
+    /// Σ_s + δ_w > 0 leaves −v²/(Σ_s + δ_w) on the diagonal of row i, the factored matrix has
+    /// dimension n + m instead of n + n_s + m, and the slack's step follows from the row's
+    /// multiplier, ds = (r_s − v dy_i)/(Σ_s + δ_w). The same arithmetic as the slack eliminated
+    /// first. Only where every slack has Σ_s + δ_w > 0 at each factorisation (the interior
+    /// point: a slack always has a bound); a slack with Σ_s + δ_w = 0 is reported as a zero
+    /// pivot.
+    pub condense_slacks: bool,
 }
 
 /// Triplet layout of the KKT values: Hessian entries first, then the Jacobian entries, then
@@ -115,7 +150,7 @@ impl Kkt {
     /// The pattern for a Hessian (lower triangle of the x block, (row, col) with row ≥ col),
     /// a Jacobian of g (row, col) and the inequality rows with their slack index.
     ///
-    /// `unpivoted` lists variables whose diagonal of W + Σ may be zero or tiny (no Hessian
+    /// `options.unpivoted` lists variables whose diagonal of W + Σ may be zero or tiny (no Hessian
     /// diagonal: Σ alone, zero without bounds, tiny far from them): a factorisation without pivoting meets zero or tiny pivots on them
     /// when they are eliminated before their constraint rows, and the fill of a tiny pivot can
     /// flip the signs of others. Each is paired with the constraint row of fewest entries among
@@ -129,15 +164,20 @@ impl Kkt {
         hess: &[(usize, usize)],
         jac: &[(usize, usize)],
         slack_rows: &[(usize, usize)],
-        unpivoted: &[usize],
+        options: &KktOptions,
     ) -> (Kkt, Layout) {
+        let unpivoted = &options.unpivoted[..];
+        let condensed = options.condense_slacks && !slack_rows.is_empty();
         let n_z = n + n_slack;
-        let dim = n_z + m;
+        let nf = if condensed { n } else { n_z };
+        let dim = nf + m;
         // Upper-triangle (row ≤ col) triplets.
         let mut trip: Vec<(usize, usize)> = Vec::new();
         trip.extend(hess.iter().map(|&(r, c)| (c, r)));
-        trip.extend(jac.iter().map(|&(r, c)| (c, n_z + r)));
-        trip.extend(slack_rows.iter().map(|&(row, k)| (n + k, n_z + row)));
+        trip.extend(jac.iter().map(|&(r, c)| (c, nf + r)));
+        if !condensed {
+            trip.extend(slack_rows.iter().map(|&(row, k)| (n + k, n_z + row)));
+        }
         let n_input = trip.len();
         trip.extend((0..dim).map(|i| (i, i)));
         // Sort by (col, row) (two stable counting sorts: by row, then by column), merge
@@ -179,16 +219,22 @@ impl Kkt {
             rows.sort_by_key(|&r| (row_len[r], r));
             if let Some(&r) = rows.iter().find(|&&r| !taken[r]) {
                 taken[r] = true;
-                pairs.push((v, n_z + r));
+                pairs.push((v, nf + r));
             }
         }
-        let diag_z = (0..n_z).map(|i| map[n_input + i]).collect();
-        let diag_c = (0..m).map(|i| map[n_input + n_z + i]).collect();
+        let diag_z = (0..nf).map(|i| map[n_input + i]).collect();
+        let diag_c = (0..m).map(|i| map[n_input + nf + i]).collect();
         let nnz = rowval.len();
         (
             Kkt {
                 n_z,
                 m,
+                n,
+                nf,
+                condensed,
+                slacks: slack_rows.to_vec(),
+                slack_val: vec![-1.0; slack_rows.len()],
+                n_main: hess.len() + jac.len(),
                 map: map[..n_input].to_vec(),
                 colptr,
                 rowval,
@@ -212,22 +258,53 @@ impl Kkt {
     /// [`Kkt::new`]); the diagonals are set by [`Kkt::factor`].
     pub fn set(&mut self, input: &[f64]) {
         self.values.iter_mut().for_each(|v| *v = 0.0);
-        for (k, v) in input.iter().enumerate() {
+        let main = if self.condensed {
+            self.n_main
+        } else {
+            input.len()
+        };
+        for (k, v) in input[..main].iter().enumerate() {
             self.values[self.map[k]] += v;
+        }
+        if self.condensed {
+            self.slack_val.copy_from_slice(&input[self.n_main..]);
         }
     }
 
-    /// The values with Σ + δ_w on the primal diagonal and −δ_c on the constraint diagonal, into
-    /// `out` (resized once).
-    fn with_diagonals_into(&self, sigma: &[f64], delta_w: f64, delta_c: f64, out: &mut Vec<f64>) {
+    /// The values with Σ + δ_w on the primal diagonal and −δ_c on the constraint diagonal (and
+    /// the condensed slacks' −v²/(Σ_s + δ_w)), into `out` (resized once); false if a condensed
+    /// slack's pivot Σ_s + δ_w is zero or not finite. The number of those pivots that are
+    /// positive goes to `positive`.
+    fn with_diagonals_into(
+        &self,
+        sigma: &[f64],
+        delta_w: f64,
+        delta_c: f64,
+        out: &mut Vec<f64>,
+        positive: &mut usize,
+    ) -> bool {
         out.clear();
         out.extend_from_slice(&self.values);
-        for i in 0..self.n_z {
+        for i in 0..self.nf {
             out[self.diag_z[i]] += sigma[i] + delta_w;
         }
         for i in 0..self.m {
             out[self.diag_c[i]] -= delta_c;
         }
+        *positive = 0;
+        if self.condensed {
+            for (&(row, k), &v) in self.slacks.iter().zip(&self.slack_val) {
+                let d = sigma[self.n + k] + delta_w;
+                if d == 0.0 || !d.is_finite() {
+                    return false;
+                }
+                if d > 0.0 {
+                    *positive += 1;
+                }
+                out[self.diag_c[row]] -= v * v / d;
+            }
+        }
+        true
     }
 
     /// The (variable, constraint row) pairs eliminated together (KKT indices).
@@ -244,6 +321,11 @@ impl Kkt {
     /// The dimension n_z + m of the matrix.
     pub fn dim(&self) -> usize {
         self.n_z + self.m
+    }
+
+    /// Whether the slacks are eliminated before factoring ([`KktOptions::condense_slacks`]).
+    pub fn condensed(&self) -> bool {
+        self.condensed
     }
 
     /// Factors with Σ, δ_w, δ_c on the diagonals; returns the number of positive pivots, or
@@ -291,8 +373,12 @@ impl Kkt {
     /// One numeric factorisation with δ_w (static shift included) and δ_c.
     fn factor_shifted(&mut self, sigma: &[f64], delta_w: f64, delta_c: f64) -> Option<usize> {
         let mut v = std::mem::take(&mut self.work.factored);
-        self.with_diagonals_into(sigma, delta_w, delta_c, &mut v);
-        let dim = self.n_z + self.m;
+        let mut slacks_positive = 0;
+        if !self.with_diagonals_into(sigma, delta_w, delta_c, &mut v, &mut slacks_positive) {
+            self.work.factored = v;
+            return None;
+        }
+        let dim = self.nf + self.m;
         self.counts.1 += 1;
         if self.factor.is_none() {
             // The symbolic factorisation (AMD ordering, elimination tree, pattern of L) once
@@ -317,15 +403,16 @@ impl Kkt {
             None => None,
         };
         self.work.factored = v;
-        r
+        r.map(|p| p + slacks_positive)
     }
 
-    /// y = K x for the symmetric matrix with Σ + δ_w on the primal diagonal (δ_c = 0), column
-    /// by column over the stored upper triangle (the diagonal, the last entry of each column,
-    /// shifted on the fly instead of in a copy of the values).
-    fn multiply(&self, sigma: &[f64], delta_w: f64, x: &[f64], y: &mut [f64]) {
+    /// y = K x for the factored matrix with Σ + δ_w on the primal diagonal and `row_diag` on
+    /// the constraint diagonal (δ_c = 0; with condensed slacks their −v²/(Σ_s + δ_w), empty
+    /// otherwise), column by column over the stored upper triangle (the diagonal, the last
+    /// entry of each column, shifted on the fly instead of in a copy of the values).
+    fn multiply(&self, sigma: &[f64], delta_w: f64, row_diag: &[f64], x: &[f64], y: &mut [f64]) {
         let (vals, rows) = (&self.values, &self.rowval);
-        let dim = self.n_z + self.m;
+        let dim = self.nf + self.m;
         // Every stored row is below dim by construction in `Kkt::new`.
         assert!(x.len() >= dim && y.len() >= dim);
         y[..dim].iter_mut().for_each(|v| *v = 0.0);
@@ -342,8 +429,10 @@ impl Kkt {
                 }
             }
             let mut dv = vals[d];
-            if c < self.n_z {
+            if c < self.nf {
                 dv += sigma[c] + delta_w;
+            } else if let Some(&rd) = row_diag.get(c - self.nf) {
+                dv += rd;
             }
             y[c] += yc + dv * xc;
         }
@@ -356,8 +445,45 @@ impl Kkt {
     /// least halves the residual. Where the Schur complement J (W + Σ + δ_w)⁻¹ Jᵀ has
     /// eigenvalues near δ_c (huge δ_w, nearly dependent constraints) the refinement contracts
     /// slowly, and three steps left the step visibly different from IPOPT's.
+    ///
+    /// With condensed slacks the refinement runs on the reduced system (dimension n + m), and
+    /// the slacks' steps follow from it exactly.
     pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) -> f64 {
+        if !self.condensed {
+            let mut w = std::mem::take(&mut self.work);
+            w.row_diag.clear();
+            let ratio = self.refined_solve(sigma, delta_w, rhs, &mut w);
+            self.work = w;
+            return ratio;
+        }
+        let (n, n_z) = (self.n, self.n_z);
         let mut w = std::mem::take(&mut self.work);
+        let mut red = std::mem::take(&mut w.reduced);
+        red.clear();
+        red.extend_from_slice(&rhs[..n]);
+        red.extend_from_slice(&rhs[n_z..]);
+        w.row_diag.clear();
+        w.row_diag.resize(self.m, 0.0);
+        for (&(row, k), &v) in self.slacks.iter().zip(&self.slack_val) {
+            let d = sigma[n + k] + delta_w;
+            red[n + row] -= v * rhs[n + k] / d;
+            w.row_diag[row] -= v * v / d;
+        }
+        let ratio = self.refined_solve(sigma, delta_w, &mut red, &mut w);
+        rhs[..n].copy_from_slice(&red[..n]);
+        rhs[n_z..].copy_from_slice(&red[n..]);
+        for (&(row, k), &v) in self.slacks.iter().zip(&self.slack_val) {
+            let d = sigma[n + k] + delta_w;
+            rhs[n + k] = (rhs[n + k] - v * red[n + row]) / d;
+        }
+        w.reduced = red;
+        self.work = w;
+        ratio
+    }
+
+    /// The solve and iterative refinement of [`Kkt::solve`] on the factored matrix (`rhs` of
+    /// its dimension), with the work space `w`.
+    fn refined_solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64], w: &mut Work) -> f64 {
         w.target.clear();
         w.target.extend_from_slice(rhs);
         let f = self.factor.as_mut().expect("factor before solve");
@@ -369,7 +495,7 @@ impl Kkt {
         let mut last = f64::INFINITY;
         let mut norm = f64::INFINITY;
         for step in 0..=10 {
-            self.multiply(sigma, delta_w, rhs, &mut w.product);
+            self.multiply(sigma, delta_w, &w.row_diag, rhs, &mut w.product);
             norm = 0.0f64;
             for i in 0..dim {
                 w.product[i] = w.target[i] - w.product[i];
@@ -399,11 +525,165 @@ impl Kkt {
             w.target.iter().fold(0.0f64, |a, v| a.max(v.abs())),
             rhs.iter().fold(0.0f64, |a, v| a.max(v.abs())),
         );
-        self.work = w;
         if nb + nx == 0.0 {
             norm
         } else {
             norm / (nx.min(1e6 * nb) + nb)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    type Pattern = Vec<(usize, usize)>;
+
+    /// A small KKT system: 6 variables (a dense positive semi-definite Hessian with one zero
+    /// diagonal), 4 constraints of which rows 1 and 3 are inequalities with slacks 0 and 1.
+    fn system() -> (Pattern, Pattern, Pattern, Vec<f64>) {
+        let hess: Vec<(usize, usize)> = (0..6)
+            .flat_map(|c| (c..6).map(move |r| (r, c)))
+            .filter(|&(r, c)| !(r == 5 && c == 5))
+            .collect();
+        let jac = vec![
+            (0, 0),
+            (0, 1),
+            (0, 5),
+            (1, 1),
+            (1, 2),
+            (2, 3),
+            (2, 4),
+            (3, 0),
+            (3, 4),
+            (3, 5),
+        ];
+        let slacks = vec![(1, 0), (3, 1)];
+        let mut input: Vec<f64> = hess
+            .iter()
+            .map(|&(r, c)| {
+                if r == c {
+                    2.0 + r as f64
+                } else {
+                    0.1 * ((r * 7 + c) % 5) as f64 - 0.2
+                }
+            })
+            .collect();
+        input.extend(
+            jac.iter()
+                .enumerate()
+                .map(|(k, _)| 1.0 + 0.3 * (k as f64).sin()),
+        );
+        input.extend([-1.0, -1.0]);
+        (hess, jac, slacks, input)
+    }
+
+    /// The full matrix (x, s, y) with Σ + δ_w on the primal diagonal and δ_c = 0, dense.
+    fn dense(
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        slacks: &[(usize, usize)],
+        input: &[f64],
+        sigma: &[f64],
+        delta_w: f64,
+    ) -> DMatrix<f64> {
+        let (n, ns, m) = (6, slacks.len(), 4);
+        let nz = n + ns;
+        let mut a = DMatrix::zeros(nz + m, nz + m);
+        let mut k = 0;
+        for &(r, c) in hess {
+            a[(r, c)] += input[k];
+            if r != c {
+                a[(c, r)] += input[k];
+            }
+            k += 1;
+        }
+        for &(r, c) in jac {
+            a[(nz + r, c)] += input[k];
+            a[(c, nz + r)] += input[k];
+            k += 1;
+        }
+        for &(row, s) in slacks {
+            a[(nz + row, n + s)] += input[k];
+            a[(n + s, nz + row)] += input[k];
+            k += 1;
+        }
+        for i in 0..nz {
+            a[(i, i)] += sigma[i] + delta_w;
+        }
+        a
+    }
+
+    #[test]
+    fn condensed_slacks_give_the_full_systems_step_and_inertia() {
+        let (hess, jac, slacks, input) = system();
+        let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, 1e-6];
+        let rhs0: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).cos()).collect();
+        let mut steps = Vec::new();
+        for condense in [false, true] {
+            let options = KktOptions {
+                unpivoted: vec![],
+                condense_slacks: condense,
+            };
+            let (mut kkt, layout) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
+            assert_eq!(kkt.condensed(), condense);
+            assert_eq!(layout.hess + layout.jac + 2, input.len());
+            kkt.set(&input);
+            for delta_w in [0.0, 0.7] {
+                let positive = kkt.factor(&sigma, delta_w, 1e-9).expect("factors");
+                let a = dense(&hess, &jac, &slacks, &input, &sigma, delta_w);
+                let eig = a.clone().symmetric_eigenvalues();
+                let expected = eig.iter().filter(|&&v| v > 0.0).count();
+                assert_eq!(positive, expected, "condense {condense}, δ_w {delta_w}");
+                let mut x = rhs0.clone();
+                let ratio = kkt.solve(&sigma, delta_w, &mut x);
+                assert!(ratio < 1e-12, "residual ratio {ratio}");
+                let r = &a * DVector::from_column_slice(&x) - DVector::from_column_slice(&rhs0);
+                assert!(
+                    r.amax() < 1e-10,
+                    "condense {condense}: residual {}",
+                    r.amax()
+                );
+                steps.push(x);
+            }
+        }
+        for (a, b) in steps[..2].iter().zip(&steps[2..]) {
+            for (u, v) in a.iter().zip(b) {
+                assert!((u - v).abs() < 1e-10 * (1.0 + u.abs()), "{u} vs {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_condensed_slack_without_curvature_takes_the_full_systems_static_shift() {
+        let (hess, jac, slacks, input) = system();
+        let mut counts = Vec::new();
+        for condense in [false, true] {
+            let options = KktOptions {
+                unpivoted: vec![],
+                condense_slacks: condense,
+            };
+            let (mut kkt, _) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
+            kkt.set(&input);
+            // Σ_s + δ_w = 0 for slack 1: a zero pivot, so the static shift 1e-12 ...
+            let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, 0.0];
+            let zero = kkt.factor(&sigma, 0.0, 1e-9);
+            assert_eq!(kkt.static_shift(), 1e-12, "condense {condense}");
+            // ... and a negative Σ_s + δ_w is a negative pivot (Sylvester: the inertia is the
+            // full matrix's).
+            let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, -1.0];
+            let negative = kkt.factor(&sigma, 0.0, 1e-9);
+            assert_eq!(kkt.static_shift(), 0.0);
+            counts.push((zero, negative));
+        }
+        assert_eq!(counts[0], counts[1]);
+        let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, -1.0];
+        let mut a = dense(&hess, &jac, &slacks, &input, &sigma, 0.0);
+        for i in 8..12 {
+            a[(i, i)] = -1e-9;
+        }
+        let eig = a.symmetric_eigenvalues();
+        assert_eq!(counts[0].1, Some(eig.iter().filter(|&&v| v > 0.0).count()));
     }
 }

@@ -34,7 +34,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::ipm::WarmStart;
-use crate::kkt::Kkt;
+use crate::kkt::{Kkt, KktOptions};
 use crate::nlp::{INF, Nlp, ProblemError, check};
 
 /// Options of the QP interior point.
@@ -352,7 +352,7 @@ impl Qp {
     ) -> Qp {
         let ns = ineq.len();
         let nz = n + ns;
-        let (kkt, layout) = Kkt::new(n, ns, m, &hess, &jac, &ineq, &[]);
+        let (kkt, layout) = Kkt::new(n, ns, m, &hess, &jac, &ineq, &KktOptions::default());
         let mut input = vec![0.0; layout.hess + layout.jac + ns];
         input[layout.hess + layout.jac..].fill(-1.0);
         Qp {
