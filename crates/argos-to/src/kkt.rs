@@ -107,7 +107,8 @@ pub struct KktOptions {
     /// Variables whose diagonal of W + Σ may be zero or tiny: each is paired with one of its
     /// constraint rows for a possible 2 × 2 pivot ([`Kkt::new`]).
     pub unpivoted: Vec<usize>,
-    /// Eliminate the slacks before factoring. A slack s of inequality row i has the diagonal
+    /// Eliminate the slacks before factoring (where the factorisation is the supernodal one,
+    /// i.e. some variables are paired: see [`Kkt::new`]). A slack s of inequality row i has the diagonal
     /// Σ_s + δ_w and one entry v = −1 in row i, so it is a leaf of the elimination tree that any
     /// fill-reducing order takes first, at the cost of a front of its own: condensed, its pivot
     /// Σ_s + δ_w > 0 leaves −v²/(Σ_s + δ_w) on the diagonal of row i, the factored matrix has
@@ -167,7 +168,35 @@ impl Kkt {
         options: &KktOptions,
     ) -> (Kkt, Layout) {
         let unpivoted = &options.unpivoted[..];
-        let condensed = options.condense_slacks && !slack_rows.is_empty();
+        let mut row_len = vec![0usize; m];
+        for &(r, _) in jac {
+            row_len[r] += 1;
+        }
+        let mut candidate = vec![false; n];
+        for &v in unpivoted {
+            candidate[v] = true;
+        }
+        let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(r, c) in jac {
+            if candidate[c] {
+                rows_of[c].push(r);
+            }
+        }
+        let mut taken = vec![false; m];
+        let mut pairs = Vec::new();
+        for &v in unpivoted {
+            let rows = &mut rows_of[v];
+            rows.sort_by_key(|&r| (row_len[r], r));
+            if let Some(&r) = rows.iter().find(|&&r| !taken[r]) {
+                taken[r] = true;
+                pairs.push((v, r));
+            }
+        }
+        // Condensed only where the factorisation is the supernodal one: there a slack costs a
+        // front of its own, while the up-looking factorisation eliminates a slack column for
+        // about the same cost either way (the same multiply-adds, measured) and its iterates
+        // stay bit for bit as before.
+        let condensed = options.condense_slacks && !slack_rows.is_empty() && !pairs.is_empty();
         let n_z = n + n_slack;
         let nf = if condensed { n } else { n_z };
         let dim = nf + m;
@@ -198,29 +227,8 @@ impl Kkt {
         for c in 0..dim {
             colptr[c + 1] += colptr[c];
         }
-        let mut row_len = vec![0usize; m];
-        for &(r, _) in jac {
-            row_len[r] += 1;
-        }
-        let mut candidate = vec![false; n];
-        for &v in unpivoted {
-            candidate[v] = true;
-        }
-        let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for &(r, c) in jac {
-            if candidate[c] {
-                rows_of[c].push(r);
-            }
-        }
-        let mut taken = vec![false; m];
-        let mut pairs = Vec::new();
-        for &v in unpivoted {
-            let rows = &mut rows_of[v];
-            rows.sort_by_key(|&r| (row_len[r], r));
-            if let Some(&r) = rows.iter().find(|&&r| !taken[r]) {
-                taken[r] = true;
-                pairs.push((v, nf + r));
-            }
+        for p in &mut pairs {
+            p.1 += nf;
         }
         let diag_z = (0..nf).map(|i| map[n_input + i]).collect();
         let diag_c = (0..m).map(|i| map[n_input + nf + i]).collect();
@@ -622,8 +630,10 @@ mod tests {
         let rhs0: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).cos()).collect();
         let mut steps = Vec::new();
         for condense in [false, true] {
+            // Variable 5 has no Hessian diagonal: paired, so the factorisation is the
+            // supernodal one, which condenses.
             let options = KktOptions {
-                unpivoted: vec![],
+                unpivoted: vec![5],
                 condense_slacks: condense,
             };
             let (mut kkt, layout) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
@@ -660,8 +670,10 @@ mod tests {
         let (hess, jac, slacks, input) = system();
         let mut counts = Vec::new();
         for condense in [false, true] {
+            // Variable 5 has no Hessian diagonal: paired, so the factorisation is the
+            // supernodal one, which condenses.
             let options = KktOptions {
-                unpivoted: vec![],
+                unpivoted: vec![5],
                 condense_slacks: condense,
             };
             let (mut kkt, _) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
