@@ -15,7 +15,8 @@
 //! and the inertia (the signs of D) tells whether W + Σ + δ_w I is positive definite on the
 //! null space of J. Where some variables have no Hessian diagonal, each is paired with one of
 //! its constraint rows and the matrix is factored by [`crate::supernodal`], which takes a pair
-//! as a 2 × 2 pivot where its diagonal is small ([`Kkt::new`], [`Kkt::factor`]). The interior
+//! as a 2 × 2 pivot where its diagonal is small, and so is each equality row with one of its
+//! variables ([`Kkt::new`], [`Kkt::factor`]). The interior
 //! point condenses the slacks out before factoring ([`KktOptions::condense_slacks`]): the
 //! factored matrix is then over (x, y) only, and the slacks' steps follow from the rows'.
 
@@ -157,7 +158,9 @@ impl Kkt {
     /// flip the signs of others. Each is paired with the constraint row of fewest entries among
     /// its rows (not already taken), and the pair is eliminated together, as a 2 × 2 pivot where
     /// the diagonal is small ([`crate::supernodal`]); without such variables the factorisation
-    /// is QDLDL's ([`crate::ldl`]).
+    /// is QDLDL's ([`crate::ldl`]). With such pairs, every equality row not yet taken is then
+    /// paired with one of its untaken variables, so that no equality row is eliminated before
+    /// all of its variables (see the comment in the code).
     pub fn new(
         n: usize,
         n_slack: usize,
@@ -190,6 +193,46 @@ impl Kkt {
             if let Some(&r) = rows.iter().find(|&&r| !taken[r]) {
                 taken[r] = true;
                 pairs.push((v, r));
+            }
+        }
+        // With pairs (the supernodal factorisation), every equality row not yet taken is
+        // paired too, with the variable of fewest Jacobian entries among its untaken ones: a
+        // row eliminated before all of its variables has the pivot −δ_c = −1e-9, and its fill
+        // (a²/δ_c ≈ 1e9) leaves rounding errors of about 1e-7 in the pivots after it, larger
+        // than the smallest true ones (Appendix F's force-continuity trot: 284 such rows, and
+        // 9–12 primal pivots of −1e-7 … −2e-5 where the matrix has exactly the inertia the
+        // step needs, dense check without the fixed variables). Paired, the row is eliminated
+        // together with one of its variables.
+        if !pairs.is_empty() {
+            let mut var_taken = vec![false; n];
+            for &(v, _) in &pairs {
+                var_taken[v] = true;
+            }
+            let mut is_ineq = vec![false; m];
+            for &(row, _) in slack_rows {
+                is_ineq[row] = true;
+            }
+            let mut col_len = vec![0usize; n];
+            for &(_, c) in jac {
+                col_len[c] += 1;
+            }
+            let mut vars_of: Vec<Vec<usize>> = vec![Vec::new(); m];
+            for &(r, c) in jac {
+                vars_of[r].push(c);
+            }
+            let mut rows_order: Vec<usize> = (0..m).filter(|&r| !is_ineq[r] && !taken[r]).collect();
+            rows_order.sort_by_key(|&r| (vars_of[r].len(), r));
+            for r in rows_order {
+                let best = vars_of[r]
+                    .iter()
+                    .copied()
+                    .filter(|&c| !var_taken[c])
+                    .min_by_key(|&c| (col_len[c], c));
+                if let Some(c) = best {
+                    var_taken[c] = true;
+                    taken[r] = true;
+                    pairs.push((c, r));
+                }
             }
         }
         // Condensed only where the factorisation is the supernodal one: there a slack costs a
@@ -460,7 +503,8 @@ impl Kkt {
         if !self.condensed {
             let mut w = std::mem::take(&mut self.work);
             w.row_diag.clear();
-            let ratio = self.refined_solve(sigma, delta_w, rhs, &mut w);
+            let scale = rhs.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+            let ratio = self.refined_solve(sigma, delta_w, rhs, scale, &mut w);
             self.work = w;
             return ratio;
         }
@@ -477,7 +521,10 @@ impl Kkt {
             red[n + row] -= v * rhs[n + k] / d;
             w.row_diag[row] -= v * v / d;
         }
-        let ratio = self.refined_solve(sigma, delta_w, &mut red, &mut w);
+        // The refinement's target: 1e-14 of the full right-hand side, not of the reduced one,
+        // which a slack with a tiny Σ_s inflates by v r_s/(Σ_s + δ_w).
+        let scale = rhs.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+        let ratio = self.refined_solve(sigma, delta_w, &mut red, scale, &mut w);
         rhs[..n].copy_from_slice(&red[..n]);
         rhs[n_z..].copy_from_slice(&red[n..]);
         for (&(row, k), &v) in self.slacks.iter().zip(&self.slack_val) {
@@ -491,7 +538,14 @@ impl Kkt {
 
     /// The solve and iterative refinement of [`Kkt::solve`] on the factored matrix (`rhs` of
     /// its dimension), with the work space `w`.
-    fn refined_solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64], w: &mut Work) -> f64 {
+    fn refined_solve(
+        &mut self,
+        sigma: &[f64],
+        delta_w: f64,
+        rhs: &mut [f64],
+        scale: f64,
+        w: &mut Work,
+    ) -> f64 {
         w.target.clear();
         w.target.extend_from_slice(rhs);
         let f = self.factor.as_mut().expect("factor before solve");
@@ -499,7 +553,6 @@ impl Kkt {
         let dim = rhs.len();
         w.residual.resize(dim, 0.0);
         w.product.resize(dim, 0.0);
-        let scale = w.target.iter().fold(1.0f64, |a, v| a.max(v.abs()));
         let mut last = f64::INFINITY;
         let mut norm = f64::INFINITY;
         for step in 0..=10 {
@@ -649,10 +702,19 @@ mod tests {
                 let mut x = rhs0.clone();
                 let ratio = kkt.solve(&sigma, delta_w, &mut x);
                 assert!(ratio < 1e-12, "residual ratio {ratio}");
-                let r = &a * DVector::from_column_slice(&x) - DVector::from_column_slice(&rhs0);
+                let xv = DVector::from_column_slice(&x);
+                let r = &a * &xv - DVector::from_column_slice(&rhs0);
+                // Relative to the scale of the factored matrix: condensed, the slack with
+                // Σ_s = 1e-6 puts −1/(Σ_s + δ_w) ≈ −1e6 on its row.
+                let reduced = if condense {
+                    1.0 / (1e-6 + delta_w)
+                } else {
+                    0.0
+                };
+                let scale = (a.amax() + reduced) * xv.amax() + 1.0;
                 assert!(
-                    r.amax() < 1e-10,
-                    "condense {condense}: residual {}",
+                    r.amax() < 1e-13 * scale,
+                    "condense {condense}: residual {} of {scale}",
                     r.amax()
                 );
                 steps.push(x);

@@ -686,11 +686,11 @@ fn force_continuity_on_the_robots_trot_converges() {
     for (group, v) in &sol.violations {
         assert!(*v < 1e-7, "{group}: {v}");
     }
-    // 44 without the 2 × 2 pivots of the paired factorisation; with them 24, 30 and 35 after
-    // changes that alter only the rounding of the factorisation (the Schur complement's
-    // summation order, the slacks condensed before factoring): from iteration 14 on the
-    // matrix needs δ_w > 0, and how long the iterates crawl with it depends on the rounding.
-    assert!(sol.iterations < 45, "{} iterations", sol.iterations);
+    // 44 without the 2 × 2 pivots of the paired factorisation; 24–35 with the variables
+    // paired but not the equality rows (a row eliminated before its variables has the pivot
+    // −δ_c, whose fill left wrong pivot signs and a δ_w the matrix does not need); 24 with
+    // the rows paired too.
+    assert!(sol.iterations < 30, "{} iterations", sol.iterations);
     // C¹ forces: at every node inside a stance the slopes from both sides agree.
     let plan = &sol.plan;
     let h = setup.schedule.h;
@@ -717,11 +717,12 @@ fn force_continuity_on_the_robots_trot_converges() {
 }
 
 /// Appendix F's trot with force continuity, where a factorisation without pivoting reported
-/// more negative curvature than the KKT matrix has (tangential-force columns without a Hessian
-/// diagonal eliminated before their rows, 1e-12 pivots): 102 iterations before the paired
-/// factorisation with 2 × 2 pivots; with them 53, 59 and 70 after changes that alter only the
-/// rounding (the matrix itself needs δ_w > 0 from iteration 14 on: 9 negative eigenvalues too
-/// many at iterate 13, dense check), IPOPT (MUMPS) 24; the objective is IPOPT's, 801.28536
+/// negative curvature the KKT matrix does not have: tangential-force columns without a Hessian
+/// diagonal eliminated before their rows (1e-12 pivots; 102 iterations before they were
+/// paired with a row for 2 × 2 pivots), and equality rows eliminated before all of their
+/// variables (pivot −δ_c = −1e-9, fill 1e9, rounding errors of 1e-7 in later pivots; 53–70
+/// iterations, depending on the rounding, before the rows were paired too). Now IPOPT's
+/// (MUMPS) 24 iterations, without δ_w, and its objective 801.28536
 /// (`benches/reference/trot_vs_casadi.py`, `Case(vx=0.4, force_continuity=True)`).
 #[test]
 fn force_continuity_on_appendix_fs_trot_takes_2x2_pivots() {
@@ -730,7 +731,7 @@ fn force_continuity_on_appendix_fs_trot_takes_2x2_pivots() {
     let sol = setup.solve(&IpmOptions::default()).unwrap();
     assert_eq!(sol.status, Status::Optimal);
     assert!(sol.max_violation < 1e-7, "violation {}", sol.max_violation);
-    assert!(sol.iterations < 90, "{} iterations", sol.iterations);
+    assert!(sol.iterations < 30, "{} iterations", sol.iterations);
     assert!(
         (sol.objective - 801.28536).abs() < 1e-3 * 801.28536,
         "J = {}",
