@@ -676,6 +676,25 @@ mod tests {
         a
     }
 
+    /// The KKT matrix of [`system`] with its values set. Variable 5 has no Hessian diagonal:
+    /// paired, so the factorisation is the supernodal one, which condenses if asked to.
+    fn loaded(
+        hess: &Pattern,
+        jac: &Pattern,
+        slacks: &Pattern,
+        input: &[f64],
+        condense: bool,
+    ) -> Kkt {
+        let options = KktOptions {
+            unpivoted: vec![5],
+            condense_slacks: condense,
+        };
+        let (mut kkt, layout) = Kkt::new(6, 2, 4, hess, jac, slacks, &options);
+        assert_eq!(layout.hess + layout.jac + 2, input.len());
+        kkt.set(input);
+        kkt
+    }
+
     #[test]
     fn condensed_slacks_give_the_full_systems_step_and_inertia() {
         let (hess, jac, slacks, input) = system();
@@ -683,16 +702,8 @@ mod tests {
         let rhs0: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).cos()).collect();
         let mut steps = Vec::new();
         for condense in [false, true] {
-            // Variable 5 has no Hessian diagonal: paired, so the factorisation is the
-            // supernodal one, which condenses.
-            let options = KktOptions {
-                unpivoted: vec![5],
-                condense_slacks: condense,
-            };
-            let (mut kkt, layout) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
+            let mut kkt = loaded(&hess, &jac, &slacks, &input, condense);
             assert_eq!(kkt.condensed(), condense);
-            assert_eq!(layout.hess + layout.jac + 2, input.len());
-            kkt.set(&input);
             for delta_w in [0.0, 0.7] {
                 let positive = kkt.factor(&sigma, delta_w, 1e-9).expect("factors");
                 let a = dense(&hess, &jac, &slacks, &input, &sigma, delta_w);
@@ -732,14 +743,7 @@ mod tests {
         let (hess, jac, slacks, input) = system();
         let mut counts = Vec::new();
         for condense in [false, true] {
-            // Variable 5 has no Hessian diagonal: paired, so the factorisation is the
-            // supernodal one, which condenses.
-            let options = KktOptions {
-                unpivoted: vec![5],
-                condense_slacks: condense,
-            };
-            let (mut kkt, _) = Kkt::new(6, 2, 4, &hess, &jac, &slacks, &options);
-            kkt.set(&input);
+            let mut kkt = loaded(&hess, &jac, &slacks, &input, condense);
             // Σ_s + δ_w = 0 for slack 1: a zero pivot, so the static shift 1e-12 ...
             let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, 0.0];
             let zero = kkt.factor(&sigma, 0.0, 1e-9);
