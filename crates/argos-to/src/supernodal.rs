@@ -104,6 +104,11 @@ fn rank_update<const FMA: bool>(dst: &mut [f64], src: &[f64], ld: usize, row0: u
 /// micro-kernel.
 const PAD: usize = 8;
 
+/// A front without children and at most this many rows below its columns writes its update
+/// matrix directly onto the stack (the trot's KKT matrix has 961 such leaves of 1–2 columns
+/// and about 5 rows, for which the padded kernel's set-up costs more than its arithmetic).
+const LEAF_ROWS: usize = 16;
+
 /// Work space of one front.
 #[derive(Default)]
 struct FrontWork {
@@ -214,6 +219,7 @@ fn factor_front<const FMA: bool>(
     k: usize,
     piv: Pivots<'_>,
     fw: &mut FrontWork,
+    packed: Option<&mut Vec<f64>>,
 ) -> Result<usize, usize> {
     let Pivots { d, e, pair_first } = piv;
     let mut positive = 0;
@@ -277,6 +283,29 @@ fn factor_front<const FMA: bool>(
     if u == 0 {
         return Ok(positive);
     }
+    if let Some(out) = packed {
+        // A small front without children: its update matrix straight onto the stack, packed
+        // by columns (lower triangle), without the padded panels of the kernel below.
+        if k == 1 {
+            let col = &l[k..m];
+            for (c, &lc) in col.iter().enumerate() {
+                let wc = -d[0] * lc;
+                out.extend(col[c..].iter().map(|&lr| lr * wc));
+            }
+            return Ok(positive);
+        }
+        for c in 0..u {
+            ld_row(w, l, m, k, k + c, d, e);
+            for r in c..u {
+                let mut acc = 0.0;
+                for p in 0..k {
+                    acc = madd(l[p * m + k + r], w[p], acc);
+                }
+                out.push(-acc);
+            }
+        }
+        return Ok(positive);
+    }
     let up = u.div_ceil(PAD) * PAD;
     // The rows below the pivots, padded with zeros, and d_p L packed by blocks of four
     // columns (its padding rows zero too).
@@ -287,27 +316,32 @@ fn factor_front<const FMA: bool>(
     for p in 0..k {
         fw.lp[p * up..p * up + u].copy_from_slice(&l[p * m + k..(p + 1) * m]);
         fw.lp[p * up + u..(p + 1) * up].fill(0.0);
-        for i in u..up {
-            fw.wp[((i / 4) * k + p) * 4 + i % 4] = 0.0;
-        }
     }
-    // (L D)(i, p), D block diagonal.
-    let mut p = 0;
-    while p < k {
-        let lp = &l[p * m + k..(p + 1) * m];
-        if e[p] != 0.0 {
-            let lq = &l[(p + 1) * m + k..(p + 2) * m];
-            for i in 0..u {
-                let at = ((i / 4) * k + p) * 4 + i % 4;
-                fw.wp[at] = d[p] * lp[i] + e[p] * lq[i];
-                fw.wp[at + 4] = e[p] * lp[i] + d[p + 1] * lq[i];
+    // (L D)(i, p), D block diagonal, for rows i in blocks of four (the padding rows zero):
+    // block b holds the k × 4 values at wp[b · 4k ..], by p.
+    let wp = &mut fw.wp[..up * k];
+    for (b, blk) in wp.chunks_exact_mut(4 * k).enumerate() {
+        let r0 = (b * 4).min(u);
+        let rows = (u - r0).min(4);
+        let mut p = 0;
+        while p < k {
+            let lp = &l[p * m + k + r0..p * m + k + r0 + rows];
+            if e[p] != 0.0 {
+                let lq = &l[(p + 1) * m + k + r0..(p + 1) * m + k + r0 + rows];
+                let (a, bb) = blk[p * 4..p * 4 + 8].split_at_mut(4);
+                for i in 0..4 {
+                    let (x, y) = if i < rows { (lp[i], lq[i]) } else { (0.0, 0.0) };
+                    a[i] = d[p] * x + e[p] * y;
+                    bb[i] = e[p] * x + d[p + 1] * y;
+                }
+                p += 2;
+            } else {
+                let a = &mut blk[p * 4..p * 4 + 4];
+                for i in 0..4 {
+                    a[i] = if i < rows { d[p] * lp[i] } else { 0.0 };
+                }
+                p += 1;
             }
-            p += 2;
-        } else {
-            for (i, &v) in lp.iter().enumerate() {
-                fw.wp[((i / 4) * k + p) * 4 + i % 4] = d[p] * v;
-            }
-            p += 1;
         }
     }
     let (lp, wp, upd) = (&fw.lp, &fw.wp, &mut fw.upd);
@@ -336,14 +370,15 @@ fn factor_front_best(
     k: usize,
     piv: Pivots<'_>,
     fw: &mut FrontWork,
+    packed: Option<&mut Vec<f64>>,
 ) -> Result<usize, usize> {
     #[cfg(target_arch = "x86_64")]
     if fma {
         // SAFETY: `fma` is set only where the CPU has AVX2 and FMA (`has_fma`).
-        return unsafe { factor_front_fma(l, m, k, piv, fw) };
+        return unsafe { factor_front_fma(l, m, k, piv, fw, packed) };
     }
     let _ = fma;
-    factor_front::<false>(l, m, k, piv, fw)
+    factor_front::<false>(l, m, k, piv, fw, packed)
 }
 
 /// [`factor_front`] compiled for AVX2 with fused multiply-adds.
@@ -358,8 +393,9 @@ unsafe fn factor_front_fma(
     k: usize,
     piv: Pivots<'_>,
     fw: &mut FrontWork,
+    packed: Option<&mut Vec<f64>>,
 ) -> Result<usize, usize> {
-    factor_front::<true>(l, m, k, piv, fw)
+    factor_front::<true>(l, m, k, piv, fw, packed)
 }
 
 /// Whether this CPU runs the AVX2 + FMA kernels (`ARGOS_NO_FMA` set: never, for comparisons).
@@ -801,7 +837,20 @@ impl Supernodal {
                 e: &mut self.e[c0..c0 + k],
                 pair_first: &self.pair_first[c0..c0 + k],
             };
-            let r = factor_front_best(self.fma, l, m, k, piv, &mut self.fw);
+            if self.children[s] == 0 && u <= LEAF_ROWS {
+                let off = self.stack.len();
+                let r =
+                    factor_front_best(self.fma, l, m, k, piv, &mut self.fw, Some(&mut self.stack));
+                match r {
+                    Ok(p) => positive += p,
+                    Err(j) => return Err(ZeroPivot(c0 + j)),
+                }
+                if u > 0 {
+                    self.stack_top.push((off, s));
+                }
+                continue;
+            }
+            let r = factor_front_best(self.fma, l, m, k, piv, &mut self.fw, None);
             match r {
                 Ok(p) => positive += p,
                 Err(j) => return Err(ZeroPivot(c0 + j)),
@@ -840,59 +889,152 @@ impl Supernodal {
     /// Solves A x = b in place with the last factorisation.
     pub fn solve(&mut self, b: &mut [f64]) {
         let n = self.n;
-        let x = &mut self.work;
+        let mut x = std::mem::take(&mut self.work);
+        let mut t = std::mem::take(&mut self.fw.w);
+        x.resize(n, 0.0);
         for k in 0..n {
             x[k] = b[self.perm[k]];
         }
-        let ns = self.start.len() - 1;
-        // Column by column over each supernode's rows (the explicit zeros of the amalgamation
-        // included): for the trot's small supernodes this beats gathering into a dense vector.
-        for s in 0..ns {
-            let c0 = self.start[s];
-            let k = self.start[s + 1] - c0;
-            let r = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
-            let m = r.len();
-            let l = &self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
-            for j in 0..k {
-                let xj = x[c0 + j];
-                let col = &l[j * m..(j + 1) * m];
-                for (&lv, &ri) in col[j + 1..].iter().zip(&r[j + 1..]) {
-                    x[ri as usize] -= lv * xj;
-                }
-            }
-        }
-        let mut j = 0;
-        while j < n {
-            let b = self.e_inv[j];
-            if b != 0.0 {
-                let (u, v) = (x[j], x[j + 1]);
-                x[j] = self.d_inv[j] * u + b * v;
-                x[j + 1] = b * u + self.d_inv[j + 1] * v;
-                j += 2;
-            } else {
-                x[j] *= self.d_inv[j];
-                j += 1;
-            }
-        }
-        for s in (0..ns).rev() {
-            let c0 = self.start[s];
-            let k = self.start[s + 1] - c0;
-            let r = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
-            let m = r.len();
-            let l = &self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
-            for j in (0..k).rev() {
-                let col = &l[j * m..(j + 1) * m];
-                let mut acc = 0.0;
-                for (&lv, &ri) in col[j + 1..].iter().zip(&r[j + 1..]) {
-                    acc += lv * x[ri as usize];
-                }
-                x[c0 + j] -= acc;
-            }
-        }
+        let sn = SolveData {
+            start: &self.start,
+            rows_ptr: &self.rows_ptr,
+            rows: &self.rows,
+            l_ptr: &self.l_ptr,
+            l_val: &self.l_val,
+            d_inv: &self.d_inv,
+            e_inv: &self.e_inv,
+        };
+        solve_best(self.fma, &sn, &mut x, &mut t);
         for k in 0..n {
             b[self.perm[k]] = x[k];
         }
+        self.work = x;
+        self.fw.w = t;
     }
+}
+
+/// What the solves read of a factorisation.
+struct SolveData<'a> {
+    start: &'a [usize],
+    rows_ptr: &'a [usize],
+    rows: &'a [u32],
+    l_ptr: &'a [usize],
+    l_val: &'a [f64],
+    d_inv: &'a [f64],
+    e_inv: &'a [f64],
+}
+
+/// Σ_i a[i] b[i] with four partial sums (vectorisable).
+#[inline(always)]
+fn dot<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let len = a.len().min(b.len());
+    let (a, b) = (&a[..len], &b[..len]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ta, tb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for q in 0..4 {
+            acc[q] = madd(x[q], y[q], acc[q]);
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (&x, &y) in ta.iter().zip(tb) {
+        s = madd(x, y, s);
+    }
+    s
+}
+
+/// L D Lᵀ x = b in elimination order, supernode by supernode: the triangle of a supernode's own
+/// columns directly, its rows below as a dense product into `t` that is scattered once
+/// (forward) or gathered once into `t` for dense dot products (backward).
+#[inline(always)]
+fn solve_kernel<const FMA: bool>(sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<f64>) {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let n = x.len();
+    let ns = sn.start.len() - 1;
+    for s in 0..ns {
+        let c0 = sn.start[s];
+        let k = sn.start[s + 1] - c0;
+        let r = &sn.rows[sn.rows_ptr[s] + k..sn.rows_ptr[s + 1]];
+        let m = k + r.len();
+        let l = &sn.l_val[sn.l_ptr[s]..sn.l_ptr[s + 1]];
+        let own = &mut x[c0..c0 + k];
+        for j in 0..k {
+            let xj = own[j];
+            let col = &l[j * m + j + 1..j * m + k];
+            for (o, &lv) in own[j + 1..].iter_mut().zip(col) {
+                *o = madd(-lv, xj, *o);
+            }
+        }
+        let u = r.len();
+        if u == 0 {
+            continue;
+        }
+        t.clear();
+        t.resize(u, 0.0);
+        for j in 0..k {
+            let xj = x[c0 + j];
+            let col = &l[j * m + k..(j + 1) * m];
+            for (ti, &lv) in t.iter_mut().zip(col) {
+                *ti = madd(lv, xj, *ti);
+            }
+        }
+        for (&ri, &ti) in r.iter().zip(t.iter()) {
+            x[ri as usize] -= ti;
+        }
+    }
+    let mut j = 0;
+    while j < n {
+        let b = sn.e_inv[j];
+        if b != 0.0 {
+            let (u, v) = (x[j], x[j + 1]);
+            x[j] = sn.d_inv[j] * u + b * v;
+            x[j + 1] = b * u + sn.d_inv[j + 1] * v;
+            j += 2;
+        } else {
+            x[j] *= sn.d_inv[j];
+            j += 1;
+        }
+    }
+    for s in (0..ns).rev() {
+        let c0 = sn.start[s];
+        let k = sn.start[s + 1] - c0;
+        let r = &sn.rows[sn.rows_ptr[s] + k..sn.rows_ptr[s + 1]];
+        let m = k + r.len();
+        let l = &sn.l_val[sn.l_ptr[s]..sn.l_ptr[s + 1]];
+        t.clear();
+        t.extend(r.iter().map(|&ri| x[ri as usize]));
+        for j in (0..k).rev() {
+            let col = &l[j * m..(j + 1) * m];
+            let mut acc = dot::<FMA>(&col[k..], t);
+            for i in j + 1..k {
+                acc = madd(col[i], x[c0 + i], acc);
+            }
+            x[c0 + j] -= acc;
+        }
+    }
+}
+
+/// [`solve_kernel`] with AVX2 + FMA where `fma`.
+fn solve_best(fma: bool, sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if fma {
+        // SAFETY: `fma` is set only where the CPU has AVX2 and FMA (`has_fma`).
+        return unsafe { solve_fma(sn, x, t) };
+    }
+    let _ = fma;
+    solve_kernel::<false>(sn, x, t)
+}
+
+/// [`solve_kernel`] compiled for AVX2 with fused multiply-adds.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn solve_fma(sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<f64>) {
+    solve_kernel::<true>(sn, x, t)
 }
 
 #[cfg(test)]
@@ -1018,6 +1160,62 @@ mod tests {
         assert_eq!(sn.factor(&big), plain.factor(&big));
         // A pair whose entry is structurally zero is rejected.
         assert!(Supernodal::new(n, &colptr, &rowval, &[(0, 5)]).is_none());
+    }
+
+    #[test]
+    fn paired_random_matrices_solve_and_count_inertia() {
+        // Primal variables 0..10 have no Hessian entry at all (zero diagonal, no coupling), so
+        // only their pairing with a constraint row they enter lets the factorisation through;
+        // many of them are leaves of the elimination tree (the packed update path), some of
+        // the fronts get 2 × 2 pivots.
+        let mut checked = 0;
+        for seed in 1..6 {
+            let (n1, n2) = (80, 50);
+            let (n, colptr, rowval, mut vals) = random_kkt(n1, n2, seed);
+            let mut dense = vec![vec![0.0; n]; n];
+            let mut pairs = Vec::new();
+            let mut taken = vec![false; n];
+            for c in 0..n {
+                for p in colptr[c]..colptr[c + 1] {
+                    let r = rowval[p];
+                    if (r < 10 && c < n1) || (c < 10 && r < n1) {
+                        vals[p] = 0.0;
+                    }
+                    if r < 10 && c >= n1 && !taken[r] && !taken[c] {
+                        pairs.push((r, c));
+                        taken[r] = true;
+                        taken[c] = true;
+                    }
+                    dense[r][c] = vals[p];
+                    dense[c][r] = vals[p];
+                }
+            }
+            assert!(pairs.len() >= 5, "seed {seed}: {} pairs", pairs.len());
+            let mut sn = Supernodal::new(n, &colptr, &rowval, &pairs).unwrap();
+            // The unpaired variables in 0..10 enter no row: singular, a zero pivot.
+            let paired = pairs.len();
+            let r = sn.factor(&vals);
+            if paired < 10 {
+                assert!(r.is_err(), "seed {seed}");
+                continue;
+            }
+            // H + Jᵀ D⁻¹ J is positive definite: n1 positive pivots.
+            assert_eq!(r, Ok(n1), "seed {seed}");
+            assert!(sn.offdiag().iter().any(|&e| e != 0.0));
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+            let mut x = b.clone();
+            sn.solve(&mut x);
+            for i in 0..n {
+                let ax: f64 = (0..n).map(|j| dense[i][j] * x[j]).sum();
+                assert!(
+                    (ax - b[i]).abs() < 1e-10,
+                    "seed {seed} row {i}: {}",
+                    ax - b[i]
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked >= 3, "{checked} matrices fully paired");
     }
 
     #[test]
