@@ -413,15 +413,45 @@ fn has_fma() -> bool {
     }
 }
 
+/// Columns of a sparse pattern stored flat: column k is `val[ptr[k]..ptr[k + 1]]`.
+struct Columns<T> {
+    ptr: Vec<usize>,
+    val: Vec<T>,
+}
+
+impl<T: Copy + Default> Columns<T> {
+    /// The columns of `(column, value)` items, in the order given within each column.
+    fn from_items(n: usize, items: impl Iterator<Item = (usize, T)> + Clone) -> Columns<T> {
+        let mut ptr = vec![0usize; n + 1];
+        for (c, _) in items.clone() {
+            ptr[c + 1] += 1;
+        }
+        for c in 0..n {
+            ptr[c + 1] += ptr[c];
+        }
+        let mut next = ptr.clone();
+        let mut val = vec![T::default(); ptr[n]];
+        for (c, v) in items {
+            val[next[c]] = v;
+            next[c] += 1;
+        }
+        Columns { ptr, val }
+    }
+
+    fn col(&self, k: usize) -> &[T] {
+        &self.val[self.ptr[k]..self.ptr[k + 1]]
+    }
+}
+
 /// Elimination tree and the number of entries below the diagonal in each column of L of the
-/// matrix whose upper triangle, permuted, has in column k the rows `upper[k]` (< k).
-fn etree_counts(n: usize, upper: &[Vec<usize>]) -> (Vec<usize>, Vec<usize>) {
+/// matrix whose upper triangle, permuted, has in column k the rows `upper.col(k)` (< k).
+fn etree_counts(n: usize, upper: &Columns<usize>) -> (Vec<usize>, Vec<usize>) {
     let mut parent = vec![usize::MAX; n];
     let mut count = vec![0usize; n];
     let mut mark = vec![usize::MAX; n];
     for k in 0..n {
         mark[k] = k;
-        for &r in &upper[k] {
+        for &r in upper.col(k) {
             let mut i = r;
             while mark[i] != k {
                 if parent[i] == usize::MAX {
@@ -436,27 +466,42 @@ fn etree_counts(n: usize, upper: &[Vec<usize>]) -> (Vec<usize>, Vec<usize>) {
     (parent, count)
 }
 
-/// Strictly upper entries of each column of the matrix permuted by `iperm` (rows < column),
-/// with the input value index of each, and the diagonal's input index.
-type Permuted = (Vec<Vec<usize>>, Vec<Vec<(usize, usize)>>);
-fn permuted(n: usize, colptr: &[usize], rowval: &[usize], iperm: &[usize]) -> Permuted {
-    let mut upper = vec![Vec::new(); n];
-    // Lower-triangle columns: (row ≥ column, input index), diagonal included.
-    let mut lower = vec![Vec::new(); n];
-    for c in 0..n {
-        for k in colptr[c]..colptr[c + 1] {
+/// The (lower, higher) permuted positions and input index of each stored entry of the upper
+/// triangle (r ≤ c).
+fn permuted_entries<'a>(
+    colptr: &'a [usize],
+    rowval: &'a [usize],
+    iperm: &'a [usize],
+) -> impl Iterator<Item = (usize, usize, usize)> + Clone + 'a {
+    (0..colptr.len() - 1).flat_map(move |c| {
+        (colptr[c]..colptr[c + 1]).filter_map(move |k| {
             let r = rowval[k];
-            if r <= c {
+            (r <= c).then(|| {
                 let (pr, pc) = (iperm[r], iperm[c]);
-                let (lo, hi) = (pr.min(pc), pr.max(pc));
-                if lo != hi {
-                    upper[hi].push(lo);
-                }
-                lower[lo].push((hi, k));
-            }
-        }
-    }
-    (upper, lower)
+                (pr.min(pc), pr.max(pc), k)
+            })
+        })
+    })
+}
+
+/// Strictly upper entries of each column of the matrix permuted by `iperm` (rows < column).
+fn permuted_upper(n: usize, colptr: &[usize], rowval: &[usize], iperm: &[usize]) -> Columns<usize> {
+    let items = permuted_entries(colptr, rowval, iperm)
+        .filter(|&(lo, hi, _)| lo != hi)
+        .map(|(lo, hi, _)| (hi, lo));
+    Columns::from_items(n, items)
+}
+
+/// Lower-triangle columns of the permuted matrix: (row ≥ column, input index), diagonal
+/// included.
+fn permuted_lower(
+    n: usize,
+    colptr: &[usize],
+    rowval: &[usize],
+    iperm: &[usize],
+) -> Columns<(usize, usize)> {
+    let items = permuted_entries(colptr, rowval, iperm).map(|(lo, hi, k)| (lo, (hi, k)));
+    Columns::from_items(n, items)
 }
 
 /// AMD's order of the graph in which each pair is one node, the pairs expanded (first index,
@@ -535,7 +580,7 @@ impl Supernodal {
         }
         // Postorder the elimination tree (children in increasing order: AMD's order is kept
         // where it already is a postorder).
-        let (upper, _) = permuted(n, colptr, rowval, &iperm);
+        let upper = permuted_upper(n, colptr, rowval, &iperm);
         let (parent, _) = etree_counts(n, &upper);
         let mut head = vec![usize::MAX; n];
         let mut next = vec![usize::MAX; n];
@@ -564,7 +609,8 @@ impl Supernodal {
         for (k, &p) in perm.iter().enumerate() {
             iperm[p] = k;
         }
-        let (upper, lower) = permuted(n, colptr, rowval, &iperm);
+        let upper = permuted_upper(n, colptr, rowval, &iperm);
+        let lower = permuted_lower(n, colptr, rowval, &iperm);
         let (parent, count) = etree_counts(n, &upper);
         // Elimination positions that start a pair (the second follows it).
         let mut pair_first = vec![false; n];
@@ -643,7 +689,7 @@ impl Supernodal {
                 mark[j] = s;
             }
             for j in a..b {
-                for &(i, _) in &lower[j] {
+                for &(i, _) in lower.col(j) {
                     if mark[i] != s {
                         mark[i] = s;
                         below.push(i);
@@ -686,7 +732,7 @@ impl Supernodal {
                 pos[i as usize] = li as u32;
             }
             for j in a..b {
-                for &(i, src) in &lower[j] {
+                for &(i, src) in lower.col(j) {
                     a_src.push(src as u32);
                     // Every entry of the supernode's columns lies in its panel (i ≥ j).
                     a_dst.push((pos[i] as usize + (j - a) * m) as u32);
@@ -811,19 +857,25 @@ impl Supernodal {
             // the stack): their columns that fall in the panel now, the others into the
             // update matrix once the front has written it.
             let kids = self.stack_top.len() - self.children[s] as usize;
+            // A child's local positions increase, so its columns that fall in the panel come
+            // first (`split`); column cc of its packed update matrix starts at
+            // cc · uc − cc (cc − 1) / 2.
             let extend_add = |into_panel: bool, l: &mut [f64], upd: &mut [f64]| {
                 for &(off, c) in &self.stack_top[kids..] {
                     let rel = &self.rel[self.rel_ptr[c]..self.rel_ptr[c + 1]];
                     let uc = rel.len();
-                    let mut q = off;
-                    for cc in 0..uc {
+                    let split = rel.partition_point(|&r| (r as usize) < k);
+                    let cols = if into_panel { 0..split } else { split..uc };
+                    let mut q =
+                        off + cols.start * uc - cols.start * cols.start.saturating_sub(1) / 2;
+                    for cc in cols {
                         let lc = rel[cc] as usize;
                         let col = &self.stack[q..q + uc - cc];
                         q += uc - cc;
-                        let (dst, base) = match (lc < k, into_panel) {
-                            (true, true) => (&mut l[lc * m..(lc + 1) * m], 0),
-                            (false, false) => (&mut upd[(lc - k) * up..(lc - k + 1) * up], k),
-                            _ => continue,
+                        let (dst, base) = if into_panel {
+                            (&mut l[lc * m..(lc + 1) * m], 0)
+                        } else {
+                            (&mut upd[(lc - k) * up..(lc - k + 1) * up], k)
                         };
                         for (&r, &v) in rel[cc..].iter().zip(col) {
                             dst[r as usize - base] += v;
