@@ -60,7 +60,7 @@ fn bench(c: &mut Criterion) {
         &[],
         &KktOptions {
             unpivoted: all,
-            condense_slacks: false,
+            ..Default::default()
         },
     );
     paired.set(&input);

@@ -110,6 +110,15 @@ pub struct IpmOptions {
     /// The full steps the watchdog may take before it returns (IPOPT's
     /// `watchdog_trial_iter_max`: 3).
     pub watchdog_trial_iter_max: usize,
+    /// Stopping tolerance of the iterative refinement of each KKT solve, relative to the
+    /// right-hand side's max-norm (None: [`crate::kkt::REFINEMENT_TOL`], 1e-14, which in
+    /// practice means at least one refinement step per solve, as IPOPT's
+    /// `min_refinement_steps` 1). A looser one (IPOPT's `residual_ratio_max` is 1e-10) skips
+    /// the refinement where the first solve is already that accurate: about a third of the
+    /// solves of the trot ([`crate::trot::TrotSetup::solve`] uses 1e-10), but on the
+    /// two-link single-shooting row of Table 3-2 it ends at another local optimum (14.96
+    /// instead of IPOPT's 17.08).
+    pub refinement_tol: Option<f64>,
 }
 
 /// The barrier-parameter update.
@@ -160,6 +169,7 @@ impl Default for IpmOptions {
             bound_relax_factor: 1e-8,
             watchdog_shortened_iter_trigger: 10,
             watchdog_trial_iter_max: 3,
+            refinement_tol: None,
         }
     }
 }
@@ -579,6 +589,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let kkt_options = KktOptions {
         unpivoted,
         condense_slacks: true,
+        refinement_tol: options.refinement_tol,
     };
     let (mut kkt, layout) = Kkt::new(n, ns, m, hess_pattern, &c.jac, &ineq, &kkt_options);
     let n_in = layout.hess + layout.jac + ns;

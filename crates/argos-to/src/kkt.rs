@@ -61,6 +61,8 @@ pub struct Kkt {
     nf: usize,
     /// Whether the slacks are eliminated before factoring ([`KktOptions::condense_slacks`]).
     condensed: bool,
+    /// [`KktOptions::refinement_tol`].
+    refinement_tol: f64,
     /// The slack entries (constraint row, slack index) in input order, and their values.
     slacks: Vec<(usize, usize)>,
     slack_val: Vec<f64>,
@@ -119,7 +121,15 @@ pub struct KktOptions {
     /// point: a slack always has a bound); a slack with Σ_s + δ_w = 0 is reported as a zero
     /// pivot.
     pub condense_slacks: bool,
+    /// The iterative refinement of [`Kkt::solve`] stops once the residual's max-norm is below
+    /// this fraction of the right-hand side's (None: [`REFINEMENT_TOL`]).
+    pub refinement_tol: Option<f64>,
 }
+
+/// The default stopping tolerance of the iterative refinement, relative to the right-hand
+/// side's max-norm ([`KktOptions::refinement_tol`]): so tight that in practice every solve
+/// takes at least one refinement step, as IPOPT's (`min_refinement_steps` 1).
+pub const REFINEMENT_TOL: f64 = 1e-14;
 
 /// Triplet layout of the KKT values: Hessian entries first, then the Jacobian entries, then
 /// the slack entries (value −1).
@@ -283,6 +293,7 @@ impl Kkt {
                 n,
                 nf,
                 condensed,
+                refinement_tol: options.refinement_tol.unwrap_or(REFINEMENT_TOL),
                 slacks: slack_rows.to_vec(),
                 slack_val: vec![-1.0; slack_rows.len()],
                 n_main: hess.len() + jac.len(),
@@ -491,7 +502,8 @@ impl Kkt {
 
     /// Solves K d = rhs in place with the last factorisation, refined iteratively against the
     /// matrix with δ_c = 0 (the regularisation of the constraint block is not part of the
-    /// Newton step): until the residual is below 1e-14 of the right-hand side, at most 10
+    /// Newton step): until the residual is below [`KktOptions::refinement_tol`] (default
+    /// 1e-14) of the right-hand side, at most 10
     /// steps (IPOPT's max_refinement_steps), and after the third only while each step at
     /// least halves the residual. Where the Schur complement J (W + Σ + δ_w)⁻¹ Jᵀ has
     /// eigenvalues near δ_c (huge δ_w, nearly dependent constraints) the refinement contracts
@@ -570,7 +582,8 @@ impl Kkt {
                 norm = last;
                 break;
             }
-            if step == 10 || norm <= 1e-14 * scale || (step >= 3 && norm > 0.5 * last) {
+            if step == 10 || norm <= self.refinement_tol * scale || (step >= 3 && norm > 0.5 * last)
+            {
                 break;
             }
             last = norm;
@@ -688,6 +701,7 @@ mod tests {
         let options = KktOptions {
             unpivoted: vec![5],
             condense_slacks: condense,
+            ..Default::default()
         };
         let (mut kkt, layout) = Kkt::new(6, 2, 4, hess, jac, slacks, &options);
         assert_eq!(layout.hess + layout.jac + 2, input.len());

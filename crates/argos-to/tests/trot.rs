@@ -126,6 +126,26 @@ fn the_adaptive_barrier_reaches_the_same_plan() {
     );
 }
 
+/// The trot's KKT refinement tolerance (1e-10 of the right-hand side, skipping the refinement
+/// step where the first solve is that accurate) takes the path of the default 1e-14: the same
+/// iterations and optimum on Appendix F's 0.4 m/s trot.
+#[test]
+fn the_trots_refinement_tolerance_keeps_the_path() {
+    let setup = TrotSetup::appendix_f(0.4);
+    let trot = setup.solve(&IpmOptions::default()).unwrap();
+    let tight = setup
+        .solve(&IpmOptions {
+            refinement_tol: Some(argos_to::kkt::REFINEMENT_TOL),
+            ..Default::default()
+        })
+        .unwrap();
+    assert_eq!(trot.status, Status::Optimal);
+    assert_eq!(trot.iterations, tight.iterations);
+    let rel = (trot.objective - tight.objective).abs() / tight.objective;
+    assert!(rel < 1e-12, "J {} vs {}", trot.objective, tight.objective);
+    assert!(trot.max_violation < 1e-7);
+}
+
 /// The collocation defects vanish, and the plan's interpolants pass through the points: the
 /// state interpolant (4-72) through the nodes with the midpoint condition (4-59), the forces
 /// (4-70) and the feet (4-82) through their points.
