@@ -356,6 +356,7 @@ fn options(
     verbose: bool,
     barrier: &str,
     watchdog: usize,
+    refinement_tol: Option<f64>,
 ) -> PyResult<IpmOptions> {
     if !(tol.is_finite() && tol > 0.0) {
         return Err(invalid(format!(
@@ -368,6 +369,7 @@ fn options(
         verbose,
         barrier: barrier_of(barrier)?,
         watchdog_shortened_iter_trigger: watchdog,
+        refinement_tol,
         ..IpmOptions::default()
     })
 }
@@ -467,7 +469,8 @@ fn failure_error(py: Python<'_>, message: String, exception: Option<PyErr>) -> P
         max_iter = 3000,
         verbose = false,
         barrier = "monotone",
-        watchdog = 10
+        watchdog = 10,
+        refinement_tol = None
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -490,8 +493,9 @@ pub(crate) fn nlp_solve<'py>(
     verbose: bool,
     barrier: &str,
     watchdog: usize,
+    refinement_tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
     let objective = callable(objective, "objective")?;
     let gradient = callable(gradient, "gradient")?;
     let constraints = opt_callable(constraints, "constraints")?;
@@ -634,7 +638,8 @@ pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
         max_iter = 3000,
         verbose = false,
         barrier = "monotone",
-        watchdog = 10
+        watchdog = 10,
+        refinement_tol = None
     )
 )]
 pub(crate) fn nlp_solve_test_problem<'py>(
@@ -645,8 +650,9 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     verbose: bool,
     barrier: &str,
     watchdog: usize,
+    refinement_tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
     let problems = all_problems();
     let Some(&problem) = problems
         .iter()
@@ -850,7 +856,8 @@ fn solve_swing_up_from(
         max_iter = 3000,
         verbose = false,
         barrier = "monotone",
-        watchdog = 10
+        watchdog = 10,
+        refinement_tol = None
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -867,8 +874,9 @@ pub(crate) fn nlp_two_link<'py>(
     verbose: bool,
     barrier: &str,
     watchdog: usize,
+    refinement_tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog)?;
+    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
     let m = two_link_method(method)?;
     // The setup's segments, final time and objective (`SwingUp`'s method is not used for
     // single shooting).

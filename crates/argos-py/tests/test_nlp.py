@@ -355,6 +355,19 @@ def test_the_adaptive_barrier_reaches_the_same_hs071_point():
         nlp.two_link(barrier="fast")
 
 
+def test_the_refinement_tolerance_is_an_option():
+    # A looser refinement (IPOPT's residual_ratio_max) reaches HS071's optimum too.
+    res = solve_kw({**hs071(), "refinement_tol": 1e-10})
+    assert res["status"] == "optimal", res["status_message"]
+    np.testing.assert_allclose(res["x"], HS071_X, atol=1e-6)
+    np.testing.assert_allclose(res["lambda"], HS071_LAMBDA, atol=1e-6)
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(argos.InvalidInputError, match="refinement_tol must be positive"):
+            solve_kw({**hs071(), "refinement_tol": bad})
+    with pytest.raises(argos.InvalidInputError, match="refinement_tol"):
+        nlp.two_link(refinement_tol=0.0)
+
+
 def test_the_watchdog_gives_ipopts_iteration_count():
     # IPOPT's watchdog (watchdog_shortened_iter_trigger 10): multiple shooting of setup 1 (T
     # free) takes IPOPT 3.14's 93 iterations to J = 8.416885; without it argos takes more.

@@ -460,6 +460,13 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             options.bound_relax_factor
         )));
     }
+    if let Some(t) = options.refinement_tol
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(SolveError::Options(format!(
+            "refinement_tol must be positive and finite, got {t}"
+        )));
+    }
     let memory = match options.hessian {
         Hessian::LimitedMemory { memory: 0 } => {
             return Err(SolveError::Options(

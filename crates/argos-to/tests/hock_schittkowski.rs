@@ -212,3 +212,27 @@ fn bad_problems_are_typed_errors() {
     assert_eq!(sol.status, Status::Optimal);
     assert!((sol.x[0] - 0.5).abs() < 1e-8 && (sol.x[1] - 0.5).abs() < 1e-8);
 }
+
+/// The KKT refinement tolerance: a looser one still solves the test set to its optima (the
+/// first solve of each step is accurate enough or refined until it is); zero, negative or
+/// non-finite ones are an options error, not a solve that refines forever.
+#[test]
+fn the_refinement_tolerance_is_an_option() {
+    let loose = IpmOptions {
+        refinement_tol: Some(1e-10),
+        ..IpmOptions::default()
+    };
+    test_set(&loose);
+    for bad in [0.0, -1e-10, f64::NAN, f64::INFINITY] {
+        let opts = IpmOptions {
+            refinement_tol: Some(bad),
+            ..IpmOptions::default()
+        };
+        match solve(&mut AdNlp(TestProblem::Hs071), &opts) {
+            Err(argos_to::SolveError::Options(msg)) => {
+                assert!(msg.contains("refinement_tol"), "{msg}")
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
+    }
+}

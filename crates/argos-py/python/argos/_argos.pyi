@@ -1397,6 +1397,7 @@ def _nlp_solve(
     verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve`` (which documents it)."""
 
@@ -1407,6 +1408,7 @@ def _nlp_solve_test_problem(
     name: str, *, tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve_test_problem`` (which documents it)."""
 
@@ -1423,6 +1425,7 @@ def _nlp_two_link(
     verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.two_link`` (which documents it)."""
 

@@ -195,6 +195,7 @@ def solve(
     verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> NlpResult:
     """Solves min f(x) s.t. cl <= g(x) <= cu, lb <= x <= ub from ``x0`` with argos's interior
     point, calling back into Python for every function and derivative (cyipopt's conventions).
@@ -230,7 +231,11 @@ def solve(
     ``watchdog`` is IPOPT's ``watchdog_shortened_iter_trigger``: after that many successive
     iterations with a shortened step the next up to 3 steps are taken in full, and if none of
     them is acceptable to the iterate where that began, the solver returns there and
-    backtracks (IPOPT's watchdog; 0 turns it off).
+    backtracks (IPOPT's watchdog; 0 turns it off). ``refinement_tol`` stops the iterative
+    refinement of each linear solve once the residual is below that fraction of the
+    right-hand side (None: 1e-14, which in practice means at least one refinement step, as
+    IPOPT's; 1e-10 skips the refinement where the first solve is that accurate, fewer solves
+    but a slightly different path).
 
     Returns a dict: ``x`` (n,), ``objective``, ``constraints`` g(x) (m,), ``lambda`` (m,) the
     constraint multipliers (cyipopt's ``mult_g``; the Lagrangian is f + lambda^T g),
@@ -280,6 +285,7 @@ def solve(
             verbose=verbose,
             barrier=barrier,
             watchdog=watchdog,
+            refinement_tol=refinement_tol,
         ),
     )
 
@@ -304,6 +310,7 @@ def solve_test_problem(
     verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> TestProblemResult:
     """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
     ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
@@ -319,6 +326,7 @@ def solve_test_problem(
             verbose=verbose,
             barrier=barrier,
             watchdog=watchdog,
+            refinement_tol=refinement_tol,
         ),
     )
 
@@ -336,6 +344,7 @@ def two_link(
     verbose: bool = False,
     barrier: str = "monotone",
     watchdog: int = 10,
+    refinement_tol: float | None = None,
 ) -> TwoLinkResult:
     """The two-link swing-up of thesis 3.6 (``argos::to::two_link::SwingUp``): from hanging,
     x = (q1, q2, q1dot, q2dot) = 0, to upright, (pi, 0, 0, 0), transcribed and solved entirely in
@@ -395,6 +404,7 @@ def two_link(
             verbose=verbose,
             barrier=barrier,
             watchdog=watchdog,
+            refinement_tol=refinement_tol,
         ),
     )
 
