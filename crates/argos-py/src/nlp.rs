@@ -642,6 +642,7 @@ pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
         refinement_tol = None
     )
 )]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn nlp_solve_test_problem<'py>(
     py: Python<'py>,
     name: &str,
