@@ -115,9 +115,10 @@ pub struct IpmOptions {
     /// practice means at least one refinement step per solve, as IPOPT's
     /// `min_refinement_steps` 1). A looser one (IPOPT's `residual_ratio_max` is 1e-10) skips
     /// the refinement where the first solve is already that accurate: about a third of the
-    /// solves of the trot ([`crate::trot::TrotSetup::solve`] uses 1e-10), but on the
-    /// two-link single-shooting row of Table 3-2 it ends at another local optimum (14.96
-    /// instead of IPOPT's 17.08).
+    /// solves of the trot (−8 % instructions, the same iterations on the straight trots), but
+    /// on the two-link single-shooting row of Table 3-2 it ends at another local optimum
+    /// (14.96 instead of IPOPT's 17.08), and the trot with an unreachable final x at
+    /// `RestorationFailed` instead of `LocallyInfeasible`.
     pub refinement_tol: Option<f64>,
 }
 

@@ -126,19 +126,19 @@ fn the_adaptive_barrier_reaches_the_same_plan() {
     );
 }
 
-/// The trot's KKT refinement tolerance (1e-10 of the right-hand side, skipping the refinement
-/// step where the first solve is that accurate) takes the path of the default 1e-14: the same
-/// iterations and optimum on Appendix F's 0.4 m/s trot.
+/// A KKT refinement tolerance of 1e-10 of the right-hand side (skipping the refinement step
+/// where the first solve is that accurate) takes the path of the default 1e-14 on Appendix
+/// F's 0.4 m/s trot: the same iterations and optimum.
 #[test]
-fn the_trots_refinement_tolerance_keeps_the_path() {
+fn a_looser_refinement_tolerance_keeps_the_trots_path() {
     let setup = TrotSetup::appendix_f(0.4);
-    let trot = setup.solve(&IpmOptions::default()).unwrap();
-    let tight = setup
+    let trot = setup
         .solve(&IpmOptions {
-            refinement_tol: Some(argos_to::kkt::REFINEMENT_TOL),
+            refinement_tol: Some(1e-10),
             ..Default::default()
         })
         .unwrap();
+    let tight = setup.solve(&IpmOptions::default()).unwrap();
     assert_eq!(trot.status, Status::Optimal);
     assert_eq!(trot.iterations, tight.iterations);
     let rel = (trot.objective - tight.objective).abs() / tight.objective;

@@ -201,13 +201,6 @@ pub struct SwingShaping {
 }
 
 /// argos index of a state component.
-/// The KKT refinement tolerance of the trot's solves unless the caller sets one
-/// ([`IpmOptions::refinement_tol`]): 1e-10 of the right-hand side (IPOPT's
-/// `residual_ratio_max`, on a stricter measure), which skips the refinement step in 19 of the
-/// 26 solves of Appendix F's 0.4 m/s trot (61 → 42 triangular solves, −8 % instructions).
-/// Measured over the 15 CLI trot cases: the same iterations and objectives in 13, free phase
-/// durations 55 → 58 iterations, the 5 cm step 87 → 82 (same optimum).
-const TROT_REFINEMENT_TOL: f64 = 1e-10;
 const VX: usize = 3;
 const VZ: usize = 5;
 const Z: usize = 2;
@@ -440,11 +433,7 @@ impl TrotSetup {
                 .with_initial_point(x0)
                 .map_err(|e| TrotError::InvalidSetup(e.to_string()))?;
         }
-        let options = IpmOptions {
-            refinement_tol: options.refinement_tol.or(Some(TROT_REFINEMENT_TOL)),
-            ..options.clone()
-        };
-        let sol = solve(&mut nlp, &options)?;
+        let sol = solve(&mut nlp, options)?;
         let problem = &nlp.elements;
         let plan = problem.plan(&sol.x);
         let violations = problem.violations(&sol.x, &sol.constraints);
