@@ -49,6 +49,10 @@ pub struct Supernodal {
     rel: Vec<u32>,
     /// Number of children of each supernode (their update matrices are on top of the stack).
     children: Vec<u32>,
+    /// Supernodes of one column without children whose every front entry is one matrix entry
+    /// (the trot's single inequality rows, 864 of its 1072 supernodes): factored by a short
+    /// path of their own ([`Supernodal::factor`]).
+    simple_leaf: Vec<bool>,
     /// Elimination positions that may start a 2 × 2 pivot with the next one.
     pair_first: Vec<bool>,
     /// D: its diagonal, and e[j] ≠ 0 where positions j, j + 1 form a 2 × 2 pivot
@@ -754,7 +758,19 @@ impl Supernodal {
             }
             rel_ptr.push(rel.len());
         }
-        let children = kids.iter().map(|c| c.len() as u32).collect();
+        let children: Vec<u32> = kids.iter().map(|c| c.len() as u32).collect();
+        // Every front entry of a one-column leaf is a stored entry of its column (its rows are
+        // that column's, the diagonal among them where stored): then the front is written
+        // rather than zeroed and summed into.
+        let simple_leaf = (0..ns)
+            .map(|s| {
+                let m = rows_ptr[s + 1] - rows_ptr[s];
+                start[s + 1] - start[s] == 1
+                    && children[s] == 0
+                    && !pair_first[start[s]]
+                    && a_ptr[s + 1] - a_ptr[s] == m
+            })
+            .collect();
         let total = l_ptr[ns];
         Some(Supernodal {
             n,
@@ -770,6 +786,7 @@ impl Supernodal {
             rel_ptr,
             rel,
             children,
+            simple_leaf,
             pair_first,
             d: vec![0.0; n],
             e: vec![0.0; n],
@@ -841,6 +858,31 @@ impl Supernodal {
         let mut positive = 0;
         for s in 0..ns {
             let c0 = self.start[s];
+            if self.simple_leaf[s] {
+                // One column, no children: the same arithmetic as `factor_front`'s packed
+                // path (bit for bit), without its set-up.
+                let l = &mut self.l_val[self.l_ptr[s]..self.l_ptr[s + 1]];
+                for p in self.a_ptr[s]..self.a_ptr[s + 1] {
+                    l[self.a_dst[p] as usize] = values[self.a_src[p] as usize];
+                }
+                if !pivot_1x1(l, &mut self.d[c0], &mut positive) {
+                    return Err(ZeroPivot(c0));
+                }
+                self.e[c0] = 0.0;
+                let col = &l[1..];
+                let u = col.len();
+                if u > 0 {
+                    let off = self.stack.len();
+                    self.stack.reserve(u * (u + 1) / 2);
+                    let dj = self.d[c0];
+                    for (c, &lc) in col.iter().enumerate() {
+                        let wc = -dj * lc;
+                        self.stack.extend(col[c..].iter().map(|&lr| lr * wc));
+                    }
+                    self.stack_top.push((off, s));
+                }
+                continue;
+            }
             let k = self.start[s + 1] - c0;
             let m = self.rows_ptr[s + 1] - self.rows_ptr[s];
             let u = m - k;
@@ -1011,6 +1053,14 @@ fn solve_kernel<const FMA: bool>(sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<
         let r = &sn.rows[sn.rows_ptr[s] + k..sn.rows_ptr[s + 1]];
         let m = k + r.len();
         let l = &sn.l_val[sn.l_ptr[s]..sn.l_ptr[s + 1]];
+        if k == 1 {
+            // One column: its rows below take x_j times L directly (as through `t`).
+            let xj = x[c0];
+            for (&ri, &lv) in r.iter().zip(&l[1..]) {
+                x[ri as usize] -= lv * xj;
+            }
+            continue;
+        }
         let own = &mut x[c0..c0 + k];
         for j in 0..k {
             let xj = own[j];
@@ -1268,6 +1318,52 @@ mod tests {
             checked += 1;
         }
         assert!(checked >= 3, "{checked} matrices fully paired");
+    }
+
+    #[test]
+    fn one_column_leaves_take_their_short_path() {
+        // A chain of 30 variables (tridiagonal, positive definite) and 40 rows of three
+        // variables each with negative diagonals, as the trot's inequality rows after the
+        // slacks are condensed: the rows are leaves of one column.
+        let (n1, n2) = (30, 40);
+        let n = n1 + n2;
+        let mut a = vec![vec![0.0; n]; n];
+        for i in 0..n1 {
+            a[i][i] = 3.0 + (i as f64 * 0.7).sin();
+            if i + 1 < n1 {
+                (a[i][i + 1], a[i + 1][i]) = (-0.4, -0.4);
+            }
+        }
+        for r in 0..n2 {
+            let row = n1 + r;
+            a[row][row] = -0.2 - 0.01 * r as f64;
+            for (q, v) in [(0, 1.0), (7, -0.5), (13, 0.25)] {
+                let c = (r * 3 + q) % n1;
+                a[row][c] = v;
+                a[c][row] = v;
+            }
+        }
+        let (_, colptr, rowval, vals) = csc(&a);
+        let mut sn = Supernodal::new(n, &colptr, &rowval, &[]).unwrap();
+        let leaves = sn.simple_leaf.iter().filter(|&&b| b).count();
+        assert!(leaves >= n2 / 2, "{leaves} one-column leaves");
+        let mut up = Ldl::new(n, &colptr, &rowval, &vals).unwrap();
+        assert_eq!(sn.factor(&vals), Ok(n1));
+        assert_eq!(up.factor(&vals), Ok(n1));
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).cos()).collect();
+        let mut x = b.clone();
+        sn.solve(&mut x);
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[i][j] * x[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-12, "row {i}: {ax} vs {}", b[i]);
+        }
+        // A zero diagonal on a leaf row is a zero pivot at that row's position.
+        let leaf = (0..sn.supernodes()).find(|&s| sn.simple_leaf[s]).unwrap();
+        let pos = sn.start[leaf];
+        let row = sn.perm[pos];
+        let mut zero = vals.clone();
+        zero[colptr[row + 1] - 1] = 0.0;
+        assert_eq!(sn.factor(&zero), Err(ZeroPivot(pos)));
     }
 
     #[test]
