@@ -322,30 +322,51 @@ fn factor_front<const FMA: bool>(
         fw.lp[p * up + u..(p + 1) * up].fill(0.0);
     }
     // (L D)(i, p), D block diagonal, for rows i in blocks of four (the padding rows zero):
-    // block b holds the k × 4 values at wp[b · 4k ..], by p.
+    // block b holds the k × 4 values at wp[b · 4k ..], by p. Pivot by pivot, the full blocks
+    // without a branch per entry, then the last partial one.
     let wp = &mut fw.wp[..up * k];
-    for (b, blk) in wp.chunks_exact_mut(4 * k).enumerate() {
-        let r0 = (b * 4).min(u);
-        let rows = (u - r0).min(4);
-        let mut p = 0;
-        while p < k {
-            let lp = &l[p * m + k + r0..p * m + k + r0 + rows];
-            if e[p] != 0.0 {
-                let lq = &l[(p + 1) * m + k + r0..(p + 1) * m + k + r0 + rows];
-                let (a, bb) = blk[p * 4..p * 4 + 8].split_at_mut(4);
+    let (full, rem) = (u / 4, u % 4);
+    wp[full * 4 * k..].fill(0.0);
+    let mut p = 0;
+    while p < k {
+        let cp = &l[p * m + k..(p + 1) * m];
+        if e[p] != 0.0 {
+            let cq = &l[(p + 1) * m + k..(p + 2) * m];
+            let (dp, ep, dq) = (d[p], e[p], d[p + 1]);
+            for b in 0..full {
+                let blk: &mut [f64; 8] = (&mut wp[b * 4 * k + p * 4..b * 4 * k + p * 4 + 8])
+                    .try_into()
+                    .unwrap();
+                let x: &[f64; 4] = cp[4 * b..4 * b + 4].try_into().unwrap();
+                let y: &[f64; 4] = cq[4 * b..4 * b + 4].try_into().unwrap();
                 for i in 0..4 {
-                    let (x, y) = if i < rows { (lp[i], lq[i]) } else { (0.0, 0.0) };
-                    a[i] = d[p] * x + e[p] * y;
-                    bb[i] = e[p] * x + d[p + 1] * y;
+                    blk[i] = dp * x[i] + ep * y[i];
+                    blk[4 + i] = ep * x[i] + dq * y[i];
                 }
-                p += 2;
-            } else {
-                let a = &mut blk[p * 4..p * 4 + 4];
-                for i in 0..4 {
-                    a[i] = if i < rows { d[p] * lp[i] } else { 0.0 };
-                }
-                p += 1;
             }
+            let o = full * 4 * k + p * 4;
+            for i in 0..rem {
+                let (x, y) = (cp[4 * full + i], cq[4 * full + i]);
+                wp[o + i] = dp * x + ep * y;
+                wp[o + 4 + i] = ep * x + dq * y;
+            }
+            p += 2;
+        } else {
+            let dp = d[p];
+            for b in 0..full {
+                let blk: &mut [f64; 4] = (&mut wp[b * 4 * k + p * 4..b * 4 * k + p * 4 + 4])
+                    .try_into()
+                    .unwrap();
+                let x: &[f64; 4] = cp[4 * b..4 * b + 4].try_into().unwrap();
+                for i in 0..4 {
+                    blk[i] = dp * x[i];
+                }
+            }
+            let o = full * 4 * k + p * 4;
+            for i in 0..rem {
+                wp[o + i] = dp * cp[4 * full + i];
+            }
+            p += 1;
         }
     }
     let (lp, wp, upd) = (&fw.lp, &fw.wp, &mut fw.upd);
