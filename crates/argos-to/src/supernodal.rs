@@ -551,37 +551,64 @@ fn order(
         node[i] = q;
         node[j] = q;
     }
-    let mut members: Vec<Vec<usize>> = pairs.iter().map(|&(i, j)| vec![i, j]).collect();
+    // Members of each node: (i, j) for a pair, (i, usize::MAX) for a single index.
+    let mut members: Vec<(usize, usize)> = Vec::with_capacity(n);
+    members.extend_from_slice(pairs);
     for i in 0..n {
         if node[i] == usize::MAX {
             node[i] = members.len();
-            members.push(vec![i]);
+            members.push((i, usize::MAX));
         }
     }
     let nn = members.len();
-    // The compressed upper triangle: column b holds the nodes a ≤ b adjacent to it.
-    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); nn];
+    // The compressed upper triangle: column b holds the nodes a ≤ b adjacent to it (b itself
+    // included), sorted, without duplicates; built flat by counting.
+    let mut ptr = vec![0usize; nn + 1];
+    for c in 0..n {
+        for &r in &rowval[colptr[c]..colptr[c + 1]] {
+            ptr[node[r].max(node[c]) + 1] += 1;
+        }
+    }
+    for b in 0..nn {
+        ptr[b + 1] += ptr[b] + 1;
+    }
+    let mut next: Vec<usize> = ptr[..nn].to_vec();
+    let mut val = vec![0usize; ptr[nn]];
+    for b in 0..nn {
+        val[next[b]] = b;
+        next[b] += 1;
+    }
     for c in 0..n {
         for &r in &rowval[colptr[c]..colptr[c + 1]] {
             let (a, b) = (node[r].min(node[c]), node[r].max(node[c]));
-            adj[b].push(a);
+            val[next[b]] = a;
+            next[b] += 1;
         }
     }
-    let (mut cp, mut rv) = (vec![0usize], Vec::new());
-    for (b, col) in adj.iter_mut().enumerate() {
-        col.push(b);
+    let (mut cp, mut rv) = (Vec::with_capacity(nn + 1), Vec::with_capacity(val.len()));
+    cp.push(0usize);
+    for b in 0..nn {
+        let col = &mut val[ptr[b]..ptr[b + 1]];
         col.sort_unstable();
-        col.dedup();
-        rv.extend_from_slice(col);
+        let mut last = usize::MAX;
+        for &a in col.iter() {
+            if a != last {
+                rv.push(a);
+                last = a;
+            }
+        }
         cp.push(rv.len());
     }
     let (node_order, _, _) = amd::order(nn, &cp, &rv, &amd::Control::default()).ok()?;
-    Some(
-        node_order
-            .iter()
-            .flat_map(|&q| members[q].iter().copied())
-            .collect(),
-    )
+    let mut perm = Vec::with_capacity(n);
+    for &q in &node_order {
+        let (i, j) = members[q];
+        perm.push(i);
+        if j != usize::MAX {
+            perm.push(j);
+        }
+    }
+    Some(perm)
 }
 
 impl Supernodal {
@@ -702,14 +729,20 @@ impl Supernodal {
             }
         }
         // Row structures: own columns, then the rows of the matrix and of the children below.
-        let mut rows_ptr = vec![0usize];
-        let mut rows: Vec<u32> = Vec::new();
+        let mut rows_ptr = Vec::with_capacity(ns + 1);
+        rows_ptr.push(0usize);
+        let mut rows: Vec<u32> = Vec::with_capacity(2 * n);
         let mut mark = vec![usize::MAX; n];
-        let mut kids: Vec<Vec<usize>> = vec![Vec::new(); ns];
+        // Children of each supernode as linked lists (first child, next sibling): a child
+        // precedes its parent, so every list is complete when its parent is reached.
+        let mut first_kid = vec![usize::MAX; ns];
+        let mut next_kid = vec![usize::MAX; ns];
+        let mut children = vec![0u32; ns];
+        let mut below = Vec::new();
         let mut sparent = vec![usize::MAX; ns];
         for s in 0..ns {
             let (a, b) = (start[s], start[s + 1]);
-            let mut below = Vec::new();
+            below.clear();
             for j in a..b {
                 mark[j] = s;
             }
@@ -721,7 +754,8 @@ impl Supernodal {
                     }
                 }
             }
-            for &c in &kids[s] {
+            let mut c = first_kid[s];
+            while c != usize::MAX {
                 let (ca, cb) = (start[c], start[c + 1]);
                 let ck = cb - ca;
                 for &i in &rows[rows_ptr[c] + ck..rows_ptr[c + 1]] {
@@ -731,6 +765,7 @@ impl Supernodal {
                         below.push(i);
                     }
                 }
+                c = next_kid[c];
             }
             below.sort_unstable();
             rows.extend((a..b).map(|j| j as u32));
@@ -739,15 +774,22 @@ impl Supernodal {
             if let Some(&first) = below.first() {
                 let p = col_sn[first] as usize;
                 sparent[s] = p;
-                kids[p].push(s);
+                next_kid[s] = first_kid[p];
+                first_kid[p] = s;
+                children[p] += 1;
             }
         }
         // Local positions, matrix entries, extend-add maps.
         let mut pos = vec![0u32; n];
-        let (mut a_ptr, mut a_src, mut a_dst) = (vec![0usize], Vec::new(), Vec::new());
-        let mut l_ptr = vec![0usize];
-        let mut rel_ptr = vec![0usize];
-        let mut rel = Vec::new();
+        let nnz = colptr[n];
+        let mut a_ptr = Vec::with_capacity(ns + 1);
+        a_ptr.push(0usize);
+        let (mut a_src, mut a_dst) = (Vec::with_capacity(nnz), Vec::with_capacity(nnz));
+        let mut l_ptr = Vec::with_capacity(ns + 1);
+        l_ptr.push(0usize);
+        let mut rel_ptr = Vec::with_capacity(ns + 1);
+        rel_ptr.push(0usize);
+        let mut rel = Vec::with_capacity(rows.len());
         for s in 0..ns {
             let (a, b) = (start[s], start[s + 1]);
             let r = &rows[rows_ptr[s]..rows_ptr[s + 1]];
@@ -779,7 +821,6 @@ impl Supernodal {
             }
             rel_ptr.push(rel.len());
         }
-        let children: Vec<u32> = kids.iter().map(|c| c.len() as u32).collect();
         // Every front entry of a one-column leaf is a stored entry of its column (its rows are
         // that column's, the diagonal among them where stored): then the front is written
         // rather than zeroed and summed into.
