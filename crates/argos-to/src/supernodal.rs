@@ -44,9 +44,14 @@ pub struct Supernodal {
     a_ptr: Vec<usize>,
     a_src: Vec<u32>,
     a_dst: Vec<u32>,
-    /// For each supernode, the local positions in its parent's front of its update rows.
-    rel_ptr: Vec<usize>,
-    rel: Vec<u32>,
+    /// Extend-add map of each supernode's packed update matrix (`ea[ea_ptr[s]..ea_ptr[s + 1]]`,
+    /// one entry per packed entry, in packed order): its offset in the parent's panel for the
+    /// first `ea_split[s]` entries (the child's columns that fall in the parent's pivots come
+    /// first, as its local positions increase), in the parent's update matrix (leading
+    /// dimension `up`) for the rest.
+    ea_ptr: Vec<usize>,
+    ea_split: Vec<usize>,
+    ea: Vec<u32>,
     /// Number of children of each supernode (their update matrices are on top of the stack).
     children: Vec<u32>,
     /// Supernodes of one column without children whose every front entry is one matrix entry
@@ -821,6 +826,34 @@ impl Supernodal {
             }
             rel_ptr.push(rel.len());
         }
+        // The extend-add maps, from the parents' local positions.
+        let mut ea_ptr = Vec::with_capacity(ns + 1);
+        ea_ptr.push(0usize);
+        let mut ea_split = vec![0usize; ns];
+        let mut ea: Vec<u32> = Vec::new();
+        for s in 0..ns {
+            if sparent[s] != usize::MAX {
+                let p = sparent[s];
+                let kp = start[p + 1] - start[p];
+                let mp = rows_ptr[p + 1] - rows_ptr[p];
+                let upp = (mp - kp).div_ceil(PAD) * PAD;
+                let r = &rel[rel_ptr[s]..rel_ptr[s + 1]];
+                for (cc, &lc) in r.iter().enumerate() {
+                    let lc = lc as usize;
+                    if lc < kp {
+                        ea.extend(r[cc..].iter().map(|&ri| (lc * mp + ri as usize) as u32));
+                        ea_split[s] = ea.len() - ea_ptr[s];
+                    } else {
+                        ea.extend(
+                            r[cc..]
+                                .iter()
+                                .map(|&ri| ((lc - kp) * upp + ri as usize - kp) as u32),
+                        );
+                    }
+                }
+            }
+            ea_ptr.push(ea.len());
+        }
         // Every front entry of a one-column leaf is a stored entry of its column (its rows are
         // that column's, the diagonal among them where stored): then the front is written
         // rather than zeroed and summed into.
@@ -845,8 +878,9 @@ impl Supernodal {
             a_ptr,
             a_src,
             a_dst,
-            rel_ptr,
-            rel,
+            ea_ptr,
+            ea_split,
+            ea,
             children,
             simple_leaf,
             pair_first,
@@ -961,28 +995,21 @@ impl Supernodal {
             // the stack): their columns that fall in the panel now, the others into the
             // update matrix once the front has written it.
             let kids = self.stack_top.len() - self.children[s] as usize;
-            // A child's local positions increase, so its columns that fall in the panel come
-            // first (`split`); column cc of its packed update matrix starts at
-            // cc · uc − cc (cc − 1) / 2.
+            // Each child's packed entries in order, through its extend-add map: the first
+            // `ea_split` into the panel now, the rest into the update matrix once the front
+            // has written it.
             let extend_add = |into_panel: bool, l: &mut [f64], upd: &mut [f64]| {
                 for &(off, c) in &self.stack_top[kids..] {
-                    let rel = &self.rel[self.rel_ptr[c]..self.rel_ptr[c + 1]];
-                    let uc = rel.len();
-                    let split = rel.partition_point(|&r| (r as usize) < k);
-                    let cols = if into_panel { 0..split } else { split..uc };
-                    let mut q =
-                        off + cols.start * uc - cols.start * cols.start.saturating_sub(1) / 2;
-                    for cc in cols {
-                        let lc = rel[cc] as usize;
-                        let col = &self.stack[q..q + uc - cc];
-                        q += uc - cc;
-                        let (dst, base) = if into_panel {
-                            (&mut l[lc * m..(lc + 1) * m], 0)
-                        } else {
-                            (&mut upd[(lc - k) * up..(lc - k + 1) * up], k)
-                        };
-                        for (&r, &v) in rel[cc..].iter().zip(col) {
-                            dst[r as usize - base] += v;
+                    let map = &self.ea[self.ea_ptr[c]..self.ea_ptr[c + 1]];
+                    let vals = &self.stack[off..off + map.len()];
+                    let sp = self.ea_split[c];
+                    if into_panel {
+                        for (&o, &v) in map[..sp].iter().zip(&vals[..sp]) {
+                            l[o as usize] += v;
+                        }
+                    } else {
+                        for (&o, &v) in map[sp..].iter().zip(&vals[sp..]) {
+                            upd[o as usize] += v;
                         }
                     }
                 }
