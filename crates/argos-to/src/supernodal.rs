@@ -1128,6 +1128,26 @@ fn dot<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
+/// [`dot`] of `a` with x gathered at `idx`, in the same order of operations.
+#[inline(always)]
+fn dot_gather<const FMA: bool>(a: &[f64], idx: &[u32], x: &[f64]) -> f64 {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let len = a.len().min(idx.len());
+    let (a, idx) = (&a[..len], &idx[..len]);
+    let mut acc = [0.0f64; 4];
+    let full = len / 4 * 4;
+    for c in (0..full).step_by(4) {
+        for q in 0..4 {
+            acc[q] = madd(a[c + q], x[idx[c + q] as usize], acc[q]);
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for i in full..len {
+        s = madd(a[i], x[idx[i] as usize], s);
+    }
+    s
+}
+
 /// L D Lᵀ x = b in elimination order, supernode by supernode: the triangle of a supernode's own
 /// columns directly, its rows below as a dense product into `t` that is scattered once
 /// (forward) or gathered once into `t` for dense dot products (backward).
@@ -1164,7 +1184,24 @@ fn solve_kernel<const FMA: bool>(sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<
         }
         t.clear();
         t.resize(u, 0.0);
-        for j in 0..k {
+        // Four columns per pass over t, each entry still accumulated column by column.
+        let mut j = 0;
+        while j + 4 <= k {
+            let (x0, x1, x2, x3) = (x[c0 + j], x[c0 + j + 1], x[c0 + j + 2], x[c0 + j + 3]);
+            let l0 = &l[j * m + k..(j + 1) * m];
+            let l1 = &l[(j + 1) * m + k..(j + 2) * m];
+            let l2 = &l[(j + 2) * m + k..(j + 3) * m];
+            let l3 = &l[(j + 3) * m + k..(j + 4) * m];
+            for i in 0..u {
+                t[i] = madd(
+                    l3[i],
+                    x3,
+                    madd(l2[i], x2, madd(l1[i], x1, madd(l0[i], x0, t[i]))),
+                );
+            }
+            j += 4;
+        }
+        for j in j..k {
             let xj = x[c0 + j];
             let col = &l[j * m + k..(j + 1) * m];
             for (ti, &lv) in t.iter_mut().zip(col) {
@@ -1194,6 +1231,11 @@ fn solve_kernel<const FMA: bool>(sn: &SolveData<'_>, x: &mut [f64], t: &mut Vec<
         let r = &sn.rows[sn.rows_ptr[s] + k..sn.rows_ptr[s + 1]];
         let m = k + r.len();
         let l = &sn.l_val[sn.l_ptr[s]..sn.l_ptr[s + 1]];
+        if k == 1 {
+            // One column: the dot product with x gathered on the fly (as through `t`).
+            x[c0] -= dot_gather::<FMA>(&l[1..], r, x);
+            continue;
+        }
         t.clear();
         t.extend(r.iter().map(|&ri| x[ri as usize]));
         for j in (0..k).rev() {
