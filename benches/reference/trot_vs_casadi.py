@@ -140,6 +140,9 @@ class Case:
     force_continuity: bool = False
     # None (flat) or (x_step, height, width) [m].
     step: Optional[tuple[float, float, float]] = None
+    # argos's barrier strategy; IPOPT keeps its fastest, monotone (its adaptive strategy took
+    # 23-37 iterations on the flat trot against 23-25 and was slower in every run measured).
+    barrier: str = "monotone"
 
     @property
     def label(self) -> str:
@@ -150,6 +153,8 @@ class Case:
             extra.append("C1")
         if self.step is not None:
             extra.append(f"step {self.step[1]:+g} m at x={self.step[0]:g}")
+        if self.barrier != "monotone":
+            extra.append(f"argos {self.barrier}")
         tail = (", " + ", ".join(extra)) if extra else ""
         return f"vx={self.vx:g}, {self.steps} steps{tail}"
 
@@ -161,6 +166,7 @@ class Case:
             double_support_segments=self.double,
             rotate_foot_box=self.rotate_foot_box,
             force_continuity=self.force_continuity,
+            barrier=self.barrier,
         )
         if self.step is not None:
             x, height, width = self.step
@@ -828,6 +834,12 @@ def main(argv: Optional[list[str]] = None) -> int:
         metavar=("X", "HEIGHT", "WIDTH"),
         help="a smoothed step terrain instead of flat ground [m]",
     )
+    ap.add_argument(
+        "--barrier",
+        choices=("monotone", "adaptive"),
+        default="monotone",
+        help="argos's barrier strategy (IPOPT always runs monotone, its fastest here)",
+    )
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     args = ap.parse_args(argv)
     steps = tuple(s for s in (args.steps or SCALING_STEPS) if s > 0)
@@ -838,6 +850,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         rotate_foot_box=args.rotate_foot_box,
         force_continuity=args.force_continuity,
         step=tuple(args.step) if args.step else None,
+        barrier=args.barrier,
     )
     print(res.to_json() if args.json else res.report())
     return 0 if res.ok else 1

@@ -140,6 +140,11 @@ pub enum Barrier {
     Adaptive,
 }
 
+/// The refinement tolerance of the adaptive barrier's affine-scaling probe, relative to the
+/// right-hand side: σ = (complementarity after the probe / average)³ needs a few digits of the
+/// probe, not the 1e-14 of the step.
+const PROBE_REFINEMENT_TOL: f64 = 1e-8;
+
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
 /// n, n).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -950,6 +955,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                       lbfgs: Option<&Lbfgs>,
                       low_rank: Option<&LowRank>,
                       delta_w: f64,
+                      coarse: Option<f64>,
                       grad: &dyn Fn(usize) -> f64|
          -> (Vec<f64>, f64) {
             let mut rhs = vec![0.0; nz + m];
@@ -959,14 +965,24 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             for i in 0..m {
                 rhs[nz + i] = -cz[i];
             }
-            let ratio = solve_kkt(kkt, lbfgs, low_rank, &sigma, delta_w, n, &mut rhs);
+            let ratio = solve_kkt(kkt, lbfgs, low_rank, &sigma, delta_w, n, &mut rhs, coarse);
             (rhs, ratio)
         };
         if free_mode && ok {
-            // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation.
-            let (rhs, _) = newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
-                if i < n { p.grad[i] } else { 0.0 }
-            });
+            // Mehrotra's probing: the affine-scaling step (μ = 0) with this factorisation. It
+            // only sets σ, so its solve is refined to PROBE_REFINEMENT_TOL, not to the step's
+            // tolerance (on the trot most probes then take one triangular solve, not 2–3).
+            let coarse = Some(PROBE_REFINEMENT_TOL);
+            let (rhs, _) = newton(
+                &mut kkt,
+                lbfgs.as_ref(),
+                low_rank.as_ref(),
+                delta_w,
+                coarse,
+                &|i| {
+                    if i < n { p.grad[i] } else { 0.0 }
+                },
+            );
             let (mut a_p, mut a_d) = (1.0f64, 1.0f64);
             let (mut csum, mut dl, mut du) = (0.0, vec![0.0; nz], vec![0.0; nz]);
             for i in 0..nz {
@@ -1025,9 +1041,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             grad_phi[i] = b;
         }
         let (mut rhs, mut ratio) = if ok {
-            newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
-                grad_phi[i]
-            })
+            newton(
+                &mut kkt,
+                lbfgs.as_ref(),
+                low_rank.as_ref(),
+                delta_w,
+                None,
+                &|i| grad_phi[i],
+            )
         } else {
             (vec![0.0; nz + m], 0.0)
         };
@@ -1058,9 +1079,14 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             if let Some(dw) = found {
                 delta_w = dw;
                 delta_w_last = dw;
-                (rhs, ratio) = newton(&mut kkt, lbfgs.as_ref(), low_rank.as_ref(), delta_w, &|i| {
-                    grad_phi[i]
-                });
+                (rhs, ratio) = newton(
+                    &mut kkt,
+                    lbfgs.as_ref(),
+                    low_rank.as_ref(),
+                    delta_w,
+                    None,
+                    &|i| grad_phi[i],
+                );
             } else {
                 rhs.iter_mut().for_each(|v| *v = 0.0);
             }
@@ -1337,6 +1363,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
                             delta_w,
                             n,
                             &mut r,
+                            None,
                         );
                         for i in 0..nz {
                             if fixed[i] {
@@ -2115,8 +2142,10 @@ fn factor_kkt(
     positive == Some(nz)
 }
 
-/// Solves K d = rhs in place: the sparse factorisation and, under L-BFGS, the
+/// Solves K d = rhs in place: the sparse factorisation (refined to the KKT options'
+/// tolerance, or to `coarse` of the right-hand side where given) and, under L-BFGS, the
 /// Sherman–Morrison–Woodbury correction.
+#[allow(clippy::too_many_arguments)]
 fn solve_kkt(
     kkt: &mut Kkt,
     lbfgs: Option<&Lbfgs>,
@@ -2125,8 +2154,12 @@ fn solve_kkt(
     delta_w: f64,
     n: usize,
     rhs: &mut [f64],
+    coarse: Option<f64>,
 ) -> f64 {
-    let ratio = kkt.solve(sigma, delta_w, rhs);
+    let ratio = match coarse {
+        Some(tol) => kkt.solve_to(sigma, delta_w, rhs, tol),
+        None => kkt.solve(sigma, delta_w, rhs),
+    };
     if let (Some(lb), Some(lr)) = (lbfgs, low_rank) {
         let vt_y = lb.v.tr_mul(&DVector::from_column_slice(&rhs[..n]));
         let w = &lr.z * (&lr.cap_inv * vt_y);

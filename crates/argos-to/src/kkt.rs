@@ -512,11 +512,18 @@ impl Kkt {
     /// With condensed slacks the refinement runs on the reduced system (dimension n + m), and
     /// the slacks' steps follow from it exactly.
     pub fn solve(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64]) -> f64 {
+        self.solve_to(sigma, delta_w, rhs, self.refinement_tol)
+    }
+
+    /// [`Kkt::solve`] refined only until the residual is below `tol` of the right-hand side
+    /// (at least one triangular solve; none more where the first is already that close): for
+    /// steps that need a few digits only, such as the adaptive barrier's affine-scaling probe.
+    pub fn solve_to(&mut self, sigma: &[f64], delta_w: f64, rhs: &mut [f64], tol: f64) -> f64 {
         if !self.condensed {
             let mut w = std::mem::take(&mut self.work);
             w.row_diag.clear();
             let scale = rhs.iter().fold(1.0f64, |a, v| a.max(v.abs()));
-            let ratio = self.refined_solve(sigma, delta_w, rhs, scale, &mut w);
+            let ratio = self.refined_solve(sigma, delta_w, rhs, scale, tol, &mut w);
             self.work = w;
             return ratio;
         }
@@ -536,7 +543,7 @@ impl Kkt {
         // The refinement's target: 1e-14 of the full right-hand side, not of the reduced one,
         // which a slack with a tiny Σ_s inflates by v r_s/(Σ_s + δ_w).
         let scale = rhs.iter().fold(1.0f64, |a, v| a.max(v.abs()));
-        let ratio = self.refined_solve(sigma, delta_w, &mut red, scale, &mut w);
+        let ratio = self.refined_solve(sigma, delta_w, &mut red, scale, tol, &mut w);
         rhs[..n].copy_from_slice(&red[..n]);
         rhs[n_z..].copy_from_slice(&red[n..]);
         for (&(row, k), &v) in self.slacks.iter().zip(&self.slack_val) {
@@ -549,13 +556,15 @@ impl Kkt {
     }
 
     /// The solve and iterative refinement of [`Kkt::solve`] on the factored matrix (`rhs` of
-    /// its dimension), with the work space `w`.
+    /// its dimension), refined to `tol` of `scale`, with the work space `w`.
+    #[allow(clippy::too_many_arguments)]
     fn refined_solve(
         &mut self,
         sigma: &[f64],
         delta_w: f64,
         rhs: &mut [f64],
         scale: f64,
+        tol: f64,
         w: &mut Work,
     ) -> f64 {
         w.target.clear();
@@ -582,8 +591,7 @@ impl Kkt {
                 norm = last;
                 break;
             }
-            if step == 10 || norm <= self.refinement_tol * scale || (step >= 3 && norm > 0.5 * last)
-            {
+            if step == 10 || norm <= tol * scale || (step >= 3 && norm > 0.5 * last) {
                 break;
             }
             last = norm;
@@ -742,6 +750,12 @@ mod tests {
                     "condense {condense}: residual {} of {scale}",
                     r.amax()
                 );
+                // Refined to a looser tolerance only: the step within it of the exact one.
+                let mut y = rhs0.clone();
+                let coarse = kkt.solve_to(&sigma, delta_w, &mut y, 1e-8);
+                assert!(coarse.is_finite() && coarse < 1e-6, "coarse ratio {coarse}");
+                let ry = &a * DVector::from_column_slice(&y) - DVector::from_column_slice(&rhs0);
+                assert!(ry.amax() < 1e-8 * scale, "coarse residual {}", ry.amax());
                 steps.push(x);
             }
         }

@@ -99,7 +99,8 @@ fn table_4_7_is_reproduced() {
 }
 
 /// IPOPT's adaptive barrier strategy (probing oracle, KKT-error globalisation) ends at the
-/// monotone strategy's optimum of the 0.4 m/s trot (measured: 20 iterations against 25).
+/// monotone strategy's optimum of the 0.4 m/s trot, in fewer iterations (measured: 19 against
+/// 25).
 #[test]
 fn the_adaptive_barrier_reaches_the_same_plan() {
     let setup = TrotSetup::appendix_f(0.4);
@@ -120,6 +121,12 @@ fn the_adaptive_barrier_reaches_the_same_plan() {
     );
     assert!(adaptive.max_violation < 1e-6);
     assert!((adaptive.mean_vx - monotone.mean_vx).abs() < 1e-6);
+    assert!(
+        adaptive.iterations + 3 <= monotone.iterations,
+        "adaptive {} iterations, monotone {}",
+        adaptive.iterations,
+        monotone.iterations
+    );
     println!(
         "iterations: adaptive {}, monotone {}",
         adaptive.iterations, monotone.iterations
