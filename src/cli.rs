@@ -85,6 +85,24 @@ pub enum BarrierArg {
     Adaptive,
 }
 
+/// The bound multipliers of the interior point's cold start (IPOPT's `bound_mult_init_method`).
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum BoundMultInitArg {
+    /// All 1 (IPOPT's default).
+    Constant,
+    /// μ_init over each bound's gap: every complementarity starts at μ_init.
+    MuBased,
+}
+
+impl From<BoundMultInitArg> for argos_to::BoundMultInit {
+    fn from(b: BoundMultInitArg) -> Self {
+        match b {
+            BoundMultInitArg::Constant => argos_to::BoundMultInit::Constant,
+            BoundMultInitArg::MuBased => argos_to::BoundMultInit::MuBased,
+        }
+    }
+}
+
 impl From<BarrierArg> for argos_to::Barrier {
     fn from(b: BarrierArg) -> Self {
         match b {
@@ -454,6 +472,10 @@ pub enum Command {
         /// The interior point's barrier strategy (IPOPT's mu_strategy).
         #[arg(long, value_enum, default_value = "monotone")]
         barrier: BarrierArg,
+        /// The bound multipliers of the start (IPOPT's bound_mult_init_method; mu-based: 17-19
+        /// iterations on the flat trot instead of 23-25).
+        #[arg(long, value_enum, default_value = "constant")]
+        bound_mult_init: BoundMultInitArg,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -1144,6 +1166,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             plots,
             verbose,
             barrier,
+            bound_mult_init,
             json,
         } => crate::optimize::command(
             &model,
@@ -1165,6 +1188,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 plots: plots.clone(),
                 verbose: *verbose,
                 barrier: (*barrier).into(),
+                bound_mult_init: (*bound_mult_init).into(),
                 json: *json,
             },
             &urdf_text(&cli.urdf)?,

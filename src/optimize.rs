@@ -17,15 +17,18 @@ use crate::record::{Recorder, plan_messages, schemas};
 use crate::scenario::{self, Flow, RunSummary};
 use crate::walk::Progress;
 
-/// Solves `setup` with argos's interior point (tolerance 1e-8) and barrier strategy `barrier`.
+/// Solves `setup` with argos's interior point (tolerance 1e-8), barrier strategy `barrier` and
+/// the start's bound multipliers `bound_mult_init`.
 pub fn optimize(
     setup: &TrotSetup,
     verbose: bool,
     barrier: argos_to::Barrier,
+    bound_mult_init: argos_to::BoundMultInit,
 ) -> Result<TrotSolution, CliError> {
     let options = argos_to::IpmOptions {
         verbose,
         barrier,
+        bound_mult_init,
         ..Default::default()
     };
     Ok(setup.solve(&options)?)
@@ -359,6 +362,8 @@ pub struct OptimizeArgs {
     pub verbose: bool,
     /// The interior point's barrier strategy.
     pub barrier: argos_to::Barrier,
+    /// The start's bound multipliers.
+    pub bound_mult_init: argos_to::BoundMultInit,
     /// Print JSON.
     pub json: bool,
 }
@@ -411,9 +416,10 @@ impl OptimizeArgs {
 /// Runs `argos optimize`; `progress` is called during a tracked run.
 pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<String, CliError> {
     let setup = args.setup(model)?;
-    let sol = optimize(&setup, args.verbose, args.barrier)?;
+    let sol = optimize(&setup, args.verbose, args.barrier, args.bound_mult_init)?;
     let mut summary = solve_summary(&setup, &sol);
     summary["barrier"] = serde_json::to_value(args.barrier)?;
+    summary["bound_mult_init"] = serde_json::to_value(args.bound_mult_init)?;
     if let Some(p) = &args.plan_json {
         std::fs::write(p, serde_json::to_string_pretty(&sol.plan)?).map_err(|e| CliError::Io {
             path: p.display().to_string(),

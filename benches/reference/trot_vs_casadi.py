@@ -45,7 +45,11 @@ mean of v_x of the cubic Hermite interpolant (4-72) of the states at 1000 instan
 linspace(0, T).
 
 IPOPT: exact Hessian (CasADi SX derivatives, its fastest mode), tol 1e-8, its defaults
-otherwise (MUMPS, monotone barrier). Its time is ``t_wall_total`` from CasADi's stats (the
+otherwise (MUMPS, monotone barrier; ``--bound-mult-init mu-based`` gives both solvers IPOPT's
+mu-based bound multipliers: 18/19/17 iterations instead of 24/25/23 for IPOPT, and the same
+for argos; IPOPT's adaptive barrier was slower than its monotone one in every run measured, so
+``--barrier adaptive`` changes argos's strategy only). Its time is ``t_wall_total`` from
+CasADi's stats (the
 solver object is built once per problem, outside the timing); argos's is ``solve_time``
 (building the NLP excluded). Median over ``--repeats`` solves. Ratio = IPOPT / argos (> 1:
 argos faster).
@@ -143,6 +147,9 @@ class Case:
     # argos's barrier strategy; IPOPT keeps its fastest, monotone (its adaptive strategy took
     # 23-37 iterations on the flat trot against 23-25 and was slower in every run measured).
     barrier: str = "monotone"
+    # Both solvers' bound multipliers at the start (IPOPT's bound_mult_init_method): "constant"
+    # (1, IPOPT's default) or "mu-based" (mu_init / gap).
+    bound_mult_init: str = "constant"
 
     @property
     def label(self) -> str:
@@ -155,6 +162,8 @@ class Case:
             extra.append(f"step {self.step[1]:+g} m at x={self.step[0]:g}")
         if self.barrier != "monotone":
             extra.append(f"argos {self.barrier}")
+        if self.bound_mult_init != "constant":
+            extra.append(self.bound_mult_init)
         tail = (", " + ", ".join(extra)) if extra else ""
         return f"vx={self.vx:g}, {self.steps} steps{tail}"
 
@@ -167,6 +176,7 @@ class Case:
             rotate_foot_box=self.rotate_foot_box,
             force_continuity=self.force_continuity,
             barrier=self.barrier,
+            bound_mult_init=self.bound_mult_init,
         )
         if self.step is not None:
             x, height, width = self.step
@@ -499,7 +509,12 @@ class Problem:
         t = time.perf_counter()
         tr = Transcription(case)
         nlp = {"x": tr.z, "f": tr.f, "g": tr.g}
-        solver = ca.nlpsol("trot", "ipopt", nlp, IPOPT_OPTIONS)
+        solver = ca.nlpsol(
+            "trot",
+            "ipopt",
+            nlp,
+            {**IPOPT_OPTIONS, "ipopt.bound_mult_init_method": case.bound_mult_init},
+        )
         fg = ca.Function("trot_fg", [tr.z], [tr.f, tr.g])
         rhs = ca.Function("trot_rhs", [tr.z], [ca.horzcat(*tr.rhs).T])
         return cls(case, tr, solver, fg, rhs, time.perf_counter() - t)
@@ -840,6 +855,12 @@ def main(argv: Optional[list[str]] = None) -> int:
         default="monotone",
         help="argos's barrier strategy (IPOPT always runs monotone, its fastest here)",
     )
+    ap.add_argument(
+        "--bound-mult-init",
+        choices=("constant", "mu-based"),
+        default="constant",
+        help="both solvers' bound multipliers at the start (IPOPT's bound_mult_init_method)",
+    )
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     args = ap.parse_args(argv)
     steps = tuple(s for s in (args.steps or SCALING_STEPS) if s > 0)
@@ -851,6 +872,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         force_continuity=args.force_continuity,
         step=tuple(args.step) if args.step else None,
         barrier=args.barrier,
+        bound_mult_init=args.bound_mult_init,
     )
     print(res.to_json() if args.json else res.report())
     return 0 if res.ok else 1

@@ -357,6 +357,7 @@ fn options(
     barrier: &str,
     watchdog: usize,
     refinement_tol: Option<f64>,
+    bound_mult_init: &str,
 ) -> PyResult<IpmOptions> {
     if !(tol.is_finite() && tol > 0.0) {
         return Err(invalid(format!(
@@ -370,8 +371,21 @@ fn options(
         barrier: barrier_of(barrier)?,
         watchdog_shortened_iter_trigger: watchdog,
         refinement_tol,
+        bound_mult_init: bound_mult_init_of(bound_mult_init)?,
         ..IpmOptions::default()
     })
+}
+
+/// The cold start's bound multipliers named "constant" or "mu-based" (IPOPT's
+/// `bound_mult_init_method` values).
+pub(crate) fn bound_mult_init_of(name: &str) -> PyResult<to::BoundMultInit> {
+    match name {
+        "constant" => Ok(to::BoundMultInit::Constant),
+        "mu-based" => Ok(to::BoundMultInit::MuBased),
+        other => Err(invalid(format!(
+            "bound_mult_init must be \"constant\" or \"mu-based\", got {other:?}"
+        ))),
+    }
 }
 
 /// The barrier strategy named "monotone" or "adaptive" (IPOPT's `mu_strategy` values).
@@ -470,7 +484,8 @@ fn failure_error(py: Python<'_>, message: String, exception: Option<PyErr>) -> P
         verbose = false,
         barrier = "monotone",
         watchdog = 10,
-        refinement_tol = None
+        refinement_tol = None,
+        bound_mult_init = "constant"
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -494,8 +509,17 @@ pub(crate) fn nlp_solve<'py>(
     barrier: &str,
     watchdog: usize,
     refinement_tol: Option<f64>,
+    bound_mult_init: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
+    let opts = options(
+        tol,
+        max_iter,
+        verbose,
+        barrier,
+        watchdog,
+        refinement_tol,
+        bound_mult_init,
+    )?;
     let objective = callable(objective, "objective")?;
     let gradient = callable(gradient, "gradient")?;
     let constraints = opt_callable(constraints, "constraints")?;
@@ -639,7 +663,8 @@ pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
         verbose = false,
         barrier = "monotone",
         watchdog = 10,
-        refinement_tol = None
+        refinement_tol = None,
+        bound_mult_init = "constant"
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -652,8 +677,17 @@ pub(crate) fn nlp_solve_test_problem<'py>(
     barrier: &str,
     watchdog: usize,
     refinement_tol: Option<f64>,
+    bound_mult_init: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
+    let opts = options(
+        tol,
+        max_iter,
+        verbose,
+        barrier,
+        watchdog,
+        refinement_tol,
+        bound_mult_init,
+    )?;
     let problems = all_problems();
     let Some(&problem) = problems
         .iter()
@@ -858,7 +892,8 @@ fn solve_swing_up_from(
         verbose = false,
         barrier = "monotone",
         watchdog = 10,
-        refinement_tol = None
+        refinement_tol = None,
+        bound_mult_init = "constant"
     )
 )]
 #[allow(clippy::too_many_arguments)]
@@ -876,8 +911,17 @@ pub(crate) fn nlp_two_link<'py>(
     barrier: &str,
     watchdog: usize,
     refinement_tol: Option<f64>,
+    bound_mult_init: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts = options(tol, max_iter, verbose, barrier, watchdog, refinement_tol)?;
+    let opts = options(
+        tol,
+        max_iter,
+        verbose,
+        barrier,
+        watchdog,
+        refinement_tol,
+        bound_mult_init,
+    )?;
     let m = two_link_method(method)?;
     // The setup's segments, final time and objective (`SwingUp`'s method is not used for
     // single shooting).

@@ -324,7 +324,8 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
     tol = 1e-8,
     max_iter = 3000,
     verbose = false,
-    barrier = "monotone"
+    barrier = "monotone",
+    bound_mult_init = "constant"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn optimize(
@@ -344,7 +345,17 @@ pub(crate) fn optimize(
     max_iter: i64,
     verbose: bool,
     barrier: &str,
+    bound_mult_init: &str,
 ) -> PyResult<PyTrotPlan> {
+    let bound_mult_init = match bound_mult_init {
+        "constant" => argos::to::BoundMultInit::Constant,
+        "mu-based" => argos::to::BoundMultInit::MuBased,
+        other => {
+            return Err(value_error(format!(
+                "bound_mult_init must be \"constant\" or \"mu-based\", got {other:?}"
+            )));
+        }
+    };
     let barrier = match barrier {
         "monotone" => argos::to::Barrier::Monotone,
         "adaptive" => argos::to::Barrier::Adaptive,
@@ -389,6 +400,7 @@ pub(crate) fn optimize(
         max_iter,
         verbose,
         barrier,
+        bound_mult_init,
         ..IpmOptions::default()
     };
     let result = py.detach(|| setup.solve(&options));

@@ -217,6 +217,18 @@ def test_the_adaptive_barrier_plans_the_same_trot() -> None:
         argos.optimize(0.4, barrier="mehrotra")
 
 
+def test_mu_based_bound_multipliers_plan_the_same_trot_in_fewer_iterations() -> None:
+    # IPOPT with bound_mult_init_method mu-based: 19 iterations against 25 on this NLP.
+    constant = argos.optimize(0.4)
+    mu_based = argos.optimize(0.4, bound_mult_init="mu-based")
+    assert mu_based.status == "optimal"
+    assert mu_based.objective == pytest.approx(constant.objective, rel=1e-9)
+    assert mu_based.mean_vx == pytest.approx(constant.mean_vx, abs=1e-6)
+    assert mu_based.iterations + 4 <= constant.iterations
+    with pytest.raises(ValueError, match='bound_mult_init must be "constant" or "mu-based"'):
+        argos.optimize(0.4, bound_mult_init="zero")
+
+
 def test_invalid_arguments_raise_value_error() -> None:
     with pytest.raises(ValueError, match="NaN or infinite"):
         argos.optimize(math.nan)

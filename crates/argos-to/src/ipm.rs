@@ -120,6 +120,8 @@ pub struct IpmOptions {
     /// (14.96 instead of IPOPT's 17.08), and the trot with an unreachable final x at
     /// `RestorationFailed` instead of `LocallyInfeasible`.
     pub refinement_tol: Option<f64>,
+    /// The bound multipliers of a cold start (ignored with `warm_start`).
+    pub bound_mult_init: BoundMultInit,
 }
 
 /// The barrier-parameter update.
@@ -144,6 +146,22 @@ pub enum Barrier {
 /// right-hand side: σ = (complementarity after the probe / average)³ needs a few digits of the
 /// probe, not the 1e-14 of the step.
 const PROBE_REFINEMENT_TOL: f64 = 1e-8;
+
+/// The bound multipliers of a cold start (IPOPT's `bound_mult_init_method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundMultInit {
+    /// Every bound multiplier 1 (IPOPT's default, `bound_mult_init_val` 1).
+    #[default]
+    Constant,
+    /// μ_init over the bound's gap at the starting point, so that every complementarity
+    /// product starts at μ_init (IPOPT `mu-based`). On Appendix F's trot, whose force bounds
+    /// start up to 3 m g away, the constant start puts the average complementarity near 140
+    /// against μ_init = 0.1; mu-based takes 17–19 iterations at 0.2/0.4/0.6 m/s instead of
+    /// 23–25, exactly IPOPT's counts with the same option (18/19/17), but 113 instead of 55 on
+    /// the free-phase-duration trot.
+    MuBased,
+}
 
 /// A primal-dual starting point: x, constraint multipliers, bound multipliers (lengths n, m,
 /// n, n).
@@ -176,6 +194,7 @@ impl Default for IpmOptions {
             watchdog_shortened_iter_trigger: 10,
             watchdog_trial_iter_max: 3,
             refinement_tol: None,
+            bound_mult_init: BoundMultInit::Constant,
         }
     }
 }
@@ -588,6 +607,16 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             .map(|h| if *h { 1.0 } else { 0.0 })
             .collect::<Vec<_>>(),
     );
+    if warm.is_none() && options.bound_mult_init == BoundMultInit::MuBased {
+        for i in 0..nz {
+            if has_l[i] {
+                vl[i] = options.mu_init / (z[i] - prob.l[i]);
+            }
+            if has_u[i] {
+                vu[i] = options.mu_init / (prob.u[i] - z[i]);
+            }
+        }
+    }
 
     // Variables whose diagonal of W + Σ can be zero or tiny: not fixed, no Hessian diagonal
     // (Σ alone, which vanishes far from the bounds as μ → 0). The KKT factorisation pairs

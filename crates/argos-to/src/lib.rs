@@ -39,5 +39,5 @@ pub mod supernodal;
 pub mod trot;
 pub mod two_link;
 
-pub use ipm::{Barrier, IpmOptions, Solution, SolveError, Status, WarmStart, solve};
+pub use ipm::{Barrier, BoundMultInit, IpmOptions, Solution, SolveError, Status, WarmStart, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};

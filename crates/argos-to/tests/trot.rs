@@ -7,7 +7,7 @@ use argos_to::elements::ElementNlp;
 use argos_to::trot::{
     ContactSchedule, LEGS, Phase, PhaseDurationBounds, SwingShaping, Terrain, TrotError, TrotSetup,
 };
-use argos_to::{Barrier, IpmOptions, Nlp, Status};
+use argos_to::{Barrier, BoundMultInit, IpmOptions, Nlp, Status};
 
 fn phases(legs: &[(bool, usize)]) -> Vec<Phase> {
     legs.iter()
@@ -130,6 +130,38 @@ fn the_adaptive_barrier_reaches_the_same_plan() {
     println!(
         "iterations: adaptive {}, monotone {}",
         adaptive.iterations, monotone.iterations
+    );
+}
+
+/// IPOPT's mu-based bound multipliers (μ_init over each gap) start the 0.4 m/s trot with every
+/// complementarity at μ_init instead of an average near 140 (force bounds up to 3 m g away
+/// with multipliers 1), and reach the same optimum in fewer iterations: measured 19 against 25,
+/// IPOPT's counts with the same option on the same NLP (benches/reference/trot_vs_casadi.py
+/// --bound-mult-init mu-based).
+#[test]
+fn mu_based_bound_multipliers_reach_the_same_plan_sooner() {
+    let setup = TrotSetup::appendix_f(0.4);
+    let constant = setup.solve(&IpmOptions::default()).unwrap();
+    let mu_based = setup
+        .solve(&IpmOptions {
+            bound_mult_init: BoundMultInit::MuBased,
+            ..Default::default()
+        })
+        .unwrap();
+    assert_eq!(mu_based.status, Status::Optimal);
+    let rel = (mu_based.objective - constant.objective).abs() / constant.objective;
+    assert!(
+        rel < 1e-9,
+        "J {} vs {}",
+        mu_based.objective,
+        constant.objective
+    );
+    assert!(mu_based.max_violation < 1e-6);
+    assert!(
+        mu_based.iterations + 4 <= constant.iterations,
+        "mu-based {} iterations, constant {}",
+        mu_based.iterations,
+        constant.iterations
     );
 }
 

@@ -1190,6 +1190,7 @@ def optimize(
     max_iter: int = 3000,
     verbose: bool = False,
     barrier: Literal["monotone", "adaptive"] = "monotone",
+    bound_mult_init: Literal["constant", "mu-based"] = "constant",
 ) -> TrotPlan:
     """The trajectory optimisation of the Argos trot (thesis 4.4, Appendix F), solved by argos's
     interior point in Rust (``argos::to::trot``, the GIL released): single-rigid-body dynamics
@@ -1217,11 +1218,15 @@ def optimize(
     logistic of length ``width``. ``tol``, ``max_iter``, ``verbose``: the interior point's
     tolerance, iteration limit and per-iteration log (stderr); ``barrier``: its barrier strategy,
     "monotone" (IPOPT's default) or "adaptive" (IPOPT's ``mu_strategy adaptive``; on the trot
-    20 iterations instead of 25, each with one more linear solve).
+    19 iterations instead of 25, each with one more, coarse, linear solve; 168 on the 5 cm
+    step). ``bound_mult_init``: the cold start's bound multipliers, "constant" (1, IPOPT's
+    default) or "mu-based" (mu_init over each bound's gap, IPOPT's ``bound_mult_init_method``;
+    on the flat trot 17-19 iterations instead of 23-25, as IPOPT with it; 113 instead of 55 with
+    free phase durations).
 
     Returns the ``TrotPlan``. Raises ValueError for an invalid setup (NaN or infinite ``vx``,
     ``h`` <= 0, ``steps`` = 0, a swing of zero segments, a negative count, an unknown or invalid
-    terrain, ``tol`` <= 0, an unknown ``barrier``) and OptimizeError when the solver stops without an optimal point.
+    terrain, ``tol`` <= 0, an unknown ``barrier`` or ``bound_mult_init``) and OptimizeError when the solver stops without an optimal point.
 
     >>> plan = argos.optimize(0.4)
     >>> plan.objective, plan.iterations, plan.mean_vx  # 799.28, 41, 0.3878
@@ -1398,6 +1403,7 @@ def _nlp_solve(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve`` (which documents it)."""
 
@@ -1409,6 +1415,7 @@ def _nlp_solve_test_problem(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.solve_test_problem`` (which documents it)."""
 
@@ -1426,6 +1433,7 @@ def _nlp_two_link(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> dict[str, Any]:
     """The native side of ``argos.nlp.two_link`` (which documents it)."""
 

@@ -196,6 +196,7 @@ def solve(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> NlpResult:
     """Solves min f(x) s.t. cl <= g(x) <= cu, lb <= x <= ub from ``x0`` with argos's interior
     point, calling back into Python for every function and derivative (cyipopt's conventions).
@@ -235,7 +236,9 @@ def solve(
     refinement of each linear solve once the residual is below that fraction of the
     right-hand side (None: 1e-14, which in practice means at least one refinement step, as
     IPOPT's; 1e-10 skips the refinement where the first solve is that accurate, fewer solves
-    but a slightly different path).
+    but a slightly different path). ``bound_mult_init`` sets the bound multipliers of the
+    start: "constant" (all 1, IPOPT's default) or "mu-based" (mu_init / gap, so that every
+    complementarity starts at mu_init; IPOPT's ``bound_mult_init_method``).
 
     Returns a dict: ``x`` (n,), ``objective``, ``constraints`` g(x) (m,), ``lambda`` (m,) the
     constraint multipliers (cyipopt's ``mult_g``; the Lagrangian is f + lambda^T g),
@@ -253,7 +256,8 @@ def solve(
     ``cols`` differ in length, with a negative or out-of-range index or (Hessian) an entry above
     the diagonal, a non-finite ``x0``, a ``hessian_structure`` without ``hessian``, ``constraints`` without
     ``jacobian`` or bounds, a non-positive ``tol`` or a ``barrier`` other than "monotone" and
-    "adaptive"; TypeError for a callback that is not
+    "adaptive" or a ``bound_mult_init`` other than "constant" and "mu-based"; TypeError for a
+    callback that is not
     callable. Raises NlpError if the solve cannot start (a callback returns NaN or infinity at
     the starting point) or a callback fails: it raises (the NlpError names the callback, carries
     the exception's message and is chained from it) or returns a value of the wrong type or
@@ -286,6 +290,7 @@ def solve(
             barrier=barrier,
             watchdog=watchdog,
             refinement_tol=refinement_tol,
+            bound_mult_init=bound_mult_init,
         ),
     )
 
@@ -311,12 +316,13 @@ def solve_test_problem(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> TestProblemResult:
     """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
     ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
     released), with the options of :func:`solve`. Returns :func:`solve`'s dict with ``name`` and
     the known optimal objective ``optimum`` (None for "Infeasible"). Raises InvalidInputError
-    for an unknown name, a non-positive ``tol`` or an unknown ``barrier``."""
+    for an unknown name, a non-positive ``tol``, an unknown ``barrier`` or ``bound_mult_init``."""
     return cast(
         TestProblemResult,
         _nlp_solve_test_problem(
@@ -327,6 +333,7 @@ def solve_test_problem(
             barrier=barrier,
             watchdog=watchdog,
             refinement_tol=refinement_tol,
+            bound_mult_init=bound_mult_init,
         ),
     )
 
@@ -345,6 +352,7 @@ def two_link(
     barrier: str = "monotone",
     watchdog: int = 10,
     refinement_tol: float | None = None,
+    bound_mult_init: str = "constant",
 ) -> TwoLinkResult:
     """The two-link swing-up of thesis 3.6 (``argos::to::two_link::SwingUp``): from hanging,
     x = (q1, q2, q1dot, q2dot) = 0, to upright, (pi, 0, 0, 0), transcribed and solved entirely in
@@ -389,7 +397,7 @@ def two_link(
     unknown ``method``, a ``setup`` other than 1 or 2,
     ``segments`` < 1, a non-positive or non-finite ``final_time``, setup 1 without a free or
     given final time, an ``initial_guess`` of the wrong length or not finite, a non-positive
-    ``tol`` or an unknown ``barrier``; TypeError for arguments of the wrong type."""
+    ``tol``, an unknown ``barrier`` or ``bound_mult_init``; TypeError for arguments of the wrong type."""
     return cast(
         TwoLinkResult,
         _nlp_two_link(
@@ -405,6 +413,7 @@ def two_link(
             barrier=barrier,
             watchdog=watchdog,
             refinement_tol=refinement_tol,
+            bound_mult_init=bound_mult_init,
         ),
     )
 
