@@ -264,3 +264,33 @@ fn free_phase_durations_from_the_cli() {
     let out = argos(&["optimize", "--free-phases", "1.2,1.5"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn mu_based_bound_multipliers_are_an_option() {
+    // IPOPT's bound_mult_init_method mu-based on Appendix F's 0.4 m/s trot: 19 iterations
+    // (IPOPT's own count with it) instead of 25, the same optimum (799.2838888).
+    let out = argos(&[
+        "optimize",
+        "--vx",
+        "0.4",
+        "--thesis",
+        "--bound-mult-init",
+        "mu-based",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["bound_mult_init"], "mu_based");
+    assert_eq!(v["status"]["kind"], "optimal");
+    let j = v["objective"].as_f64().unwrap();
+    assert!((j - 799.2838888).abs() < 1e-5, "J = {j}");
+    let it = v["iterations"].as_u64().unwrap();
+    assert!(it <= 21, "{it} iterations");
+    let bad = argos(&["optimize", "--bound-mult-init", "zero"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("bound-mult-init"));
+}
