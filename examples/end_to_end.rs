@@ -76,7 +76,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // 3. Optimise a trot at vx and track it, recorded; then its report.
     let trot = TrotSetup::for_robot(&model, vx);
-    let sol = optimize(&trot, false, argos::to::Barrier::Monotone)?;
+    let sol = optimize(
+        &trot,
+        false,
+        argos::to::Barrier::Monotone,
+        argos::to::BoundMultInit::Constant,
+    )?;
     println!(
         "plan: {:?} in {} iterations, {:.0} ms, mean planned v_x {:.3} m/s",
         sol.status,

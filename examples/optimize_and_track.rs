@@ -11,7 +11,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vx: f64 = std::env::args().nth(1).map_or(Ok(0.4), |a| a.parse())?;
     let model = RobotModel::argos()?;
     let setup = TrotSetup::for_robot(&model, vx);
-    let sol = optimize(&setup, false, argos::to::Barrier::Monotone)?;
+    let sol = optimize(
+        &setup,
+        false,
+        argos::to::Barrier::Monotone,
+        argos::to::BoundMultInit::Constant,
+    )?;
     println!(
         "plan: {:?}, {} iterations, {:.1} ms, mean planned v_x {:.4} m/s",
         sol.status,
