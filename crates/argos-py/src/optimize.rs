@@ -298,11 +298,15 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 /// logistic of length ``width``. ``tol``, ``max_iter``, ``verbose``: the interior point's
 /// tolerance, iteration limit and per-iteration log (stderr); ``barrier``: its barrier strategy,
 /// "monotone" (IPOPT's default) or "adaptive" (IPOPT's ``mu_strategy adaptive``; on the trot
-/// 20 iterations instead of 25, each with one more linear solve).
+/// 19 iterations instead of 25, each with one more, coarse, linear solve; 168 on the 5 cm
+/// step). ``bound_mult_init``: the cold start's bound multipliers, "constant" (1, IPOPT's
+/// default) or "mu-based" (mu_init over each bound's gap, IPOPT's ``bound_mult_init_method``;
+/// on the flat trot 17-19 iterations instead of 23-25, as IPOPT with it; 113 instead of 55 with
+/// free phase durations).
 ///
 /// Returns the ``TrotPlan``. Raises ValueError for an invalid setup (NaN or infinite ``vx``,
 /// ``h`` <= 0, ``steps`` = 0, a swing of zero segments, a negative count, an unknown or invalid
-/// terrain, ``tol`` <= 0, an unknown ``barrier``) and OptimizeError when the solver stops without an optimal point.
+/// terrain, ``tol`` <= 0, an unknown ``barrier`` or ``bound_mult_init``) and OptimizeError when the solver stops without an optimal point.
 ///
 /// >>> plan = argos.optimize(0.4)
 /// >>> plan.objective, plan.iterations, plan.mean_vx  # 799.28, 41, 0.3878
