@@ -156,9 +156,12 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
 #[test]
 fn the_adaptive_barrier_is_an_option() {
     // Single shooting, setup 1, T = 1 s, N = 40 with IPOPT's adaptive barrier strategy: the
-    // same goal, feasibility and local optimum as the monotone default (J = 17.079074, IPOPT's
-    // too; measured 262 and 230 iterations; with N = 20 IPOPT's adaptive run exceeds 3000
-    // iterations).
+    // same goal and feasibility as the monotone default, at one of the problem's two local
+    // optima: the monotone one (J = 17.079074, IPOPT's too; 230 iterations) or the lower
+    // J = 14.963832 (since the adaptive probe is refined to 1e-8 only, 2026-12-21: 260
+    // iterations; before, 262 to the monotone one). This row is known to switch between the
+    // two with any rounding change (docs/solver-performance.md §11). With N = 20 IPOPT's
+    // adaptive run exceeds 3000 iterations.
     let args = [
         "two-link",
         "--method",
@@ -185,8 +188,9 @@ fn the_adaptive_barrier_is_an_option() {
         adaptive["objective"].as_f64().unwrap(),
         monotone["objective"].as_f64().unwrap(),
     );
+    assert!((jm - 17.079074).abs() < 1e-6 * jm, "monotone J {jm}");
     assert!(
-        (ja - jm).abs() < 1e-6 * jm,
+        [jm, 14.963832].iter().any(|j| (ja - j).abs() < 1e-6 * j),
         "adaptive J {ja}, monotone J {jm}"
     );
     println!(
