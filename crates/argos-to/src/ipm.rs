@@ -723,6 +723,7 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
     let mut status = Status::MaxIterations;
     let mut iter = 0;
     let mut grad_l = vec![0.0; nz];
+    let mut jtl = vec![0.0; nz];
     let mut restorations = 0usize;
     let mut acceptable_count = 0usize;
     // IPOPT's soft restoration phase: Some(iterations in it).
@@ -768,6 +769,8 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             previous = Some((z[..n].to_vec(), p.grad.clone(), jac_vals.clone()));
         }
         jt_times(&jac_vals, &lambda, &mut grad_l);
+        // Jᵀλ itself is the Newton step's right-hand side too (below: neither changes before).
+        jtl.copy_from_slice(&grad_l);
         for i in 0..n {
             grad_l[i] += p.grad[i];
         }
@@ -975,8 +978,6 @@ pub fn solve(nlp: &mut dyn Nlp, options: &IpmOptions) -> Result<Solution, SolveE
             status = Status::StepComputationFailed;
             break;
         }
-        let mut jtl = vec![0.0; nz];
-        jt_times(&jac_vals, &lambda, &mut jtl);
         // The Newton step for the gradient `grad` of the (barrier) objective in z: the solution
         // of K (dz, dλ) = −(grad + Jᵀλ; c), fixed variables not moving.
         // Also IPOPT's residual ratio of the refined solve.

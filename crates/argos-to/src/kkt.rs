@@ -68,6 +68,9 @@ pub struct Kkt {
     slack_val: Vec<f64>,
     /// Number of Hessian and Jacobian input values (the slack entries follow).
     n_main: usize,
+    /// Whether every position of the values receives at most one input value (no duplicate
+    /// triplets) and those without one stay zero: [`Kkt::set`] then writes instead of summing.
+    injective: bool,
     /// For every input triplet, its position in the CSC values.
     map: Vec<usize>,
     colptr: Vec<usize>,
@@ -283,6 +286,12 @@ impl Kkt {
         for p in &mut pairs {
             p.1 += nf;
         }
+        let injective = {
+            let mut hit = vec![false; rowval.len()];
+            map[..n_input]
+                .iter()
+                .all(|&p| !std::mem::replace(&mut hit[p], true))
+        };
         let diag_z = (0..nf).map(|i| map[n_input + i]).collect();
         let diag_c = (0..m).map(|i| map[n_input + nf + i]).collect();
         let nnz = rowval.len();
@@ -297,6 +306,7 @@ impl Kkt {
                 slacks: slack_rows.to_vec(),
                 slack_val: vec![-1.0; slack_rows.len()],
                 n_main: hess.len() + jac.len(),
+                injective,
                 map: map[..n_input].to_vec(),
                 colptr,
                 rowval,
@@ -319,14 +329,22 @@ impl Kkt {
     /// Sets the values of the input triplets (Hessian, Jacobian, slacks in the order of
     /// [`Kkt::new`]); the diagonals are set by [`Kkt::factor`].
     pub fn set(&mut self, input: &[f64]) {
-        self.values.iter_mut().for_each(|v| *v = 0.0);
         let main = if self.condensed {
             self.n_main
         } else {
             input.len()
         };
-        for (k, v) in input[..main].iter().enumerate() {
-            self.values[self.map[k]] += v;
+        if self.injective {
+            // One input per position at most: written, not zeroed and summed into (`+ 0.0`
+            // keeps the sums' bits: a −0 input is stored as +0, as 0 + (−0) was).
+            for (k, v) in input[..main].iter().enumerate() {
+                self.values[self.map[k]] = v + 0.0;
+            }
+        } else {
+            self.values.iter_mut().for_each(|v| *v = 0.0);
+            for (k, v) in input[..main].iter().enumerate() {
+                self.values[self.map[k]] += v;
+            }
         }
         if self.condensed {
             self.slack_val.copy_from_slice(&input[self.n_main..]);
@@ -482,12 +500,11 @@ impl Kkt {
             let (a, d) = (self.colptr[c], self.colptr[c + 1] - 1);
             let xc = x[c];
             let mut yc = 0.0;
-            for k in a..d {
-                let r = rows[k];
+            for (&r, &v) in rows[a..d].iter().zip(&vals[a..d]) {
                 // SAFETY: r < dim ≤ x.len(), y.len() (asserted above).
                 unsafe {
-                    *y.get_unchecked_mut(r) += vals[k] * xc;
-                    yc += vals[k] * *x.get_unchecked(r);
+                    *y.get_unchecked_mut(r) += v * xc;
+                    yc += v * *x.get_unchecked(r);
                 }
             }
             let mut dv = vals[d];
@@ -579,9 +596,9 @@ impl Kkt {
         for step in 0..=10 {
             self.multiply(sigma, delta_w, &w.row_diag, rhs, &mut w.product);
             norm = 0.0f64;
-            for i in 0..dim {
-                w.product[i] = w.target[i] - w.product[i];
-                norm = norm.max(w.product[i].abs());
+            for (p, &t) in w.product[..dim].iter_mut().zip(&w.target[..dim]) {
+                *p = t - *p;
+                norm = norm.max(p.abs());
             }
             if norm > last {
                 // The last correction made it worse (an unstable factorisation): undo it.
@@ -598,8 +615,8 @@ impl Kkt {
             std::mem::swap(&mut w.residual, &mut w.product);
             let f = self.factor.as_mut().expect("factored");
             f.solve(&mut w.residual);
-            for i in 0..dim {
-                rhs[i] += w.residual[i];
+            for (x, &r) in rhs[..dim].iter_mut().zip(&w.residual[..dim]) {
+                *x += r;
             }
         }
         // IPOPT's residual ratio ‖r‖ / (min(‖x‖, 1e6 ‖b‖) + ‖b‖), max-norms.
