@@ -784,6 +784,40 @@ mod tests {
     }
 
     #[test]
+    fn duplicate_triplets_are_summed() {
+        // Every Hessian and Jacobian triplet given twice with half its value: the same matrix,
+        // so the same step as the original (whose positions each take one input, written).
+        let (hess, jac, slacks, input) = system();
+        let (nh, nj) = (hess.len(), jac.len());
+        let hess2: Pattern = hess.iter().chain(&hess).copied().collect();
+        let jac2: Pattern = jac.iter().chain(&jac).copied().collect();
+        let half = |v: &[f64]| v.iter().map(|x| 0.5 * x).collect::<Vec<_>>();
+        let mut input2 = half(&input[..nh]);
+        input2.extend(half(&input[..nh]));
+        input2.extend(half(&input[nh..nh + nj]));
+        input2.extend(half(&input[nh..nh + nj]));
+        input2.extend_from_slice(&input[nh + nj..]);
+        let sigma = [0.5, 0.0, 1e-3, 2.0, 0.0, 0.0, 3.0, 1e-6];
+        let rhs0: Vec<f64> = (0..12).map(|i| (i as f64 * 0.31).sin()).collect();
+        let mut steps = Vec::new();
+        for (h, j, inp) in [(&hess, &jac, &input), (&hess2, &jac2, &input2)] {
+            let mut kkt = loaded(h, j, &slacks, inp, true);
+            // Set twice: the second call must not add to the first one's values.
+            kkt.set(inp);
+            kkt.factor(&sigma, 0.0, 1e-9).expect("factors");
+            let mut x = rhs0.clone();
+            kkt.solve(&sigma, 0.0, &mut x);
+            steps.push(x);
+        }
+        let a = dense(&hess, &jac, &slacks, &input, &sigma, 0.0);
+        let r = &a * DVector::from_column_slice(&steps[0]) - DVector::from_column_slice(&rhs0);
+        assert!(r.amax() < 1e-8, "residual {}", r.amax());
+        for (u, v) in steps[0].iter().zip(&steps[1]) {
+            assert!((u - v).abs() < 1e-10 * (1.0 + u.abs()), "{u} vs {v}");
+        }
+    }
+
+    #[test]
     fn a_condensed_slack_without_curvature_takes_the_full_systems_static_shift() {
         let (hess, jac, slacks, input) = system();
         let mut counts = Vec::new();
