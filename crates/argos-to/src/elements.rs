@@ -6,6 +6,12 @@
 //! (`DualSVec64<N>`: value and full gradient, i.e. all its Jacobian rows; `Dual2SVec64<N>`:
 //! value, gradient and Hessian of every row, weighted by the multipliers). Larger elements take
 //! one dual pass per variable and one hyper-dual pass per variable pair.
+//!
+//! Fewer passes where the structure allows: a linear element's Jacobian is computed once; an
+//! element whose rows have constant Hessians gets them once and its Jacobian as the affine
+//! function ∇g(x₀) + ∇²g (x − x₀); an element may supply analytic derivatives
+//! ([`Elements::constraint_jacobian`], [`Elements::constraint_hessian`]), checked against AD by
+//! [`ElementNlp::analytic_derivative_mismatch`].
 
 use std::collections::HashMap;
 
@@ -45,8 +51,9 @@ pub trait Elements {
     /// Whether element `e` is at most quadratic in its variables, so that the Hessian of each
     /// of its rows is a constant: [`ElementNlp`] then computes those Hessians once and
     /// assembles the Hessian of the Lagrangian from them with the multipliers, without an AD
-    /// pass. A wrong `true` gives a wrong Hessian: [`ElementNlp::constant_hessian_mismatch`]
-    /// checks the claim at a point.
+    /// pass, and the Jacobian as the affine function ∇g_r(x₀) + ∇²g_r (x − x₀). A wrong `true`
+    /// gives a wrong Hessian and Jacobian: [`ElementNlp::constant_hessian_mismatch`] checks the
+    /// claim at a point.
     fn constraint_hessian_is_constant(&self, e: usize) -> bool {
         let _ = e;
         false
@@ -63,6 +70,23 @@ pub trait Elements {
     fn constraint_row_block(&self, e: usize) -> Option<usize> {
         let _ = e;
         None
+    }
+    /// Analytic first derivatives of nonlinear element `e` at its variables `v`, in place of an
+    /// AD pass: the Jacobian of its rows into `jac` (row-major, rows × variables, every entry
+    /// written, structural zeros included). `false` (the default) leaves them to AD.
+    /// [`ElementNlp::analytic_derivative_mismatch`] checks them against AD at a point.
+    fn constraint_jacobian(&self, e: usize, v: &[f64], jac: &mut [f64]) -> bool {
+        let _ = (e, v, jac);
+        false
+    }
+    /// Analytic second derivatives of element `e` (nonlinear, without a constant Hessian or a
+    /// [`Elements::constraint_row_block`]): the Hessian of Σ_r w_r g_{e,r} (`w`: one weight per
+    /// row of the element, in order) at its variables `v`, its lower triangle (the pairs
+    /// (a, c) with c ≤ a, a-major) into `hess`, every entry written. `false` (the default)
+    /// leaves it to AD.
+    fn constraint_hessian(&self, e: usize, v: &[f64], w: &[f64], hess: &mut [f64]) -> bool {
+        let _ = (e, v, w, hess);
+        false
     }
     /// Its row bounds.
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]);
@@ -82,6 +106,23 @@ struct Block {
     /// For an element with a constant Hessian: its nonzero entries (local row, global Hessian
     /// entry, value); the objective's have local row 0.
     constant: Option<Vec<(u32, u32, f64)>>,
+    /// For a linear constraint element: its Jacobian values (as `jac`), which do not depend
+    /// on x (AD of a linear function computes the same coefficients at every point).
+    jac_const: Option<Vec<f64>>,
+    /// For a constraint element with a constant Hessian: its Jacobian as an affine function.
+    jac_affine: Option<Affine>,
+}
+
+/// The Jacobian of an element whose rows have constant Hessians: row r's gradient at x is
+/// ∇g_r(x₀) + ∇²g_r (x − x₀), exactly (to rounding) for an at most quadratic g_r.
+struct Affine {
+    /// The element's local variables at x₀.
+    x0: Vec<f64>,
+    /// Its Jacobian at x₀ (row-major, as `Block::jac`).
+    j0: Vec<f64>,
+    /// (Jacobian entry r · n + a, local variable c, ∂²g_r/∂x_a∂x_c), both orders of each
+    /// off-diagonal pair.
+    terms: Vec<(u32, u32, f64)>,
 }
 
 /// An [`Elements`] problem as a sparse [`Nlp`].
@@ -121,14 +162,82 @@ fn hessian_index(
 }
 
 impl<E: Elements> ElementNlp<E> {
+    /// Adds constraint element `e`'s Jacobian at `x` into `values`: a linear element's from its
+    /// cache, one with a constant Hessian as an affine function of x, a nonlinear one's from
+    /// [`Elements::constraint_jacobian`] where the element has it, by AD otherwise. `scratch`:
+    /// the local variables and Jacobian.
+    fn add_jacobian(
+        &self,
+        e: usize,
+        x: &[f64],
+        values: &mut [f64],
+        scratch: &mut (Vec<f64>, Vec<f64>),
+    ) {
+        let b = &self.con[e];
+        if let Some(c) = &b.jac_const {
+            for (&k, &j) in b.jac.iter().zip(c) {
+                values[k] += j;
+            }
+            return;
+        }
+        let (v, jac) = scratch;
+        v.clear();
+        v.extend(b.vars.iter().map(|&i| x[i]));
+        jac.clear();
+        if let Some(af) = &b.jac_affine {
+            jac.extend_from_slice(&af.j0);
+            for (vi, x0) in v.iter_mut().zip(&af.x0) {
+                *vi -= x0;
+            }
+            for &(k, c, h) in &af.terms {
+                jac[k as usize] += h * v[c as usize];
+            }
+            for (&k, &j) in b.jac.iter().zip(jac.iter()) {
+                values[k] += j;
+            }
+            return;
+        }
+        jac.resize(b.jac.len(), 0.0);
+        if self.elements.constraint_jacobian(e, v, jac) {
+            for (&k, &j) in b.jac.iter().zip(jac.iter()) {
+                values[k] += j;
+            }
+            return;
+        }
+        let p = Jac {
+            el: &self.elements,
+            e,
+            b,
+            x,
+            values,
+        };
+        dispatch(b.vars.len(), p);
+    }
+
     /// The Hessian of the Lagrangian into `values` (constant Hessians from their cache).
     fn hessian_into(&self, x: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]) {
         values.fill(0.0);
         let widest = self.obj.iter().chain(&self.con).map(|b| b.hess.len()).max();
         let mut scratch = vec![0.0; widest.unwrap_or(0)];
+        let (mut v, mut w) = (Vec::new(), Vec::new());
         // One block: σ f_e (`Ok(σ)`) or Σ_r λ_r g_{e,r} (`Err(λ)`).
         let mut block = |e: usize, b: &Block, weights: Result<f64, &[f64]>, values: &mut [f64]| {
             let Some(c) = &b.constant else {
+                if let Err(lambda) = weights
+                    && self.elements.constraint_row_block(e).is_none()
+                {
+                    v.clear();
+                    v.extend(b.vars.iter().map(|&i| x[i]));
+                    w.clear();
+                    w.extend(b.rows.iter().map(|&r| lambda[r]));
+                    let local = &mut scratch[..b.hess.len()];
+                    if self.elements.constraint_hessian(e, &v, &w, local) {
+                        for (&k, &h) in b.hess.iter().zip(local.iter()) {
+                            values[k] += h;
+                        }
+                        return;
+                    }
+                }
                 let block = match weights {
                     Ok(_) => 1,
                     Err(_) => self
@@ -202,6 +311,75 @@ impl<E: Elements> ElementNlp<E> {
         worst
     }
 
+    /// The largest difference, relative to max(1, |AD value|), between the analytic derivatives
+    /// of the elements that provide them ([`Elements::constraint_jacobian`],
+    /// [`Elements::constraint_hessian`] with the multipliers `lambda`) and AD's, at `x`; and the
+    /// number of elements checked. Zero (to rounding) when they agree.
+    pub fn analytic_derivative_mismatch(&self, x: &[f64], lambda: &[f64]) -> (f64, usize) {
+        let (mut worst, mut checked) = (0.0f64, 0);
+        let mut cmp = |a: &[f64], ad: &[f64]| {
+            for (p, q) in a.iter().zip(ad) {
+                worst = worst.max((p - q).abs() / q.abs().max(1.0));
+            }
+        };
+        for (e, b) in self.con.iter().enumerate() {
+            if b.jac_const.is_some() {
+                continue;
+            }
+            let v: Vec<f64> = b.vars.iter().map(|&i| x[i]).collect();
+            let mut jac = vec![0.0; b.jac.len()];
+            let has_jac = self.elements.constraint_jacobian(e, &v, &mut jac);
+            let w: Vec<f64> = b.rows.iter().map(|&r| lambda[r]).collect();
+            let mut hess = vec![0.0; b.hess.len()];
+            let has_hess = b.constant.is_none()
+                && !b.hess.is_empty()
+                && self.elements.constraint_row_block(e).is_none()
+                && self.elements.constraint_hessian(e, &v, &w, &mut hess);
+            if !has_jac && !has_hess {
+                continue;
+            }
+            checked += 1;
+            // AD on the element alone: local entries, local rows.
+            let nv = b.vars.len();
+            let local = Block {
+                vars: b.vars.clone(),
+                jac: (0..b.rows.len() * nv).collect(),
+                hess: (0..b.hess.len()).collect(),
+                rows: (0..b.rows.len()).collect(),
+                constant: None,
+                jac_const: None,
+                jac_affine: None,
+            };
+            if has_jac {
+                let mut ad = vec![0.0; jac.len()];
+                let p = Jac {
+                    el: &self.elements,
+                    e,
+                    b: &local,
+                    x,
+                    values: &mut ad,
+                };
+                dispatch(nv, p);
+                cmp(&jac, &ad);
+            }
+            if has_hess {
+                let mut ad = vec![0.0; hess.len()];
+                let p = Hess {
+                    el: &self.elements,
+                    e,
+                    b: &local,
+                    x,
+                    weights: Err(&w),
+                    values: &mut ad,
+                    block: b.rows.len().max(1),
+                };
+                dispatch(nv, p);
+                cmp(&hess, &ad);
+            }
+        }
+        (worst, checked)
+    }
+
     /// Starts the solver at `x` instead of the problem's own guess (e.g. an interpolated
     /// coarser solution, or a piecewise-linear guess); `x` must have one entry per variable.
     pub fn with_initial_point(mut self, x: Vec<f64>) -> Result<Self, crate::nlp::ProblemError> {
@@ -243,6 +421,8 @@ impl<E: Elements> ElementNlp<E> {
                 hess,
                 rows: Vec::new(),
                 constant,
+                jac_const: None,
+                jac_affine: None,
             });
         }
         let mut jac_structure = Vec::new();
@@ -274,13 +454,37 @@ impl<E: Elements> ElementNlp<E> {
             } else {
                 (hessian_index(&vars, &mut hmap, &mut hess_structure), None)
             };
-            con.push(Block {
+            let mut block = Block {
                 vars,
                 jac,
                 hess,
                 rows,
                 constant,
-            });
+                jac_const: None,
+                jac_affine: None,
+            };
+            if elements.constraint_is_linear(e) {
+                block.jac_const = Some(local_jacobian(&elements, e, &block, &x0));
+            } else if let Some(c) = &block.constant {
+                let nv = block.vars.len();
+                let pairs: Vec<(u32, u32)> = (0..nv as u32)
+                    .flat_map(|a| (0..=a).map(move |c| (a, c)))
+                    .collect();
+                let mut terms = Vec::new();
+                for &(r, k, h) in c {
+                    let (a, c) = pairs[k as usize];
+                    terms.push((r * nv as u32 + a, c, h));
+                    if a != c {
+                        terms.push((r * nv as u32 + c, a, h));
+                    }
+                }
+                block.jac_affine = Some(Affine {
+                    x0: block.vars.iter().map(|&i| x0[i]).collect(),
+                    j0: local_jacobian(&elements, e, &block, &x0),
+                    terms,
+                });
+            }
+            con.push(block);
         }
         // Elements with a constant Jacobian block: linear, and no entry shared with an element
         // that is not (to the fixed point), so a constant entry is the same sum as in a full
@@ -321,6 +525,31 @@ impl<E: Elements> ElementNlp<E> {
     }
 }
 
+/// The Jacobian values of constraint element `e` (block `b`, row-major rows × variables) at
+/// `x`, by AD.
+fn local_jacobian<E: Elements>(el: &E, e: usize, b: &Block, x: &[f64]) -> Vec<f64> {
+    let nv = b.vars.len();
+    let local = Block {
+        vars: b.vars.clone(),
+        jac: (0..b.rows.len() * nv).collect(),
+        hess: Vec::new(),
+        rows: b.rows.clone(),
+        constant: None,
+        jac_const: None,
+        jac_affine: None,
+    };
+    let mut values = vec![0.0; b.rows.len() * nv];
+    let p = Jac {
+        el,
+        e,
+        b: &local,
+        x,
+        values: &mut values,
+    };
+    dispatch(nv, p);
+    values
+}
+
 /// The nonzero Hessian entries (local row, local lower-triangle pair, value) of every row of
 /// an element (an objective element has the one row 0) at `x`, by one AD pass per row.
 fn local_constants<E: Elements>(
@@ -338,6 +567,8 @@ fn local_constants<E: Elements>(
         hess: (0..ntri).collect(),
         rows: (0..rows).collect(),
         constant: None,
+        jac_const: None,
+        jac_affine: None,
     };
     let mut out = Vec::new();
     let mut values = vec![0.0; ntri];
@@ -665,15 +896,9 @@ impl<E: Elements> Nlp for ElementNlp<E> {
     }
     fn jacobian_values(&mut self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         values.fill(0.0);
-        for (e, b) in self.con.iter().enumerate() {
-            let p = Jac {
-                el: &self.elements,
-                e,
-                b,
-                x,
-                values: &mut *values,
-            };
-            dispatch(b.vars.len(), p);
+        let mut scratch = (Vec::new(), Vec::new());
+        for e in 0..self.con.len() {
+            self.add_jacobian(e, x, values, &mut scratch);
         }
         Ok(())
     }
@@ -681,15 +906,9 @@ impl<E: Elements> Nlp for ElementNlp<E> {
         for &k in &self.varying_entries {
             values[k] = 0.0;
         }
+        let mut scratch = (Vec::new(), Vec::new());
         for &e in &self.varying {
-            let p = Jac {
-                el: &self.elements,
-                e,
-                b: &self.con[e],
-                x,
-                values: &mut *values,
-            };
-            dispatch(self.con[e].vars.len(), p);
+            self.add_jacobian(e, x, values, &mut scratch);
         }
         Ok(())
     }

@@ -246,6 +246,25 @@ fn check_derivatives(setup: &TrotSetup) {
     // The terms that claim a constant Hessian have the same one here as at the start.
     let mismatch = nlp.constant_hessian_mismatch(&x);
     assert!(mismatch < 1e-9, "constant Hessians differ by {mismatch:e}");
+    // The analytic Euler-rate derivatives (fixed durations: every Euler-rate element, three per
+    // segment) equal AD's, at a point with large angles and any multipliers.
+    let far: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.4 * (i as f64 * 0.61).sin())
+        .collect();
+    let lambda: Vec<f64> = (0..m).map(|r| 3.0 * (r as f64 * 0.73).cos()).collect();
+    let (worst, checked) = nlp.analytic_derivative_mismatch(&far, &lambda);
+    assert!(
+        worst < 1e-13,
+        "analytic derivatives differ from AD by {worst:e}"
+    );
+    let expected = if setup.phase_durations.is_some() {
+        0
+    } else {
+        3 * setup.schedule.segments()
+    };
+    assert_eq!(checked, expected, "elements with analytic derivatives");
     let js = nlp.jacobian_structure();
     let mut jv = vec![0.0; js.len()];
     nlp.jacobian_values(&x, &mut jv).unwrap();

@@ -1292,6 +1292,46 @@ fn euler_rate<D: Scalar>(th: &[D; 3], w: &[D; 3]) -> [D; 3] {
     ]
 }
 
+/// The Jacobian of [`euler_rate`] with respect to (θ, ω), rows F_i, columns θ₀ θ₁ θ₂ ω₀ ω₁ ω₂.
+/// With a = c_y ω₀ + s_y ω₁, b = −s_y ω₀ + c_y ω₁ (∂a/∂y = b, ∂b/∂y = −a), sec p = 1/c_p and
+/// tan p: F = [a sec p, b, a tan p + ω₂].
+fn euler_rate_jacobian(th: &[f64; 3], w: &[f64; 3]) -> [[f64; 6]; 3] {
+    let (sp, cp) = th[1].sin_cos();
+    let (sy, cy) = th[2].sin_cos();
+    let (sec, tan) = (1.0 / cp, sp / cp);
+    let a = cy * w[0] + sy * w[1];
+    let b = -sy * w[0] + cy * w[1];
+    [
+        [0.0, a * sec * tan, b * sec, cy * sec, sy * sec, 0.0],
+        [0.0, 0.0, -a, -sy, cy, 0.0],
+        [0.0, a * sec * sec, b * tan, cy * tan, sy * tan, 1.0],
+    ]
+}
+
+/// The Hessian of Σ_i W_i F_i for F of [`euler_rate`], lower triangle of (θ, ω) a-major into
+/// `out` (21 entries). L = a φ(p) + W₁ b + W₂ ω₂ with φ = W₀ sec p + W₂ tan p; roll and ω₂ do
+/// not enter it, and ω only linearly, so seven entries are non-zero.
+fn euler_rate_hessian(th: &[f64; 3], w: &[f64; 3], wt: &[f64; 3], out: &mut [f64]) {
+    let (sp, cp) = th[1].sin_cos();
+    let (sy, cy) = th[2].sin_cos();
+    let (sec, tan) = (1.0 / cp, sp / cp);
+    let a = cy * w[0] + sy * w[1];
+    let b = -sy * w[0] + cy * w[1];
+    let phi = wt[0] * sec + wt[2] * tan;
+    // d sec/dp = sec tan, d tan/dp = sec².
+    let dphi = wt[0] * sec * tan + wt[2] * sec * sec;
+    let ddphi = wt[0] * (sec * tan * tan + sec * sec * sec) + wt[2] * 2.0 * sec * sec * tan;
+    out[..21].fill(0.0);
+    // Index of (a, c), c ≤ a: a(a + 1)/2 + c; variables θ₀ θ₁ θ₂ ω₀ ω₁ ω₂ = 0 … 5.
+    out[2] = a * ddphi; // (1, 1)
+    out[4] = b * dphi; // (2, 1)
+    out[5] = -a * phi - wt[1] * b; // (2, 2)
+    out[7] = cy * dphi; // (3, 1)
+    out[8] = -sy * phi - wt[1] * cy; // (3, 2)
+    out[11] = sy * dphi; // (4, 1)
+    out[12] = cy * phi - wt[1] * sy; // (4, 2)
+}
+
 /// ᴮR_I v = R(θ)ᵀ v for ZYX angles θ = [roll, pitch, yaw] (R = Rz Ry Rx body → world).
 fn to_body<D: Scalar>(th: &[D; 3], v: &[D; 3]) -> [D; 3] {
     let (sr, cr) = (th[0].sin(), th[0].cos());
@@ -1307,6 +1347,18 @@ fn to_body<D: Scalar>(th: &[D; 3], v: &[D; 3]) -> [D; 3] {
 }
 
 impl TrotProblem {
+    /// For an Euler-rate element with fixed durations: its coefficients (c_A, c_B) and its
+    /// number of rows (3 at a midpoint, 6 otherwise).
+    fn euler_rate_rows(&self, e: usize) -> Option<(f64, f64, usize)> {
+        match self.terms[e].0 {
+            Term::EulerRate { q, .. } if self.timing.is_none() => {
+                let (ca, cb) = coefficients(q);
+                Some((ca, cb, if q == 1 { 3 } else { 6 }))
+            }
+            _ => None,
+        }
+    }
+
     fn foot_local<D: Scalar>(&self, v: &[D]) -> [D; 3] {
         if v.len() == 2 {
             [v[0], v[1], self.setup.terrain.height(v[0], v[1])]
@@ -1497,6 +1549,42 @@ impl Elements for TrotProblem {
 
     fn objective_hessian_is_constant(&self, _: usize) -> bool {
         self.timing.is_none() && self.setup.terrain.is_flat()
+    }
+
+    /// The Euler-rate map c h E(θ) ω analytically (fixed durations): the only element whose
+    /// Hessian varies, and the costliest AD pass of the problem.
+    fn constraint_jacobian(&self, e: usize, v: &[f64], jac: &mut [f64]) -> bool {
+        let Some((ca, cb, rows)) = self.euler_rate_rows(e) else {
+            return false;
+        };
+        let d = euler_rate_jacobian(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]]);
+        let h = self.setup.schedule.h;
+        for (i, di) in d.iter().enumerate() {
+            for j in 0..6 {
+                jac[i * 6 + j] = di[j] * (ca * h);
+                if rows == 6 {
+                    jac[(3 + i) * 6 + j] = di[j] * (cb * h);
+                }
+            }
+        }
+        true
+    }
+
+    fn constraint_hessian(&self, e: usize, v: &[f64], w: &[f64], hess: &mut [f64]) -> bool {
+        let Some((ca, cb, rows)) = self.euler_rate_rows(e) else {
+            return false;
+        };
+        let h = self.setup.schedule.h;
+        let wt: [f64; 3] = std::array::from_fn(|i| {
+            let a = w[i] * (ca * h);
+            if rows == 6 {
+                a + w[3 + i] * (cb * h)
+            } else {
+                a
+            }
+        });
+        euler_rate_hessian(&[v[0], v[1], v[2]], &[v[3], v[4], v[5]], &wt, hess);
+        true
     }
 
     fn constraint_bounds(&self, e: usize, lo: &mut [f64], hi: &mut [f64]) {
