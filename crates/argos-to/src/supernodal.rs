@@ -638,7 +638,8 @@ impl Supernodal {
         // Postorder the elimination tree (children in increasing order: AMD's order is kept
         // where it already is a postorder).
         let upper = permuted_upper(n, colptr, rowval, &iperm);
-        let (parent, _) = etree_counts(n, &upper);
+        let (amd_parent, amd_count) = etree_counts(n, &upper);
+        let parent = &amd_parent;
         let mut head = vec![usize::MAX; n];
         let mut next = vec![usize::MAX; n];
         for j in (0..n).rev() {
@@ -666,9 +667,26 @@ impl Supernodal {
         for (k, &p) in perm.iter().enumerate() {
             iperm[p] = k;
         }
-        let upper = permuted_upper(n, colptr, rowval, &iperm);
         let lower = permuted_lower(n, colptr, rowval, &iperm);
-        let (parent, count) = etree_counts(n, &upper);
+        // A postorder is an equivalent reordering: the elimination tree of the postordered
+        // matrix is AMD's relabelled, and the column counts of L move with their columns.
+        let mut new_pos = vec![0usize; n];
+        for (k, &j) in post.iter().enumerate() {
+            new_pos[j] = k;
+        }
+        let mut parent = vec![usize::MAX; n];
+        let mut count = vec![0usize; n];
+        for (k, &j) in post.iter().enumerate() {
+            if amd_parent[j] != usize::MAX {
+                parent[k] = new_pos[amd_parent[j]];
+            }
+            count[k] = amd_count[j];
+        }
+        debug_assert!(
+            etree_counts(n, &permuted_upper(n, colptr, rowval, &iperm))
+                == (parent.clone(), count.clone()),
+            "the relabelled elimination tree is the postordered matrix's"
+        );
         // Elimination positions that start a pair (the second follows it).
         let mut pair_first = vec![false; n];
         for &(i, j) in pairs {
