@@ -14,12 +14,38 @@
 //! [`ElementNlp::analytic_derivative_mismatch`].
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use num_dual::{Dual64, HyperDual64};
 
 use crate::ad::{First, Scalar, Second};
 
 use crate::nlp::{EvalError, Nlp};
+
+/// A multiplicative hash for the (row, column) index pairs of the structure maps: SipHash,
+/// the default, took a third of building the trot's NLP, and these keys come from the
+/// problem, not from an adversary.
+#[derive(Default)]
+struct PairHasher(u64);
+
+impl Hasher for PairHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type PairMap = HashMap<(usize, usize), usize, BuildHasherDefault<PairHasher>>;
 
 /// A problem made of elements.
 pub trait Elements {
@@ -143,7 +169,7 @@ pub struct ElementNlp<E> {
 
 fn hessian_index(
     vars: &[usize],
-    map: &mut HashMap<(usize, usize), usize>,
+    map: &mut PairMap,
     structure: &mut Vec<(usize, usize)>,
 ) -> Vec<usize> {
     let mut out = Vec::new();
@@ -396,7 +422,7 @@ impl<E: Elements> ElementNlp<E> {
 
     /// Computes the structures once.
     pub fn new(elements: E) -> Self {
-        let mut hmap = HashMap::new();
+        let mut hmap = PairMap::default();
         let mut hess_structure = Vec::new();
         // Constant Hessians are computed at the starting point (their structure stays that
         // of a full element: pruning it changed the KKT ordering's rounding and saved 1 %).
@@ -426,7 +452,7 @@ impl<E: Elements> ElementNlp<E> {
             });
         }
         let mut jac_structure = Vec::new();
-        let mut jmap = HashMap::new();
+        let mut jmap = PairMap::default();
         let mut con = Vec::new();
         for e in 0..elements.num_constraint_elements() {
             let vars = elements.constraint_vars(e);
@@ -571,6 +597,24 @@ fn local_constants<E: Elements>(
         jac_affine: None,
     };
     let mut out = Vec::new();
+    if !objective {
+        // Every row's Hessian from one second-order pass (the same values as a pass per row
+        // with unit weights), where the element is small enough for one.
+        let mut done = false;
+        let p = RowHessians {
+            el,
+            e,
+            vars,
+            x,
+            rows,
+            out: &mut out,
+            done: &mut done,
+        };
+        dispatch(vars.len(), p);
+        if done {
+            return out;
+        }
+    }
     let mut values = vec![0.0; ntri];
     let mut unit = vec![0.0; rows];
     for r in 0..rows {
@@ -594,6 +638,40 @@ fn local_constants<E: Elements>(
         }
     }
     out
+}
+
+/// The nonzero Hessian entries of every row of a constraint element, by one pass with
+/// `Second<N>` (elements of at most [`MAX_ONE_PASS`] variables; `done` stays false otherwise).
+struct RowHessians<'a, E> {
+    el: &'a E,
+    e: usize,
+    vars: &'a [usize],
+    x: &'a [f64],
+    rows: usize,
+    out: &'a mut Vec<(u32, u32, f64)>,
+    done: &'a mut bool,
+}
+
+impl<E: Elements> PerSize for RowHessians<'_, E> {
+    fn call<const N: usize>(self) {
+        let v = duals2::<N>(self.x, self.vars);
+        let mut o = vec![Second::<N>::from(0.0); self.rows];
+        self.el.constraint_element(self.e, &v, &mut o);
+        for (r, row) in o.iter().enumerate() {
+            let mut k = 0u32;
+            for a in 0..N {
+                for c in 0..=a {
+                    let h = row.h[a][c];
+                    if h != 0.0 {
+                        self.out.push((r as u32, k, h));
+                    }
+                    k += 1;
+                }
+            }
+        }
+        *self.done = true;
+    }
+    fn fallback(self) {}
 }
 
 fn local<T: Copy>(x: &[f64], vars: &[usize], f: impl Fn(usize, f64) -> T) -> Vec<T> {
