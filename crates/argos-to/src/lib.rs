@@ -38,6 +38,7 @@ pub mod sqp;
 pub mod supernodal;
 pub mod trot;
 pub mod two_link;
+mod vector;
 
 pub use ipm::{Barrier, BoundMultInit, IpmOptions, Solution, SolveError, Status, WarmStart, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};

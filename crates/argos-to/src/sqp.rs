@@ -33,9 +33,11 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::ipm::WarmStart;
+use crate::ipm::filter::{self, Filter};
+use crate::ipm::{WarmStart, push_inside};
 use crate::kkt::{Kkt, KktOptions};
 use crate::nlp::{INF, Nlp, ProblemError, check};
+use crate::vector::{finite, norm_inf};
 
 /// Options of the QP interior point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -269,37 +271,6 @@ pub struct IterateMut<'a> {
 const FIX_SIGMA: f64 = 1e20;
 /// Regularisation of the constraint block (removed from the steps by iterative refinement).
 const DELTA_C: f64 = 1e-9;
-
-fn norm_inf(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
-/// Pushes `v` into the interior of [l, u] (IPOPT's bound_push and bound_frac, 1e-2).
-fn push_inside(v: f64, l: f64, u: f64, has_l: bool, has_u: bool) -> f64 {
-    let k = 1e-2;
-    let mut v = v;
-    if has_l {
-        let p = if has_u {
-            (k * l.abs().max(1.0)).min(k * (u - l))
-        } else {
-            k * l.abs().max(1.0)
-        };
-        v = v.max(l + p);
-    }
-    if has_u {
-        let p = if has_l {
-            (k * u.abs().max(1.0)).min(k * (u - l))
-        } else {
-            k * u.abs().max(1.0)
-        };
-        v = v.min(u - p);
-    }
-    v
-}
 
 /// The convex QP  min ½ zᵀ(H + δ_w I)z + qᵀz  s.t.  A z = b,  l ≤ z ≤ u  over z = (d, Δs),
 /// with A = [J, −I_ineq], and its primal-dual interior point (Mehrotra predictor–corrector).
@@ -567,7 +538,7 @@ impl Qp {
             self.z[i] = if self.fixed[i] {
                 self.l[i]
             } else {
-                push_inside(0.0, self.l[i], self.u[i], self.has_l[i], self.has_u[i])
+                push_inside(0.0, self.l[i], self.u[i], self.has_l[i], self.has_u[i], 1e-2)
             };
             self.vl[i] = if self.has_l[i] { 1.0 } else { 0.0 };
             self.vu[i] = if self.has_u[i] { 1.0 } else { 0.0 };
@@ -732,10 +703,9 @@ impl Qp {
     }
 }
 
-/// The filter of the line search: (θ, f) pairs, and the θ thresholds of the switching rule
-/// and of the upper limit.
-struct Filter {
-    entries: Vec<(f64, f64)>,
+/// The θ thresholds of the filter line search: of the switching rule and the upper limit.
+#[derive(Clone, Copy)]
+struct Thresholds {
     theta_min: f64,
     theta_max: f64,
 }
@@ -1294,34 +1264,29 @@ impl Sqp {
         &mut self,
         nlp: &mut dyn Nlp,
         filter: &mut Filter,
+        thresholds: Thresholds,
         opts: &SqpOptions,
     ) -> (Option<(f64, bool)>, usize) {
         let n = self.n;
-        let (s_phi, s_theta, delta, eta, g_theta, g_phi) = (2.3, 1.1, 1.0, 1e-8, 1e-5, 1e-8);
         let theta = self.violation(&self.ev.g).0;
         let f0 = self.ev.f;
         let dfd: f64 = (0..n).map(|j| self.ev.grad[j] * self.qp.z[j]).sum();
-        let (theta_min, theta_max) = (filter.theta_min, filter.theta_max);
-        let alpha_min = {
-            let mut a: f64 = g_theta;
-            if dfd < 0.0 {
-                a = a.min(g_phi * theta / -dfd);
-                if theta <= theta_min {
-                    a = a.min(delta * theta.powf(s_theta) / (-dfd).powf(s_phi));
-                }
-            }
-            (0.05 * a).max(1e-12)
-        };
+        let Thresholds {
+            theta_min,
+            theta_max,
+        } = thresholds;
+        let alpha_min = filter::alpha_min(theta, dfd, theta_min).max(1e-12);
         let slack = 1e-13 * f0.abs().max(1.0);
         // Some(augment the filter) if (θ_t, f_t) at step a is accepted.
-        let decide = |th: f64, ft: f64, a: f64, entries: &[(f64, f64)]| -> Option<bool> {
-            if th > theta_max || entries.iter().any(|&(et, ef)| th >= et && ft >= ef) {
+        let decide = |th: f64, ft: f64, a: f64, filter: &Filter| -> Option<bool> {
+            if th > theta_max || !filter.acceptable(th, ft) {
                 return None;
             }
-            let switching = dfd < 0.0 && a * (-dfd).powf(s_phi) > delta * theta.powf(s_theta);
-            if theta <= theta_min && switching {
-                (ft <= f0 + eta * a * dfd + slack).then_some(false)
-            } else if th <= (1.0 - g_theta) * theta || ft <= f0 - g_phi * theta + slack {
+            if theta <= theta_min && filter::switching(a, theta, dfd) {
+                (ft <= f0 + filter::ETA_PHI * a * dfd + slack).then_some(false)
+            } else if th <= (1.0 - filter::GAMMA_THETA) * theta
+                || ft <= f0 - filter::GAMMA_PHI * theta + slack
+            {
                 Some(true)
             } else {
                 None
@@ -1335,7 +1300,7 @@ impl Sqp {
             let trial = self.merit_at_trial(nlp);
             if let Some((_, ft)) = trial {
                 let th = self.violation(&self.g_trial).0;
-                if let Some(augment) = decide(th, ft, alpha, &filter.entries) {
+                if let Some(augment) = decide(th, ft, alpha, filter) {
                     result = Some((alpha, false, augment));
                     break;
                 }
@@ -1345,7 +1310,7 @@ impl Sqp {
                     if ok {
                         if let Some((_, fs)) = self.merit_at_trial(nlp) {
                             let ths = self.violation(&self.g_trial).0;
-                            if let Some(augment) = decide(ths, fs, 1.0, &filter.entries) {
+                            if let Some(augment) = decide(ths, fs, 1.0, filter) {
                                 result = Some((1.0, true, augment));
                                 break;
                             }
@@ -1360,9 +1325,7 @@ impl Sqp {
             return (None, qp_iters);
         };
         if augment {
-            filter
-                .entries
-                .push(((1.0 - g_theta) * theta, f0 - g_phi * theta));
+            filter.augment(theta, f0);
         }
         (Some((alpha, soc)), qp_iters)
     }
@@ -1394,8 +1357,8 @@ impl Sqp {
         let mut qp_total = 0;
         self.penalty = 0.0;
         let theta0 = self.violation(&self.ev.g).0;
-        let mut filter = Filter {
-            entries: Vec::new(),
+        let mut filter = Filter::default();
+        let thresholds = Thresholds {
             theta_min: 1e-4 * theta0.max(1.0),
             theta_max: 1e2 * theta0.max(1.0),
         };
@@ -1452,7 +1415,7 @@ impl Sqp {
             }
             let accepted = match opts.globalisation {
                 Globalisation::Filter => {
-                    let (r, it) = self.filter_search(nlp, &mut filter, &opts);
+                    let (r, it) = self.filter_search(nlp, &mut filter, thresholds, &opts);
                     qp_total += it;
                     qp_iters += it;
                     match r {
@@ -1460,7 +1423,7 @@ impl Sqp {
                         None => {
                             // The filter rejects every step (no restoration phase): fall back
                             // to the ℓ1 merit function from here, with a fresh filter.
-                            filter.entries.clear();
+                            filter.reset();
                             self.penalty = 0.0;
                             let (r, it) = self.merit_search(nlp, &opts);
                             qp_total += it;
