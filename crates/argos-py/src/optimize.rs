@@ -20,7 +20,8 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::{ArgosError, json_to_py};
+use crate::conversions::json_to_py;
+use crate::errors::ArgosError;
 
 create_exception!(
     argos,
@@ -342,7 +343,7 @@ pub(crate) fn optimize(
     rotate_foot_box: bool,
     force_continuity: bool,
     terrain: Option<Bound<'_, PyAny>>,
-    robot: Option<PyRef<'_, crate::PyRobotModel>>,
+    robot: Option<PyRef<'_, crate::kin::PyRobotModel>>,
     final_x_min: Option<f64>,
     phase_bounds: Option<(f64, f64)>,
     tol: f64,
@@ -491,7 +492,7 @@ impl PyTrotPlan {
         &self,
         py: Python<'py>,
         hold: f64,
-        sim_config: Option<PyRef<'_, crate::PySimConfig>>,
+        sim_config: Option<PyRef<'_, crate::sim::config::PySimConfig>>,
         record: Option<std::path::PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         if !(hold.is_finite() && hold >= 0.0) {
@@ -501,7 +502,7 @@ impl PyTrotPlan {
         }
         let model = match &self.model {
             Some(m) => m.clone(),
-            None => argos::kin::RobotModel::argos().map_err(crate::to_py_err)?,
+            None => argos::kin::RobotModel::argos().map_err(crate::errors::to_py_err)?,
         };
         let config = sim_config.map_or_else(argos::sim::SimConfig::default, |c| c.inner.clone());
         let plan = self.plan().clone();
@@ -522,7 +523,7 @@ impl PyTrotPlan {
                     &mut go_on,
                 )
             })
-            .map_err(crate::cli_to_py_err)?;
+            .map_err(crate::errors::cli_to_py_err)?;
         let d = PyDict::new(py);
         d.set_item("final_position_error", r.final_error)?;
         d.set_item("max_position_error", r.max_error)?;
@@ -531,14 +532,8 @@ impl PyTrotPlan {
         d.set_item("final_actual", r.final_actual.to_vec())?;
         d.set_item("mean_vx", r.mean_vx)?;
         d.set_item("fell", r.summary.fell)?;
-        d.set_item(
-            "faults",
-            crate::json_to_py(py, serde_json::to_value(r.faults))?,
-        )?;
-        d.set_item(
-            "summary",
-            crate::json_to_py(py, serde_json::to_value(&r.summary))?,
-        )?;
+        d.set_item("faults", json_to_py(py, serde_json::to_value(r.faults))?)?;
+        d.set_item("summary", json_to_py(py, serde_json::to_value(&r.summary))?)?;
         let n = r.trace.len();
         let tr = &r.trace;
         d.set_item(

@@ -1099,8 +1099,8 @@ def walk(
     record_rate: float = 250.0,
 ) -> dict[str, Any]:
     """Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
-    (``argos::walk::walk``, entirely in Rust with the GIL released), and returns the recorded
-    run as NumPy arrays.
+    (the steps of ``argos::walk::walk``, entirely in Rust with the GIL released), and returns the
+    run as NumPy arrays, collected while it runs.
 
     ``controller``: "vmc" (alias "force_distribution"; framework 2 of 4.3, optimal force
     distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]) or "toe"
@@ -1114,8 +1114,8 @@ def walk(
     ``ToeTrajectoryController.params``); missing keys keep the defaults. ``sim_config``: a
     ``SimConfig`` instead of the default ground (vmc: that of 2.5.2; toe: that of 4.2.3, damping
     1e3 N s/m); a ``terrain`` other than "flat" and the ``pushes`` are applied on top.
-    ``record``: an MCAP file to keep (open it in Foxglove); without it the run is recorded to a
-    temporary file, read back and deleted. ``record_rate`` [Hz]: rows per simulated second.
+    ``record``: an MCAP file to record the run to as well (open it in Foxglove; ``read_run``
+    reads back the arrays returned). ``record_rate`` [Hz]: rows per simulated second.
 
     Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
     ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
