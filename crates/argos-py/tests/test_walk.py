@@ -128,6 +128,35 @@ def test_walk_records_to_a_file(tmp_path: Path) -> None:
     assert back["summary"]["qp"]["solves"] == run["summary"]["qp"]["solves"]
 
 
+@pytest.mark.parametrize("controller, rate", [("toe", 300.0), ("vmc", 1000.0), ("vmc", 7.0)])
+def test_walk_arrays_are_the_rows_of_its_recording(
+    tmp_path: Path, controller: str, rate: float
+) -> None:
+    # walk collects its arrays in memory while it runs: bit for bit the rows read_run reads
+    # from the MCAP the same walk records, a row every k-th control period from the first,
+    # k = round(1 / (rate * 1 ms)); and the same rows without a file (but the QP's wall-clock
+    # solve times).
+    path = tmp_path / "walk.mcap"
+    run = argos.walk(controller=controller, duration=0.5, record=path, record_rate=rate)
+    back = argos.read_run(path)
+    every = max(1, round(1.0 / (rate * 1e-3)))
+    rows = math.ceil(500 / every)
+    assert len(run["t"]) == len(back["t"]) == rows
+    np.testing.assert_allclose(run["t"], 1e-3 * (1 + every * np.arange(rows)), rtol=1e-12)
+    controller_rows = rows if controller == "vmc" else 0
+    assert len(run["controller_t"]) == controller_rows
+    for key in (*RUN_KEYS_N, *CONTROLLER_KEYS):
+        np.testing.assert_array_equal(run[key], back[key], err_msg=key)
+        assert run[key].dtype == back[key].dtype, key
+    assert run["config_toml"] == back["config_toml"]
+    assert back["summary"]["steps"] == run["summary"]["steps"] == 500
+    unrecorded = argos.walk(controller=controller, duration=0.5, record_rate=rate)
+    for key in (*RUN_KEYS_N, *CONTROLLER_KEYS):
+        if key != "qp_solve_time":
+            np.testing.assert_array_equal(unrecorded[key], run[key], err_msg=key)
+    assert unrecorded["config_toml"] == run["config_toml"]
+
+
 def test_toe_walk() -> None:
     run = argos.walk(controller="toe", duration=WALK_DURATION)
     s = run["summary"]
