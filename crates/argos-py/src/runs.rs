@@ -86,7 +86,6 @@ fn report<'py>(
 }
 
 /// `RunData` as the dict of `read_run`.
-
 fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = run.t.len();
