@@ -360,6 +360,7 @@ pub(crate) fn walk_command(vx: f64, vy: f64, yaw_rate: f64) -> PyResult<WalkComm
     Ok(c)
 }
 
+/// A walk command as a dict: ``vx``, ``vy`` [m/s], ``yaw_rate`` [rad/s].
 pub(crate) fn command_to_py<'py>(py: Python<'py>, c: &WalkCommand) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("vx", c.vx)?;
@@ -368,6 +369,7 @@ pub(crate) fn command_to_py<'py>(py: Python<'py>, c: &WalkCommand) -> PyResult<B
     Ok(d)
 }
 
+/// A leg mode by the name the telemetry dict gives it.
 fn leg_mode_name(m: LegMode) -> &'static str {
     match m {
         LegMode::Swing => "swing",
@@ -376,6 +378,7 @@ fn leg_mode_name(m: LegMode) -> &'static str {
     }
 }
 
+/// A controller's telemetry as the dict of `ForceDistributionController.telemetry`.
 fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", t.t)?;
