@@ -504,33 +504,76 @@ impl ForceDistributionController {
     }
 }
 
-impl Controller for ForceDistributionController {
-    fn name(&self) -> &str {
-        "force_distribution"
-    }
+/// The trunk as measured in one tick, in the frames framework 2 works in.
+struct Trunk {
+    /// Trunk → world rotation.
+    rot: Matrix3<f64>,
+    /// Euler angles (roll, pitch, yaw) \[rad\].
+    euler: Vector3<f64>,
+    /// Heading → world rotation (the trunk's yaw).
+    r_yaw: Matrix3<f64>,
+    /// Heading → trunk rotation.
+    to_trunk: Matrix3<f64>,
+    /// Gravity in trunk axes \[m/s²\].
+    g_body: Vector3<f64>,
+    /// Whole-robot CoM (world) \[m\].
+    com: Vector3<f64>,
+    /// Base linear velocity (world) \[m/s\].
+    v: Vector3<f64>,
+    /// Base angular velocity (world) \[rad/s\].
+    w: Vector3<f64>,
+}
 
-    fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
-        obs.validate()
-            .map_err(|e| CtrlError::Observation(e.to_string()))?;
-        self.t0 = Some(obs.t);
-        self.last_t = obs.t;
-        self.yaw_des = obs.base_euler().z;
+impl Trunk {
+    fn measure(model: &RobotModel, obs: &Observation) -> Trunk {
         let rot = *obs.base_orientation.to_rotation_matrix().matrix();
-        for (i, lm) in self.model.legs.iter().enumerate() {
-            let q = leg_joints(&obs.q, LegId::ALL[i]);
-            let p = obs.base_position + rot * lm.foot_position_body(&q);
-            self.contacts[i] = p - Vector3::new(0.0, 0.0, lm.foot_radius);
-            self.legs[i].mode = LegMode::Stance;
-            self.legs[i].was_swing = false;
-            self.legs[i].no_force_ticks = 0;
-            self.legs[i].last_q = q;
+        let euler = obs.base_euler();
+        let r_yaw = yaw_rotation(euler.z);
+        Trunk {
+            rot,
+            euler,
+            r_yaw,
+            to_trunk: rot.transpose() * r_yaw,
+            g_body: rot.transpose() * gravity_world(),
+            com: obs.base_position + rot * model.com_body(&obs.q),
+            v: obs.base_linear_velocity,
+            w: obs.base_angular_velocity,
         }
-        self.ground = GroundPlane::fit(&self.contacts);
-        self.integral = [0.0; 6];
-        Ok(())
     }
+}
 
-    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
+/// The feet as measured in one tick: centres in the world and relative to their hips in
+/// heading axes \[m\].
+struct Feet {
+    world: [Vector3<f64>; NUM_LEGS],
+    heading: [Vector3<f64>; NUM_LEGS],
+}
+
+/// The desired motion of the trunk in one tick (4-34)–(4-37).
+struct Desired {
+    /// CoM position (world) \[m\].
+    com: Vector3<f64>,
+    /// Euler angles (roll, pitch, yaw) \[rad\].
+    euler: Vector3<f64>,
+    /// CoM velocity, heading axes and world \[m/s\].
+    v_h: Vector3<f64>,
+    v: Vector3<f64>,
+    /// Angular velocity \[rad/s\].
+    w: Vector3<f64>,
+}
+
+/// The joint commands of one tick and the feet they aim at (for the telemetry).
+struct LegCommands {
+    command: JointCommand,
+    footholds: [Vector3<f64>; NUM_LEGS],
+    desired_feet: [Vector3<f64>; NUM_LEGS],
+}
+
+/// The steps of one tick, in the order [`Controller::update`] runs them.
+impl ForceDistributionController {
+    /// Checks the inputs, resets at the first tick; the time since the reset and since the
+    /// last tick \[s\].
+    fn begin_tick(&mut self, t: f64, obs: &Observation) -> Result<(f64, f64), CtrlError> {
         if !t.is_finite() {
             return Err(CtrlError::Observation("time is not finite".into()));
         }
@@ -542,33 +585,37 @@ impl Controller for ForceDistributionController {
         let t_rel = t - self.t0.expect("set above");
         let dt = (t - self.last_t).max(0.0);
         self.last_t = t;
-        let cmd = self.command;
-        let p = self.params.clone();
+        Ok((t_rel, dt))
+    }
 
-        let rot = *obs.base_orientation.to_rotation_matrix().matrix();
-        let euler = obs.base_euler();
-        let r_yaw = yaw_rotation(euler.z);
-        let to_trunk = rot.transpose() * r_yaw;
-        let g_body = rot.transpose() * gravity_world();
-        let com = obs.base_position + rot * self.model.com_body(&obs.q);
-        let v = obs.base_linear_velocity;
-        let w = obs.base_angular_velocity;
-
-        // Feet, contact points, modes (4.3.1, 4.3.4, 4.3.6).
-        self.yaw_des = wrap(self.yaw_des + cmd.yaw_rate * dt);
-        let mut feet_w = [Vector3::zeros(); NUM_LEGS];
-        let mut feet_h = [Vector3::zeros(); NUM_LEGS];
-        let mut phases = [LegPhase::Stance {
-            s: 0.0,
-            elapsed: 0.0,
-        }; NUM_LEGS];
+    /// Each foot's position by forward kinematics.
+    fn measure_feet(&self, obs: &Observation, trunk: &Trunk) -> Feet {
+        let mut feet = Feet {
+            world: [Vector3::zeros(); NUM_LEGS],
+            heading: [Vector3::zeros(); NUM_LEGS],
+        };
         for i in 0..NUM_LEGS {
             let lm = &self.model.legs[i];
             let q = leg_joints(&obs.q, LegId::ALL[i]);
-            let rel = rot * lm.foot_position(&q);
-            feet_w[i] = obs.base_position + rot * lm.hip_position + rel;
-            feet_h[i] = r_yaw.transpose() * rel;
-            phases[i] = self.leg_phase(i, t_rel);
+            let rel = trunk.rot * lm.foot_position(&q);
+            feet.world[i] = obs.base_position + trunk.rot * lm.hip_position + rel;
+            feet.heading[i] = trunk.r_yaw.transpose() * rel;
+        }
+        feet
+    }
+
+    /// Each leg's mode (4.3.4, 4.3.6): swing by the schedule (stance from an early touch-down
+    /// on), stance while the foot senses force (after a debounce of `contact_loss_ticks`
+    /// without), else recovery, moving straight down from where it lost the ground.
+    fn update_leg_modes(
+        &mut self,
+        phases: &[LegPhase; NUM_LEGS],
+        feet_h: &[Vector3<f64>; NUM_LEGS],
+        obs: &Observation,
+        t_rel: f64,
+    ) {
+        let p = &self.params;
+        for i in 0..NUM_LEGS {
             let st = &mut self.legs[i];
             let force = obs.foot_forces[i].z;
             if let LegPhase::Swing { s, .. } = phases[i] {
@@ -602,11 +649,15 @@ impl Controller for ForceDistributionController {
                 self.recoveries += 1;
             }
         }
-        let stance: [bool; NUM_LEGS] =
-            std::array::from_fn(|i| self.legs[i].mode == LegMode::Stance);
+    }
 
-        // The ground: a plane through the feet's last contact points.
-        let n_st = stance.iter().filter(|s| **s).count();
+    /// The force-controlled legs.
+    fn stance_legs(&self) -> [bool; NUM_LEGS] {
+        std::array::from_fn(|i| self.legs[i].mode == LegMode::Stance)
+    }
+
+    /// The ground: a plane through the feet's last contact points (the stance feet's now).
+    fn fit_ground(&mut self, stance: &[bool; NUM_LEGS], feet_w: &[Vector3<f64>; NUM_LEGS]) {
         for i in 0..NUM_LEGS {
             if stance[i] {
                 self.contacts[i] =
@@ -614,54 +665,78 @@ impl Controller for ForceDistributionController {
             }
         }
         self.ground = GroundPlane::fit(&self.contacts);
-        let slope_h = r_yaw.fixed_view::<2, 2>(0, 0).transpose() * self.ground.gradient;
-        let euler_des = Vector3::new(
+    }
+
+    /// The desired trunk motion: attitude following the ground plane by `follow_terrain`, the
+    /// pose finder's position (4-34)–(4-36) at the nominal height above the ground, the
+    /// commanded velocities (4-37).
+    fn desired_motion(
+        &self,
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        phases: &[LegPhase; NUM_LEGS],
+        trunk: &Trunk,
+    ) -> Desired {
+        let (p, cmd) = (&self.params, self.command);
+        let slope_h = trunk.r_yaw.fixed_view::<2, 2>(0, 0).transpose() * self.ground.gradient;
+        let euler = Vector3::new(
             p.follow_terrain * slope_h.y.atan(),
             -p.follow_terrain * slope_h.x.atan(),
             self.yaw_des,
         );
-
-        // Pose finder (4-34)–(4-37).
         let xy: [Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet_w[i].xy());
-        let pd_xy = desired_trunk_position(&xy, &phases);
-        let com_des = Vector3::new(
+        let pd_xy = desired_trunk_position(&xy, phases);
+        let com = Vector3::new(
             pd_xy.x,
             pd_xy.y,
-            self.ground.height(&com.xy()) + self.com_height,
+            self.ground.height(&trunk.com.xy()) + self.com_height,
         );
-        let v_des_h = Vector3::new(cmd.vx, cmd.vy, 0.0);
-        let v_des = r_yaw * v_des_h;
-        let w_des = Vector3::new(0.0, 0.0, cmd.yaw_rate);
+        let v_h = Vector3::new(cmd.vx, cmd.vy, 0.0);
+        Desired {
+            com,
+            euler,
+            v_h,
+            v: trunk.r_yaw * v_h,
+            w: Vector3::new(0.0, 0.0, cmd.yaw_rate),
+        }
+    }
 
-        // Virtual wrench (4-39) in heading axes, rotated to the world.
-        let pos_err = r_yaw.transpose() * (com_des - com);
-        let vel_err = r_yaw.transpose() * (v_des - v);
+    /// The virtual wrench (4-39) in heading axes plus the integral terms (updated after the
+    /// settle time), rotated to the world: force \[N\] and torque about the CoM \[N m\].
+    fn wrench(&mut self, d: &Desired, trunk: &Trunk, t_rel: f64, dt: f64) -> [f64; 6] {
+        let (r_yaw, euler, cmd) = (trunk.r_yaw, trunk.euler, self.command);
+        let pos_err = r_yaw.transpose() * (d.com - trunk.com);
+        let vel_err = r_yaw.transpose() * (d.v - trunk.v);
         let euler_err = Vector3::new(
-            euler_des.x - euler.x,
-            euler_des.y - euler.y,
+            d.euler.x - euler.x,
+            d.euler.y - euler.y,
             wrap(self.yaw_des - euler.z),
         );
-        let omega_err = r_yaw.transpose() * (w_des - w);
+        let omega_err = r_yaw.transpose() * (d.w - trunk.w);
         let weight = self.model.total_mass() * GRAVITY;
         let fff = forward_feed_forward(cmd.vx);
         let kffx = if cmd.vx != 0.0 { fff / cmd.vx } else { 0.0 };
         let wh = virtual_wrench(
-            &p.vmc, kffx, &pos_err, &euler_err, &vel_err, &omega_err, &v_des_h, weight,
+            &self.params.vmc,
+            kffx,
+            &pos_err,
+            &euler_err,
+            &vel_err,
+            &omega_err,
+            &d.v_h,
+            weight,
         );
-        if t_rel >= p.settle_time {
-            let e = [
-                vel_err.x,
-                vel_err.y,
-                pos_err.z,
-                euler_err.x,
-                euler_err.y,
-                euler_err.z,
-            ];
-            for k in 0..6 {
-                let (lim, band) = (p.integral_limit[k], p.integral_error_band[k]);
-                let ek = e[k].clamp(-band, band);
-                self.integral[k] = (self.integral[k] + p.ki[k] * ek * dt).clamp(-lim, lim);
-            }
+        if t_rel >= self.params.settle_time {
+            self.integrate(
+                &[
+                    vel_err.x,
+                    vel_err.y,
+                    pos_err.z,
+                    euler_err.x,
+                    euler_err.y,
+                    euler_err.z,
+                ],
+                dt,
+            );
         }
         let f_h = wh.fixed_rows::<3>(0)
             + Vector3::new(self.integral[0], self.integral[1], self.integral[2]);
@@ -669,111 +744,214 @@ impl Controller for ForceDistributionController {
             + Vector3::new(self.integral[3], self.integral[4], self.integral[5]);
         let f_w = r_yaw * f_h;
         let t_w = r_yaw * t_h;
-        let wrench = [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z];
+        [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z]
+    }
 
-        // Force distribution (4-40)–(4-43).
+    /// One step of the wrench's integral terms on the errors `e` (clamped to the error band,
+    /// the integrals to their limits).
+    fn integrate(&mut self, e: &[f64; 6], dt: f64) {
+        let p = &self.params;
+        for k in 0..6 {
+            let (lim, band) = (p.integral_limit[k], p.integral_error_band[k]);
+            let ek = e[k].clamp(-band, band);
+            self.integral[k] = (self.integral[k] + p.ki[k] * ek * dt).clamp(-lim, lim);
+        }
+    }
+
+    /// The force-distribution QP (4-40)–(4-43): `wrench` over the stance feet (none if no foot
+    /// is in stance).
+    fn distribute(
+        &mut self,
+        stance: [bool; NUM_LEGS],
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        com: &Vector3<f64>,
+        wrench: &[f64; 6],
+    ) -> ([Vector3<f64>; NUM_LEGS], Option<QpTick>) {
+        if !stance.iter().any(|s| *s) {
+            return ([Vector3::zeros(); NUM_LEGS], None);
+        }
         let r: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
             feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius) - com
         });
-        let (qp_forces, qp_tick) = if n_st > 0 {
-            let start = Instant::now();
-            let sol = self.qp.solve(stance, &r, &wrench);
-            let tick = QpTick {
-                solved: sol.solved,
-                iterations: sol.iterations,
-                solve_time: start.elapsed().as_secs_f64(),
-            };
-            self.qp_solves += 1;
-            if !sol.solved {
-                self.qp_failures += 1;
-            }
-            (sol.forces, Some(tick))
-        } else {
-            ([Vector3::zeros(); NUM_LEGS], None)
+        let start = Instant::now();
+        let sol = self.qp.solve(stance, &r, wrench);
+        let tick = QpTick {
+            solved: sol.solved,
+            iterations: sol.iterations,
+            solve_time: start.elapsed().as_secs_f64(),
         };
+        self.qp_solves += 1;
+        if !sol.solved {
+            self.qp_failures += 1;
+        }
+        (sol.forces, Some(tick))
+    }
 
-        // Joint commands.
-        let mut out = JointCommand::zero();
-        let mut footholds = feet_w;
-        let mut desired_feet = feet_w;
-        let hip_h: [Vector3<f64>; NUM_LEGS] =
-            std::array::from_fn(|i| r_yaw.transpose() * rot * self.model.legs[i].hip_position);
+    /// The joint commands of all legs: (4-44) with the QP's forces in stance, the swing and
+    /// recovery feet tracked by IK and the joint PD (4-38).
+    fn leg_commands(
+        &mut self,
+        obs: &Observation,
+        trunk: &Trunk,
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        phases: &[LegPhase; NUM_LEGS],
+        desired: &Desired,
+        forces: &[Vector3<f64>; NUM_LEGS],
+        t_rel: f64,
+    ) -> Result<LegCommands, CtrlError> {
+        let mut out = LegCommands {
+            command: JointCommand::zero(),
+            footholds: *feet_w,
+            desired_feet: *feet_w,
+        };
         for i in 0..NUM_LEGS {
             let q = leg_joints(&obs.q, LegId::ALL[i]);
-            let hip_w = obs.base_position + rot * self.model.legs[i].hip_position;
+            let hip_w = obs.base_position + trunk.rot * self.model.legs[i].hip_position;
             let targets = match self.legs[i].mode {
                 LegMode::Stance => {
-                    let f_body = rot.transpose() * qp_forces[i];
-                    let tau = self.model.legs[i].stance_torques(&q, &g_body, &f_body);
+                    let f_body = trunk.rot.transpose() * forces[i];
+                    let tau = self.model.legs[i].stance_torques(&q, &trunk.g_body, &f_body);
                     std::array::from_fn(|j| JointTarget::torque(tau[j]))
                 }
                 LegMode::Swing => {
-                    let elapsed = match phases[i] {
-                        LegPhase::Swing { elapsed, .. } => elapsed,
-                        LegPhase::Stance { .. } => 0.0,
-                    };
-                    // Footstep planner with the hip's velocity (turning moves the hips).
-                    let v_hip =
-                        r_yaw.transpose() * (v + w.cross(&(rot * self.model.legs[i].hip_position)));
-                    let v_hip_des = v_des_h + w_des.cross(&hip_h[i]);
-                    let h_hip = (hip_w.z - self.ground.height(&hip_w.xy())).max(0.1);
-                    let rf = foothold(
-                        &v_hip_des.xy(),
-                        &v_hip.xy(),
-                        p.gait.stance_duration(),
-                        h_hip,
-                        p.eta,
-                        GRAVITY,
-                    )?;
-                    let (tx, ty) = (self.neutral[i].x + rf.x, self.neutral[i].y + rf.y);
-                    let at = hip_w.xy() + (r_yaw * Vector3::new(tx, ty, 0.0)).xy();
-                    let target = Vector3::new(
-                        tx,
-                        ty,
-                        self.ground.height(&at) + self.model.legs[i].foot_radius - hip_w.z,
-                    );
-                    let swing = EllipseSwing::new(
-                        self.legs[i].swing_start,
-                        target,
-                        p.gait.swing_duration,
-                        p.swing_height,
-                    )?;
-                    let (ph, vh) = swing.sample(elapsed);
-                    footholds[i] = hip_w + r_yaw * target;
-                    desired_feet[i] = hip_w + r_yaw * ph;
-                    self.position_target(i, &q, &ph, &vh, &to_trunk, &g_body)
+                    let (target, ph, vh) = self.swing_foot(i, &phases[i], &hip_w, trunk, desired)?;
+                    out.footholds[i] = hip_w + trunk.r_yaw * target;
+                    out.desired_feet[i] = hip_w + trunk.r_yaw * ph;
+                    self.position_target(i, &q, &ph, &vh, &trunk.to_trunk, &trunk.g_body)
                 }
                 LegMode::Recovery => {
-                    let down = p.recovery_speed * (t_rel - self.legs[i].recovery_t0);
-                    let ph = self.legs[i].recovery_start - Vector3::new(0.0, 0.0, down);
-                    let vh = Vector3::new(0.0, 0.0, -p.recovery_speed);
-                    desired_feet[i] = hip_w + r_yaw * ph;
-                    self.position_target(i, &q, &ph, &vh, &to_trunk, &g_body)
+                    let (ph, vh) = self.recovery_foot(i, t_rel);
+                    out.desired_feet[i] = hip_w + trunk.r_yaw * ph;
+                    self.position_target(i, &q, &ph, &vh, &trunk.to_trunk, &trunk.g_body)
                 }
             };
-            out.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
+            out.command.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
         }
+        Ok(out)
+    }
 
+    /// A swing foot, relative to its hip at `hip_w` in heading axes: its foothold by the
+    /// footstep planner (4-13)–(4-17) with the hip's velocity (turning moves the hips), on the
+    /// ground plane, and the swing ellipse's (4-18)–(4-33) position and velocity now.
+    fn swing_foot(
+        &self,
+        leg: usize,
+        phase: &LegPhase,
+        hip_w: &Vector3<f64>,
+        trunk: &Trunk,
+        d: &Desired,
+    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), CtrlError> {
+        let (p, lm) = (&self.params, &self.model.legs[leg]);
+        let elapsed = match phase {
+            LegPhase::Swing { elapsed, .. } => *elapsed,
+            LegPhase::Stance { .. } => 0.0,
+        };
+        let (rot, r_yaw) = (trunk.rot, trunk.r_yaw);
+        let v_hip = r_yaw.transpose() * (trunk.v + trunk.w.cross(&(rot * lm.hip_position)));
+        let hip_h = r_yaw.transpose() * rot * lm.hip_position;
+        let v_hip_des = d.v_h + d.w.cross(&hip_h);
+        let h_hip = (hip_w.z - self.ground.height(&hip_w.xy())).max(0.1);
+        let rf = foothold(
+            &v_hip_des.xy(),
+            &v_hip.xy(),
+            p.gait.stance_duration(),
+            h_hip,
+            p.eta,
+            GRAVITY,
+        )?;
+        let (tx, ty) = (self.neutral[leg].x + rf.x, self.neutral[leg].y + rf.y);
+        let at = hip_w.xy() + (r_yaw * Vector3::new(tx, ty, 0.0)).xy();
+        let target = Vector3::new(
+            tx,
+            ty,
+            self.ground.height(&at) + lm.foot_radius - hip_w.z,
+        );
+        let swing = EllipseSwing::new(
+            self.legs[leg].swing_start,
+            target,
+            p.gait.swing_duration,
+            p.swing_height,
+        )?;
+        let (ph, vh) = swing.sample(elapsed);
+        Ok((target, ph, vh))
+    }
+
+    /// A recovering foot (4.3.4), relative to its hip in heading axes: straight down from
+    /// where it lost the ground at `recovery_speed`; position and velocity.
+    fn recovery_foot(&self, leg: usize, t_rel: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let speed = self.params.recovery_speed;
+        let down = speed * (t_rel - self.legs[leg].recovery_t0);
+        let ph = self.legs[leg].recovery_start - Vector3::new(0.0, 0.0, down);
+        (ph, Vector3::new(0.0, 0.0, -speed))
+    }
+}
+
+impl Controller for ForceDistributionController {
+    fn name(&self) -> &str {
+        "force_distribution"
+    }
+
+    fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        self.t0 = Some(obs.t);
+        self.last_t = obs.t;
+        self.yaw_des = obs.base_euler().z;
+        let rot = *obs.base_orientation.to_rotation_matrix().matrix();
+        for (i, lm) in self.model.legs.iter().enumerate() {
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            let p = obs.base_position + rot * lm.foot_position_body(&q);
+            self.contacts[i] = p - Vector3::new(0.0, 0.0, lm.foot_radius);
+            self.legs[i].mode = LegMode::Stance;
+            self.legs[i].was_swing = false;
+            self.legs[i].no_force_ticks = 0;
+            self.legs[i].last_q = q;
+        }
+        self.ground = GroundPlane::fit(&self.contacts);
+        self.integral = [0.0; 6];
+        Ok(())
+    }
+
+    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
+        let (t_rel, dt) = self.begin_tick(t, obs)?;
+        let trunk = Trunk::measure(&self.model, obs);
+        self.yaw_des = wrap(self.yaw_des + self.command.yaw_rate * dt);
+        // Gait phase and contact: who swings, who stands, who lost the ground (4.3.1, 4.3.4).
+        let feet = self.measure_feet(obs, &trunk);
+        let phases: [LegPhase; NUM_LEGS] = std::array::from_fn(|i| self.leg_phase(i, t_rel));
+        self.update_leg_modes(&phases, &feet.heading, obs, t_rel);
+        let stance = self.stance_legs();
+        // Pose finder (4-34)–(4-37) on the ground through the contacts.
+        self.fit_ground(&stance, &feet.world);
+        let desired = self.desired_motion(&feet.world, &phases, &trunk);
+        // Virtual model (4-39) and the force-distribution QP (4-40)–(4-43).
+        let wrench = self.wrench(&desired, &trunk, t_rel, dt);
+        let (qp_forces, qp_tick) = self.distribute(stance, &feet.world, &trunk.com, &wrench);
+        // Stance torques (4-44); footholds, swing ellipses and the joint PD (4-38).
+        let legs =
+            self.leg_commands(obs, &trunk, &feet.world, &phases, &desired, &qp_forces, t_rel)?;
+
+        let xy: [Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet.world[i].xy());
         self.telemetry = Telemetry {
             t,
             stride_phase: std::array::from_fn(|i| self.stride_phase(i, t_rel)),
             leg_mode: std::array::from_fn(|i| self.legs[i].mode),
-            desired_com: com_des,
-            com,
-            desired_euler: euler_des,
-            desired_velocity: v_des,
+            desired_com: desired.com,
+            com: trunk.com,
+            desired_euler: desired.euler,
+            desired_velocity: desired.v,
             wrench,
             qp_forces,
             measured_forces: obs.foot_forces,
-            footholds,
-            desired_feet,
+            footholds: legs.footholds,
+            desired_feet: legs.desired_feet,
             qp: qp_tick,
             support_margin: {
                 let (poly, n) = crate::gait::support_polygon(&xy, &stance);
-                crate::gait::stability_margin(&poly[..n], &com.xy())
+                crate::gait::stability_margin(&poly[..n], &trunk.com.xy())
             },
         };
-        Ok(out)
+        Ok(legs.command)
     }
 
     fn telemetry(&self) -> Option<&Telemetry> {
