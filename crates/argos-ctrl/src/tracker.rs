@@ -278,6 +278,403 @@ impl PlanTracker {
     }
 }
 
+/// Where one tick is on the plan's clock.
+#[derive(Debug, Clone, Copy)]
+struct PlanClock {
+    /// Time since the reset \[s\].
+    t_rel: f64,
+    /// The plan's duration \[s\].
+    t_end: f64,
+    /// Plan time: `t_rel`, held at `t_end` after the plan \[s\].
+    tp: f64,
+}
+
+impl PlanClock {
+    /// Still within the plan.
+    fn in_plan(&self) -> bool {
+        self.t_rel < self.t_end
+    }
+}
+
+/// The trunk as measured in one tick (world frame).
+struct Measured {
+    /// Trunk → world rotation.
+    rot: Matrix3<f64>,
+    /// Gravity in trunk axes \[m/s²\].
+    g_body: Vector3<f64>,
+    /// Euler angles (roll, pitch, yaw) \[rad\].
+    euler: Vector3<f64>,
+    /// Whole-robot CoM \[m\] and its velocity \[m/s\].
+    com: Vector3<f64>,
+    v: Vector3<f64>,
+    /// Angular velocity \[rad/s\].
+    w: Vector3<f64>,
+}
+
+impl Measured {
+    fn of(model: &RobotModel, obs: &Observation) -> Measured {
+        let rot = rot_of(obs);
+        let com_body = rot * model.com_body(&obs.q);
+        let w = obs.base_angular_velocity;
+        Measured {
+            rot,
+            g_body: rot.transpose() * gravity_world(),
+            euler: obs.base_euler(),
+            com: obs.base_position + com_body,
+            v: obs.base_linear_velocity + w.cross(&com_body),
+            w,
+        }
+    }
+}
+
+/// The plan's base state now, shifted to where the robot started (velocities zero after the
+/// plan).
+struct Reference {
+    /// The plan's CoM, unshifted \[m\].
+    r_plan: Vector3<f64>,
+    /// The CoM shifted by the tracker's offset \[m\], its velocity \[m/s\].
+    r: Vector3<f64>,
+    v: Vector3<f64>,
+    /// Euler angles \[rad\] and angular velocity \[rad/s\].
+    euler: Vector3<f64>,
+    w: Vector3<f64>,
+}
+
+/// The legs' modes in one tick.
+struct Modes {
+    mode: [LegMode; NUM_LEGS],
+    /// Each leg's fraction of its swing done (0 in stance).
+    swing_s: [f64; NUM_LEGS],
+}
+
+impl Modes {
+    fn stance(&self) -> [bool; NUM_LEGS] {
+        std::array::from_fn(|i| self.mode[i] == LegMode::Stance)
+    }
+}
+
+/// The steps of one tick, in the order [`Controller::update`] runs them.
+impl PlanTracker {
+    /// Checks the inputs, resets at the first tick; the tick on the plan's clock.
+    fn begin_tick(&mut self, t: f64, obs: &Observation) -> Result<PlanClock, CtrlError> {
+        if !t.is_finite() {
+            return Err(CtrlError::Observation("time is not finite".into()));
+        }
+        obs.validate()
+            .map_err(|e| CtrlError::Observation(e.to_string()))?;
+        if self.t0.is_none() {
+            self.reset(obs)?;
+        }
+        let t_rel = t - self.t0.expect("set above");
+        let t_end = self.plan.duration();
+        Ok(PlanClock {
+            t_rel,
+            t_end,
+            tp: t_rel.min(t_end),
+        })
+    }
+
+    fn reference(&self, clock: &PlanClock) -> Reference {
+        let x_des = self.plan.state(clock.tp);
+        let r_plan = Vector3::new(x_des[0], x_des[1], x_des[2]);
+        let (v, w) = if clock.in_plan() {
+            (
+                Vector3::new(x_des[3], x_des[4], x_des[5]),
+                Vector3::new(x_des[9], x_des[10], x_des[11]),
+            )
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
+        Reference {
+            r_plan,
+            r: Vector3::new(x_des[0], x_des[1], x_des[2]) + self.offset,
+            v,
+            euler: Vector3::new(x_des[6], x_des[7], x_des[8]),
+            w,
+        }
+    }
+
+    /// Each foot's centre (world) by forward kinematics.
+    fn measure_feet(&self, obs: &Observation, rot: &Matrix3<f64>) -> [Vector3<f64>; NUM_LEGS] {
+        std::array::from_fn(|i| {
+            let q = leg_joints(&obs.q, LegId::ALL[i]);
+            obs.base_position + rot * self.model.legs[i].foot_position_body(&q)
+        })
+    }
+
+    /// Each leg's mode: swing while the plan has it in the air (after the plan: while the plan
+    /// ended in its swing) until it senses ground after `early_touchdown` of its swing, else
+    /// stance. At each lift-off the offset of the real foot from the plan's is kept.
+    fn update_modes(
+        &mut self,
+        clock: &PlanClock,
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        obs: &Observation,
+    ) -> Modes {
+        let mut modes = Modes {
+            mode: [LegMode::Stance; NUM_LEGS],
+            swing_s: [0.0; NUM_LEGS],
+        };
+        let (t_end, tp) = (clock.t_end, clock.tp);
+        for i in 0..NUM_LEGS {
+            let swing = if clock.in_plan() {
+                self.swing_at(i, tp)
+            } else if !self.plan.in_contact(i, t_end) && !self.landed[i] {
+                // The plan ended in this leg's swing: keep it at the touch-down point until it
+                // senses the ground.
+                Some((usize::MAX, 1.0))
+            } else {
+                None
+            };
+            let Some((k, s)) = swing else {
+                self.swing_index[i] = None;
+                continue;
+            };
+            if self.swing_index[i] != Some(k) {
+                // Lift-off: remember how far the real foot is from the plan's.
+                self.swing_index[i] = Some(k);
+                self.landed[i] = false;
+                let planned = Vector3::from(self.plan.foot(i, tp)) + self.offset;
+                let contact = feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius);
+                self.liftoff_offset[i] = contact - planned;
+            }
+            let p = &self.params;
+            if s >= p.early_touchdown && obs.foot_forces[i].z > p.contact_threshold {
+                self.landed[i] = true;
+            }
+            modes.swing_s[i] = s;
+            if !self.landed[i] {
+                modes.mode[i] = LegMode::Swing;
+            }
+        }
+        modes
+    }
+
+    /// The wrench on the CoM, world frame: the plan's (its forces at its feet; after the plan,
+    /// the weight) plus the base PD on position, velocity, Euler angles and angular velocity.
+    fn wrench(&self, clock: &PlanClock, m: &Measured, d: &Reference) -> [f64; 6] {
+        let p = &self.params;
+        let mut f_plan = Vector3::zeros();
+        let mut t_plan = Vector3::zeros();
+        for i in 0..NUM_LEGS {
+            let f = if clock.in_plan() {
+                Vector3::from(self.plan.force(i, clock.tp))
+            } else {
+                Vector3::zeros()
+            };
+            f_plan += f;
+            t_plan += (Vector3::from(self.plan.foot(i, clock.tp)) - d.r_plan).cross(&f);
+        }
+        if !clock.in_plan() {
+            f_plan = Vector3::new(0.0, 0.0, self.model.total_mass() * GRAVITY);
+        }
+        let e_p = d.r - m.com;
+        let e_v = d.v - m.v;
+        let e_th = d.euler - m.euler;
+        let e_w = d.w - m.w;
+        let fb_f = Vector3::from_fn(|k, _| p.kp[k] * e_p[k] + p.kd[k] * e_v[k]);
+        let fb_t = Vector3::from_fn(|k, _| p.kp[3 + k] * e_th[k] + p.kd[3 + k] * e_w[k]);
+        let f_w = f_plan + fb_f;
+        let t_w = t_plan + fb_t;
+        [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z]
+    }
+
+    /// The stance feet's forces (world): `wrench` distributed by the force QP (4-40)–(4-43),
+    /// with the plan's internal forces while in the plan (module docs); none without a stance
+    /// foot.
+    fn stance_forces(
+        &mut self,
+        clock: &PlanClock,
+        stance: [bool; NUM_LEGS],
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        com: &Vector3<f64>,
+        wrench: &[f64; 6],
+    ) -> ([Vector3<f64>; NUM_LEGS], Option<QpTick>) {
+        if !stance.iter().any(|s| *s) {
+            return ([Vector3::zeros(); NUM_LEGS], None);
+        }
+        let r: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
+            feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius) - com
+        });
+        let start = std::time::Instant::now();
+        let sol = self.qp.solve(stance, &r, wrench);
+        if !sol.solved {
+            self.faults.qp_failures += 1;
+        }
+        let mut forces = sol.forces;
+        if self.params.plan_internal_forces && clock.in_plan() {
+            self.add_plan_internal_forces(clock.tp, stance, &r, &mut forces);
+        }
+        (
+            forces,
+            Some(QpTick {
+                solved: sol.solved,
+                iterations: sol.iterations,
+                solve_time: start.elapsed().as_secs_f64(),
+            }),
+        )
+    }
+
+    /// f = QP(w) + f_plan − QP(A f_plan) on the stance feet, in the friction pyramid: the
+    /// plan's forces on the feet the tracker has in stance (none on a foot that landed early:
+    /// the plan has it in the air) and the wrench they make about the real CoM at the real feet
+    /// `r` are distributed by the QP, and the difference added to the QP's `forces`.
+    fn add_plan_internal_forces(
+        &mut self,
+        tp: f64,
+        stance: [bool; NUM_LEGS],
+        r: &[Vector3<f64>; NUM_LEGS],
+        forces: &mut [Vector3<f64>; NUM_LEGS],
+    ) {
+        let f_ref: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
+            if stance[i] {
+                Vector3::from(self.plan.force(i, tp))
+            } else {
+                Vector3::zeros()
+            }
+        });
+        let mut w_ref = [0.0; 6];
+        for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+            let m = r[i].cross(&f_ref[i]);
+            for k in 0..3 {
+                w_ref[k] += f_ref[i][k];
+                w_ref[3 + k] += m[k];
+            }
+        }
+        let sol_ref = self.qp.solve(stance, r, &w_ref);
+        if !sol_ref.solved {
+            self.faults.qp_failures += 1;
+            return;
+        }
+        let (mu, f_min) = (self.params.qp.mu, self.params.qp.f_min);
+        for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+            let mut f = forces[i] + f_ref[i] - sol_ref.forces[i];
+            f.z = f.z.max(f_min);
+            f.x = f.x.clamp(-mu * f.z, mu * f.z);
+            f.y = f.y.clamp(-mu * f.z, mu * f.z);
+            forces[i] = f;
+        }
+    }
+
+    /// `leg`'s foot centre on the plan at plan time `t` \[s\] (world, shifted).
+    fn plan_foot_centre(&self, leg: usize, t: f64) -> Vector3<f64> {
+        let radius = Vector3::new(0.0, 0.0, self.model.legs[leg].foot_radius);
+        Vector3::from(self.plan.foot(leg, t)) + self.offset + radius
+    }
+
+    /// Where a swing foot should be and how fast it should move (world). In the plan: the
+    /// plan's swing path, re-timed to end at rest ([`swing_warp`]), with the offset to the real
+    /// lift-off point fading out along it. After the plan (which ended in this leg's swing and
+    /// leaves its end free: no stance follows, so nothing puts it on the ground, it ends up to
+    /// 10 cm high): descending from there at [`FINAL_DESCENT_SPEED`] until it senses the
+    /// ground, at most to 10 cm below its last lift-off height.
+    fn swing_reference(
+        &self,
+        leg: usize,
+        clock: &PlanClock,
+        swing_s: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (t_end, tp) = (clock.t_end, clock.tp);
+        let at = |t: f64| self.plan_foot_centre(leg, t);
+        if clock.in_plan() {
+            let dt = 1e-3;
+            let (t_w, sigma, rate) = match self.swing_span(leg, tp) {
+                Some((t0, d)) => {
+                    let (sigma, rate) = swing_warp((tp - t0) / d, self.params.touchdown_ramp);
+                    (t0 + sigma * d, sigma, rate)
+                }
+                None => (tp, swing_s, 1.0),
+            };
+            let lift = self.liftoff_offset[leg] * (1.0 - sigma);
+            (
+                at(t_w) + lift,
+                (at((t_w + dt).min(t_end)) - at((t_w - dt).max(0.0))) / (2.0 * dt) * rate,
+            )
+        } else {
+            let end = at(t_end);
+            let floor = self.final_liftoff_z(leg) + self.model.legs[leg].foot_radius - 0.10;
+            let z = (end.z - FINAL_DESCENT_SPEED * (clock.t_rel - t_end)).max(floor);
+            let vz = if z > floor { -FINAL_DESCENT_SPEED } else { 0.0 };
+            (Vector3::new(end.x, end.y, z), Vector3::new(0.0, 0.0, vz))
+        }
+    }
+
+    /// The joint targets of a swing leg whose foot should be at `p_w` moving at `v_w` (world):
+    /// IK relative to the hip in trunk axes (the velocity relative to the moving hip), the
+    /// joint PD with gravity compensation; an unreachable target keeps the last angles.
+    fn swing_targets(
+        &mut self,
+        leg: usize,
+        obs: &Observation,
+        m: &Measured,
+        p_w: &Vector3<f64>,
+        v_w: &Vector3<f64>,
+    ) -> [JointTarget; 3] {
+        let (rot, w) = (m.rot, m.w);
+        let lm = &self.model.legs[leg];
+        let q = leg_joints(&obs.q, LegId::ALL[leg]);
+        let hip_w = obs.base_position + rot * lm.hip_position;
+        let target = rot.transpose() * (p_w - hip_w);
+        let v_hip = obs.base_linear_velocity + w.cross(&(rot * lm.hip_position));
+        let v_rel = rot.transpose() * (v_w - v_hip) - (rot.transpose() * w).cross(&target);
+        let qd_des = match lm.inverse_kinematics(&target) {
+            Ok(qt) => {
+                self.last_q[leg] = qt;
+                lm.jacobian(&qt)
+                    .try_inverse()
+                    .map(|ji| ji * v_rel)
+                    .unwrap_or_else(Vector3::zeros)
+            }
+            Err(_) => {
+                self.faults.ik += 1;
+                Vector3::zeros()
+            }
+        };
+        let g = lm.gravity_torques(&q, &m.g_body);
+        let q_des = self.last_q[leg];
+        let p = &self.params;
+        std::array::from_fn(|j| JointTarget {
+            q_des: q_des[j],
+            qd_des: qd_des[j],
+            kp: p.swing_kp[j],
+            kd: p.swing_kd[j],
+            tau_ff: g[j],
+        })
+    }
+
+    /// The joint commands of all legs: (4-44) with `forces` in stance, the swing references
+    /// tracked in swing; and the desired feet and footholds (swing: the next planned contact)
+    /// for the telemetry.
+    fn leg_commands(
+        &mut self,
+        obs: &Observation,
+        clock: &PlanClock,
+        m: &Measured,
+        modes: &Modes,
+        feet_w: &[Vector3<f64>; NUM_LEGS],
+        forces: &[Vector3<f64>; NUM_LEGS],
+    ) -> (JointCommand, [Vector3<f64>; NUM_LEGS], [Vector3<f64>; NUM_LEGS]) {
+        let mut out = JointCommand::zero();
+        let mut desired_feet = *feet_w;
+        let mut footholds = *feet_w;
+        for i in 0..NUM_LEGS {
+            let targets: [JointTarget; 3] = if modes.mode[i] == LegMode::Stance {
+                let q = leg_joints(&obs.q, LegId::ALL[i]);
+                let f_body = m.rot.transpose() * forces[i];
+                let tau = self.model.legs[i].stance_torques(&q, &m.g_body, &f_body);
+                std::array::from_fn(|j| JointTarget::torque(tau[j]))
+            } else {
+                let (p_w, v_w) = self.swing_reference(i, clock, modes.swing_s[i]);
+                desired_feet[i] = p_w;
+                footholds[i] = self.plan_foot_centre(i, self.next_contact_time(i, clock.tp));
+                self.swing_targets(i, obs, m, &p_w, &v_w)
+            };
+            out.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
+        }
+        (out, desired_feet, footholds)
+    }
+}
+
 impl Controller for PlanTracker {
     fn name(&self) -> &str {
         "plan_tracker"
@@ -299,244 +696,32 @@ impl Controller for PlanTracker {
     }
 
     fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
-        if !t.is_finite() {
-            return Err(CtrlError::Observation("time is not finite".into()));
-        }
-        obs.validate()
-            .map_err(|e| CtrlError::Observation(e.to_string()))?;
-        if self.t0.is_none() {
-            self.reset(obs)?;
-        }
-        let t_rel = t - self.t0.expect("set above");
-        let t_end = self.plan.duration();
-        let tp = t_rel.min(t_end);
-        let p = self.params.clone();
-        let rot = rot_of(obs);
-        let g_body = rot.transpose() * gravity_world();
-        let euler = obs.base_euler();
-        let com_body = rot * self.model.com_body(&obs.q);
-        let com = obs.base_position + com_body;
-        let w = obs.base_angular_velocity;
-        let v = obs.base_linear_velocity + w.cross(&com_body);
-
+        let clock = self.begin_tick(t, obs)?;
+        let measured = Measured::of(&self.model, obs);
         // The plan now, shifted to where the robot started.
-        let x_des = self.plan.state(tp);
-        let r_des = Vector3::new(x_des[0], x_des[1], x_des[2]) + self.offset;
-        let v_des = if t_rel < t_end {
-            Vector3::new(x_des[3], x_des[4], x_des[5])
-        } else {
-            Vector3::zeros()
-        };
-        let euler_des = Vector3::new(x_des[6], x_des[7], x_des[8]);
-        let w_des = if t_rel < t_end {
-            Vector3::new(x_des[9], x_des[10], x_des[11])
-        } else {
-            Vector3::zeros()
-        };
-
-        // Feet and modes.
-        let mut feet_w = [Vector3::zeros(); NUM_LEGS];
-        let mut mode = [LegMode::Stance; NUM_LEGS];
-        let mut swing_s = [0.0; NUM_LEGS];
-        for i in 0..NUM_LEGS {
-            let lm = &self.model.legs[i];
-            let q = leg_joints(&obs.q, LegId::ALL[i]);
-            feet_w[i] = obs.base_position + rot * lm.foot_position_body(&q);
-            let swing = if t_rel < t_end {
-                self.swing_at(i, tp)
-            } else if !self.plan.in_contact(i, t_end) && !self.landed[i] {
-                // The plan ended in this leg's swing: keep it at the touch-down point until it
-                // senses the ground.
-                Some((usize::MAX, 1.0))
-            } else {
-                None
-            };
-            match swing {
-                Some((k, s)) => {
-                    if self.swing_index[i] != Some(k) {
-                        // Lift-off: remember how far the real foot is from the plan's.
-                        self.swing_index[i] = Some(k);
-                        self.landed[i] = false;
-                        let planned = Vector3::from(self.plan.foot(i, tp)) + self.offset;
-                        let contact = feet_w[i] - Vector3::new(0.0, 0.0, lm.foot_radius);
-                        self.liftoff_offset[i] = contact - planned;
-                    }
-                    if s >= p.early_touchdown && obs.foot_forces[i].z > p.contact_threshold {
-                        self.landed[i] = true;
-                    }
-                    swing_s[i] = s;
-                    if !self.landed[i] {
-                        mode[i] = LegMode::Swing;
-                    }
-                }
-                None => self.swing_index[i] = None,
-            }
-        }
-        let stance: [bool; NUM_LEGS] = std::array::from_fn(|i| mode[i] == LegMode::Stance);
-
-        // The plan's wrench on the CoM (its forces at the planned feet), plus the base PD.
-        let mut f_plan = Vector3::zeros();
-        let mut t_plan = Vector3::zeros();
-        let r_plan = Vector3::new(x_des[0], x_des[1], x_des[2]);
-        for i in 0..NUM_LEGS {
-            let f = if t_rel < t_end {
-                Vector3::from(self.plan.force(i, tp))
-            } else {
-                Vector3::zeros()
-            };
-            f_plan += f;
-            t_plan += (Vector3::from(self.plan.foot(i, tp)) - r_plan).cross(&f);
-        }
-        if t_rel >= t_end {
-            f_plan = Vector3::new(0.0, 0.0, self.model.total_mass() * GRAVITY);
-        }
-        let e_p = r_des - com;
-        let e_v = v_des - v;
-        let e_th = euler_des - euler;
-        let e_w = w_des - w;
-        let fb_f = Vector3::from_fn(|k, _| p.kp[k] * e_p[k] + p.kd[k] * e_v[k]);
-        let fb_t = Vector3::from_fn(|k, _| p.kp[3 + k] * e_th[k] + p.kd[3 + k] * e_w[k]);
-        let f_w = f_plan + fb_f;
-        let t_w = t_plan + fb_t;
-        let wrench = [f_w.x, f_w.y, f_w.z, t_w.x, t_w.y, t_w.z];
-
-        let r: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
-            feet_w[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius) - com
-        });
-        let (forces, qp_tick) = if stance.iter().any(|s| *s) {
-            let start = std::time::Instant::now();
-            let sol = self.qp.solve(stance, &r, &wrench);
-            if !sol.solved {
-                self.faults.qp_failures += 1;
-            }
-            let mut forces = sol.forces;
-            if p.plan_internal_forces && t_rel < t_end {
-                // The plan's forces on the feet the tracker has in stance (none on a foot that
-                // landed early: the plan has it in the air), and the wrench they make about the
-                // real CoM at the real feet.
-                let f_ref: [Vector3<f64>; NUM_LEGS] = std::array::from_fn(|i| {
-                    if stance[i] {
-                        Vector3::from(self.plan.force(i, tp))
-                    } else {
-                        Vector3::zeros()
-                    }
-                });
-                let mut w_ref = [0.0; 6];
-                for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
-                    let m = r[i].cross(&f_ref[i]);
-                    for k in 0..3 {
-                        w_ref[k] += f_ref[i][k];
-                        w_ref[3 + k] += m[k];
-                    }
-                }
-                let sol_ref = self.qp.solve(stance, &r, &w_ref);
-                if sol_ref.solved {
-                    let (mu, f_min) = (p.qp.mu, p.qp.f_min);
-                    for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
-                        let mut f = sol.forces[i] + f_ref[i] - sol_ref.forces[i];
-                        f.z = f.z.max(f_min);
-                        f.x = f.x.clamp(-mu * f.z, mu * f.z);
-                        f.y = f.y.clamp(-mu * f.z, mu * f.z);
-                        forces[i] = f;
-                    }
-                } else {
-                    self.faults.qp_failures += 1;
-                }
-            }
-            (
-                forces,
-                Some(QpTick {
-                    solved: sol.solved,
-                    iterations: sol.iterations,
-                    solve_time: start.elapsed().as_secs_f64(),
-                }),
-            )
-        } else {
-            ([Vector3::zeros(); NUM_LEGS], None)
-        };
-
-        let mut out = JointCommand::zero();
-        let mut desired_feet = feet_w;
-        let mut footholds = feet_w;
-        for i in 0..NUM_LEGS {
-            let lm = &self.model.legs[i];
-            let q = leg_joints(&obs.q, LegId::ALL[i]);
-            let targets: [JointTarget; 3] = if stance[i] {
-                let tau = lm.stance_torques(&q, &g_body, &(rot.transpose() * forces[i]));
-                std::array::from_fn(|j| JointTarget::torque(tau[j]))
-            } else {
-                let radius = Vector3::new(0.0, 0.0, lm.foot_radius);
-                let at = |t: f64| Vector3::from(self.plan.foot(i, t)) + self.offset + radius;
-                let dt = 1e-3;
-                let (p_w, v_w) = if t_rel < t_end {
-                    // The plan's swing path, re-timed to end at rest (swing_warp); the offset to
-                    // the real lift-off point fades out along it.
-                    let (t_w, sigma, rate) = match self.swing_span(i, tp) {
-                        Some((t0, d)) => {
-                            let (sigma, rate) = swing_warp((tp - t0) / d, p.touchdown_ramp);
-                            (t0 + sigma * d, sigma, rate)
-                        }
-                        None => (tp, swing_s[i], 1.0),
-                    };
-                    let lift = self.liftoff_offset[i] * (1.0 - sigma);
-                    (
-                        at(t_w) + lift,
-                        (at((t_w + dt).min(t_end)) - at((t_w - dt).max(0.0))) / (2.0 * dt) * rate,
-                    )
-                } else {
-                    // The plan ended in this leg's swing, whose end it leaves free (no stance
-                    // follows, so nothing puts it on the ground: it ends up to 10 cm high). The
-                    // foot descends from there at FINAL_DESCENT_SPEED until it senses the
-                    // ground, at most to 10 cm below its last lift-off height.
-                    let end = at(t_end);
-                    let floor = self.final_liftoff_z(i) + lm.foot_radius - 0.10;
-                    let z = (end.z - FINAL_DESCENT_SPEED * (t_rel - t_end)).max(floor);
-                    let vz = if z > floor { -FINAL_DESCENT_SPEED } else { 0.0 };
-                    (Vector3::new(end.x, end.y, z), Vector3::new(0.0, 0.0, vz))
-                };
-                desired_feet[i] = p_w;
-                footholds[i] = at(self.next_contact_time(i, tp));
-                // Relative to the hip, trunk axes; the velocity relative to the moving hip.
-                let hip_w = obs.base_position + rot * lm.hip_position;
-                let target = rot.transpose() * (p_w - hip_w);
-                let v_hip = obs.base_linear_velocity + w.cross(&(rot * lm.hip_position));
-                let v_rel = rot.transpose() * (v_w - v_hip) - (rot.transpose() * w).cross(&target);
-                let qd_des = match lm.inverse_kinematics(&target) {
-                    Ok(qt) => {
-                        self.last_q[i] = qt;
-                        lm.jacobian(&qt)
-                            .try_inverse()
-                            .map(|ji| ji * v_rel)
-                            .unwrap_or_else(Vector3::zeros)
-                    }
-                    Err(_) => {
-                        self.faults.ik += 1;
-                        Vector3::zeros()
-                    }
-                };
-                let g = lm.gravity_torques(&q, &g_body);
-                let q_des = self.last_q[i];
-                std::array::from_fn(|j| JointTarget {
-                    q_des: q_des[j],
-                    qd_des: qd_des[j],
-                    kp: p.swing_kp[j],
-                    kd: p.swing_kd[j],
-                    tau_ff: g[j],
-                })
-            };
-            out.joints[3 * i..3 * i + 3].copy_from_slice(&targets);
-        }
+        let reference = self.reference(&clock);
+        // Feet and modes: the plan's schedule, early touch-downs, lift-off offsets.
+        let feet_w = self.measure_feet(obs, &measured.rot);
+        let modes = self.update_modes(&clock, &feet_w, obs);
+        let stance = modes.stance();
+        // The plan's wrench plus the base PD, distributed over the stance feet.
+        let wrench = self.wrench(&clock, &measured, &reference);
+        let (forces, qp_tick) =
+            self.stance_forces(&clock, stance, &feet_w, &measured.com, &wrench);
+        // Stance torques (4-44); swing feet along the plan's re-timed paths.
+        let (out, desired_feet, footholds) =
+            self.leg_commands(obs, &clock, &measured, &modes, &feet_w, &forces);
 
         let xy: [nalgebra::Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet_w[i].xy());
         self.telemetry = Telemetry {
             t,
             // The tracker's phase is each leg's swing progress (0 in stance).
-            stride_phase: swing_s,
-            leg_mode: mode,
-            desired_com: r_des,
-            com,
-            desired_euler: euler_des,
-            desired_velocity: v_des,
+            stride_phase: modes.swing_s,
+            leg_mode: modes.mode,
+            desired_com: reference.r,
+            com: measured.com,
+            desired_euler: reference.euler,
+            desired_velocity: reference.v,
             wrench,
             qp_forces: forces,
             measured_forces: obs.foot_forces,
@@ -545,7 +730,7 @@ impl Controller for PlanTracker {
             qp: qp_tick,
             support_margin: {
                 let (poly, n) = crate::gait::support_polygon(&xy, &stance);
-                crate::gait::stability_margin(&poly[..n], &com.xy())
+                crate::gait::stability_margin(&poly[..n], &measured.com.xy())
             },
         };
         Ok(out)
