@@ -20,6 +20,18 @@ pub enum LegMode {
     Recovery,
 }
 
+impl LegMode {
+    /// The mode's name, as recordings and the Python binding write it (the serde name):
+    /// `"swing"`, `"stance"` or `"recovery"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LegMode::Swing => "swing",
+            LegMode::Stance => "stance",
+            LegMode::Recovery => "recovery",
+        }
+    }
+}
+
 /// One force-distribution solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct QpTick {
@@ -96,4 +108,18 @@ pub struct FaultCounts {
     pub contact_recoveries: u64,
     /// QP solves that fell back to the last good or an even split of the forces.
     pub qp_failures: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leg_mode_names_are_the_serde_names() {
+        for m in [LegMode::Swing, LegMode::Stance, LegMode::Recovery] {
+            let serde_name = serde_json::to_value(m).unwrap();
+            assert_eq!(serde_name.as_str(), Some(m.name()));
+        }
+        assert_eq!(LegMode::Recovery.name(), "recovery");
+    }
 }
