@@ -123,6 +123,36 @@ pub fn support_polygon(
     (out, n)
 }
 
+/// The support polygon of the feet in `stance` as [`support_polygon`], but counter-clockwise
+/// seen from above whatever the footprint: two or fewer feet in leg order (FL, FR, RL, RR),
+/// three or four sorted by their angle about their centroid (atan2, from −π), `len` of them.
+/// This is the polygon drawn in the reports; for the usual footprint (front feet ahead, left
+/// feet left) it has the same vertices as [`support_polygon`] in the opposite order, starting
+/// elsewhere. Neither is a convex hull: four feet one of which lies inside the triangle of the
+/// others give a star-shaped quadrilateral.
+pub fn support_polygon_ccw(
+    feet: &[Vector2<f64>; NUM_LEGS],
+    stance: &[bool; NUM_LEGS],
+) -> ([Vector2<f64>; NUM_LEGS], usize) {
+    let mut out = [Vector2::zeros(); NUM_LEGS];
+    let mut n = 0;
+    for i in 0..NUM_LEGS {
+        if stance[i] {
+            out[n] = feet[i];
+            n += 1;
+        }
+    }
+    if n > 2 {
+        let (sx, sy) = out[..n]
+            .iter()
+            .fold((0.0, 0.0), |a, q| (a.0 + q.x, a.1 + q.y));
+        let (cx, cy) = (sx / n as f64, sy / n as f64);
+        let angle = |q: &Vector2<f64>| (q.y - cy).atan2(q.x - cx);
+        out[..n].sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+    }
+    (out, n)
+}
+
 /// Signed distance \[m\] of `p` from the border of a convex support polygon (positive inside,
 /// the static stability margin), or −distance to the support line or point for fewer than three
 /// vertices; None for an empty polygon.
@@ -197,6 +227,52 @@ mod tests {
         assert!(stability_margin(&tri[..n], &Vector2::new(0.2, 0.0)).unwrap() > 0.0);
         assert!(stability_margin(&tri[..n], &Vector2::new(-0.3, -0.1)).unwrap() < 0.0);
         assert!(stability_margin(&[], &Vector2::zeros()).is_none());
+    }
+
+    #[test]
+    fn counter_clockwise_support_polygons() {
+        // A yawed, sheared footprint: FL, FR, RL, RR.
+        let feet = [
+            Vector2::new(0.41, 0.31),
+            Vector2::new(0.50, -0.17),
+            Vector2::new(-0.49, 0.12),
+            Vector2::new(-0.38, -0.33),
+        ];
+        let area = |p: &[Vector2<f64>]| {
+            (0..p.len())
+                .map(|k| p[k].perp(&p[(k + 1) % p.len()]))
+                .sum::<f64>()
+                / 2.0
+        };
+        for mask in 0..16u32 {
+            let stance: [bool; NUM_LEGS] = std::array::from_fn(|i| mask & (1 << i) != 0);
+            let (ccw, n) = support_polygon_ccw(&feet, &stance);
+            let (fixed, m) = support_polygon(&feet, &stance);
+            assert_eq!(n, m);
+            // The stance feet, each once.
+            for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+                assert_eq!(ccw[..n].iter().filter(|v| **v == feet[i]).count(), 1);
+            }
+            if n >= 3 {
+                // Counter-clockwise (positive area), the footprint order's reversed (negative).
+                assert!(area(&ccw[..n]) > 0.0 && area(&fixed[..n]) < 0.0);
+                assert!((area(&ccw[..n]) + area(&fixed[..n])).abs() < 1e-12);
+                let p = Vector2::new(0.05, -0.02);
+                let (a, b) = (
+                    stability_margin(&ccw[..n], &p).unwrap(),
+                    stability_margin(&fixed[..n], &p).unwrap(),
+                );
+                assert!((a - b).abs() < 1e-12, "{mask}: {a} vs {b}");
+            } else {
+                // Leg order.
+                let legs: Vec<Vector2<f64>> =
+                    (0..NUM_LEGS).filter(|&i| stance[i]).map(|i| feet[i]).collect();
+                assert_eq!(&ccw[..n], &legs[..]);
+            }
+        }
+        // All four: from the vertex at the smallest angle about the centroid, RR.
+        let (ccw, _) = support_polygon_ccw(&feet, &[true; NUM_LEGS]);
+        assert_eq!(ccw, [feet[3], feet[1], feet[0], feet[2]]);
     }
 
     #[test]
