@@ -1,14 +1,18 @@
 //! Framework 2 of the thesis (section 4.3): motion planning and control by optimal force
-//! distribution. Every tick:
+//! distribution. Every tick ([`ForceDistributionController`]'s `update`, one named step each):
 //!
-//! 1. the gait scheduler (4.3.1) says which legs swing;
-//! 2. legs in stance by the schedule that sense force are force-controlled, those that sense
-//!    none move straight down until they do (4.3.4), swing legs are position-controlled (4.3.6);
-//! 3. the footstep planner (4-13)–(4-17) places every swing foot, the ellipse (4-18)–(4-33)
-//!    takes it there, IK and the joint PD of Table 4-2 track it (4-38);
-//! 4. the pose finder (4-34)–(4-37) sets the desired trunk pose, the virtual model (4-39) the
-//!    wrench that would restore it, the QP (4-40)–(4-43) distributes that wrench over the stance
-//!    feet, and (4-44) turns the forces into joint torques.
+//! 1. the gait scheduler (4.3.1) says which legs swing; legs in stance by the schedule that
+//!    sense force are force-controlled, those that sense none (after a few ticks' debounce)
+//!    move straight down until they do (4.3.4), swing legs are position-controlled (4.3.6) and
+//!    switch to force control if they sense ground late in the swing (`early_touchdown`);
+//! 2. a ground plane is fitted through the feet's last contact points; the pose finder
+//!    (4-34)–(4-37) sets the desired trunk pose on it (roll and pitch following its slope by
+//!    `follow_terrain`, 0 in the thesis);
+//! 3. the virtual model (4-39), plus integral terms not in the thesis (`ki`), gives the wrench
+//!    that would restore the pose; the QP (4-40)–(4-43) distributes it over the stance feet;
+//! 4. (4-44) turns the forces into stance torques; the footstep planner (4-13)–(4-17) places
+//!    every swing foot, the ellipse (4-18)–(4-33) takes it there, IK and the joint PD of
+//!    Table 4-2 track it (4-38).
 //!
 //! Frames: the thesis's hip frames are aligned with the inertial frame. With a yaw-rate command
 //! the robot turns, so argos uses the *heading frame*: world axes rotated by the trunk yaw,

@@ -1,5 +1,6 @@
 //! Gait schedules: which leg is in swing or stance at time t, as data (period, swing
-//! duration, per-leg phase offsets), and the support polygon of the stance feet.
+//! duration, per-leg phase offsets); the support polygon of the stance feet (in footprint or
+//! counter-clockwise order) and the static stability margin of a point in it.
 
 use serde::{Deserialize, Serialize};
 

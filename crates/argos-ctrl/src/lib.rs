@@ -17,6 +17,9 @@
 //!
 //! [`PlanTracker`] follows a plan of the trajectory optimisation of 4.4 (`argos_to::trot`): the
 //! plan's forces plus a base PD through the same force QP, swing feet on the plan's splines.
+//!
+//! Shared by them: [`gait`] (schedules, the support polygon and its stability margin) and
+//! [`telemetry`] (the internals of a tick: [`Telemetry`], [`LegMode`], [`FaultCounts`]).
 #![warn(missing_docs)]
 // Numeric loops over joints and legs index several arrays at once.
 #![allow(clippy::needless_range_loop)]

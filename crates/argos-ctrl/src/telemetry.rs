@@ -48,7 +48,8 @@ pub struct QpTick {
 pub struct Telemetry {
     /// Control time \[s\].
     pub t: f64,
-    /// Stride phase φ ∈ [0, 1) of each leg, measured from its lift-off (4-12).
+    /// Stride phase φ ∈ [0, 1) of each leg, measured from its lift-off (4-12) (the plan
+    /// tracker: each leg's fraction of its swing done, 0 in stance).
     pub stride_phase: [f64; NUM_LEGS],
     /// How each leg was controlled.
     pub leg_mode: [LegMode; NUM_LEGS],

@@ -15,16 +15,21 @@
 //!   constraints are inactive, and is clamped into the friction pyramid. The plan is the
 //!   feed-forward and the PD corrects what the single-rigid-body model leaves out.
 //! - **Swing legs**: the foot follows the plan's swing polynomial (4-82) by inverse kinematics
-//!   and the joint PD of framework 2 with gravity compensation. The first swing of each leg
-//!   starts where the foot really is: the offset to the plan's lift-off point fades out over
-//!   the swing. A swing foot that senses ground after 60 % of its swing is force-controlled.
+//!   and the joint PD of framework 2 with gravity compensation. Each swing starts where the
+//!   foot really is: the offset of the real lift-off point from the plan's fades out over the
+//!   swing. A swing foot that senses ground after 60 % of its swing is force-controlled.
 //!   The plan's swing polynomials end at full speed (at touch-down the foot moves forward at
 //!   twice or three times the trunk's speed, 1.2 m/s at 0.4 m/s, 1.7 m/s at 0.6, and down at
 //!   0.5 m/s): the foot hit the ground, bounced and slid up to 11 cm. The tracker keeps the
 //!   plan's path and foothold but re-times the end of the swing so that the foot comes to rest
 //!   on the foothold ([`PlanTrackerParams::touchdown_ramp`]); the SRBD plan has no swing-foot
 //!   dynamics, so its timing along the path is free.
-//! - After the plan's end all feet stand, holding the final pose.
+//! - After the plan's end the base PD holds the final pose with the weight as feed-forward; a
+//!   foot still in swing when the plan ends comes down at [`FINAL_DESCENT_SPEED`] until it
+//!   senses the ground, then stands.
+//!
+//! Every tick (`update`): the plan's clock and reference, the feet and the legs' modes, the
+//! wrench, the stance forces, the joint commands, one named step each.
 
 use argos_kin::{
     GRAVITY, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,

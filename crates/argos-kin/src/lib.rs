@@ -6,6 +6,8 @@
 //!   structure), the single source of every mass, length and limit;
 //! - leg kinematics of thesis 2.2 on [`LegModel`]: forward kinematics, Jacobian, J̇q̇, inverse
 //!   kinematics, gravity and stance torques (4-44)–(4-48);
+//! - [`robot`]: whole-robot kinematics on [`RobotModel`] (all feet, CoM, composite inertia,
+//!   gravity torques), [`GRAVITY`] and the joint-vector helpers;
 //! - [`frames`]: Euler ZYX body ⇄ world transforms and the Euler-rate map (2-29);
 //! - [`srbd`]: single-rigid-body dynamics (2-25)–(2-29) with analytic Jacobians; [`lipm`]: (2-30);
 //! - [`statics`]: the static stance of section 2.4 (Table 2-7);

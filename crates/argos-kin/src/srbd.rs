@@ -1,10 +1,13 @@
 //! Single-rigid-body dynamics (2-25)–(2-29), the model of the thesis's trajectory optimisation
 //! (4.4, (4-52)–(4-53)), in f64 with analytic Jacobians.
 //!
-//! `argos_to::trot` does not call this type: it writes the same equations generically over
-//! dual numbers (its derivatives come from forward-mode AD), so the two are separate
-//! implementations of one model. This one is the f64 reference with analytic derivatives
-//! (tested against finite differences) and what the Python binding exposes as `argos.Srbd`.
+//! `argos_to::trot` does not call this type: its collocation constraints write the same
+//! equations term by term generically over dual numbers (derivatives by forward-mode AD, the
+//! Euler-rate map's analytically), and it has its own f64 right-hand side for the derivatives
+//! stored in a plan; so there are three implementations of one model. This one is the f64
+//! reference with analytic derivatives (tested against finite differences) and what the Python
+//! binding exposes as `argos.Srbd`; `crates/argos-ctrl/tests/srbd_agree.rs` holds the three
+//! to each other (values and Jacobians to 1e-12).
 //!
 //! State x = [r, ṙ, θ, ω] ∈ ℝ¹² (4-55): CoM position, CoM velocity, Euler ZYX angles
 //! `[roll, pitch, yaw]`, angular velocity in the world frame. Inputs: foot contact points
