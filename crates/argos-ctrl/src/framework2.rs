@@ -566,6 +566,22 @@ struct Desired {
     w: Vector3<f64>,
 }
 
+/// Where the gait is in one tick.
+struct GaitNow {
+    /// Time since the reset \[s\].
+    t_rel: f64,
+    /// Each leg's phase by the schedule.
+    phases: [LegPhase; NUM_LEGS],
+}
+
+/// A swing foot in one tick, relative to its hip in heading axes: its foothold, and the swing
+/// trajectory's position and velocity now \[m, m/s\].
+struct SwingFoot {
+    target: Vector3<f64>,
+    p_h: Vector3<f64>,
+    v_h: Vector3<f64>,
+}
+
 /// The joint commands of one tick and the feet they aim at (for the telemetry).
 struct LegCommands {
     command: JointCommand,
@@ -613,16 +629,15 @@ impl ForceDistributionController {
     /// without), else recovery, moving straight down from where it lost the ground.
     fn update_leg_modes(
         &mut self,
-        phases: &[LegPhase; NUM_LEGS],
+        gait: &GaitNow,
         feet_h: &[Vector3<f64>; NUM_LEGS],
         obs: &Observation,
-        t_rel: f64,
     ) {
         let p = &self.params;
         for i in 0..NUM_LEGS {
             let st = &mut self.legs[i];
             let force = obs.foot_forces[i].z;
-            if let LegPhase::Swing { s, .. } = phases[i] {
+            if let LegPhase::Swing { s, .. } = gait.phases[i] {
                 if !st.was_swing {
                     st.swing_start = feet_h[i];
                     st.mode = LegMode::Swing;
@@ -649,7 +664,7 @@ impl ForceDistributionController {
             } else if st.mode != LegMode::Recovery {
                 st.mode = LegMode::Recovery;
                 st.recovery_start = feet_h[i];
-                st.recovery_t0 = t_rel;
+                st.recovery_t0 = gait.t_rel;
                 self.recoveries += 1;
             }
         }
@@ -798,10 +813,9 @@ impl ForceDistributionController {
         obs: &Observation,
         trunk: &Trunk,
         feet_w: &[Vector3<f64>; NUM_LEGS],
-        phases: &[LegPhase; NUM_LEGS],
+        gait: &GaitNow,
         desired: &Desired,
         forces: &[Vector3<f64>; NUM_LEGS],
-        t_rel: f64,
     ) -> Result<LegCommands, CtrlError> {
         let mut out = LegCommands {
             command: JointCommand::zero(),
@@ -818,13 +832,13 @@ impl ForceDistributionController {
                     std::array::from_fn(|j| JointTarget::torque(tau[j]))
                 }
                 LegMode::Swing => {
-                    let (target, ph, vh) = self.swing_foot(i, &phases[i], &hip_w, trunk, desired)?;
-                    out.footholds[i] = hip_w + trunk.r_yaw * target;
-                    out.desired_feet[i] = hip_w + trunk.r_yaw * ph;
-                    self.position_target(i, &q, &ph, &vh, &trunk.to_trunk, &trunk.g_body)
+                    let f = self.swing_foot(i, &gait.phases[i], &hip_w, trunk, desired)?;
+                    out.footholds[i] = hip_w + trunk.r_yaw * f.target;
+                    out.desired_feet[i] = hip_w + trunk.r_yaw * f.p_h;
+                    self.position_target(i, &q, &f.p_h, &f.v_h, &trunk.to_trunk, &trunk.g_body)
                 }
                 LegMode::Recovery => {
-                    let (ph, vh) = self.recovery_foot(i, t_rel);
+                    let (ph, vh) = self.recovery_foot(i, gait.t_rel);
                     out.desired_feet[i] = hip_w + trunk.r_yaw * ph;
                     self.position_target(i, &q, &ph, &vh, &trunk.to_trunk, &trunk.g_body)
                 }
@@ -844,7 +858,7 @@ impl ForceDistributionController {
         hip_w: &Vector3<f64>,
         trunk: &Trunk,
         d: &Desired,
-    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), CtrlError> {
+    ) -> Result<SwingFoot, CtrlError> {
         let (p, lm) = (&self.params, &self.model.legs[leg]);
         let elapsed = match phase {
             LegPhase::Swing { elapsed, .. } => *elapsed,
@@ -876,8 +890,8 @@ impl ForceDistributionController {
             p.gait.swing_duration,
             p.swing_height,
         )?;
-        let (ph, vh) = swing.sample(elapsed);
-        Ok((target, ph, vh))
+        let (p_h, v_h) = swing.sample(elapsed);
+        Ok(SwingFoot { target, p_h, v_h })
     }
 
     /// A recovering foot (4.3.4), relative to its hip in heading axes: straight down from
@@ -922,18 +936,20 @@ impl Controller for ForceDistributionController {
         self.yaw_des = wrap(self.yaw_des + self.command.yaw_rate * dt);
         // Gait phase and contact: who swings, who stands, who lost the ground (4.3.1, 4.3.4).
         let feet = self.measure_feet(obs, &trunk);
-        let phases: [LegPhase; NUM_LEGS] = std::array::from_fn(|i| self.leg_phase(i, t_rel));
-        self.update_leg_modes(&phases, &feet.heading, obs, t_rel);
+        let gait = GaitNow {
+            t_rel,
+            phases: std::array::from_fn(|i| self.leg_phase(i, t_rel)),
+        };
+        self.update_leg_modes(&gait, &feet.heading, obs);
         let stance = self.stance_legs();
         // Pose finder (4-34)–(4-37) on the ground through the contacts.
         self.fit_ground(&stance, &feet.world);
-        let desired = self.desired_motion(&feet.world, &phases, &trunk);
+        let desired = self.desired_motion(&feet.world, &gait.phases, &trunk);
         // Virtual model (4-39) and the force-distribution QP (4-40)–(4-43).
         let wrench = self.wrench(&desired, &trunk, t_rel, dt);
         let (qp_forces, qp_tick) = self.distribute(stance, &feet.world, &trunk.com, &wrench);
         // Stance torques (4-44); footholds, swing ellipses and the joint PD (4-38).
-        let legs =
-            self.leg_commands(obs, &trunk, &feet.world, &phases, &desired, &qp_forces, t_rel)?;
+        let legs = self.leg_commands(obs, &trunk, &feet.world, &gait, &desired, &qp_forces)?;
 
         let xy: [Vector2<f64>; NUM_LEGS] = std::array::from_fn(|i| feet.world[i].xy());
         self.telemetry = Telemetry {

@@ -8,6 +8,9 @@
 //! changes: a deliberate change of behaviour records new ones (run with `--nocapture` to see
 //! them), an unintended one is caught here.
 
+// Numeric loops index several arrays at once (as in the crate).
+#![allow(clippy::needless_range_loop)]
+
 use argos_ctrl::{
     Controller, ForceDistributionController, ForceDistributionParams, PlanTracker,
     PlanTrackerParams, Telemetry, WalkCommand,
@@ -92,7 +95,7 @@ fn observation(k: u64, q0: &[f64; 12], base: &Vector3<f64>) -> Observation {
         Vector3::new(0.06 * (2.0 * t).cos(), 0.06 * (3.0 * t).cos(), 0.15);
     for i in 0..NUM_LEGS {
         // Blocks of 20 ms; a quarter of them without force.
-        let on = mix(k / 20, i as u64) % 4 != 0;
+        let on = !mix(k / 20, i as u64).is_multiple_of(4);
         let fz = if on { 130.0 + 40.0 * (5.0 * t + i as f64).sin() } else { 0.0 };
         obs.foot_forces[i] = Vector3::new(0.1 * fz, -0.05 * fz, fz);
         obs.contact[i] = on;

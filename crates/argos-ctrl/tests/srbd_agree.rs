@@ -14,6 +14,9 @@
 //! analytic Jacobians; 1's Jacobians match central differences. This test lives in
 //! argos-ctrl, the crate that depends on both argos-kin and argos-to.
 
+// Numeric loops index several arrays at once (as in the crate).
+#![allow(clippy::needless_range_loop)]
+
 use std::collections::HashMap;
 
 use argos_kin::srbd::{FootStack, Mat12, Srbd, SrbdState};
