@@ -1,16 +1,17 @@
 //! Degenerate and infeasible problems beside the Hock–Schittkowski collection, each with
-//! IPOPT's answer (CasADi 3.x's IPOPT, tol 1e-8, from the same start) as its reference:
+//! IPOPT's answer (IPOPT through CasADi, tol 1e-8, from the same start) as its reference,
+//! under its name (each problem's notes are its documentation in the source):
 //!
-//! - complementarity: [`mpcc_corner`] (x₁, x₂ ≥ 0, x₁x₂ ≤ 0: no constraint qualification
-//!   holds at any feasible point, the multipliers are unbounded along the path) and
-//!   [`mpcc_equality`] (x₁x₂ = 0, its Jacobian vanishes at the origin);
-//! - [`dependent_equalities`]: three consistent equalities of rank two (LICQ fails
+//! - complementarity: "mpcc_corner" (x₁, x₂ ≥ 0, x₁x₂ ≤ 0: no constraint qualification
+//!   holds at any feasible point; at the solution the multipliers form an unbounded set) and
+//!   "mpcc_equality" (x₁x₂ = 0, its Jacobian vanishes at the origin);
+//! - "dependent_equalities": three consistent equalities of rank two (LICQ fails
 //!   everywhere, the multipliers are not unique);
-//! - [`singular_hessian`]: a quartic whose Hessian vanishes at the solution (no second-order
+//! - "singular_hessian": a quartic whose Hessian vanishes at the solution (no second-order
 //!   sufficiency; convergence is linear at best);
-//! - infeasible: [`infeasible_linear`] (two parallel half-planes that do not meet),
-//!   [`infeasible_box`] (a linear equality that misses the bound box) and
-//!   [`infeasible_nonconvex`] (a parabola and a line that do not meet: two nonconvex
+//! - infeasible: "infeasible_linear" (two parallel half-planes that do not meet),
+//!   "infeasible_box" (a linear equality that misses the bound box) and
+//!   "infeasible_nonconvex" (a parabola and a line that do not meet: two nonconvex
 //!   equalities).
 
 use super::Problem;

@@ -6,10 +6,13 @@
 //! that differs from the published value by more than 1e-6 (relative), the problem's
 //! documentation gives both and why (a local minimum HS lists too; a published figure that
 //! the published data do not reproduce, IPOPT ending below it). The formulas were
-//! cross-checked against the transcriptions of OptimizationProblems.jl and CUTEst's SIF files
-//! (where those two differ from HS, HS is followed: HS54's constraint, HS83's signs, HS108's
-//! thirteenth row, HS117's and HS119's constraints) and each against IPOPT through CasADi
-//! (`benches/reference/nlp_vs_ipopt.py`, written independently).
+//! cross-checked against the transcriptions of OptimizationProblems.jl (JuMP) and of CUTEst's
+//! SIF files (S2MPJ); where OptimizationProblems.jl departs from HS and the SIF file (HS54's
+//! constraint, HS83's signs, HS70's Stirling factor, HS108's thirteenth row, HS117's and
+//! HS119's constraints, HS118's ramp ranges, the ½ in front of the least-squares objectives),
+//! HS and the SIF file are followed. Each problem was also solved by IPOPT through CasADi
+//! from a transcription written independently (`benches/reference/nlp_vs_ipopt.py`); the
+//! optima agree with the published ones but where the problem's documentation says otherwise.
 //!
 //! Left out (13 of 119; 106 in the collection):
 //! - HS67: its functions are defined by an iterative subprocess (a fixed point solved to a

@@ -274,6 +274,10 @@ const HS070_Y: [f64; 19] = [
     0.257, 0.159, 0.0869, 0.0453, 0.01509, 0.00189,
 ];
 
+/// HS70's 2π, rounded as HS has it.
+#[allow(clippy::approx_constant)]
+const HS070_TWO_PI: f64 = 6.2832;
+
 problem!(
     /// HS70: a fit of 19 points; f* = 0.007498464 (the model as CUTEst's SIF file has it, the
     /// Stirling factor 1 + 1/(12x) dividing; multiplying, the optimum is 0.01057).
@@ -292,7 +296,7 @@ problem!(
             let term = |a: D, scale: D, base: D, width: D| {
                 scale / ((a * 12.0).recip() + 1.0)
                     * pow(base, a)
-                    * (a / 6.2832).sqrt()
+                    * (a / HS070_TWO_PI).sqrt()
                     * pow(c::<D>(ci), a - 1.0)
                     * (a - b * a * ci / width).exp()
             };
@@ -860,7 +864,7 @@ problem!(
         .lower(&[0.001, 0.001, 100.0, 130.0, 170.0, 5.0, 5.0, 5.0])
         .upper(&[0.499, 0.499, 180.0, 210.0, 240.0, 25.0, 25.0, 25.0])
         .ge(1)
-        .reached(1136.307_303_6, 1138.416240),
+        .reached(1136.3073036, 1138.416240),
     |x, g| {
         g[0] = c::<D>(1.0) - x[0] - x[1];
         let density = |w: D, mean: D, sd: D, y: f64| {
@@ -885,7 +889,7 @@ problem!(
         .lower(&[100.0, 1000.0, 1000.0, 10.0, 10.0, 10.0, 10.0, 10.0])
         .upper(&[10000.0, 10000.0, 10000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0])
         .ge(6)
-        .reached(7049.247_897_7, 7049.330923),
+        .reached(7049.2478977, 7049.330923),
     |x, g| {
         g[0] = c::<D>(1.0) - (x[3] + x[5]) * 0.0025;
         g[1] = c::<D>(1.0) - (x[4] + x[6] - x[3]) * 0.0025;
@@ -964,7 +968,7 @@ problem!(
         .upper(&[INF, INF, 0.55, 0.55, 252.0, 252.0, 252.0, 800.0, 800.0])
         .eq(6)
         .ge(4)
-        .reached(5326.851_310_2, 5362.06928),
+        .reached(5326.8513102, 5362.06928),
     |x, g| {
         let (a, b, cc) = (50.176, 0.25f64.sin(), 0.25f64.cos());
         let s = |v: D| (v - 0.25).sin();
