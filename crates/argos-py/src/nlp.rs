@@ -27,7 +27,7 @@
 use argos::to::elements::Elements;
 use argos::to::nmpc::{self, NmpcError, NmpcOptions, NmpcSolver};
 use argos::to::ocp::{FinalTime, Method, Objective, Transcription};
-use argos::to::problems::{AdNlp, TestProblem};
+use argos::to::problems::{self, AdNlp, Reference, TestProblem};
 use argos::to::single_shooting::{ShootingError, SingleShooting};
 use argos::to::two_link::{SwingUp, TwoLink};
 use argos::to::{self, EvalError, INF, IpmOptions, Nlp, Solution, SolveError};
@@ -628,27 +628,106 @@ pub(crate) fn nlp_solve<'py>(
     }
 }
 
-/// The built-in test problems, those with a known optimum first, in the order of
+/// The short set of built-in test problems, those with a known optimum first, in the order of
 /// [`TestProblem::SOLVABLE`].
-fn all_problems() -> Vec<TestProblem> {
+fn short_set() -> Vec<TestProblem> {
     let mut v = TestProblem::SOLVABLE.to_vec();
     v.push(TestProblem::Infeasible);
     v
 }
 
+/// A short-set problem's name ("Hs071").
 fn problem_name(p: TestProblem) -> String {
     format!("{p:?}")
 }
 
+/// A built-in test problem: of the short set, or of the collections of
+/// [`argos::to::problems`] (the Hock–Schittkowski collection, the degenerate problems).
+enum Builtin {
+    /// [`TestProblem`] (its old names, "Hs071").
+    Short(TestProblem),
+    /// [`problems::Problem`] (the collections' names, "hs071").
+    Collection(problems::Problem),
+}
+
+impl Builtin {
+    /// The problem named `name`: a collection's name exactly ("hs071"), else a short-set name
+    /// in any case ("Hs071", "infeasible"), else a collection's name in any case ("HS071").
+    fn find(name: &str) -> Option<Builtin> {
+        let exact = problems::all().into_iter().find(|p| p.name() == name);
+        let short = || {
+            short_set()
+                .into_iter()
+                .find(|p| problem_name(*p).eq_ignore_ascii_case(name))
+        };
+        exact
+            .map(Builtin::Collection)
+            .or_else(|| short().map(Builtin::Short))
+            .or_else(|| problems::get(name).map(Builtin::Collection))
+    }
+    fn name(&self) -> String {
+        match self {
+            Builtin::Short(p) => problem_name(*p),
+            Builtin::Collection(p) => p.name().to_string(),
+        }
+    }
+    /// The optimum a solver should reach (None: infeasible) and the published one.
+    fn optima(&self) -> (Option<f64>, Option<f64>) {
+        match self {
+            Builtin::Short(p) => (p.optimum(), p.optimum()),
+            Builtin::Collection(p) => match p.reference() {
+                Reference::Optimal { optimum, published } => (Some(optimum), Some(published)),
+                Reference::Infeasible => (None, None),
+            },
+        }
+    }
+    fn solve(self, opts: &IpmOptions) -> Result<Solution, SolveError> {
+        match self {
+            Builtin::Short(p) => to::solve(&mut AdNlp(p), opts),
+            Builtin::Collection(p) => to::solve(&mut AdNlp(p), opts),
+        }
+    }
+}
+
+/// The names of the set `set` ("short", "hs", "degenerate", "all"), in order.
+fn set_names(set: &str, include_infeasible: bool) -> PyResult<Vec<String>> {
+    let short = || {
+        short_set()
+            .into_iter()
+            .filter(|p| include_infeasible || p.optimum().is_some())
+            .map(problem_name)
+            .collect::<Vec<_>>()
+    };
+    let of = |v: Vec<problems::Problem>| -> Vec<String> {
+        v.into_iter()
+            .filter(|p| include_infeasible || p.optimum().is_some())
+            .map(|p| p.name().to_string())
+            .collect()
+    };
+    Ok(match set {
+        "short" => short(),
+        "hs" => of(problems::hs::collection()),
+        "degenerate" => of(problems::degenerate::collection()),
+        "all" => of(problems::all()),
+        _ => {
+            return Err(invalid(format!(
+                "unknown test-problem set {set:?}; expected short, hs, degenerate or all"
+            )));
+        }
+    })
+}
+
 /// The native side of ``argos.nlp.test_problem_names`` (which documents it).
 #[pyfunction]
-#[pyo3(name = "_nlp_test_problem_names", signature = (*, include_infeasible = false))]
-pub(crate) fn nlp_test_problem_names(include_infeasible: bool) -> Vec<String> {
-    all_problems()
-        .into_iter()
-        .filter(|p| include_infeasible || p.optimum().is_some())
-        .map(problem_name)
-        .collect()
+#[pyo3(
+    name = "_nlp_test_problem_names",
+    signature = (*, include_infeasible = false, collection = "short")
+)]
+pub(crate) fn nlp_test_problem_names(
+    include_infeasible: bool,
+    collection: &str,
+) -> PyResult<Vec<String>> {
+    set_names(collection, include_infeasible)
 }
 
 /// The native side of ``argos.nlp.solve_test_problem`` (which documents it).
@@ -688,25 +767,24 @@ pub(crate) fn nlp_solve_test_problem<'py>(
         refinement_tol,
         bound_mult_init,
     )?;
-    let problems = all_problems();
-    let Some(&problem) = problems
-        .iter()
-        .find(|p| problem_name(**p).eq_ignore_ascii_case(name))
-    else {
-        let names: Vec<String> = problems.into_iter().map(problem_name).collect();
+    let Some(problem) = Builtin::find(name) else {
+        let mut names = set_names("short", true)?;
+        names.extend(set_names("all", true)?);
         return Err(invalid(format!(
             "unknown test problem {name:?}; expected one of {}",
             names.join(", ")
         )));
     };
-    let result = py.detach(|| to::solve(&mut AdNlp(problem), &opts));
+    let (name, (optimum, published)) = (problem.name(), problem.optima());
+    let result = py.detach(|| problem.solve(&opts));
     let sol = result.map_err(|e| match e {
         SolveError::Problem(_) | SolveError::Options(_) => invalid(e.to_string()),
         SolveError::Start(_) => NlpError::new_err(e.to_string()),
     })?;
     let d = solution_dict(py, &sol)?;
-    d.set_item("name", problem_name(problem))?;
-    d.set_item("optimum", problem.optimum())?;
+    d.set_item("name", name)?;
+    d.set_item("optimum", optimum)?;
+    d.set_item("published", published)?;
     Ok(d)
 }
 

@@ -115,11 +115,14 @@ NlpResult.__doc__ = """The result of :func:`solve` (see there)."""
 
 
 class TestProblemResult(NlpResult):
-    """The result of :func:`solve_test_problem`: :func:`solve`'s with the problem's ``name``
-    and its known optimal objective ``optimum`` (None for "Infeasible")."""
+    """The result of :func:`solve_test_problem`: :func:`solve`'s with the problem's ``name``,
+    the optimal objective ``optimum`` a solver should reach from the problem's start (IPOPT's)
+    and the ``published`` one (the literature's; they differ where the problem's documentation
+    in argos-to says why), both None for the infeasible problems."""
 
     name: str
     optimum: Optional[float]
+    published: Optional[float]
 
 
 TwoLinkResult = TypedDict(
@@ -295,12 +298,26 @@ def solve(
     )
 
 
-def test_problem_names(*, include_infeasible: bool = False) -> list[str]:
-    """The names of argos-to's built-in test problems (``argos::to::problems::TestProblem``):
-    Rosenbrock, 20 Hock-Schittkowski problems ("Hs001" ... "Hs076", HS071 is "Hs071") and
-    "Degenerate" (two linearly dependent active constraints), each with a known optimum; with
-    ``include_infeasible`` also "Infeasible" (no feasible point)."""
-    return list(_nlp_test_problem_names(include_infeasible=include_infeasible))
+def test_problem_names(
+    *, include_infeasible: bool = False, collection: str = "short"
+) -> list[str]:
+    """The names of argos-to's built-in test problems (``argos::to::problems``), by
+    ``collection``:
+
+    - "short" (the default): ``TestProblem``'s set, Rosenbrock, 20 Hock-Schittkowski problems
+      ("Hs001" ... "Hs076", HS071 is "Hs071") and "Degenerate" (two linearly dependent active
+      constraints); with ``include_infeasible`` also "Infeasible" (no feasible point);
+    - "hs": the Hock-Schittkowski collection, every smooth problem of HS1-HS119 ("hs001" ...
+      "hs119", 106 problems);
+    - "degenerate": the degenerate problems beside it ("mpcc_corner", "mpcc_equality",
+      "dependent_equalities", "singular_hessian"); with ``include_infeasible`` also
+      "infeasible_linear", "infeasible_box", "infeasible_nonconvex";
+    - "all": "hs" then "degenerate".
+
+    Raises InvalidInputError for another ``collection``."""
+    return list(
+        _nlp_test_problem_names(include_infeasible=include_infeasible, collection=collection)
+    )
 
 
 # Not a test for pytest to collect when a test module imports it.
@@ -318,11 +335,13 @@ def solve_test_problem(
     refinement_tol: float | None = None,
     bound_mult_init: str = "constant",
 ) -> TestProblemResult:
-    """Solves the built-in test problem ``name`` (one of :func:`test_problem_names`, case
-    ignored) with exact derivatives by automatic differentiation, entirely in Rust (the GIL is
-    released), with the options of :func:`solve`. Returns :func:`solve`'s dict with ``name`` and
-    the known optimal objective ``optimum`` (None for "Infeasible"). Raises InvalidInputError
-    for an unknown name, a non-positive ``tol``, an unknown ``barrier`` or ``bound_mult_init``."""
+    """Solves the built-in test problem ``name`` (one of :func:`test_problem_names` of any
+    collection, case ignored; "Hs071" and "hs071" are the same problem) with exact derivatives
+    by automatic differentiation, entirely in Rust (the GIL is released), with the options of
+    :func:`solve`. Returns :func:`solve`'s dict with ``name`` (as listed), the optimal objective
+    ``optimum`` to reach and the ``published`` one (None for the infeasible problems). Raises
+    InvalidInputError for an unknown name, a non-positive ``tol``, an unknown ``barrier`` or
+    ``bound_mult_init``."""
     return cast(
         TestProblemResult,
         _nlp_solve_test_problem(
