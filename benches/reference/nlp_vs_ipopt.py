@@ -20,8 +20,9 @@ the median time of a solve over ``--repeats`` solves: the solvers' own figures (
 ``solve_time``, IPOPT's ``t_wall_total`` from CasADi's stats) and the wall clock of the Python
 call, with their ratio argos / IPOPT (< 1: argos faster). A check column evaluates the CasADi
 formulation at argos's final point: its objective must equal argos's and (for the feasible
-problems) its constraints and bounds must hold (to 1e-6), so a mistranscribed problem shows up
-even where both solvers agree. The summary gives the median iteration counts of both.
+problems) its constraints and bounds must hold (to 1e-6, beyond the bound relaxation of 1e-8
+max(1, |bound|) both solvers apply), so a mistranscribed problem shows up even where both
+solvers agree. The summary gives the median iteration counts of both.
 
 A problem agrees when both solvers end optimal at the same objective (1e-6, as above) and the
 check holds, or, for the infeasible ones, when both report infeasibility. The disagreements of
@@ -1229,9 +1230,15 @@ def check_error(p: Problem, fg: ca.Function, x: np.ndarray, f_argos: float) -> f
     if p.name in INFEASIBLE:
         return err
     lbx, ubx = _bounds(p.lbx, p.n, -INF), _bounds(p.ubx, p.n, INF)
-    viol = [0.0]
-    viol += [lo - v for lo, v in zip(lbx, x)] + [v - hi for hi, v in zip(ubx, x)]
-    viol += [lo - v for lo, v in zip(p.lbg, g)] + [v - hi for hi, v in zip(p.ubg, g)]
+    # Beyond the bounds relaxed as both solvers relax them (IPOPT's bound_relax_factor 1e-8:
+    # each bound moves out by 1e-8 max(1, |bound|); HS109's x <= 252 ends 2.5e-6 past 252).
+    def out(lo: float, v: float, hi: float) -> float:
+        past = max(lo - v, v - hi)
+        bound = lo if lo - v > v - hi else hi
+        return past - 1.01e-8 * max(1.0, abs(bound)) if past > 0 else 0.0
+
+    viol = [0.0] + [out(lo, v, hi) for lo, v, hi in zip(lbx, x, ubx)]
+    viol += [out(lo, v, hi) for lo, v, hi in zip(p.lbg, g, p.ubg)]
     return max(err, max(viol))
 
 
