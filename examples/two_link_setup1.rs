@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release --example two_link_setup1 -- [OUT.csv]`
 
-use argos::cli::TwoLinkMethod;
+use argos::two_link::TwoLinkMethod;
 use argos::two_link::{Problem, report, require_optimal, solve, write_csv};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

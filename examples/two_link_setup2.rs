@@ -7,7 +7,7 @@
 //!
 //! `cargo run --release --example two_link_setup2`
 
-use argos::cli::TwoLinkMethod;
+use argos::two_link::TwoLinkMethod;
 use argos::two_link::{Problem, method_name, require_optimal, solve};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -7,7 +7,7 @@
 //!
 //! `cargo run --release --example two_link_setup3 -- [T]`
 
-use argos::cli::TwoLinkMethod;
+use argos::two_link::TwoLinkMethod;
 use argos::two_link::{Problem, report, require_optimal, solve};
 use argos_to::nmpc::rk4_step;
 

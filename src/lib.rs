@@ -9,8 +9,16 @@
 //! - [`ctrl`] (`argos-ctrl`): the `Controller` trait and controllers;
 //! - [`to`] (`argos-to`): the NLP solver (and, in their issues, transcriptions and the
 //!   trajectory optimisation);
-//! - [`scenario`]: the closed loop of simulator and controller.
-//!
+//! - [`scenario`]: the closed loop of simulator and controller (recorded or not);
+//! - [`walk`], [`optimize`], [`two_link`]: the thesis's experiments (walking runs of
+//!   frameworks 1 and 2, the trot's trajectory optimisation and its tracking, the two-link
+//!   benchmarks of 3.6);
+//! - [`record`]: MCAP files (schemas, writing, reading); [`report`] and [`plot`]: the thesis's
+//!   figures of a recorded run; [`output`]: renderings of results;
+//! - [`progress`]: progress bars and Ctrl-C for long runs;
+//! - [`Error`]: what the library's functions return when a request cannot be done;
+//! - [`cli`]: the `argos` command line, on top of all of the above (nothing in the library
+//!   depends on it).
 #![warn(missing_docs)]
 
 pub use argos_ctrl as ctrl;
@@ -22,11 +30,15 @@ pub use argos_to as to;
 // terminal (clap prints doc comments verbatim), not intra-doc links.
 #[allow(rustdoc::broken_intra_doc_links)]
 pub mod cli;
+pub mod error;
 pub mod optimize;
 pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod record;
 pub mod report;
 pub mod scenario;
 pub mod two_link;
 pub mod walk;
+
+pub use error::Error;

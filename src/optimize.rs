@@ -1,7 +1,6 @@
 //! `argos optimize`: the trajectory optimisation of the Argos trot (thesis 4.4) and, with
 //! `--track`, the plan followed by the simulated robot ([`argos_ctrl::PlanTracker`]).
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use argos_ctrl::{Controller, FaultCounts, PlanTracker, PlanTrackerParams};
@@ -12,10 +11,10 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use serde_json::{Value, json};
 
-use crate::cli::CliError;
-use crate::record::{Recorder, plan_messages, schemas};
-use crate::scenario::{self, Flow, RunSummary};
-use crate::walk::Progress;
+use crate::Error;
+use crate::progress::{Progress, with_progress};
+use crate::record::Recorder;
+use crate::scenario::{self, RunSummary};
 
 /// Solves `setup` with argos's interior point (tolerance 1e-8), barrier strategy `barrier` and
 /// the start's bound multipliers `bound_mult_init`.
@@ -24,7 +23,7 @@ pub fn optimize(
     verbose: bool,
     barrier: argos_to::Barrier,
     bound_mult_init: argos_to::BoundMultInit,
-) -> Result<TrotSolution, CliError> {
+) -> Result<TrotSolution, Error> {
     let options = argos_to::IpmOptions {
         verbose,
         barrier,
@@ -73,68 +72,8 @@ pub fn solve_summary(setup: &TrotSetup, sol: &TrotSolution) -> Value {
 
 /// Writes a plan to MCAP: `/plan` (`argos.PlanState`) and `/plan_scene` (planned CoM and path,
 /// footholds, force arrows) every 10 ms, and `summary` as metadata.
-pub fn write_plan_mcap(plan: &Plan, summary: &Value, path: &Path) -> Result<(), CliError> {
-    let f = std::fs::File::create(path).map_err(|e| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    let run = || -> Result<(), mcap::McapError> {
-        let mut w = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .profile("")
-            .create(std::io::BufWriter::new(f))?;
-        let all = schemas();
-        let schema = |name: &str| {
-            all.iter()
-                .find(|(n, _)| *n == name)
-                .expect("known")
-                .1
-                .to_string()
-        };
-        let plan_sid = w.add_schema(
-            "argos.PlanState",
-            "jsonschema",
-            schema("argos.PlanState").as_bytes(),
-        )?;
-        let scene_sid = w.add_schema(
-            "foxglove.SceneUpdate",
-            "jsonschema",
-            schema("foxglove.SceneUpdate").as_bytes(),
-        )?;
-        let c_plan = w.add_channel(plan_sid, "/plan", "json", &BTreeMap::new())?;
-        let c_scene = w.add_channel(scene_sid, "/plan_scene", "json", &BTreeMap::new())?;
-        let offset = Vector3::zeros();
-        let n = (plan.duration() / 0.01).round() as u32;
-        for k in 0..=n {
-            let t = (k as f64 * 0.01).min(plan.duration());
-            let (msg, sc) = plan_messages(plan, &offset, t);
-            let ns = (t * 1e9).round() as u64;
-            for (ch, seq, m) in [(c_plan, 2 * k, msg), (c_scene, 2 * k + 1, sc)] {
-                w.write_to_known_channel(
-                    &mcap::records::MessageHeader {
-                        channel_id: ch,
-                        sequence: seq,
-                        log_time: ns,
-                        publish_time: ns,
-                    },
-                    m.to_string().as_bytes(),
-                )?;
-            }
-        }
-        let mut meta = BTreeMap::new();
-        meta.insert("summary_json".to_string(), summary.to_string());
-        meta.insert(
-            "plan_json".to_string(),
-            serde_json::to_string(plan).expect("serialisable"),
-        );
-        w.write_metadata(&mcap::records::Metadata {
-            name: "argos.summary".into(),
-            metadata: meta,
-        })?;
-        w.finish()?;
-        Ok(())
-    };
-    run().map_err(|e| CliError::Record(e.into()))
+pub fn write_plan_mcap(plan: &Plan, summary: &Value, path: &Path) -> Result<(), Error> {
+    Ok(crate::record::write_plan(plan, summary, path)?)
 }
 
 /// A tracked plan.
@@ -198,7 +137,7 @@ pub fn track(
     out: Option<&Path>,
     record_rate: f64,
     progress: Progress,
-) -> Result<TrackResult, CliError> {
+) -> Result<TrackResult, Error> {
     let mut ctrl = PlanTracker::new(model.clone(), plan.clone(), params)?;
     let q0 = ctrl.initial_joint_angles();
     let ground = sim_config.terrain.height(0.0, 0.0);
@@ -226,7 +165,7 @@ pub fn track(
         }
     }
     sim.reset(&state)?;
-    let mut recorder = match out {
+    let recorder = match out {
         Some(path) => {
             let mut r = Recorder::create(path, &sim, urdf, ctrl.name(), record_rate)?;
             r.set_plan(plan.clone(), offset);
@@ -235,67 +174,57 @@ pub fn track(
         None => None,
     };
     let t_end = plan.duration();
-    let mut record_error = None;
     let mut trace = Vec::new();
     let mut final_actual = None;
     let mut vx_sum = (0.0, 0usize);
     let mut max_error: f64 = 0.0;
     let mut t_start = None;
     let mut last = None;
-    let summary = scenario::run(&mut sim, &mut ctrl, t_end + hold, |sim, obs, cmd, tel| {
-        if let Some(tel) = tel {
-            // The controller's tick time, from the plan's start.
-            let t_plan = tel.t - *t_start.get_or_insert(tel.t);
-            let mut planned = plan.state(t_plan.min(t_end));
-            planned[0] += offset.x;
-            planned[1] += offset.y;
-            let p = Vector3::new(planned[0], planned[1], planned[2]);
-            let c = tel.com;
-            last = Some((p, c));
-            if t_plan <= t_end {
-                max_error = max_error.max((p - c).xy().norm());
-                vx_sum = (vx_sum.0 + obs.base_linear_velocity.x, vx_sum.1 + 1);
-                let e = obs.base_euler();
-                let v = obs.base_linear_velocity;
-                let feet = sim.foot_positions();
-                trace.push(TrackSample {
-                    t: t_plan,
-                    planned,
-                    com: [c.x, c.y, c.z],
-                    euler: [e.x, e.y, e.z],
-                    velocity: [v.x, v.y, v.z],
-                    feet: std::array::from_fn(|i| {
-                        let r = model.legs[i].foot_radius;
-                        [feet[i].x, feet[i].y, feet[i].z - r]
-                    }),
-                    forces: std::array::from_fn(|i| {
-                        let f = obs.foot_forces[i];
-                        [f.x, f.y, f.z]
-                    }),
-                    tau: obs.tau,
-                });
+    let summary = scenario::run_recorded(
+        &mut sim,
+        &mut ctrl,
+        t_end + hold,
+        recorder,
+        |sim, obs, _, tel| {
+            if let Some(tel) = tel {
+                // The controller's tick time, from the plan's start.
+                let t_plan = tel.t - *t_start.get_or_insert(tel.t);
+                let mut planned = plan.state(t_plan.min(t_end));
+                planned[0] += offset.x;
+                planned[1] += offset.y;
+                let p = Vector3::new(planned[0], planned[1], planned[2]);
+                let c = tel.com;
+                last = Some((p, c));
+                if t_plan <= t_end {
+                    max_error = max_error.max((p - c).xy().norm());
+                    vx_sum = (vx_sum.0 + obs.base_linear_velocity.x, vx_sum.1 + 1);
+                    let e = obs.base_euler();
+                    let v = obs.base_linear_velocity;
+                    let feet = sim.foot_positions();
+                    trace.push(TrackSample {
+                        t: t_plan,
+                        planned,
+                        com: [c.x, c.y, c.z],
+                        euler: [e.x, e.y, e.z],
+                        velocity: [v.x, v.y, v.z],
+                        feet: std::array::from_fn(|i| {
+                            let r = model.legs[i].foot_radius;
+                            [feet[i].x, feet[i].y, feet[i].z - r]
+                        }),
+                        forces: std::array::from_fn(|i| {
+                            let f = obs.foot_forces[i];
+                            [f.x, f.y, f.z]
+                        }),
+                        tau: obs.tau,
+                    });
+                }
+                if t_plan >= t_end && final_actual.is_none() {
+                    final_actual = Some((p, c));
+                }
             }
-            if t_plan >= t_end && final_actual.is_none() {
-                final_actual = Some((p, c));
-            }
-        }
-        if let Some(r) = recorder.as_mut() {
-            let res = r
-                .record(sim, obs, cmd)
-                .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)));
-            if let Err(e) = res {
-                record_error = Some(e);
-                return Flow::Stop("recording failed".into());
-            }
-        }
-        progress(obs.t)
-    });
-    if let Some(r) = recorder {
-        r.finish(&summary)?;
-    }
-    if let Some(e) = record_error {
-        return Err(e.into());
-    }
+            progress(obs.t)
+        },
+    )?;
     let (p, c) = final_actual.unwrap_or_else(|| {
         trace
             .last()
@@ -370,7 +299,7 @@ pub struct OptimizeArgs {
 
 impl OptimizeArgs {
     /// The problem these arguments pose.
-    pub fn setup(&self, model: &RobotModel) -> Result<TrotSetup, CliError> {
+    pub fn setup(&self, model: &RobotModel) -> Result<TrotSetup, Error> {
         if self.steps == 0 {
             return Err(argos_to::trot::TrotError::InvalidSetup("steps must be ≥ 1".into()).into());
         }
@@ -413,18 +342,17 @@ impl OptimizeArgs {
     }
 }
 
-/// Runs `argos optimize`; `progress` is called during a tracked run.
-pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<String, CliError> {
+/// Runs `argos optimize` and returns what it prints: the solve, the plan's joint torques and,
+/// with `track`, the tracked run (with a progress bar); writes the plan JSON, MCAP, figures
+/// and report the arguments ask for.
+pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<String, Error> {
     let setup = args.setup(model)?;
     let sol = optimize(&setup, args.verbose, args.barrier, args.bound_mult_init)?;
     let mut summary = solve_summary(&setup, &sol);
     summary["barrier"] = serde_json::to_value(args.barrier)?;
     summary["bound_mult_init"] = serde_json::to_value(args.bound_mult_init)?;
     if let Some(p) = &args.plan_json {
-        std::fs::write(p, serde_json::to_string_pretty(&sol.plan)?).map_err(|e| CliError::Io {
-            path: p.display().to_string(),
-            message: e.to_string(),
-        })?;
+        std::fs::write(p, serde_json::to_string_pretty(&sol.plan)?).map_err(|e| Error::io(p, e))?;
     }
     let mut text = format!(
         "trajectory optimisation of the trot (thesis 4.4): target v_x {} m/s, {} steps, h = {} s, T = {:.2} s\n\
@@ -458,7 +386,7 @@ pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<St
     let mut tracked = None;
     if args.track {
         let sim_config = SimConfig::default();
-        let r = crate::cli::with_progress(sol.plan.duration() + args.hold, |progress| {
+        let r = with_progress(sol.plan.duration() + args.hold, |progress| {
             track(
                 model,
                 &sol.plan,
@@ -499,12 +427,7 @@ pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<St
     }
     if let (Some(dir), Some(path)) = (&args.report, &args.out) {
         let rep = crate::report::report(path, dir, None)?;
-        text.push_str(&format!(
-            "report: {} figures in {} (open {})\n",
-            rep.figures.len(),
-            rep.dir.display(),
-            rep.index_html.display()
-        ));
+        text.push_str(&rep.line());
         summary["report"] = serde_json::to_value(&rep)?;
     }
     if args.json {
@@ -523,12 +446,9 @@ pub fn write_plots(
     model: &RobotModel,
     plan: &Plan,
     track: Option<&TrackResult>,
-) -> Result<Vec<std::path::PathBuf>, CliError> {
+) -> Result<Vec<std::path::PathBuf>, Error> {
     use crate::plot::{OTHER, PLANNED, Panel, SIMULATED, Series, write_panels};
-    std::fs::create_dir_all(dir).map_err(|e| CliError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let dt = 0.01;
     let samples = plan.samples(dt);
     // The plan in the simulated run's frame.
@@ -557,7 +477,7 @@ pub fn write_plots(
         series: std::iter::once(p).chain(s).collect(),
     };
     let mut files = Vec::new();
-    let mut write = |name: &str, what: &str, panels: Vec<Panel>| -> Result<(), CliError> {
+    let mut write = |name: &str, what: &str, panels: Vec<Panel>| -> Result<(), Error> {
         let path = dir.join(name);
         write_panels(&path, &format!("{title}: {what}"), "t [s]", &panels)?;
         files.push(path);

@@ -1,5 +1,7 @@
-//! Closed loop: a simulator, a controller and an observer stepped together.
+//! Closed loop: a simulator, a controller and an observer stepped together ([`run`]), and the
+//! same loop recorded to MCAP ([`run_recorded`]).
 
+use std::io::{Seek, Write};
 use std::time::Instant;
 
 use argos_ctrl::{Controller, Telemetry};
@@ -7,6 +9,9 @@ use argos_kin::{JointCommand, NUM_JOINTS, NUM_LEGS, Observation};
 use argos_sim::Sim;
 use nalgebra::Vector3;
 use serde::Serialize;
+
+use crate::Error;
+use crate::record::Recorder;
 
 /// After this many consecutive controller errors the run stops.
 pub const MAX_CONSECUTIVE_CONTROLLER_FAULTS: usize = 50;
@@ -258,4 +263,36 @@ pub fn run(
             f64::INFINITY
         },
     }
+}
+
+/// [`run`] with `recorder`, if given, writing every tick (the state and, where the controller
+/// has it, its telemetry, at the recorder's rate) before `observer` sees it. A recording error
+/// stops the run; the file is finished with the summary either way and the error returned.
+pub fn run_recorded<W: Write + Seek>(
+    sim: &mut Sim,
+    controller: &mut dyn Controller,
+    duration: f64,
+    mut recorder: Option<Recorder<W>>,
+    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
+) -> Result<RunSummary, Error> {
+    let mut record_error = None;
+    let summary = run(sim, controller, duration, |sim, obs, cmd, tel| {
+        if let Some(r) = recorder.as_mut() {
+            let res = r
+                .record(sim, obs, cmd)
+                .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)));
+            if let Err(e) = res {
+                record_error = Some(e);
+                return Flow::Stop("recording failed".into());
+            }
+        }
+        observer(sim, obs, cmd, tel)
+    });
+    if let Some(r) = recorder {
+        r.finish(&summary)?;
+    }
+    if let Some(e) = record_error {
+        return Err(e.into());
+    }
+    Ok(summary)
 }

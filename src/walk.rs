@@ -11,9 +11,10 @@ use argos_kin::{NUM_JOINTS, RobotModel};
 use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
 use serde::Serialize;
 
-use crate::cli::CliError;
+use crate::Error;
+pub use crate::progress::Progress;
 use crate::record::Recorder;
-use crate::scenario::{self, Flow, RunSummary};
+use crate::scenario::{self, RunSummary};
 
 /// Which thesis framework walks. (Made once per run, so the variants' size difference does not
 /// matter.)
@@ -147,10 +148,6 @@ pub struct WalkResult {
     pub faults: FaultCounts,
 }
 
-/// What to do on every control period besides recording: e.g. a progress bar; return
-/// [`Flow::Stop`] to end the run.
-pub type Progress<'a> = &'a mut dyn FnMut(f64) -> Flow;
-
 /// Runs `setup` with `model`, recording to `out` at `record_rate` \[Hz\] if given.
 pub fn walk(
     model: &RobotModel,
@@ -159,9 +156,9 @@ pub fn walk(
     out: Option<&Path>,
     record_rate: f64,
     progress: Progress,
-) -> Result<WalkResult, CliError> {
+) -> Result<WalkResult, Error> {
     if !(setup.duration.is_finite() && setup.duration > 0.0) {
-        return Err(CliError::Ctrl(argos_ctrl::CtrlError::Parameter(format!(
+        return Err(Error::Ctrl(argos_ctrl::CtrlError::Parameter(format!(
             "duration must be positive, got {}",
             setup.duration
         ))));
@@ -182,7 +179,7 @@ pub fn walk(
         }
     };
     sim.reset(&RobotState::standing(model, q0, ground_z, 0.0))?;
-    let mut recorder = match out {
+    let recorder = match out {
         Some(path) => Some(Recorder::create(
             path,
             &sim,
@@ -192,30 +189,13 @@ pub fn walk(
         )?),
         None => None,
     };
-    let mut record_error = None;
-    let summary = scenario::run(
+    let summary = scenario::run_recorded(
         &mut sim,
         ctrl.as_mut(),
         setup.duration,
-        |sim, obs, cmd, tel| {
-            if let Some(r) = recorder.as_mut() {
-                let res = r
-                    .record(sim, obs, cmd)
-                    .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)));
-                if let Err(e) = res {
-                    record_error = Some(e);
-                    return Flow::Stop("recording failed".into());
-                }
-            }
-            progress(obs.t)
-        },
-    );
-    if let Some(r) = recorder {
-        r.finish(&summary)?;
-    }
-    if let Some(e) = record_error {
-        return Err(e.into());
-    }
+        recorder,
+        |_, obs, _, _| progress(obs.t),
+    )?;
     Ok(WalkResult {
         summary,
         command: setup.command,

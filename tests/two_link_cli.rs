@@ -1,6 +1,7 @@
 //! `argos two-link`: the swing-up of thesis 3.6 from the command line — open-loop solves
 //! (collocation, multiple and single shooting) with their JSON, CSV and MCAP, Tables 3-2/3-3
-//! (`--table`, argos's side; the CasADi side runs in pytest), the closed-loop NMPC of Setup 4
+//! (`--table`, argos beside the thesis; CasADi+IPOPT beside argos is
+//! benches/reference/two_link_vs_casadi.py, tested by pytest), the closed-loop NMPC of Setup 4
 //! (`--mpc`), and bad input.
 
 use std::path::{Path, PathBuf};
@@ -224,16 +225,9 @@ fn a_failed_solve_names_its_status_and_exits_non_zero() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "seconds in release; run with --release")]
 fn table_json_has_every_row_with_finite_numbers() {
-    let t = json_of(&argos(&["two-link", "--table", "--json", "--no-casadi"]));
+    let t = json_of(&argos(&["two-link", "--table", "--json"]));
     let rows = t["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 11);
-    assert_eq!(t["casadi"]["available"], false);
-    assert!(
-        t["casadi"]["note"]
-            .as_str()
-            .unwrap()
-            .contains("--no-casadi")
-    );
     let count = |table: &str, method: &str| {
         rows.iter()
             .filter(|r| r["table"] == table && r["problem"]["method"] == method)
@@ -266,7 +260,6 @@ fn table_json_has_every_row_with_finite_numbers() {
         let t_f = a["final_time"].as_f64().unwrap();
         // Within [1, 6] s as the solver relaxes them (1e-8 × max(1, |bound|)).
         assert!((1.0 - 1e-8..=6.0 + 6e-8).contains(&t_f), "{r}");
-        assert!(r["casadi"].is_null() && r["objective_rel_diff"].is_null());
         let single = r["problem"]["method"] == "single-shooting";
         assert_eq!(r["thesis"].is_null(), single, "{r}");
         if single {
@@ -296,16 +289,17 @@ fn table_json_has_every_row_with_finite_numbers() {
     }
     let j = objective("single-shooting", 2, "T = 1.5 s");
     assert!((j - 123.7337).abs() < 1e-3, "{j}");
-    // The CasADi columns (agreement of the objectives within 0.1 %) are tested by pytest
-    // (test_two_link_reference.py), which runs the script's `--json --cases table` mode.
-    // The text form has the three column groups.
-    let out = argos(&["two-link", "--table", "--no-casadi"]);
+    // The agreement with CasADi+IPOPT (objectives within 0.1 %) is tested by pytest
+    // (test_two_link_reference.py) through benches/reference/two_link_vs_casadi.py.
+    // The text form has argos's and the thesis's column groups and names the script.
+    let out = argos(&["two-link", "--table"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
     assert!(
-        text.contains("CasADi+IPOPT: not available: skipped (--no-casadi)"),
+        text.contains("benches/reference/two_link_vs_casadi.py --cases table"),
         "{text}"
     );
+    assert!(text.contains("argos (interior point, exact Hessian)"), "{text}");
     assert!(text.contains("thesis"), "{text}");
     assert_eq!(text.matches("(short horizon)").count(), 2, "{text}");
 }
@@ -416,7 +410,6 @@ fn bad_input_is_an_error_not_a_panic() {
         "cannot be used with",
     );
     check(&["two-link", "--table", "--mpc"], "cannot be used with");
-    check(&["two-link", "--no-casadi"], "--table");
     check(&["two-link", "--solver", "sqp"], "--mpc");
     check(
         &["two-link", "--mpc", "--solver", "newton"],

@@ -37,14 +37,24 @@ transcription). Median over ``--repeats`` solves. Speed-up = IPOPT / argos (> 1:
 Cases: (a) the shared reference, T = 4 s fixed, objective (3-37), all three methods; (b) the
 setups of Tables 3-2 and 3-3: setup 1 (T free), setup 2 with T free and fixed at 6 s.
 
-``--json --cases table`` (what `argos two-link --table` runs, piping this file to ``python -``):
-IPOPT alone (argos's Python package is not needed) on the rows of that table, the cases (b)
-and RK4 single shooting on its short fixed horizons, setup 1 with T = 1 s and setup 2 with
-T = 1.5 s (``ShootingTranscription``, single_shooting.rs's formulation; the tables' own horizons
-are out of single shooting's reach, see docs/solver.md); prints one JSON object ``{"solver",
-"repeats", "rows": [{"method", "setup", "final_time_setting" ("free" or T), "segments",
-"status", "success", "iterations", "solve_time" (t_wall_total, median of --repeats; one solve
-for single shooting), "wall_time", "objective", "max_constraint_violation", "final_time"}]}``.
+``--cases table``: Tables 3-2 and 3-3 side by side, argos against IPOPT on every row of
+``argos two-link --table`` -- the cases (b) and RK4 single shooting on its short fixed horizons,
+setup 1 with T = 1 s and setup 2 with T = 1.5 s (``ShootingTranscription``,
+single_shooting.rs's formulation; the tables' own horizons are out of single shooting's reach,
+see docs/solver.md). argos runs through its Python package (``argos.nlp.two_link``) or, with
+``--argos-cli CMD``, through the CLI's ``CMD two-link --table --json`` (e.g. ``--argos-cli
+target/release/argos``: the table the CLI prints, without the Python package); IPOPT through
+CasADi (median of ``--repeats`` solves, one for single shooting, whose solves take seconds).
+Prints one row per problem with both solvers' iterations, times, objectives, violations and
+final times, and the relative difference of the objectives; exits 1 if a solver does not
+converge or an objective differs by more than 0.1 % (the problem is nonconvex: a different
+local optimum shows there).
+
+``--json --cases table``: IPOPT alone (argos is not needed) on the same rows; prints one JSON
+object ``{"solver", "repeats", "rows": [{"method", "setup", "final_time_setting" ("free" or
+T), "segments", "status", "success", "iterations", "solve_time" (t_wall_total, median of
+--repeats; one solve for single shooting), "wall_time", "objective",
+"max_constraint_violation", "final_time"}]}``.
 
 Checks at argos's solution, in the CasADi formulation: the objective must equal argos's
 (``f chk``), the defects max |g(z)| (``defect``, the dynamics at the collocation points /
@@ -63,8 +73,11 @@ than 0.1 % or argos's defects exceed 1e-8 (or the check of the objective fails).
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import shlex
 import statistics
+import subprocess
 import sys
 import time
 from dataclasses import dataclass
@@ -73,7 +86,7 @@ from typing import Any, Optional
 import casadi as ca
 import numpy as np
 
-# Not needed by ``--json --cases table`` (the CasADi side alone, for `argos two-link --table`).
+# Not needed by ``--json --cases table`` (IPOPT alone) or by ``--cases table --argos-cli``.
 try:
     import argos
     import argos.nlp
@@ -692,7 +705,7 @@ class ShootingTranscription:
         return f, ca.vertcat(*g)
 
 
-# `argos two-link --table`: Tables 3-2 (setup 1, T free in [1, 6] s) and 3-3 (setup 2, T free
+# The rows of `argos two-link --table`: Tables 3-2 (setup 1, T free in [1, 6] s) and 3-3 (setup 2, T free
 # and T = 6 s), and single shooting on the short fixed horizons it can solve (setup 1 T = 1 s,
 # setup 2 T = 1.5 s).
 CASES_TABLE = [
@@ -762,7 +775,7 @@ def ipopt_case(
 
 
 def table_json(repeats: int, with_solutions: bool = False) -> dict[str, Any]:
-    """The CasADi+IPOPT columns of `argos two-link --table`, as one JSON-able dict: ``solver``,
+    """IPOPT on the rows of `argos two-link --table`, as one JSON-able dict: ``solver``,
     ``repeats`` and one row per case of ``CASES_TABLE`` (see :func:`ipopt_case`)."""
     return {
         "solver": f"IPOPT via CasADi {ca.CasadiMeta.version()} (SX, exact Hessian, tol 1e-8)",
@@ -771,27 +784,169 @@ def table_json(repeats: int, with_solutions: bool = False) -> dict[str, Any]:
     }
 
 
+TableKey = tuple[str, int, Optional[float]]  # method, setup, fixed T (None: free)
+
+
+def _key(case: Case) -> TableKey:
+    return (case.method, case.setup, case.final_time)
+
+
+def argos_table_rows(argos_cli: Optional[str] = None) -> dict[TableKey, dict[str, Any]]:
+    """argos on the rows of ``CASES_TABLE``: status, iterations, solve time [s], objective,
+    largest violation and final time, by (method, setup, fixed T or None). From
+    ``argos_cli two-link --table --json`` if given, else from ``argos.nlp.two_link``."""
+    rows: dict[TableKey, dict[str, Any]] = {}
+    if argos_cli:
+        out = subprocess.run(
+            [*shlex.split(argos_cli), "two-link", "--table", "--json"],
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+        for r in json.loads(out)["rows"]:
+            p, a = r["problem"], r["argos"]
+            fixed = p["final_time"].get("Fixed")
+            rows[(p["method"], int(p["setup"]), None if fixed is None else float(fixed))] = {
+                k: a[k]
+                for k in (
+                    "status",
+                    "iterations",
+                    "solve_time",
+                    "objective",
+                    "max_constraint_violation",
+                    "final_time",
+                )
+            }
+        return rows
+    if argos is None:
+        raise RuntimeError(
+            "argos runs through its Python package (bash scripts/test.sh) or --argos-cli"
+        )
+    for case in CASES_TABLE:
+        res = argos.nlp.two_link(case.method, segments=SEGMENTS, **case.argos_kwargs())
+        rows[_key(case)] = {
+            "status": res["status"],
+            "iterations": int(res["iterations"]),
+            "solve_time": float(res["solve_time"]),
+            "objective": float(res["objective"]),
+            "max_constraint_violation": float(res["max_violation"]),
+            "final_time": float(res["final_time"]),
+        }
+    return rows
+
+
+@dataclass
+class TableRow:
+    """One row of the side-by-side table: the case, argos's and IPOPT's numbers."""
+
+    case: Case
+    argos: dict[str, Any]
+    ipopt: dict[str, Any]
+
+    @property
+    def rel_diff(self) -> float:
+        return _rel(self.argos["objective"], self.ipopt["objective"])
+
+    @property
+    def ok(self) -> bool:
+        return (
+            self.argos["status"] == "optimal"
+            and self.ipopt["success"]
+            and self.rel_diff <= OBJECTIVE_TOLERANCE
+        )
+
+
+def table_compare(repeats: int, argos_cli: Optional[str] = None) -> list[TableRow]:
+    """argos (:func:`argos_table_rows`) beside IPOPT (:func:`ipopt_case`) on every row of
+    ``CASES_TABLE``."""
+    ours = argos_table_rows(argos_cli)
+    missing = [c for c in CASES_TABLE if _key(c) not in ours]
+    if missing:
+        raise RuntimeError(f"argos gave no result for {missing}")
+    return [TableRow(c, ours[_key(c)], ipopt_case(c, repeats)) for c in CASES_TABLE]
+
+
+def table_report(rows: list[TableRow], repeats: int) -> str:
+    """The side-by-side table as text, with a verdict line."""
+    cols = f"{'it':>5} {'time ms':>9} {'J':>12} {'viol':>8} {'T s':>7}"
+    head = f"{'table':<5} {'method':<17} {'case':<14} | {cols} | {cols} | {'dJ rel':>8}"
+
+    def columns(c: dict[str, Any]) -> str:
+        return (
+            f"{c['iterations']:>5d} {c['solve_time'] * 1e3:>9.2f} {c['objective']:>12.6f} "
+            f"{c['max_constraint_violation']:>8.1e} {c['final_time']:>7.4f}"
+        )
+
+    lines = [
+        f"two-link swing-up, Tables 3-2 and 3-3 (N = {SEGMENTS}): argos (interior point, exact "
+        f"Hessian) beside IPOPT via CasADi {ca.CasadiMeta.version()} (SX, exact Hessian, tol "
+        f"1e-8) on the identical transcriptions; IPOPT's time: median t_wall_total of {repeats} "
+        f"solve(s) (single shooting: 1)",
+        f"{'':<39} | {'argos':<45} | {'CasADi+IPOPT':<45} |",
+        head,
+        "-" * len(head),
+    ]
+    for r in rows:
+        c = r.case
+        table = "3-2" if c.setup == 1 else "3-3"
+        t = "T free" if c.final_time is None else f"T = {c.final_time:g} s"
+        lines.append(
+            f"{table:<5} {c.method:<17} {t:<14} | {columns(r.argos)} | {columns(r.ipopt)} | "
+            f"{r.rel_diff:>8.1e}"
+        )
+    lines.append("-" * len(head))
+    failed = [
+        f"{r.case.method} setup {r.case.setup} ({r.argos['status']}, {r.ipopt['status']})"
+        for r in rows
+        if r.argos["status"] != "optimal" or not r.ipopt["success"]
+    ]
+    if failed:
+        lines.append("not converged: " + "; ".join(failed))
+    differ = [
+        f"{r.case.method} setup {r.case.setup} T {r.case.final_time or 'free'}"
+        for r in rows
+        if r.rel_diff > OBJECTIVE_TOLERANCE
+    ]
+    lines.append(
+        "every objective agrees with IPOPT's within 0.1 %"
+        if not differ
+        else "objectives that differ from IPOPT's by more than 0.1 % (different local optima "
+        "of the nonconvex problem, see docs/solver.md): " + "; ".join(differ)
+    )
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5, help="solves per problem and solver")
     ap.add_argument(
         "--cases",
         default="ab",
-        help="'a', 'b' or 'ab' (default); 'table' (with --json): IPOPT alone on the cases of "
-        "`argos two-link --table`",
+        help="'a', 'b' or 'ab' (default); 'table': the rows of `argos two-link --table`, argos "
+        "beside IPOPT (with --json: IPOPT alone)",
     )
     ap.add_argument("--method", action="append", choices=METHODS, help="(default: all)")
     ap.add_argument(
-        "--json", action="store_true", help="print JSON (only with --cases table)"
+        "--json", action="store_true", help="print IPOPT's rows as JSON (only with --cases table)"
+    )
+    ap.add_argument(
+        "--argos-cli",
+        metavar="CMD",
+        help="with --cases table: argos's rows from `CMD two-link --table --json` (e.g. "
+        "target/release/argos) instead of the Python package",
     )
     args = ap.parse_args(argv)
-    if args.cases == "table" or args.json:
-        if not (args.cases == "table" and args.json):
+    if args.json:
+        if args.cases != "table":
             ap.error("--json goes with --cases table")
-        import json
-
         print(json.dumps(table_json(args.repeats)))
         return 0
+    if args.cases == "table":
+        if argos is None and not args.argos_cli:
+            ap.error("argos runs through its Python package (bash scripts/test.sh) or --argos-cli")
+        rows = table_compare(args.repeats, args.argos_cli)
+        print(table_report(rows, args.repeats))
+        return 0 if all(r.ok for r in rows) else 1
     if argos is None:
         ap.error("the comparison needs the argos Python package (bash scripts/test.sh)")
     res = compare(args.repeats, args.cases, tuple(args.method or METHODS))

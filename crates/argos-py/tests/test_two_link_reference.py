@@ -36,9 +36,9 @@ def test_case_a_against_ipopt(method: str) -> None:
 
 
 def test_table_mode_rows_against_argos() -> None:
-    """The CasADi side of `argos two-link --table` (the script's ``--json --cases table``):
-    IPOPT alone on every row of Tables 3-2 and 3-3 and on single shooting's short horizons,
-    JSON-serialisable, against argos.nlp.two_link on the same problems."""
+    """IPOPT on the rows of `argos two-link --table` (the script's ``--json --cases table``):
+    every row of Tables 3-2 and 3-3 and single shooting's short horizons, JSON-serialisable,
+    against argos.nlp.two_link on the same problems."""
     import json
     import math
 
@@ -73,3 +73,17 @@ def test_table_mode_rows_against_argos() -> None:
             # IPOPT's path: the same iteration count on every collocation and multiple-shooting
             # row (2026-12-17, with the watchdog and the soft restoration phase).
             assert ours["iterations"] == row["iterations"], (label, ours["iterations"], row)
+
+
+def test_table_side_by_side() -> None:
+    """The script's ``--cases table``, the side-by-side that `argos two-link --table` no
+    longer runs itself: argos (argos.nlp.two_link) beside IPOPT on every row, both converged,
+    every objective within 0.1 %, and the report says so."""
+    rows = reference.table_compare(repeats=1)
+    report = reference.table_report(rows, repeats=1)
+    assert [r.case for r in rows] == reference.CASES_TABLE, report
+    for r in rows:
+        assert r.argos["status"] == "optimal" and r.ipopt["success"], report
+        assert r.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
+        assert r.ok, report
+    assert "every objective agrees with IPOPT's within 0.1 %" in report, report
