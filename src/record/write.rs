@@ -46,8 +46,8 @@ impl McapWriter<BufWriter<File>> {
 }
 
 impl<W: Write + Seek> McapWriter<W> {
-    /// A writer to `w` with `channels` (topic, schema name); every schema of `schemas` is
-    /// written, in order, before the channels.
+    /// A writer to `w` with `channels` (topic, schema name), each schema taken from `schemas`
+    /// (schema name, JSON Schema) and written once, before its first channel.
     pub fn new(
         w: W,
         channels: &[(&'static str, &'static str)],
@@ -59,16 +59,20 @@ impl<W: Write + Seek> McapWriter<W> {
             .profile("")
             .library(format!("argos {}", env!("CARGO_PKG_VERSION")));
         let mut writer = opts.create(w)?;
-        let mut schema_ids = BTreeMap::new();
-        for (name, schema) in schemas {
-            let id = writer.add_schema(name, "jsonschema", schema.to_string().as_bytes())?;
-            schema_ids.insert(*name, id);
-        }
+        let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
         let mut ids = BTreeMap::new();
         for &(topic, schema) in channels {
-            let sid = *schema_ids
-                .get(schema)
-                .ok_or_else(|| RecordError::Format(format!("{topic}: no schema {schema}")))?;
+            let sid = match schema_ids.get(schema) {
+                Some(&id) => id,
+                None => {
+                    let (_, json) = schemas.iter().find(|(n, _)| *n == schema).ok_or_else(|| {
+                        RecordError::Format(format!("{topic}: no schema {schema}"))
+                    })?;
+                    let id = writer.add_schema(schema, "jsonschema", json.to_string().as_bytes())?;
+                    schema_ids.insert(schema, id);
+                    id
+                }
+            };
             let id = writer.add_channel(sid, topic, "json", &BTreeMap::new())?;
             ids.insert(topic, id);
         }
