@@ -299,7 +299,10 @@ fn table_json_has_every_row_with_finite_numbers() {
         text.contains("benches/reference/two_link_vs_casadi.py --cases table"),
         "{text}"
     );
-    assert!(text.contains("argos (interior point, exact Hessian)"), "{text}");
+    assert!(
+        text.contains("argos (interior point, exact Hessian)"),
+        "{text}"
+    );
     assert!(text.contains("thesis"), "{text}");
     assert_eq!(text.matches("(short horizon)").count(), 2, "{text}");
 }

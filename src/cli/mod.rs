@@ -184,7 +184,10 @@ fn run_summary(summary: &RunSummary, json: bool, title: &str) -> Result<String, 
 }
 
 /// The report of the recorded run `out` into `dir`, if both are given.
-fn report_of(dir: &Option<PathBuf>, out: &Option<PathBuf>) -> Result<Option<crate::report::Report>, CliError> {
+fn report_of(
+    dir: &Option<PathBuf>,
+    out: &Option<PathBuf>,
+) -> Result<Option<crate::report::Report>, CliError> {
     match (dir, out) {
         (Some(dir), Some(path)) => Ok(Some(crate::report::report(path, dir, None)?)),
         _ => Ok(None),

@@ -179,9 +179,13 @@ impl StandRun {
             None => None,
         };
         with_progress(self.duration, |progress| {
-            scenario::run_recorded(&mut sim, &mut ctrl, self.duration, recorder, |_, obs, _, _| {
-                progress(obs.t)
-            })
+            scenario::run_recorded(
+                &mut sim,
+                &mut ctrl,
+                self.duration,
+                recorder,
+                |_, obs, _, _| progress(obs.t),
+            )
         })
     }
 }

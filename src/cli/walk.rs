@@ -138,8 +138,9 @@ pub fn walk(model: &RobotModel, urdf: &str, a: &WalkArgs) -> Result<String, CliE
 /// simulator (`--config`), the terrain and the pushes.
 fn setup(a: &WalkArgs) -> Result<WalkSetup, CliError> {
     let params_text = |path: &PathBuf| crate::error::read_text(path);
-    let bad_toml =
-        |path: &PathBuf, e: toml::de::Error| CtrlError::Parameter(format!("{}: {e}", path.display()));
+    let bad_toml = |path: &PathBuf, e: toml::de::Error| {
+        CtrlError::Parameter(format!("{}: {e}", path.display()))
+    };
     let mut setup = match a.controller {
         Framework::Toe => {
             let mut s = WalkSetup::toe_trajectory(a.duration);
@@ -190,11 +191,19 @@ fn command(a: &WalkArgs) -> WalkCommand {
 }
 
 /// Table 4-5: `setup` at each of its commands, beside the thesis's mean velocities.
-fn sweep(model: &RobotModel, urdf: &str, setup: &WalkSetup, a: &WalkArgs) -> Result<String, CliError> {
+fn sweep(
+    model: &RobotModel,
+    urdf: &str,
+    setup: &WalkSetup,
+    a: &WalkArgs,
+) -> Result<String, CliError> {
     let mut rows = Vec::new();
     for (v, thesis) in TABLE_4_5 {
         let mut s = setup.clone();
-        s.command = WalkCommand { vx: v, ..command(a) };
+        s.command = WalkCommand {
+            vx: v,
+            ..command(a)
+        };
         let r = walk_with_progress(model, &s, urdf, None, a.record_rate)?;
         rows.push((v, thesis, r));
     }

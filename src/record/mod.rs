@@ -66,4 +66,3 @@ impl From<mcap::McapError> for RecordError {
         RecordError::Mcap(e.to_string())
     }
 }
-

@@ -365,4 +365,3 @@ pub fn read_run(path: &Path) -> Result<RunData, RecordError> {
     run.foot_positions.truncate(n);
     Ok(run)
 }
-

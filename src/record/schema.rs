@@ -306,7 +306,6 @@ pub(super) fn visual_entities(visuals: &[LinkVisual], t: f64) -> Value {
     json!({"deletions": [], "entities": entities})
 }
 
-
 /// Topic → schema name of a plan written alone (`argos optimize --out` without `--track`).
 pub const PLAN_CHANNELS: [(&str, &str); 2] = [
     ("/plan", "argos.PlanState"),

@@ -65,10 +65,12 @@ impl<W: Write + Seek> McapWriter<W> {
             let sid = match schema_ids.get(schema) {
                 Some(&id) => id,
                 None => {
-                    let (_, json) = schemas.iter().find(|(n, _)| *n == schema).ok_or_else(|| {
-                        RecordError::Format(format!("{topic}: no schema {schema}"))
-                    })?;
-                    let id = writer.add_schema(schema, "jsonschema", json.to_string().as_bytes())?;
+                    let (_, json) =
+                        schemas.iter().find(|(n, _)| *n == schema).ok_or_else(|| {
+                            RecordError::Format(format!("{topic}: no schema {schema}"))
+                        })?;
+                    let id =
+                        writer.add_schema(schema, "jsonschema", json.to_string().as_bytes())?;
                     schema_ids.insert(schema, id);
                     id
                 }
@@ -163,7 +165,10 @@ pub fn write_plan(
         w.put("/plan_scene", t, &sc)?;
     }
     let plan_json = serde_json::to_string(plan).map_err(|e| RecordError::Format(e.to_string()))?;
-    w.finish(summary, BTreeMap::from([("plan_json".to_string(), plan_json)]))
+    w.finish(
+        summary,
+        BTreeMap::from([("plan_json".to_string(), plan_json)]),
+    )
 }
 
 /// Writes a two-link trajectory to `path`: per node at times `t`, the state `x` and the
@@ -411,4 +416,3 @@ impl<W: Write + Seek> Recorder<W> {
         self.writer.finish(summary, BTreeMap::new())
     }
 }
-

@@ -8,8 +8,8 @@ use nalgebra::Vector3;
 
 use super::{Figure, ReportError};
 use crate::plot::{
-    LEG_COLORS, LIMIT, OTHER, Outline, PLANNED, Panel, SIMULATED, Series, write_grid,
-    write_panels, write_xy,
+    LEG_COLORS, LIMIT, OTHER, Outline, PLANNED, Panel, SIMULATED, Series, write_grid, write_panels,
+    write_xy,
 };
 use crate::record::RunData;
 
@@ -248,7 +248,11 @@ fn joint_velocities(w: &mut Writer, run: &RunData) -> Result<(), ReportError> {
 }
 
 /// `joint_torques.png`: per joint, applied and feed-forward torque and the URDF's limits.
-fn joint_torques(w: &mut Writer, run: &RunData, model: Option<&RobotModel>) -> Result<(), ReportError> {
+fn joint_torques(
+    w: &mut Writer,
+    run: &RunData,
+    model: Option<&RobotModel>,
+) -> Result<(), ReportError> {
     let limits = model.map(|m| m.joint_limits());
     let panels: Vec<Panel> = (0..NUM_JOINTS)
         .map(|j| {
@@ -278,7 +282,11 @@ fn joint_torques(w: &mut Writer, run: &RunData, model: Option<&RobotModel>) -> R
 }
 
 /// `foot_trajectories.png`: per foot, height over forward position, simulated and planned.
-pub(super) fn foot_trajectories(w: &mut Writer, run: &RunData, has: Has) -> Result<(), ReportError> {
+pub(super) fn foot_trajectories(
+    w: &mut Writer,
+    run: &RunData,
+    has: Has,
+) -> Result<(), ReportError> {
     let panels: Vec<Panel> = LegId::ALL
         .iter()
         .enumerate()

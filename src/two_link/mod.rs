@@ -25,7 +25,9 @@ use crate::Error;
 pub mod mpc;
 pub mod table;
 
-pub use mpc::{MPC_DT, MPC_GOAL_TOLERANCE, MPC_HORIZON, MpcRun, mpc, mpc_report, mpc_summary, mpc_trajectory};
+pub use mpc::{
+    MPC_DT, MPC_GOAL_TOLERANCE, MPC_HORIZON, MpcRun, mpc, mpc_report, mpc_summary, mpc_trajectory,
+};
 pub use table::{
     SINGLE_SHOOTING_HORIZONS, SolverColumns, Table, TableRow, ThesisColumns, table, table_problems,
     table_report,
@@ -221,8 +223,7 @@ pub fn solve_with(p: &Problem, barrier: Barrier) -> Result<Solved, Error> {
         None => {
             let mut nlp = SingleShooting::new(model, p.segments, p.final_time, p.objective())
                 .map_err(|e| Error::Nlp(e.to_string()))?;
-            let sol =
-                argos_to::solve(&mut nlp, &options).map_err(|e| Error::Nlp(e.to_string()))?;
+            let sol = argos_to::solve(&mut nlp, &options).map_err(|e| Error::Nlp(e.to_string()))?;
             let (t, x, u) = nlp.unpack(&sol.x);
             (sol, Trajectory { t, x, u })
         }
@@ -372,4 +373,3 @@ pub fn write_mcap(
         &r.t, &r.x, &r.u, links, summary, path,
     )?)
 }
-

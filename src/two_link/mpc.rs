@@ -8,7 +8,6 @@ use serde_json::{Value, json};
 use super::Trajectory;
 use crate::Error;
 
-
 /// Setup 4 of 3.6.4 (`argos two-link --mpc`): multiple shooting, horizon 20 intervals of
 /// 0.05 s, objective (3-53) with the weights (3-55), no terminal constraint, from hanging at
 /// rest; the plant is one RK4 step of the same model per interval.
@@ -145,4 +144,3 @@ pub fn mpc_report(r: &MpcRun) -> String {
         r.run.not_optimal
     )
 }
-
