@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 
-use argos_ctrl::LegMode;
 use argos_kin::{JointId, LegId, LinkVisual, NUM_JOINTS, NUM_LEGS, VisualShape};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde_json::{Value, json};
@@ -238,14 +237,6 @@ pub fn plan_messages(plan: &argos_to::trot::Plan, offset: &Vector3<f64>, t: f64)
         "thickness": 0.01, "scale_invariant": false, "points": path, "color": {"r": 0.9, "g": 0.1, "b": 0.9, "a": 0.8},
         "colors": [], "indices": []}]);
     (msg, sc)
-}
-
-pub(super) fn mode_name(m: LegMode) -> &'static str {
-    match m {
-        LegMode::Swing => "swing",
-        LegMode::Stance => "stance",
-        LegMode::Recovery => "recovery",
-    }
 }
 
 pub(super) fn legs_v3(v: &[Vector3<f64>; NUM_LEGS]) -> Value {

@@ -16,8 +16,8 @@ use serde_json::{Value, json};
 
 use super::RecordError;
 use super::schema::{
-    CHANNELS, PLAN_CHANNELS, TWO_LINK_CHANNELS, arrow, legs_v3, mode_name, plan_messages, quat,
-    scene, schemas, time, two_link_messages, two_link_schemas, v3, visual_entities,
+    CHANNELS, PLAN_CHANNELS, TWO_LINK_CHANNELS, arrow, legs_v3, plan_messages, quat, scene,
+    schemas, time, two_link_messages, two_link_schemas, v3, visual_entities,
 };
 
 /// An MCAP file of JSON channels, each with its JSON Schema: messages by topic
@@ -365,7 +365,7 @@ impl<W: Write + Seek> Recorder<W> {
         let mut modes = json!({});
         for (i, leg) in LegId::ALL.iter().enumerate() {
             phase[leg.name()] = json!(tel.stride_phase[i]);
-            modes[leg.name()] = json!(mode_name(tel.leg_mode[i]));
+            modes[leg.name()] = json!(tel.leg_mode[i].name());
         }
         let w = &tel.wrench;
         let msg = json!({"timestamp": time(t), "t": t, "stride_phase": phase, "leg_mode": modes,

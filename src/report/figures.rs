@@ -571,23 +571,12 @@ fn nearest(t: &[f64], x: f64) -> usize {
     }
 }
 
-/// The convex hull (x, y) of the feet in contact, counter-clockwise.
+/// The support polygon (x, y) of the feet in contact, counter-clockwise
+/// ([`argos_ctrl::gait::support_polygon_ccw`]).
 fn support_polygon(feet: &[[f64; 3]; NUM_LEGS], contact: &[bool; NUM_LEGS]) -> Vec<(f64, f64)> {
-    let mut p: Vec<(f64, f64)> = (0..NUM_LEGS)
-        .filter(|&l| contact[l])
-        .map(|l| (feet[l][0], feet[l][1]))
-        .collect();
-    if p.len() <= 2 {
-        return p;
-    }
-    let c = p.iter().fold((0.0, 0.0), |a, q| (a.0 + q.0, a.1 + q.1));
-    let c = (c.0 / p.len() as f64, c.1 / p.len() as f64);
-    p.sort_by(|a, b| {
-        let aa = (a.1 - c.1).atan2(a.0 - c.0);
-        let bb = (b.1 - c.1).atan2(b.0 - c.0);
-        aa.total_cmp(&bb)
-    });
-    p
+    let xy = feet.map(|f| nalgebra::Vector2::new(f[0], f[1]));
+    let (vertices, n) = argos_ctrl::gait::support_polygon_ccw(&xy, contact);
+    vertices[..n].iter().map(|v| (v.x, v.y)).collect()
 }
 
 /// Writes the figures into the report directory and keeps the list of those written and

@@ -239,10 +239,7 @@ pub fn solve_with(p: &Problem, barrier: Barrier) -> Result<Solved, Error> {
 
 /// The status's snake-case name ("optimal", "restoration_failed", …), as in the JSON.
 pub fn status_name(s: &Status) -> String {
-    serde_json::to_value(s)
-        .ok()
-        .and_then(|v| v["kind"].as_str().map(String::from))
-        .unwrap_or_else(|| format!("{s:?}"))
+    s.name().to_string()
 }
 
 /// The status's name with its message, if it has one (`invalid_number`, `callback_failed`).

@@ -879,11 +879,7 @@ impl ForceDistributionController {
         )?;
         let (tx, ty) = (self.neutral[leg].x + rf.x, self.neutral[leg].y + rf.y);
         let at = hip_w.xy() + (r_yaw * Vector3::new(tx, ty, 0.0)).xy();
-        let target = Vector3::new(
-            tx,
-            ty,
-            self.ground.height(&at) + lm.foot_radius - hip_w.z,
-        );
+        let target = Vector3::new(tx, ty, self.ground.height(&at) + lm.foot_radius - hip_w.z);
         let swing = EllipseSwing::new(
             self.legs[leg].swing_start,
             target,

@@ -266,8 +266,10 @@ mod tests {
                 assert!((a - b).abs() < 1e-12, "{mask}: {a} vs {b}");
             } else {
                 // Leg order.
-                let legs: Vec<Vector2<f64>> =
-                    (0..NUM_LEGS).filter(|&i| stance[i]).map(|i| feet[i]).collect();
+                let legs: Vec<Vector2<f64>> = (0..NUM_LEGS)
+                    .filter(|&i| stance[i])
+                    .map(|i| feet[i])
+                    .collect();
                 assert_eq!(&ccw[..n], &legs[..]);
             }
         }

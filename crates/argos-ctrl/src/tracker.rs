@@ -658,7 +658,11 @@ impl PlanTracker {
         modes: &Modes,
         feet_w: &[Vector3<f64>; NUM_LEGS],
         forces: &[Vector3<f64>; NUM_LEGS],
-    ) -> (JointCommand, [Vector3<f64>; NUM_LEGS], [Vector3<f64>; NUM_LEGS]) {
+    ) -> (
+        JointCommand,
+        [Vector3<f64>; NUM_LEGS],
+        [Vector3<f64>; NUM_LEGS],
+    ) {
         let mut out = JointCommand::zero();
         let mut desired_feet = *feet_w;
         let mut footholds = *feet_w;
@@ -711,8 +715,7 @@ impl Controller for PlanTracker {
         let stance = modes.stance();
         // The plan's wrench plus the base PD, distributed over the stance feet.
         let wrench = self.wrench(&clock, &measured, &reference);
-        let (forces, qp_tick) =
-            self.stance_forces(&clock, stance, &feet_w, &measured.com, &wrench);
+        let (forces, qp_tick) = self.stance_forces(&clock, stance, &feet_w, &measured.com, &wrench);
         // Stance torques (4-44); swing feet along the plan's re-timed paths.
         let (out, desired_feet, footholds) =
             self.leg_commands(obs, &clock, &measured, &modes, &feet_w, &forces);

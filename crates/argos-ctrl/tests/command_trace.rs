@@ -50,11 +50,21 @@ impl Fnv {
         self.f(t.t);
         t.stride_phase.iter().for_each(|x| self.f(*x));
         t.leg_mode.iter().for_each(|m| self.word(*m as u64));
-        for v in [&t.desired_com, &t.com, &t.desired_euler, &t.desired_velocity] {
+        for v in [
+            &t.desired_com,
+            &t.com,
+            &t.desired_euler,
+            &t.desired_velocity,
+        ] {
             self.v3(v);
         }
         t.wrench.iter().for_each(|x| self.f(*x));
-        for vs in [&t.qp_forces, &t.measured_forces, &t.footholds, &t.desired_feet] {
+        for vs in [
+            &t.qp_forces,
+            &t.measured_forces,
+            &t.footholds,
+            &t.desired_feet,
+        ] {
             vs.iter().for_each(|v| self.v3(v));
         }
         match t.qp {
@@ -86,17 +96,20 @@ fn observation(k: u64, q0: &[f64; 12], base: &Vector3<f64>) -> Observation {
         obs.q[j] = q0[j] + a * (2.0 * t + j as f64).sin();
         obs.qd[j] = 2.0 * a * (2.0 * t + j as f64).cos();
     }
-    obs.base_position = base + Vector3::new(0.4 * t, 0.02 * (1.3 * t).sin(), 0.01 * (9.0 * t).sin());
+    obs.base_position =
+        base + Vector3::new(0.4 * t, 0.02 * (1.3 * t).sin(), 0.01 * (9.0 * t).sin());
     let (roll, pitch, yaw) = (0.03 * (2.0 * t).sin(), 0.02 * (3.0 * t).sin(), 0.15 * t);
     obs.base_orientation = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
-    obs.base_linear_velocity =
-        Vector3::new(0.4, 0.026 * (1.3 * t).cos(), 0.09 * (9.0 * t).cos());
-    obs.base_angular_velocity =
-        Vector3::new(0.06 * (2.0 * t).cos(), 0.06 * (3.0 * t).cos(), 0.15);
+    obs.base_linear_velocity = Vector3::new(0.4, 0.026 * (1.3 * t).cos(), 0.09 * (9.0 * t).cos());
+    obs.base_angular_velocity = Vector3::new(0.06 * (2.0 * t).cos(), 0.06 * (3.0 * t).cos(), 0.15);
     for i in 0..NUM_LEGS {
         // Blocks of 20 ms; a quarter of them without force.
         let on = !mix(k / 20, i as u64).is_multiple_of(4);
-        let fz = if on { 130.0 + 40.0 * (5.0 * t + i as f64).sin() } else { 0.0 };
+        let fz = if on {
+            130.0 + 40.0 * (5.0 * t + i as f64).sin()
+        } else {
+            0.0
+        };
         obs.foot_forces[i] = Vector3::new(0.1 * fz, -0.05 * fz, fz);
         obs.contact[i] = on;
     }
@@ -132,7 +145,10 @@ fn framework_2_commands_are_unchanged() {
         yaw_rate: 0.15,
     };
     let mut hashes = Vec::new();
-    for params in [ForceDistributionParams::default(), ForceDistributionParams::thesis()] {
+    for params in [
+        ForceDistributionParams::default(),
+        ForceDistributionParams::thesis(),
+    ] {
         let mut c = ForceDistributionController::new(model.clone(), params, command).unwrap();
         let q0 = c.initial_joint_angles();
         hashes.push(trace(&mut c, 3000, &q0, &Vector3::new(0.0, 0.0, 0.9)));
@@ -154,7 +170,12 @@ fn plan_tracker_commands_are_unchanged() {
     let x0 = plan.states[0];
     let mut c = PlanTracker::new(model, plan, PlanTrackerParams::default()).unwrap();
     let q0 = c.initial_joint_angles();
-    let h = trace(&mut c, ticks, &q0, &Vector3::new(x0[0], x0[1], x0[2] + 0.05));
+    let h = trace(
+        &mut c,
+        ticks,
+        &q0,
+        &Vector3::new(x0[0], x0[1], x0[2] + 0.05),
+    );
     assert_eq!(h, PLAN_TRACKER);
 }
 

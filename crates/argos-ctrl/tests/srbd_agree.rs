@@ -19,11 +19,11 @@
 
 use std::collections::HashMap;
 
-use argos_kin::srbd::{FootStack, Mat12, Srbd, SrbdState};
 use argos_kin::RobotModel;
+use argos_kin::srbd::{FootStack, Mat12, Srbd, SrbdState};
+use argos_to::Nlp;
 use argos_to::elements::{ElementNlp, Elements};
 use argos_to::trot::{Plan, TrotProblem, TrotSetup};
-use argos_to::Nlp;
 use nalgebra::Matrix3;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -31,7 +31,12 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 const TOL: f64 = 1e-12;
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
-    let d = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+    let d = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt();
     let n = a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300);
     d / n
 }
@@ -120,7 +125,10 @@ fn rhs_1(srbd: &Srbd, plan: &Plan, p: usize) -> SrbdState {
 
 fn setups() -> Vec<TrotSetup> {
     let model = RobotModel::argos().unwrap();
-    vec![TrotSetup::for_robot(&model, 0.4), TrotSetup::appendix_f(0.6)]
+    vec![
+        TrotSetup::for_robot(&model, 0.4),
+        TrotSetup::appendix_f(0.6),
+    ]
 }
 
 #[test]
@@ -190,7 +198,9 @@ fn collocation_defects_are_hermite_simpson_of_the_reference() {
                         (gb - b).abs() < TOL * scale_b,
                         "segment {k} row B{i}: {gb} vs {b}"
                     );
-                    worst = worst.max((ga - a).abs() / scale_a).max((gb - b).abs() / scale_b);
+                    worst = worst
+                        .max((ga - a).abs() / scale_a)
+                        .max((gb - b).abs() / scale_b);
                 }
             }
         }
@@ -239,12 +249,17 @@ fn transcription_jacobians_are_the_analytic_ones() {
                     let df = nalgebra::SMatrix::<f64, 12, 3>::from_fn(|r, s| at(24 * k + r, fv[s]));
                     let expect = j1.df.fixed_columns::<3>(3 * leg) * c;
                     let e = rel(expect.as_slice(), df.as_slice());
-                    assert!(e < TOL, "segment {k} leg {leg}: ∂/∂f relative difference {e:e}");
+                    assert!(
+                        e < TOL,
+                        "segment {k} leg {leg}: ∂/∂f relative difference {e:e}"
+                    );
                     worst = worst.max(e);
                 }
             }
         }
-        println!("transcription Jacobians vs Srbd::jacobians: largest relative difference {worst:e}");
+        println!(
+            "transcription Jacobians vs Srbd::jacobians: largest relative difference {worst:e}"
+        );
     }
 }
 
@@ -272,7 +287,10 @@ fn reference_jacobians_match_central_differences() {
                 (ra[r] - rb[r]) / (2.0 * step)
             });
             let e = rel(analytic.as_slice(), fd.as_slice());
-            assert!(e < 1e-7, "point {p} block {which}: relative difference {e:e}");
+            assert!(
+                e < 1e-7,
+                "point {p} block {which}: relative difference {e:e}"
+            );
         }
     }
 }

@@ -6,7 +6,7 @@
 
 use argos_ctrl::{
     Controller, ForceDistribution, ForceDistributionController, ForceDistributionParams,
-    ForceQpParams, JointPdStand, LegMode, Telemetry, ToeTrajectoryController, ToeTrajectoryParams,
+    ForceQpParams, JointPdStand, Telemetry, ToeTrajectoryController, ToeTrajectoryParams,
     WalkCommand,
 };
 use argos_kin::{NUM_JOINTS, check_finite};
@@ -369,15 +369,6 @@ pub(crate) fn command_to_py<'py>(py: Python<'py>, c: &WalkCommand) -> PyResult<B
     Ok(d)
 }
 
-/// A leg mode by the name the telemetry dict gives it.
-fn leg_mode_name(m: LegMode) -> &'static str {
-    match m {
-        LegMode::Swing => "swing",
-        LegMode::Stance => "stance",
-        LegMode::Recovery => "recovery",
-    }
-}
-
 /// A controller's telemetry as the dict of `ForceDistributionController.telemetry`.
 fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -385,7 +376,7 @@ fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, Py
     d.set_item("stride_phase", arr1(py, &t.stride_phase))?;
     d.set_item(
         "leg_mode",
-        PyTuple::new(py, t.leg_mode.iter().map(|m| leg_mode_name(*m)))?,
+        PyTuple::new(py, t.leg_mode.iter().map(|m| m.name()))?,
     )?;
     d.set_item("desired_com", arr1(py, t.desired_com.as_slice()))?;
     d.set_item("com", arr1(py, t.com.as_slice()))?;

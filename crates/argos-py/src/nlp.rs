@@ -402,13 +402,13 @@ pub(crate) fn barrier_of(name: &str) -> PyResult<to::Barrier> {
 /// The status as its snake-case name and its message (for `invalid_number` and
 /// `callback_failed`), from the solver's own serialisation.
 fn status_of(sol: &Solution) -> (String, Option<String>) {
-    match serde_json::to_value(&sol.status) {
-        Ok(v) => (
-            v["kind"].as_str().unwrap_or("unknown").to_string(),
-            v.get("message").and_then(|m| m.as_str()).map(String::from),
-        ),
-        Err(_) => (format!("{:?}", sol.status), None),
-    }
+    let message = match &sol.status {
+        argos::to::Status::InvalidNumber(m) | argos::to::Status::CallbackFailed(m) => {
+            Some(m.clone())
+        }
+        _ => None,
+    };
+    (sol.status.name().to_string(), message)
 }
 
 fn solution_dict<'py>(py: Python<'py>, sol: &Solution) -> PyResult<Bound<'py, PyDict>> {

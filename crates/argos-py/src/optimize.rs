@@ -141,10 +141,7 @@ fn terrain_of(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Terrain> {
 
 /// The status as its snake-case name (serde's tag).
 fn status_name(status: &argos::to::Status) -> String {
-    match serde_json::to_value(status) {
-        Ok(v) => v["kind"].as_str().unwrap_or("unknown").to_string(),
-        Err(_) => format!("{status:?}"),
-    }
+    status.name().to_string()
 }
 
 fn leg_of(leg: &Bound<'_, PyAny>) -> PyResult<usize> {

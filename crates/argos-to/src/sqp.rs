@@ -538,7 +538,14 @@ impl Qp {
             self.z[i] = if self.fixed[i] {
                 self.l[i]
             } else {
-                push_inside(0.0, self.l[i], self.u[i], self.has_l[i], self.has_u[i], 1e-2)
+                push_inside(
+                    0.0,
+                    self.l[i],
+                    self.u[i],
+                    self.has_l[i],
+                    self.has_u[i],
+                    1e-2,
+                )
             };
             self.vl[i] = if self.has_l[i] { 1.0 } else { 0.0 };
             self.vu[i] = if self.has_u[i] { 1.0 } else { 0.0 };

@@ -3,10 +3,10 @@
 //! probing oracle in a free mode, globalised by the decrease of the primal-dual KKT error, with
 //! a monotone phase where it stalls; Nocedal, Wächter & Waltz 2009).
 
-use super::options::PROBE_REFINEMENT_TOL;
-use super::optimality::Errors;
-use super::step::Factorisation;
 use super::Ipm;
+use super::optimality::Errors;
+use super::options::PROBE_REFINEMENT_TOL;
+use super::step::Factorisation;
 
 /// The adaptive strategy's state.
 pub(super) struct Adaptive {
@@ -109,7 +109,12 @@ impl Ipm<'_> {
     /// step / before)³ at most IPOPT's sigma_max (100). The probe only sets σ, so its solve is
     /// refined to [`PROBE_REFINEMENT_TOL`], not to the step's tolerance. Returns the
     /// fraction-to-the-boundary τ of free mode, max(0.99, 1 − E₀).
-    pub(super) fn probe_barrier(&mut self, fact: &Factorisation, sigma: &[f64], err: &Errors) -> f64 {
+    pub(super) fn probe_barrier(
+        &mut self,
+        fact: &Factorisation,
+        sigma: &[f64],
+        err: &Errors,
+    ) -> f64 {
         let (n, nz) = (self.prob.n, self.prob.nz());
         let grad: Vec<f64> = (0..nz)
             .map(|i| if i < n { self.it.p.grad[i] } else { 0.0 })

@@ -163,4 +163,3 @@ pub(super) struct LowRank {
     /// (Vᵀ Zₓ − M)⁻¹.
     pub(super) cap_inv: DMatrix<f64>,
 }
-

@@ -106,7 +106,8 @@ impl Ipm<'_> {
                     break;
                 }
                 if first && th >= reference.theta {
-                    search.accepted = self.second_order_correction(step, &reference, &pt, &zt, alpha);
+                    search.accepted =
+                        self.second_order_correction(step, &reference, &pt, &zt, alpha);
                     if search.accepted.is_some() {
                         break;
                     }

@@ -164,7 +164,6 @@ impl Default for IpmOptions {
     }
 }
 
-
 impl IpmOptions {
     /// Checks the options that can be out of range; the L-BFGS memory to use (None: the
     /// problem's exact Hessian), given whether the problem has a Hessian.

@@ -207,7 +207,9 @@ impl<'a> Problem<'a> {
             }
         }
         let n_free = (0..nz).filter(|&i| !self.fixed[i]).count().max(1);
-        dual / n_free as f64 + norm1(c) / self.m.max(1) as f64 + compl_sum / self.n_bounds.max(1) as f64
+        dual / n_free as f64
+            + norm1(c) / self.m.max(1) as f64
+            + compl_sum / self.n_bounds.max(1) as f64
     }
 }
 

@@ -7,7 +7,7 @@
 use std::collections::{BTreeSet, HashMap};
 
 use crate::nlp::{EvalError, Nlp};
-use crate::vector::{norm1, norm_inf};
+use crate::vector::{norm_inf, norm1};
 
 use super::filter::Reference;
 use super::line_search::Search;
@@ -19,7 +19,12 @@ use super::{Barrier, Hessian, Ipm, IpmOptions, IterationLog, Status, solve};
 impl Ipm<'_> {
     /// No trial point was accepted: a soft restoration step, else (unless the iterate is
     /// acceptable, where IPOPT calls no restoration) the restoration phase. Err ends the solve.
-    pub(super) fn recover(&mut self, search: &Search, step: &Step, err: &Errors) -> Result<(), Status> {
+    pub(super) fn recover(
+        &mut self,
+        search: &Search,
+        step: &Step,
+        err: &Errors,
+    ) -> Result<(), Status> {
         let reference = &search.reference;
         if self.soft_restoration(reference, step, err) {
             self.trace.trials = search.trials;
@@ -45,7 +50,11 @@ impl Ipm<'_> {
             self.filter.augment(reference.theta, reference.phi);
         }
         let (n, m, nz) = (self.prob.n, self.prob.m, self.prob.nz());
-        let mu_pd = if self.adaptive.free_mode { 0.0 } else { self.mu };
+        let mu_pd = if self.adaptive.free_mode {
+            0.0
+        } else {
+            self.mu
+        };
         let soft = if self.soft_resto.is_none_or(|k| k < 10) {
             let it = &self.it;
             let a_s = step.alpha_max.min(step.alpha_z);
@@ -69,11 +78,18 @@ impl Ipm<'_> {
                 }
                 let cs = self.prob.residual(&ps, &zs);
                 let it = &self.it;
-                let reduced = self.prob.primal_dual_error(&zs, &gl, &cs, &vl_s, &vu_s, mu_pd)
+                let reduced = self
+                    .prob
+                    .primal_dual_error(&zs, &gl, &cs, &vl_s, &vu_s, mu_pd)
                     <= 0.9999
-                        * self
-                            .prob
-                            .primal_dual_error(&it.z, &self.grad_l, &it.cz, &it.vl, &it.vu, mu_pd);
+                        * self.prob.primal_dual_error(
+                            &it.z,
+                            &self.grad_l,
+                            &it.cz,
+                            &it.vl,
+                            &it.vu,
+                            mu_pd,
+                        );
                 reduced.then_some((zs, ps, lam_s, vl_s, vu_s, false))
             })
         } else {
@@ -88,8 +104,12 @@ impl Ipm<'_> {
             // takes the iteration's regular dual step once more over the soft one:
             // λ with the (never set, zero) primal step, the bound multipliers with α_z.
             lam_s = it.lambda.clone();
-            vl_s = (0..nz).map(|i| it.vl[i] + step.alpha_z * step.dvl[i]).collect();
-            vu_s = (0..nz).map(|i| it.vu[i] + step.alpha_z * step.dvu[i]).collect();
+            vl_s = (0..nz)
+                .map(|i| it.vl[i] + step.alpha_z * step.dvl[i])
+                .collect();
+            vu_s = (0..nz)
+                .map(|i| it.vu[i] + step.alpha_z * step.dvu[i])
+                .collect();
         }
         self.soft_resto = if original {
             None
@@ -401,4 +421,3 @@ pub(super) fn restore(
     let theta = norm1(&prob.residual(&p, &zr));
     Some((zr, theta))
 }
-

@@ -35,7 +35,6 @@ pub enum Status {
     CallbackFailed(String),
 }
 
-
 impl Status {
     /// The status's snake-case name, as serde writes it (`"optimal"`,
     /// `"restoration_failed"`, …): the one spelling the CLI, the JSON and Python use.
@@ -71,7 +70,6 @@ pub struct IterationLog {
     /// Hessian regularisation δ_w of the inertia correction.
     pub delta_w: f64,
 }
-
 
 impl IterationLog {
     /// The log entry of an iterate with objective f and constraint residual c.
@@ -118,8 +116,6 @@ pub struct Solution {
     pub linear_solver_time: f64,
 }
 
-
-
 /// Why a solve could not start.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum SolveError {
@@ -133,7 +129,6 @@ pub enum SolveError {
     #[error("invalid options: {0}")]
     Options(String),
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -5,12 +5,12 @@
 
 use crate::kkt::{Kkt, KktOptions};
 use crate::nlp::{Nlp, check};
-use crate::vector::{norm1, norm_inf};
+use crate::vector::{norm_inf, norm1};
 
 use super::filter::Filter;
 use super::lbfgs::Lbfgs;
 use super::problem::{Problem, push_inside};
-use super::{BoundMultInit, Barrier, Ipm, IpmOptions, Iterate, SolveError, Trace};
+use super::{Barrier, BoundMultInit, Ipm, IpmOptions, Iterate, SolveError, Trace};
 
 /// Σ of a fixed variable: its step is ~1e-20, then set to 0 exactly.
 pub(super) const FIX_SIGMA: f64 = 1e20;
@@ -63,15 +63,27 @@ impl<'a> Ipm<'a> {
         for i in 0..n {
             z[i] = match prob.fixed_value[i] {
                 Some(v) => v,
-                None => {
-                    push_inside(x_start[i], prob.l[i], prob.u[i], prob.has_l[i], prob.has_u[i], push)
-                }
+                None => push_inside(
+                    x_start[i],
+                    prob.l[i],
+                    prob.u[i],
+                    prob.has_l[i],
+                    prob.has_u[i],
+                    push,
+                ),
             };
         }
         let p = prob.eval(&z).map_err(SolveError::Start)?;
         for &(row, k) in &prob.ineq {
             let i = n + k;
-            z[i] = push_inside(p.g[row], prob.l[i], prob.u[i], prob.has_l[i], prob.has_u[i], push);
+            z[i] = push_inside(
+                p.g[row],
+                prob.l[i],
+                prob.u[i],
+                prob.has_l[i],
+                prob.has_u[i],
+                push,
+            );
         }
 
         // The KKT pattern. Variables whose diagonal of W + Σ can be zero or tiny: not fixed, no
@@ -158,9 +170,8 @@ impl<'a> Ipm<'a> {
     fn initial_multipliers(&mut self) {
         let (options, prob, it) = (self.options, &self.prob, &mut self.it);
         let (n, m, nz) = (prob.n, prob.m, prob.nz());
-        let one_where = |h: &[bool]| -> Vec<f64> {
-            h.iter().map(|h| if *h { 1.0 } else { 0.0 }).collect()
-        };
+        let one_where =
+            |h: &[bool]| -> Vec<f64> { h.iter().map(|h| if *h { 1.0 } else { 0.0 }).collect() };
         it.vl = one_where(&prob.has_l);
         it.vu = one_where(&prob.has_u);
         let warm = options.warm_start.as_ref();

@@ -325,7 +325,13 @@ pub(super) fn bound_multiplier_step(
 }
 
 /// The largest α ≤ 1 with v + α dv ≥ (1 − τ) v for the bound multipliers.
-pub(super) fn dual_fraction(prob: &Problem, it: &Iterate, dvl: &[f64], dvu: &[f64], tau: f64) -> f64 {
+pub(super) fn dual_fraction(
+    prob: &Problem,
+    it: &Iterate,
+    dvl: &[f64],
+    dvu: &[f64],
+    tau: f64,
+) -> f64 {
     let mut alpha_z = 1.0f64;
     for i in 0..prob.nz() {
         if prob.has_l[i] && dvl[i] < 0.0 {
@@ -513,4 +519,3 @@ pub(super) fn solve_kkt(
     }
     ratio
 }
-
