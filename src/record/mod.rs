@@ -24,10 +24,10 @@
 //! ([`write_plan`]); a two-link trajectory (`argos two-link --out`) has `/two_link`
 //! (`argos.TwoLinkState`) and `/two_link_scene` ([`write_two_link`]).
 //!
-//! - [`schema`]: the JSON Schemas and the message builders;
-//! - [`write`]: [`McapWriter`], the one writer, and on it [`Recorder`], [`write_plan`],
+//! - [`schema`](mod@schema): the JSON Schemas and the message builders;
+//! - [`write`](mod@write): [`McapWriter`], the one writer, and on it [`Recorder`], [`write_plan`],
 //!   [`write_two_link`];
-//! - [`read`]: [`read_run`] → [`RunData`].
+//! - [`read`](mod@read): [`read_run`] → [`RunData`].
 
 use thiserror::Error;
 

@@ -1,7 +1,8 @@
 //! The wire format of argos's MCAP files: the JSON Schema of every channel ([`schemas`],
-//! [`CHANNELS`]; the two-link's [`TWO_LINK_SCHEMAS`] / [`TWO_LINK_CHANNELS`]) and the builders of
-//! the messages that are shared between writers (time stamps, vectors, quaternions, force
-//! arrows, scene updates, the robot's visuals, a plan's `/plan` and `/plan_scene` messages).
+//! [`CHANNELS`]; a plan alone's [`PLAN_CHANNELS`]; the two-link's [`two_link_schemas`] and
+//! [`TWO_LINK_CHANNELS`]) and the builders of the messages (time stamps, vectors, quaternions,
+//! force arrows, scene updates, the robot's visuals, a plan's `/plan` and `/plan_scene`
+//! messages, the two-link's [`two_link_messages`]).
 
 use std::collections::BTreeMap;
 

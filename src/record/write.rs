@@ -173,7 +173,7 @@ pub fn write_plan(
 
 /// Writes a two-link trajectory to `path`: per node at times `t`, the state `x` and the
 /// control `u` (none at a node past the end of `u`) on `/two_link` and `/two_link_scene` (see
-/// [`two_link_messages`](super::schema::two_link_messages)), with `summary` as the metadata
+/// [`two_link_messages`]), with `summary` as the metadata
 /// `argos.summary`.
 pub fn write_two_link(
     t: &[f64],
