@@ -4,17 +4,17 @@
 use std::path::Path;
 
 use argos_ctrl::{
-    Controller, FaultCounts, ForceDistributionController, ForceDistributionParams,
+    Controller, FaultCounts, ForceDistributionController, ForceDistributionParams, Telemetry,
     ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
 };
-use argos_kin::{NUM_JOINTS, RobotModel};
+use argos_kin::{JointCommand, NUM_JOINTS, Observation, RobotModel};
 use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
 use serde::Serialize;
 
 use crate::Error;
 pub use crate::progress::Progress;
 use crate::record::Recorder;
-use crate::scenario::{self, RunSummary};
+use crate::scenario::{self, Flow, RunSummary};
 
 /// Which thesis framework walks. (Made once per run, so the variants' size difference does not
 /// matter.)
@@ -157,6 +157,22 @@ pub fn walk(
     record_rate: f64,
     progress: Progress,
 ) -> Result<WalkResult, Error> {
+    walk_observed(model, setup, urdf, out, record_rate, |_, obs, _, _| {
+        progress(obs.t)
+    })
+}
+
+/// [`walk`] with an `observer` of every control period, called after the recorder with the
+/// simulator, the observation, the command and the controller's telemetry; its
+/// [`Flow::Stop`] ends the run (e.g. the Python binding collects its arrays here).
+pub fn walk_observed(
+    model: &RobotModel,
+    setup: &WalkSetup,
+    urdf: &str,
+    out: Option<&Path>,
+    record_rate: f64,
+    observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
+) -> Result<WalkResult, Error> {
     if !(setup.duration.is_finite() && setup.duration > 0.0) {
         return Err(Error::Ctrl(argos_ctrl::CtrlError::Parameter(format!(
             "duration must be positive, got {}",
@@ -189,13 +205,8 @@ pub fn walk(
         )?),
         None => None,
     };
-    let summary = scenario::run_recorded(
-        &mut sim,
-        ctrl.as_mut(),
-        setup.duration,
-        recorder,
-        |_, obs, _, _| progress(obs.t),
-    )?;
+    let summary =
+        scenario::run_recorded(&mut sim, ctrl.as_mut(), setup.duration, recorder, observer)?;
     Ok(WalkResult {
         summary,
         command: setup.command,

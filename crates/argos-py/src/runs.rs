@@ -6,18 +6,15 @@
 use std::path::{Path, PathBuf};
 
 use argos::cli::CliError;
-use argos::record::{Recorder, RunData};
-use argos::scenario::{self, Flow};
+use argos::record::RunData;
+use argos::scenario::Flow;
 use argos::walk::{TerrainKind, WalkController, WalkResult, WalkSetup};
-use argos_ctrl::{
-    Controller, CtrlError, ForceDistributionController, ForceDistributionParams, LegMode,
-    Telemetry, ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
-};
+use argos_ctrl::{ForceDistributionParams, LegMode, Telemetry, ToeTrajectoryParams, WalkCommand};
 use argos_kin::{
     ARGOS_URDF, JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
     check_finite,
 };
-use argos_sim::{RobotState, Sim};
+use argos_sim::Sim;
 use numpy::IntoPyArray;
 use numpy::ndarray::{Array2, Array3};
 use pyo3::exceptions::PyTypeError;
@@ -352,10 +349,8 @@ fn with_pushes(mut setup: WalkSetup, pushes: Option<&Bound<'_, PyAny>>) -> PyRes
     Ok(setup)
 }
 
-/// The steps of [`argos::walk::walk`] (its checks, the simulator, the controller started
-/// standing, the recorder to `out`, the closed loop, the file finished), with the arrays of
-/// `read_run` collected in memory as the run goes: `walk`'s own hook, `progress`, sees only
-/// the time, not the states and commands the arrays hold.
+/// [`argos::walk::walk_observed`] recording to `out` if given, with the arrays of `read_run`
+/// collected in memory as the run goes.
 fn walk_collecting(
     model: &RobotModel,
     setup: &WalkSetup,
@@ -363,69 +358,28 @@ fn walk_collecting(
     rate_hz: f64,
     signals: &mut SignalCheck,
 ) -> Result<(WalkResult, RunData), CliError> {
-    if !(setup.duration.is_finite() && setup.duration > 0.0) {
-        return Err(CliError::Ctrl(CtrlError::Parameter(format!(
-            "duration must be positive, got {}",
-            setup.duration
-        ))));
-    }
-    setup.command.validate()?;
-    let ground_z = setup.sim.terrain.height(0.0, 0.0);
-    let mut sim = Sim::new(model.clone(), setup.sim.clone())?;
-    let (mut ctrl, q0): (Box<dyn Controller>, [f64; NUM_JOINTS]) = match &setup.controller {
-        WalkController::Toe(p) => {
-            let c = ToeTrajectoryController::new(model.clone(), p.clone())?;
-            let q0 = c.initial_joint_angles();
-            (Box::new(c), q0)
-        }
-        WalkController::ForceDistribution(p) => {
-            let c = ForceDistributionController::new(model.clone(), p.clone(), setup.command)?;
-            let q0 = c.initial_joint_angles();
-            (Box::new(c), q0)
-        }
-    };
-    sim.reset(&RobotState::standing(model, q0, ground_z, 0.0))?;
-    let mut recorder = match out {
-        Some(path) => Some(Recorder::create(
-            path,
-            &sim,
-            ARGOS_URDF,
-            ctrl.name(),
-            rate_hz,
-        )?),
-        None => None,
-    };
-    let mut arrays = RunArrays::new(&sim, rate_hz);
-    let mut record_error = None;
-    let summary = scenario::run(
-        &mut sim,
-        ctrl.as_mut(),
-        setup.duration,
+    let mut arrays: Option<RunArrays> = None;
+    let result = argos::walk::walk_observed(
+        model,
+        setup,
+        ARGOS_URDF,
+        out,
+        rate_hz,
         |sim, obs, cmd, tel| {
-            if let Some(r) = recorder.as_mut()
-                && let Err(e) = r
-                    .record(sim, obs, cmd)
-                    .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)))
-            {
-                record_error = Some(e);
-                return Flow::Stop("recording failed".into());
-            }
-            arrays.record(sim, obs, cmd, tel);
+            arrays
+                .get_or_insert_with(|| RunArrays::new(sim, rate_hz))
+                .record(sim, obs, cmd, tel);
             signals.tick()
         },
+    )?;
+    let run = arrays.map_or_else(
+        || RunData {
+            config_toml: setup.sim.to_toml_string(),
+            ..Default::default()
+        },
+        |a| a.run,
     );
-    if let Some(r) = recorder {
-        r.finish(&summary)?;
-    }
-    if let Some(e) = record_error {
-        return Err(e.into());
-    }
-    let result = WalkResult {
-        summary,
-        command: setup.command,
-        faults: ctrl.faults(),
-    };
-    Ok((result, arrays.run))
+    Ok((result, run))
 }
 
 /// The arrays of `read_run`, collected while a run goes: a row every k-th control period,
