@@ -79,11 +79,11 @@ impl Ipm<'_> {
         };
         let mut alpha = step.alpha_max;
         let mut first = true;
-        if let Some(w) = self.watchdog.take() {
-            if self.watchdog_trial(w, step, &mut search) {
-                alpha = 0.5 * step.alpha_max;
-                first = false;
-            }
+        if let Some(w) = self.watchdog.take()
+            && self.watchdog_trial(w, step, &mut search)
+        {
+            alpha = 0.5 * step.alpha_max;
+            first = false;
         }
         let alpha_min = reference.alpha_min();
         // In the soft restoration phase the step is the soft restoration step, no backtracking.

@@ -9,8 +9,8 @@ use super::SolveError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Hessian {
-    /// The problem's own ([`Nlp::hessian_values`]); for a problem without one
-    /// ([`Nlp::has_hessian`] false) the solver uses `LimitedMemory { memory: 6 }`.
+    /// The problem's own ([`Nlp::hessian_values`](crate::nlp::Nlp::hessian_values)); for a problem without one
+    /// ([`Nlp::has_hessian`](crate::nlp::Nlp::has_hessian) false) the solver uses `LimitedMemory { memory: 6 }`.
     Exact,
     /// Limited-memory BFGS from the last `memory` steps (IPOPT's `limited_memory_max_history`,
     /// default 6), even if the problem has a Hessian.
@@ -40,7 +40,7 @@ pub struct IpmOptions {
     /// be small (1e-4 … 1e-6).
     pub warm_start: Option<WarmStart>,
     /// Stop as soon as an iterate is feasible (‖c‖∞ ≤ tol) with f ≤ this value
-    /// ([`Status::TargetReached`]); the restoration phase uses it to stop once the
+    /// ([`Status::TargetReached`](super::Status::TargetReached)); the restoration phase uses it to stop once the
     /// infeasibility has dropped enough, as IPOPT's does, instead of minimising it to the end.
     pub objective_target: Option<f64>,
     /// Exact Hessian or limited-memory BFGS (default [`Hessian::Exact`]; a problem without a
@@ -49,9 +49,9 @@ pub struct IpmOptions {
     /// The "acceptable" tolerance on the scaled optimality error (IPOPT `acceptable_tol`:
     /// 1e-6), with IPOPT's acceptable bounds on the unscaled infeasibility (1e-2) and
     /// complementarity (1e-2): after `acceptable_iter` consecutive acceptable iterates the
-    /// solver stops with [`Status::Acceptable`].
+    /// solver stops with [`Status::Acceptable`](super::Status::Acceptable).
     pub acceptable_tol: f64,
-    /// Consecutive acceptable iterates before [`Status::Acceptable`] (IPOPT `acceptable_iter`
+    /// Consecutive acceptable iterates before [`Status::Acceptable`](super::Status::Acceptable) (IPOPT `acceptable_iter`
     /// is 15; here the default is 0, the test off, until every caller accepts the status).
     pub acceptable_iter: usize,
     /// How the barrier parameter μ is driven to zero (default [`Barrier::Monotone`], IPOPT's

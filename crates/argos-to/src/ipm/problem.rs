@@ -130,7 +130,7 @@ impl<'a> Problem<'a> {
     }
 
     /// The Jacobian's values at x into `out`: all of them (`full`, once per solve) or those
-    /// that vary ([`Nlp::jacobian_values_varying`]), timed; an error for a failed callback or
+    /// that vary ([`Nlp::jacobian_values_varying`](crate::nlp::Nlp::jacobian_values_varying)), timed; an error for a failed callback or
     /// a non-finite value.
     pub fn jacobian(&mut self, x: &[f64], out: &mut [f64], full: bool) -> Result<(), String> {
         let t = Instant::now();
