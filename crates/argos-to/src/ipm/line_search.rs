@@ -7,7 +7,9 @@ use crate::vector::norm1;
 use super::filter::Reference;
 use super::optimality::Errors;
 use super::problem::Point;
-use super::step::{Step, bound_multiplier_step, dual_fraction, fraction_to_boundary};
+use super::step::{
+    Step, bound_multiplier_step, dual_fraction, fraction_to_boundary, safeguard_bound_multipliers,
+};
 use super::{Ipm, Iterate, IterationLog};
 
 /// Where IPOPT's watchdog started: the iterate, its search direction and the reference values
@@ -342,15 +344,12 @@ impl Ipm<'_> {
         for i in 0..nz {
             if prob.has_l[i] {
                 it.vl[i] += alpha_z * dvl[i];
-                let d = it.z[i] - prob.l[i];
-                it.vl[i] = it.vl[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
             }
             if prob.has_u[i] {
                 it.vu[i] += alpha_z * dvu[i];
-                let d = prob.u[i] - it.z[i];
-                it.vu[i] = it.vu[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
             }
         }
+        safeguard_bound_multipliers(prob, it, mu);
         if self.options.verbose {
             self.trace.limit = format!("st {:.0e} {}", self.kkt.static_shift(), self.trace.limit);
         }

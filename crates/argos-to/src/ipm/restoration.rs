@@ -13,7 +13,7 @@ use super::filter::Reference;
 use super::line_search::Search;
 use super::optimality::{Errors, jt_times};
 use super::problem::Problem;
-use super::step::Step;
+use super::step::{Step, safeguard_bound_multipliers};
 use super::{Barrier, Hessian, Ipm, IpmOptions, IterationLog, Status, solve};
 
 impl Ipm<'_> {
@@ -121,16 +121,9 @@ impl Ipm<'_> {
         it.p = ps;
         it.cz = prob.residual(&it.p, &it.z);
         it.lambda = lam_s;
-        for i in 0..nz {
-            if prob.has_l[i] {
-                let d = it.z[i] - prob.l[i];
-                it.vl[i] = vl_s[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
-            }
-            if prob.has_u[i] {
-                let d = prob.u[i] - it.z[i];
-                it.vu[i] = vu_s[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
-            }
-        }
+        it.vl = vl_s;
+        it.vu = vu_s;
+        safeguard_bound_multipliers(prob, it, mu);
         self.trace.mark = if original { 'S' } else { 's' };
         self.iter += 1;
         self.log.push(IterationLog::of(

@@ -324,6 +324,21 @@ pub(super) fn bound_multiplier_step(
     (dvl, dvu)
 }
 
+/// IPOPT's safeguard (kappa_sigma 1e10): each bound multiplier kept within a factor 1e10 of
+/// μ / gap, so that the primal-dual Σ stays close to the primal one μ / gap².
+pub(super) fn safeguard_bound_multipliers(prob: &Problem, it: &mut Iterate, mu: f64) {
+    for i in 0..prob.nz() {
+        if prob.has_l[i] {
+            let d = it.z[i] - prob.l[i];
+            it.vl[i] = it.vl[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+        }
+        if prob.has_u[i] {
+            let d = prob.u[i] - it.z[i];
+            it.vu[i] = it.vu[i].clamp(mu / (1e10 * d), 1e10 * mu / d);
+        }
+    }
+}
+
 /// The largest α ≤ 1 with v + α dv ≥ (1 − τ) v for the bound multipliers.
 pub(super) fn dual_fraction(
     prob: &Problem,
