@@ -21,9 +21,6 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
     // Another local minimum, (−0.5, 1/√2) with f = 23.1447 (on x₁ ≥ −0.5 and x₁ + x₂² ≥ 0),
     // in 9 iterations; IPOPT reaches f* = 0.25 (19 it).
     ("hs016", "Optimal at f = 23.1447 (f* = 0.25)"),
-    // Line search stalls at ‖c‖ = 2 near the unconstrained minimum (1, 1, 0) of f, the
-    // equality x₁ + x₃² + 1 = 0 unmet; RestorationFailed after 370 iterations. IPOPT: 0.04.
-    ("hs027", "RestorationFailed, ‖c‖ = 2"),
     // x₂ runs off to 1.9e21 along the objective's flat direction (exp(−x₂(aᵢ − 8)) → 0);
     // Diverging after 53 iterations at f = 0.0306479. IPOPT: 0.0306476 (22 it).
     ("hs057", "Diverging, x₂ → 1e21"),

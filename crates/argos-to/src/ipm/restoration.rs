@@ -173,8 +173,7 @@ impl Ipm<'_> {
                         it.vu[i] = (mu / (prob.u[i] - it.z[i])).min(1e3);
                     }
                 }
-                self.filter.reset();
-                self.filter.entries.push((theta_here, f64::INFINITY));
+                // IPOPT keeps its filter (augmented by the iterate before the phase).
                 self.shortened = 0;
                 self.iter += 1;
                 self.log.push(IterationLog {
