@@ -9,7 +9,7 @@
 
 use argos::two_link::TwoLinkMethod;
 use argos::two_link::{Problem, report, require_optimal, solve};
-use argos_to::nmpc::rk4_step;
+use argos_to::ocp::rk4_step;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_final: f64 = std::env::args()

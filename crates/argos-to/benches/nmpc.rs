@@ -11,8 +11,8 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use argos_to::nmpc::{Nmpc, NmpcOptions, NmpcSolver, median_p99, rk4_step, run_with};
-use argos_to::ocp::Method;
+use argos_to::nmpc::{Nmpc, NmpcOptions, NmpcSolver, median_p99, run_with};
+use argos_to::ocp::{Method, rk4_step};
 use argos_to::sqp::HessianApproximation;
 use argos_to::two_link::TwoLink;
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -16,7 +16,8 @@
 //! - [`ad`]: forward-mode automatic differentiation (value, gradient, Hessian) for elements;
 //! - [`elements`]: NLPs assembled from small elements with exact derivatives;
 //! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal, Hermite–Simpson,
-//!   RK4 multiple shooting);
+//!   RK4 multiple shooting), and the one RK4 step ([`ocp::rk4`]) that multiple shooting, single
+//!   shooting and the NMPC plant share;
 //! - [`single_shooting`]: RK4 single shooting (thesis 3.3.1) of an optimal-control problem;
 //! - [`nmpc`]: nonlinear model predictive control with shift-and-warm-start (thesis 3.4);
 //! - [`two_link`]: the two-link manipulator of thesis 3.6;

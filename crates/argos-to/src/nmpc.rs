@@ -21,7 +21,7 @@ use serde::Serialize;
 use crate::elements::ElementNlp;
 use crate::ipm::{IpmOptions, SolveError, Status, WarmStart, solve};
 use crate::nlp::Nlp;
-use crate::ocp::{FinalTime, Method, Objective, Ocp, Transcription};
+use crate::ocp::{FinalTime, Method, Objective, Ocp, Transcription, rk4_step};
 use crate::sqp::{HessianApproximation, QpStatus, Sqp, SqpError, SqpOptions, SqpStatus};
 
 /// A closed-loop NMPC run.
@@ -54,24 +54,6 @@ pub struct NmpcRun {
     pub not_optimal: usize,
     /// First time the state was within `goal_tolerance` of the goal \[s\].
     pub reached_at: Option<f64>,
-}
-
-/// One RK4 step of `ocp`'s dynamics over `dt` with constant `u` (the plant).
-pub fn rk4_step<P: Ocp>(ocp: &P, x: &[f64], u: &[f64], dt: f64) -> Vec<f64> {
-    let nx = x.len();
-    let f = |x: &[f64]| {
-        let mut d = vec![0.0; nx];
-        ocp.dynamics(x, u, &mut d);
-        d
-    };
-    let add = |k: &[f64], a: f64| -> Vec<f64> { (0..nx).map(|i| x[i] + a * k[i]).collect() };
-    let k1 = f(x);
-    let k2 = f(&add(&k1, 0.5 * dt));
-    let k3 = f(&add(&k2, 0.5 * dt));
-    let k4 = f(&add(&k3, dt));
-    (0..nx)
-        .map(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
-        .collect()
 }
 
 /// Shifts a point-major vector of `block`-sized blocks by one block in place, repeating the

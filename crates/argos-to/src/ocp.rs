@@ -6,6 +6,9 @@
 //! collocation (3-13)–(3-15) (separated form) or RK4 multiple shooting (3-4)–(3-5) into an
 //! [`Elements`] problem, i.e. a sparse NLP ([`ElementNlp`]) with exact derivatives.
 //!
+//! [`rk4`] is the one RK4 step of an [`Ocp`]'s dynamics, generic over the scalar: multiple
+//! shooting here, [`crate::single_shooting`] and the NMPC plant ([`rk4_step`]) all call it.
+//!
 //! Variable layout, point-major (so the KKT matrix is banded in time): [x₀, u₀, (x_½, u_½,) x₁,
 //! u₁, …, x_N, u_N, T], T only with a free final time.
 
@@ -175,12 +178,12 @@ impl<P: Ocp> Transcription<P> {
 
     /// The segment length h = T/N: a number when T is fixed (so that products with it stay
     /// products with a constant), the last local variable / N when it is free.
-    fn step_length<D: Scalar>(&self, v: &[D]) -> Step<D> {
+    fn step_length<D: Scalar>(&self, v: &[D]) -> SegmentLength<D> {
         match self.final_time {
-            FinalTime::Fixed(t) => Step::Fixed(t / self.segments as f64),
-            FinalTime::Free { .. } => {
-                Step::Free(*v.last().expect("T is the last local variable") / self.segments as f64)
-            }
+            FinalTime::Fixed(t) => SegmentLength::Fixed(t / self.segments as f64),
+            FinalTime::Free { .. } => SegmentLength::Free(
+                *v.last().expect("T is the last local variable") / self.segments as f64,
+            ),
         }
     }
 }
@@ -196,21 +199,81 @@ enum Part {
     Step(usize),
 }
 
-/// A segment length h, fixed or a variable.
-#[derive(Clone, Copy)]
-enum Step<D> {
+/// A segment length h, of a quadrature or of an [`rk4`] step.
+#[derive(Debug, Clone, Copy)]
+pub enum SegmentLength<D> {
+    /// A number (a fixed final time): products with it stay products with a constant, which
+    /// for dual numbers is the cheaper product.
     Fixed(f64),
+    /// A scalar of the evaluation (a free final time, or single shooting's h = T/N).
     Free(D),
 }
 
-impl<D: Scalar> Step<D> {
+impl<D: Scalar> SegmentLength<D> {
     /// h x c.
     fn times(self, x: D, c: f64) -> D {
         match self {
-            Step::Fixed(h) => x * (h * c),
-            Step::Free(h) => h * x * c,
+            SegmentLength::Fixed(h) => x * (h * c),
+            SegmentLength::Free(h) => h * x * c,
         }
     }
+
+    /// h/6 · x, RK4's weight (3-2) in the thesis's order (h/6 rounded first, as the CasADi
+    /// reference `benches/reference/two_link_vs_casadi.py` writes it).
+    fn sixth_times(self, x: D) -> D {
+        match self {
+            SegmentLength::Fixed(h) => x * (h / 6.0),
+            SegmentLength::Free(h) => h / 6.0 * x,
+        }
+    }
+}
+
+/// One RK4 step (3-2) of `ocp`'s dynamics from `x` over the segment length `h` with the control
+/// `u` held: x⁺ = x + h/6 (k₁ + 2k₂ + 2k₃ + k₄), k₁ = f(x, u), k₂ = f(x + h/2 k₁, u),
+/// k₃ = f(x + h/2 k₂, u), k₄ = f(x + h k₃, u). Generic over the scalar: f64 for a plant
+/// ([`rk4_step`]), dual numbers for the derivatives of multiple shooting ([`Transcription`]) and
+/// single shooting ([`crate::single_shooting`]). x⁺ is written to `out` (nx); `scratch` holds at
+/// least 5·nx scalars (the four stages and the stage point), so that a caller that keeps it
+/// allocates nothing.
+pub fn rk4<P: Ocp, D: Scalar>(
+    ocp: &P,
+    x: &[D],
+    u: &[D],
+    h: SegmentLength<D>,
+    scratch: &mut [D],
+    out: &mut [D],
+) {
+    let nx = x.len();
+    let (k1, rest) = scratch.split_at_mut(nx);
+    let (k2, rest) = rest.split_at_mut(nx);
+    let (k3, rest) = rest.split_at_mut(nx);
+    let (k4, rest) = rest.split_at_mut(nx);
+    let xs = &mut rest[..nx];
+    ocp.dynamics(x, u, k1);
+    for i in 0..nx {
+        xs[i] = x[i] + h.times(k1[i], 0.5);
+    }
+    ocp.dynamics(xs, u, k2);
+    for i in 0..nx {
+        xs[i] = x[i] + h.times(k2[i], 0.5);
+    }
+    ocp.dynamics(xs, u, k3);
+    for i in 0..nx {
+        xs[i] = x[i] + h.times(k3[i], 1.0);
+    }
+    ocp.dynamics(xs, u, k4);
+    for i in 0..nx {
+        out[i] = x[i] + h.sixth_times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]);
+    }
+}
+
+/// One RK4 step ([`rk4`]) of `ocp`'s dynamics over `dt` with constant `u`, in f64: the plant of
+/// an NMPC run ([`crate::nmpc`]), a re-simulation of a plan.
+pub fn rk4_step<P: Ocp>(ocp: &P, x: &[f64], u: &[f64], dt: f64) -> Vec<f64> {
+    let mut scratch = vec![0.0; 5 * x.len()];
+    let mut out = vec![0.0; x.len()];
+    rk4(ocp, x, u, SegmentLength::Fixed(dt), &mut scratch, &mut out);
+    out
 }
 
 impl<P: Ocp> Elements for Transcription<P> {
@@ -376,30 +439,10 @@ impl<P: Ocp> Elements for Transcription<P> {
             Part::Step(_) => {
                 // (3-4)–(3-5): −RK4(x_k, u_k, h).
                 let h = self.step_length(v);
-                let (x, u) = (&v[..nx], &v[nx..nn]);
                 // One scratch allocation for the four stages and the stage point.
-                let mut buf = vec![D::from(0.0); 5 * nx];
-                let (k1, rest) = buf.split_at_mut(nx);
-                let (k2, rest) = rest.split_at_mut(nx);
-                let (k3, rest) = rest.split_at_mut(nx);
-                let (k4, xs) = rest.split_at_mut(nx);
-                self.ocp.dynamics(x, u, k1);
-                for i in 0..nx {
-                    xs[i] = x[i] + h.times(k1[i], 0.5);
-                }
-                self.ocp.dynamics(xs, u, k2);
-                for i in 0..nx {
-                    xs[i] = x[i] + h.times(k2[i], 0.5);
-                }
-                self.ocp.dynamics(xs, u, k3);
-                for i in 0..nx {
-                    xs[i] = x[i] + h.times(k3[i], 1.0);
-                }
-                self.ocp.dynamics(xs, u, k4);
-                for i in 0..nx {
-                    out[i] =
-                        -(x[i] + h.times(k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i], 1.0 / 6.0));
-                }
+                let mut scratch = vec![D::from(0.0); 5 * nx];
+                rk4(&self.ocp, &v[..nx], &v[nx..nn], h, &mut scratch, out);
+                out[..nx].iter_mut().for_each(|o| *o = -*o);
                 return;
             }
         };
@@ -494,9 +537,7 @@ impl<P: Ocp + Clone> Transcription<P> {
                     .collect();
                 (x, u)
             }
-            Method::MultipleShooting => {
-                (crate::nmpc::rk4_step(&self.ocp, x0, u0, tau), u0.to_vec())
-            }
+            Method::MultipleShooting => (rk4_step(&self.ocp, x0, u0, tau), u0.to_vec()),
         }
     }
 

@@ -29,7 +29,7 @@ use crate::ad::Scalar;
 use thiserror::Error;
 
 use crate::nlp::{EvalError, INF, Nlp};
-use crate::ocp::{FinalTime, Objective, Ocp};
+use crate::ocp::{FinalTime, Objective, Ocp, SegmentLength, rk4};
 
 /// Why a single-shooting problem cannot be built.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -262,24 +262,24 @@ impl<P: Ocp> SingleShooting<P> {
         }
     }
 
-    /// (3-2): x_{k+1} = x_k + h/6 (k₁ + 2k₂ + 2k₃ + k₄), u_k held over the segment.
+    /// (3-2): x_{k+1} = RK4(x_k, u_k, h) ([`rk4`]), u_k held over the segment, h = T/N.
     fn step<D: Scalar>(&self, v: &[D]) -> Vec<D> {
         let nx = self.nx;
-        let (x, u) = (&v[..nx], &v[nx..nx + self.nu]);
-        let h = self.horizon(v) / self.segments as f64;
-        let f = |x: &[D]| {
-            let mut d = vec![D::from(0.0); nx];
-            self.ocp.dynamics(x, u, &mut d);
-            d
+        let h = match self.final_time {
+            FinalTime::Fixed(t) => SegmentLength::Fixed(t / self.segments as f64),
+            FinalTime::Free { .. } => SegmentLength::Free(self.horizon(v) / self.segments as f64),
         };
-        let add = |k: &[D], a: f64| -> Vec<D> { (0..nx).map(|i| x[i] + h * k[i] * a).collect() };
-        let k1 = f(x);
-        let k2 = f(&add(&k1, 0.5));
-        let k3 = f(&add(&k2, 0.5));
-        let k4 = f(&add(&k3, 1.0));
-        (0..nx)
-            .map(|i| x[i] + h / 6.0 * (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]))
-            .collect()
+        let mut scratch = vec![D::from(0.0); 5 * nx];
+        let mut out = vec![D::from(0.0); nx];
+        rk4(
+            &self.ocp,
+            &v[..nx],
+            &v[nx..nx + self.nu],
+            h,
+            &mut scratch,
+            &mut out,
+        );
+        out
     }
 
     /// ℓ_k: node k's share of the objective.

@@ -2,8 +2,7 @@
 //! (thesis 3.3, (3-43)–(3-48)) on the two-link swing-up.
 #![allow(clippy::needless_range_loop)]
 
-use argos_to::nmpc::rk4_step;
-use argos_to::ocp::{FinalTime, Method, Objective, Transcription};
+use argos_to::ocp::{FinalTime, Method, Objective, Transcription, rk4_step};
 use argos_to::two_link::TwoLink;
 use argos_to::{IpmOptions, Status, solve};
 

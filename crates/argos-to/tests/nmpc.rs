@@ -135,7 +135,7 @@ fn everything_symbolic_is_built_once() {
             .step(TwoLink::default().for_nmpc([x[0], x[1], x[2], x[3]]))
             .unwrap();
         assert!(step.solved);
-        x = argos_to::nmpc::rk4_step(&nmpc.nlp().elements.ocp, &x, &step.u, 0.05);
+        x = argos_to::ocp::rk4_step(&nmpc.nlp().elements.ocp, &x, &step.u, 0.05);
     }
     let (symbolic, numeric) = nmpc.factorisation_counts().unwrap();
     assert_eq!(symbolic, 1);
