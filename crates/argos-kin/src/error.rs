@@ -25,6 +25,17 @@ pub enum KinError {
         /// The joint or link that was looked for.
         what: String,
     },
+    /// A robot name that resolves to no URDF (`argos_kin::robots`).
+    #[error("unknown robot `{name}` (known: {known}; or give --urdf PATH, or add its folder to ARGOS_ROBOT_PATH)")]
+    UnknownRobot {
+        /// Name given.
+        name: String,
+        /// The robots found.
+        known: String,
+    },
+    /// The URDF does not describe a trunk with four legs of three revolute joints.
+    #[error("not a quadruped with 3-DoF legs: {0}")]
+    NotAQuadruped(String),
     /// A joint or link of the URDF is not of the form argos's leg model describes (docs/robot.md).
     #[error("URDF element `{element}` is not of the supported form: {reason}")]
     UrdfGeometry {

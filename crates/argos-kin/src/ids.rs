@@ -147,11 +147,6 @@ impl JointId {
             joint: LegJoint::ALL[i % JOINTS_PER_LEG],
         })
     }
-
-    /// The URDF joint name, e.g. `FL_knee_joint`.
-    pub fn urdf_name(self) -> String {
-        format!("{}_{}_joint", self.leg.name(), self.joint.name())
-    }
 }
 
 impl fmt::Display for JointId {
@@ -176,8 +171,8 @@ mod tests {
                 leg: LegId::RL,
                 joint: LegJoint::Knee
             }
-            .urdf_name(),
-            "RL_knee_joint"
+            .to_string(),
+            "RL_knee"
         );
     }
 

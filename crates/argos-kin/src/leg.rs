@@ -1,54 +1,49 @@
-//! Leg kinematics of thesis section 2.2 in argos axes: forward kinematics (2-6)–(2-9), the
-//! geometric Jacobian (2-12), J̇q̇ of (2-14), inverse kinematics (2-15)–(2-18), and the leg's
-//! gravity torques G(q) (4-45)–(4-48) and stance torques τ = G(q) − JᵀF (4-44).
+//! Leg kinematics for any leg chain of three revolute joints: forward kinematics, the geometric
+//! Jacobian, J̇q̇, the frames of the chain, and the leg's gravity torques G(q) (4-45)–(4-48) and
+//! stance torques τ = G(q) − JᵀF (4-44). Inverse kinematics is in [`crate::ik`].
 //!
-//! Joint vectors are `[abad, hip, knee]` = thesis `[th3, th1, th2]`, with th2eq = knee − θ.
-//! Positions are in the leg's hip frame (see [`LegModel`]) unless a name says otherwise.
-//! With s = +1 for left and −1 for right legs, a = th1 + th2eq, X = l1 sin th1 + l2 sin a and
-//! e = l1 cos th1 + l2 cos a (the leg's extension below the hip joint), the foot centre is
+//! Joint vectors are `[abad, hip, knee]` (thesis `[th3, th1, th2]` on Argos). Positions are in
+//! the leg's hip frame (see [`LegModel`]) unless a name says otherwise. Joint `k`'s frame is its
+//! parent body's frame moved by the joint origin; its body is that frame turned by q_k about the
+//! joint axis, so that a point of the foot is
 //!
 //! ```text
-//! p = ( X,  s·(l3 cos th3 + e sin th3),  l3 sin th3 − e cos th3 )
+//! p(q) = T₀ R(a₀, q₀) T₁ R(a₁, q₁) T₂ R(a₂, q₂) · foot
 //! ```
 //!
-//! which is (2-6)–(2-9) under argos (x, y, z) = thesis (x, −z, y).
+//! For Argos this is the thesis's (2-6)–(2-9); [`crate::thesis`] keeps those formulas and the
+//! tests that the two agree.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{KinError, Result, check_finite};
-use crate::ids::LegJoint;
-use crate::model::LegModel;
+use crate::error::{KinError, Result};
+use crate::ids::{JOINTS_PER_LEG, LegJoint};
+use crate::model::{ChainJoint, KneeBend, LegGeometry, LegModel};
 
-/// Frames of one leg at a configuration, all in the hip frame (origin at the abduction joint,
+/// Frames of one leg at a configuration, all in the hip frame (origin at the ab/ad joint,
 /// axes parallel to the trunk frame), as returned by [`LegModel::frames`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LegFrames {
     /// Joint origins (abad, hip, knee) \[m\]; the abad origin is the hip frame's origin (zero).
     pub joint_origins: [Vector3<f64>; 3],
     /// Unit joint axes (abad, hip, knee), pointing so that a positive joint angle is a
-    /// right-handed rotation about them (abad ±x for left/right legs, hip and knee −y of
-    /// their parent link).
+    /// right-handed rotation about them.
     pub joint_axes: [Vector3<f64>; 3],
-    /// Rotations link frame → hip frame of the links (abad, thigh, calf).
+    /// Rotations body frame → hip frame of the moving bodies (abad, thigh, calf).
     pub link_rotations: [Matrix3<f64>; 3],
-    /// Link centres of mass (abad, thigh, calf) \[m\].
+    /// Body centres of mass (abad, thigh, calf) \[m\].
     pub link_coms: [Vector3<f64>; 3],
     /// Foot-sphere centre \[m\] (equal to [`LegModel::foot_position`]).
     pub foot: Vector3<f64>,
 }
 
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+/// Rotation by `angle` about the unit `axis`.
+pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), angle).matrix()
 }
 
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-
-fn wrap_angle(a: f64) -> f64 {
+pub(crate) fn wrap_angle(a: f64) -> f64 {
     let two_pi = 2.0 * std::f64::consts::PI;
     let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
     if w <= -std::f64::consts::PI {
@@ -58,26 +53,80 @@ fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+impl LegGeometry {
+    /// What the chain `joints` with the foot centre `foot` (in the calf frame) reduces to.
+    pub fn of(joints: &[ChainJoint; JOINTS_PER_LEG], foot: &Vector3<f64>) -> LegGeometry {
+        let (mut rot, mut origin) = (Matrix3::identity(), Vector3::zeros());
+        let mut axes = [Vector3::zeros(); JOINTS_PER_LEG];
+        let mut points = [Vector3::zeros(); JOINTS_PER_LEG];
+        for (k, j) in joints.iter().enumerate() {
+            origin += rot * j.origin;
+            rot *= j.rotation;
+            axes[k] = rot * j.axis;
+            points[k] = origin;
+        }
+        let foot_zero = origin + rot * foot;
+        let u = axes[1];
+        let planar_proj = |v: Vector3<f64>| v - u * u.dot(&v);
+        let a = planar_proj(points[2] - points[1]);
+        let b = planar_proj(foot_zero - points[2]);
+        let knee_axis_sign = if axes[2].dot(&u) >= 0.0 { 1.0 } else { -1.0 };
+        let straight = u.dot(&b.cross(&a)).atan2(b.dot(&a));
+        LegGeometry {
+            l1: a.norm(),
+            l2: b.norm(),
+            l3: u.dot(&foot_zero).abs(),
+            knee_straight: wrap_angle(knee_axis_sign * straight),
+            abad_axis: axes[0],
+            hip_axis: u,
+            hip_point: points[1],
+            knee_point: points[2],
+            knee_axis_sign,
+            foot_zero,
+            planar: axes[2].cross(&u).norm() < 1e-9 && axes[0].cross(&u).norm() > 1e-6,
+        }
+    }
+}
+
 impl LegModel {
     /// +1 for left legs, −1 for right legs.
     pub fn side(&self) -> f64 {
         self.id.side_sign()
     }
 
-    /// th2eq = knee − θ, the knee angle that the thesis's formulas use.
-    pub fn knee_equivalent(&self, knee: f64) -> f64 {
-        knee - self.knee_offset
+    /// Thigh length l₁ (hip axis to knee axis) \[m\].
+    pub fn l1(&self) -> f64 {
+        self.geometry.l1
     }
 
-    /// Foot centre in the hip frame, (2-6)–(2-9).
+    /// Calf length l₂ (knee axis to foot centre) \[m\].
+    pub fn l2(&self) -> f64 {
+        self.geometry.l2
+    }
+
+    /// Lateral offset l₃ of the leg plane from the ab/ad axis \[m\].
+    pub fn l3(&self) -> f64 {
+        self.geometry.l3
+    }
+
+    /// The knee angle of the stretched leg (thesis θ for Argos, whose th2eq = knee − θ).
+    pub fn knee_offset(&self) -> f64 {
+        self.geometry.knee_straight
+    }
+
+    /// th2eq = knee − θ, the knee's bend from the stretched leg that the thesis's formulas use.
+    pub fn knee_equivalent(&self, knee: f64) -> f64 {
+        knee - self.geometry.knee_straight
+    }
+
+    /// Foot centre in the hip frame.
     pub fn foot_position(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        let s = self.side();
-        let (s3, c3) = q[0].sin_cos();
-        let (s1, c1) = q[1].sin_cos();
-        let (sa, ca) = (q[1] + q[2] - self.knee_offset).sin_cos();
-        let x = self.l1 * s1 + self.l2 * sa;
-        let e = self.l1 * c1 + self.l2 * ca;
-        Vector3::new(x, s * (self.l3 * c3 + e * s3), self.l3 * s3 - e * c3)
+        let (mut rot, mut origin) = (Matrix3::identity(), Vector3::zeros());
+        for (k, j) in self.joints.iter().enumerate() {
+            origin += rot * j.origin;
+            rot = rot * j.rotation * axis_rotation(&j.axis, q[k]);
+        }
+        origin + rot * self.foot
     }
 
     /// Foot centre in the trunk (body) frame.
@@ -85,49 +134,39 @@ impl LegModel {
         self.hip_position + self.foot_position(q)
     }
 
-    /// Geometric Jacobian ∂p/∂q (2-12), columns (abad, hip, knee), hip/body-frame axes.
+    /// Geometric Jacobian ∂p/∂q, columns (abad, hip, knee), hip/body-frame axes: column k is
+    /// the joint axis crossed with the lever from the joint to the foot.
     pub fn jacobian(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-        let s = self.side();
-        let (s3, c3) = q[0].sin_cos();
-        let (s1, c1) = q[1].sin_cos();
-        let (sa, ca) = (q[1] + q[2] - self.knee_offset).sin_cos();
-        let x = self.l1 * s1 + self.l2 * sa;
-        let e = self.l1 * c1 + self.l2 * ca;
-        let (l2c, l2s) = (self.l2 * ca, self.l2 * sa);
-        Matrix3::new(
-            0.0,
-            e,
-            l2c,
-            s * (e * c3 - self.l3 * s3),
-            -s * s3 * x,
-            -s * s3 * l2s,
-            self.l3 * c3 + e * s3,
-            c3 * x,
-            c3 * l2s,
-        )
+        let f = self.frames(q);
+        Matrix3::from_fn(|r, k| f.joint_axes[k].cross(&(f.foot - f.joint_origins[k]))[r])
     }
 
-    /// Foot velocity J q̇ (2-10) in the hip frame.
+    /// Foot velocity J q̇ in the hip frame.
     pub fn foot_velocity(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
         self.jacobian(q) * qd
     }
 
     /// The velocity-product term J̇ q̇ of the foot acceleration (2-14): a = J q̈ + J̇ q̇.
+    ///
+    /// With ωₖ the joint axes, oₖ their origins and p the foot: ṗ = Σ ωₖ q̇ₖ × (p − oₖ), and
+    /// d/dt at q̈ = 0 gives Σ q̇ₖ (ω̇ₖ × (p − oₖ) + ωₖ × (ṗ − ȯₖ)) with ω̇ₖ = Ωₖ₋₁ × ωₖ and
+    /// ȯₖ = Σ_{j<k} q̇ⱼ ωⱼ × (oₖ − oⱼ), Ωₖ₋₁ the angular velocity of joint k's parent body.
     pub fn jdot_qdot(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
-        let s = self.side();
-        let (s3, c3) = q[0].sin_cos();
-        let (s1, c1) = q[1].sin_cos();
-        let (sa, ca) = (q[1] + q[2] - self.knee_offset).sin_cos();
-        let (w3, w1) = (qd[0], qd[1]);
-        let wa = qd[1] + qd[2];
-        let e = self.l1 * c1 + self.l2 * ca;
-        let e_d = -self.l1 * s1 * w1 - self.l2 * sa * wa;
-        let x_dd = -self.l1 * s1 * w1 * w1 - self.l2 * sa * wa * wa;
-        let e_dd = -self.l1 * c1 * w1 * w1 - self.l2 * ca * wa * wa;
-        let y_dd =
-            s * (-self.l3 * c3 * w3 * w3 + e_dd * s3 + 2.0 * e_d * c3 * w3 - e * s3 * w3 * w3);
-        let z_dd = -self.l3 * s3 * w3 * w3 - e_dd * c3 + 2.0 * e_d * s3 * w3 + e * c3 * w3 * w3;
-        Vector3::new(x_dd, y_dd, z_dd)
+        let f = self.frames(q);
+        let p_dot = self.jacobian(q) * qd;
+        let mut acc = Vector3::zeros();
+        let mut omega = Vector3::zeros();
+        for k in 0..JOINTS_PER_LEG {
+            let o_dot = (0..k).fold(Vector3::zeros(), |s, j| {
+                s + qd[j] * f.joint_axes[j].cross(&(f.joint_origins[k] - f.joint_origins[j]))
+            });
+            let w_dot = omega.cross(&f.joint_axes[k]);
+            acc += qd[k]
+                * (w_dot.cross(&(f.foot - f.joint_origins[k]))
+                    + f.joint_axes[k].cross(&(p_dot - o_dot)));
+            omega += qd[k] * f.joint_axes[k];
+        }
+        acc
     }
 
     /// Checks `q` against the URDF joint limits.
@@ -147,96 +186,74 @@ impl LegModel {
         Ok(())
     }
 
-    /// Inverse kinematics (2-15)–(2-18) of a foot-centre target in the hip frame.
-    ///
-    /// The knee branch is the one with th2eq ∈ [0, π] (the knee bends backward, as on Argos);
-    /// of the two abduction branches (leg below or above the roll segment) the one within the
-    /// joint limits is returned, preferring the leg below. A target outside the workspace gives
-    /// [`KinError::Unreachable`], one reachable only outside the limits [`KinError::JointLimit`],
-    /// a NaN target [`KinError::NonFinite`].
-    pub fn inverse_kinematics(&self, target: &Vector3<f64>) -> Result<Vector3<f64>> {
-        check_finite("IK target", target.as_slice())?;
-        let unreachable = |reason: String| KinError::Unreachable {
-            leg: self.id,
-            target: [target.x, target.y, target.z],
-            reason,
-        };
-        let (l1, l2, l3) = (self.l1, self.l2, self.l3);
-        let s = self.side();
-        let y_out = s * target.y;
-        let rho2 = target.y * target.y + target.z * target.z;
-        if rho2 < l3 * l3 {
-            return Err(unreachable(format!(
-                "its distance {:.4} m from the abduction axis is below the roll segment length l3 = {l3:.4} m",
-                rho2.sqrt()
-            )));
-        }
-        let ext = (rho2 - l3 * l3).sqrt();
-        let d2 = target.x * target.x + ext * ext;
-        let c2 = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-        const ROUND: f64 = 1e-12;
-        if c2 > 1.0 + ROUND {
-            return Err(unreachable(format!(
-                "hip-to-foot distance {:.4} m exceeds the fully stretched leg l1 + l2 = {:.4} m",
-                d2.sqrt(),
-                l1 + l2
-            )));
-        }
-        if c2 < -1.0 - ROUND {
-            return Err(unreachable(format!(
-                "hip-to-foot distance {:.4} m is below the folded leg |l1 − l2| = {:.4} m",
-                d2.sqrt(),
-                (l1 - l2).abs()
-            )));
-        }
-        // Rounding only: |c2| ≤ 1 + 1e-12 here.
-        let th2eq = c2.clamp(-1.0, 1.0).acos();
-        let psi1 = (l2 * th2eq.sin()).atan2(l1 + l2 * th2eq.cos());
-        let phi3 = target.z.atan2(y_out);
-        let mut first_err = None;
-        for e in [ext, -ext] {
-            let abad = wrap_angle(phi3 - (-e).atan2(l3));
-            let hip = wrap_angle(target.x.atan2(e) - psi1);
-            let q = Vector3::new(abad, hip, th2eq + self.knee_offset);
-            match self.check_limits(&q) {
-                Ok(()) => return Ok(q),
-                Err(err) => {
-                    first_err.get_or_insert(err);
-                }
-            }
-        }
-        Err(first_err.expect("two branches were tried"))
-    }
-
-    /// Inverse kinematics of a foot-centre target in the trunk frame.
-    pub fn inverse_kinematics_body(&self, target_body: &Vector3<f64>) -> Result<Vector3<f64>> {
-        check_finite("IK target", target_body.as_slice())?;
-        self.inverse_kinematics(&(target_body - self.hip_position))
-    }
-
-    /// Joint origins, axes, link rotations and link CoMs at `q`, by composing the URDF chain.
+    /// Joint origins, axes, body rotations and body CoMs at `q`, by composing the chain.
     pub fn frames(&self, q: &Vector3<f64>) -> LegFrames {
-        let s = self.side();
-        let r_abad = rot_x(s * q[0]);
-        let o_hip = r_abad * Vector3::new(0.0, s * self.l3, 0.0);
-        let r_thigh = r_abad * rot_y(-q[1]);
-        let o_knee = o_hip + r_thigh * Vector3::new(0.0, 0.0, -self.l1);
-        let r_calf = r_thigh * rot_y(self.knee_offset - q[2]);
-        let foot = o_knee + r_calf * Vector3::new(0.0, 0.0, -self.l2);
-        let minus_y = Vector3::new(0.0, -1.0, 0.0);
-        let origins = [Vector3::zeros(), o_hip, o_knee];
-        let rotations = [r_abad, r_thigh, r_calf];
+        let (mut rot, mut origin) = (Matrix3::identity(), Vector3::zeros());
+        let mut origins = [Vector3::zeros(); 3];
+        let mut axes = [Vector3::zeros(); 3];
+        let mut rotations = [Matrix3::identity(); 3];
+        for (k, j) in self.joints.iter().enumerate() {
+            origin += rot * j.origin;
+            let joint_frame = rot * j.rotation;
+            axes[k] = joint_frame * j.axis;
+            rot = joint_frame * axis_rotation(&j.axis, q[k]);
+            origins[k] = origin;
+            rotations[k] = rot;
+        }
         LegFrames {
             joint_origins: origins,
-            joint_axes: [
-                Vector3::new(s, 0.0, 0.0),
-                r_abad * minus_y,
-                r_thigh * minus_y,
-            ],
+            joint_axes: axes,
             link_rotations: rotations,
             link_coms: std::array::from_fn(|k| origins[k] + rotations[k] * self.links[k].com),
-            foot,
+            foot: origin + rot * self.foot,
         }
+    }
+
+    /// The knee's bend that its limits allow, if they allow only one: the limit range lies on
+    /// one side of the stretched knee (for every 2π turn of it).
+    pub fn knee_bend_from_limits(&self) -> Option<KneeBend> {
+        let lim = &self.limits[LegJoint::Knee.index()];
+        let straight = self.geometry.knee_straight;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let k_lo = ((lim.lower - straight) / two_pi).floor() as i64;
+        let k_hi = ((lim.upper - straight) / two_pi).ceil() as i64;
+        let inside = (k_lo..=k_hi).any(|k| {
+            let s = straight + two_pi * k as f64;
+            s > lim.lower + 1e-9 && s < lim.upper - 1e-9
+        });
+        if inside {
+            return None;
+        }
+        let bend = wrap_angle(0.5 * (lim.lower + lim.upper) - straight);
+        Some(self.bend_of_sign(bend.signum()))
+    }
+
+    /// Which way the knee bends when it turns from the stretched angle by an angle of `sign`.
+    pub(crate) fn bend_of_sign(&self, sign: f64) -> KneeBend {
+        let g = &self.geometry;
+        let knee = g.knee_straight + sign * 0.5;
+        let foot = self.foot_position(&Vector3::new(0.0, 0.0, knee));
+        let line = foot - g.hip_point;
+        let forward = line.cross(&Vector3::y());
+        if (g.knee_point - g.hip_point).dot(&forward) < 0.0 {
+            KneeBend::Backward
+        } else {
+            KneeBend::Forward
+        }
+    }
+
+    /// +1 if this leg's knee bends by turning its joint positively from the stretched angle.
+    pub fn bend_sign(&self) -> f64 {
+        if self.bend_of_sign(1.0) == self.knee_bend { 1.0 } else { -1.0 }
+    }
+
+    /// The foot centre (hip frame) of the standing posture: in the leg plane at zero ab/ad,
+    /// below the hip axis by `extension` (l₁ + l₂).
+    pub fn standing_foot(&self, extension: f64) -> Vector3<f64> {
+        let g = &self.geometry;
+        let u = g.hip_axis;
+        let on_axis = g.hip_point + u * u.dot(&(g.foot_zero - g.hip_point));
+        on_axis - Vector3::z() * extension * (g.l1 + g.l2)
     }
 
     /// Gravity torques G(q) = ∂U/∂q (4-45)–(4-48) of the leg's own links, for gravity
@@ -395,7 +412,7 @@ mod tests {
     fn ik_errors_are_typed() {
         let model = RobotModel::argos().unwrap();
         let leg = model.leg(LegId::RR);
-        let far = Vector3::new(0.0, -leg.l3, -(leg.l1 + leg.l2) - 0.01);
+        let far = Vector3::new(0.0, -leg.l3(), -(leg.l1() + leg.l2()) - 0.01);
         assert!(matches!(
             leg.inverse_kinematics(&far),
             Err(KinError::Unreachable { .. })
@@ -405,7 +422,7 @@ mod tests {
             leg.inverse_kinematics(&inside),
             Err(KinError::Unreachable { .. })
         ));
-        let folded = Vector3::new(0.0, -leg.l3, -0.1);
+        let folded = Vector3::new(0.0, -leg.l3(), -0.1);
         assert!(matches!(
             leg.inverse_kinematics(&folded),
             Err(KinError::Unreachable { .. })
@@ -416,7 +433,7 @@ mod tests {
             Err(KinError::NonFinite { .. })
         ));
         // Reachable in space but only with the abduction far outside its ±35° range.
-        let sideways = Vector3::new(0.0, -leg.l3 - 0.8, -0.2);
+        let sideways = Vector3::new(0.0, -leg.l3() - 0.8, -0.2);
         assert!(matches!(
             leg.inverse_kinematics(&sideways),
             Err(KinError::JointLimit { .. })
@@ -464,7 +481,7 @@ mod tests {
             let l3c = leg.links[0].com.y.abs();
             let l1c = -leg.links[1].com.z;
             let l2c = -leg.links[2].com.z;
-            let (l1, l3) = (leg.l1, leg.l3);
+            let (l1, l3) = (leg.l1(), leg.l3());
             for _ in 0..50 {
                 let q = random_q(leg, &mut rng);
                 let (q3, q1, q2) = (q[0], q[1], leg.knee_equivalent(q[2]));

@@ -34,10 +34,16 @@ pub mod ids;
 pub mod interface;
 pub mod leg;
 pub mod lipm;
+pub mod ik;
 pub mod model;
+pub mod overrides;
 pub mod robot;
+pub mod robots;
+pub mod similarity;
 pub mod srbd;
 pub mod statics;
+pub mod thesis;
+mod urdf;
 
 pub use error::{KinError, Result, check_finite};
 pub use frames::BasePose;
@@ -45,7 +51,13 @@ pub use ids::{JOINTS_PER_LEG, JointId, LegId, LegJoint, NUM_JOINTS, NUM_LEGS};
 pub use interface::{JointCommand, JointTarget, Observation};
 pub use leg::LegFrames;
 pub use lipm::Lipm;
-pub use model::{ARGOS_URDF, Inertial, JointLimits, LegModel, LinkVisual, RobotModel, VisualShape};
+pub use model::{
+    ARGOS_TOML, ARGOS_URDF, Body, ChainJoint, Inertial, JointLimits, KneeBend, LegGeometry, LegModel,
+    LinkVisual, RobotModel, VisualShape,
+};
+pub use overrides::{LegOverride, RobotOverrides, StanceOverride};
+pub use robots::{DEFAULT_ROBOT, find_robot, known_robots};
+pub use similarity::Similarity;
 pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 pub use srbd::{FootStack, Srbd, SrbdJacobians, SrbdState};
 pub use statics::{LegStatics, StaticsSolution, solve_statics, thesis_stance};
