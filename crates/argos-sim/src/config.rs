@@ -166,6 +166,13 @@ pub struct SimConfig {
     /// Correct the trunk twist after every substep so that the robot's total momentum changes by
     /// exactly the impulse of the external forces (docs/simulator.md). On by default.
     pub momentum_correction: bool,
+    /// Stop every joint at its URDF position limits (a rigid one-sided constraint in the
+    /// multibody solver). On by default.
+    pub joint_hard_stops: bool,
+    /// Ground contact for the trunk and the leg links as well as the feet, from the URDF's
+    /// collision shapes ([`argos_kin::RobotModel::collisions`]), with the feet's contact law.
+    /// On by default.
+    pub body_contacts: bool,
 }
 
 impl Default for SimConfig {
@@ -180,6 +187,8 @@ impl Default for SimConfig {
             pushes: Vec::new(),
             noise: NoiseConfig::default(),
             momentum_correction: true,
+            joint_hard_stops: true,
+            body_contacts: true,
         }
     }
 }

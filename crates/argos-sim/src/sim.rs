@@ -102,6 +102,44 @@ impl RobotState {
     }
 }
 
+/// A contact sphere of the trunk or a leg link (a collision shape's corner, rim point or
+/// sphere), in the frame of its Rapier body.
+#[derive(Debug, Clone, Copy)]
+struct BodySphere {
+    body: RigidBodyHandle,
+    link_id: usize,
+    centre: Vector3<f64>,
+    radius: f64,
+}
+
+/// Points on a cylinder's rim per end: its lowest point on a plane is on a rim, so the contact
+/// with a plane is found to within r (1 − cos(π/6)) = 0.13 r.
+const RIM_POINTS: usize = 6;
+
+/// The contact spheres of a collision shape at `xyz`, `rpy` in a body frame: a sphere itself,
+/// a box's eight corners, a cylinder's rim points (all of radius 0 but the sphere).
+fn contact_spheres(shape: &argos_kin::LinkVisual) -> Vec<(Vector3<f64>, f64)> {
+    let r = shape.orientation();
+    let p = Vector3::from(shape.xyz);
+    match shape.shape {
+        argos_kin::VisualShape::Sphere { radius } => vec![(p, radius)],
+        argos_kin::VisualShape::Box { size } => (0..8)
+            .map(|c| {
+                let s = |k: usize| if c & (1 << k) == 0 { -0.5 } else { 0.5 };
+                let corner = Vector3::new(s(0) * size[0], s(1) * size[1], s(2) * size[2]);
+                (p + r * corner, 0.0)
+            })
+            .collect(),
+        argos_kin::VisualShape::Cylinder { radius, length } => (0..2 * RIM_POINTS)
+            .map(|i| {
+                let a = std::f64::consts::TAU * (i % RIM_POINTS) as f64 / RIM_POINTS as f64;
+                let z = if i < RIM_POINTS { -0.5 } else { 0.5 } * length;
+                (p + r * Vector3::new(radius * a.cos(), radius * a.sin(), z), 0.0)
+            })
+            .collect(),
+    }
+}
+
 /// Drive mode of one joint in the last substep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Drive {
@@ -162,6 +200,10 @@ pub struct Sim {
     torque_limits: [f64; NUM_JOINTS],
     contact: [FootContactState; NUM_LEGS],
     foot_forces: [FootForce; NUM_LEGS],
+    /// Contact spheres of the trunk and leg links (none with `body_contacts` off).
+    body_spheres: Vec<BodySphere>,
+    body_contact: Vec<FootContactState>,
+    body_forces: Vec<FootForce>,
     tau: [f64; NUM_JOINTS],
     drive: [Drive; NUM_JOINTS],
     t: f64,
@@ -170,14 +212,14 @@ pub struct Sim {
 }
 
 impl Sim {
-    /// Builds the simulator for `model` with `config`, the robot at rest in the thesis stance
-    /// (2-44)–(2-46) with the trunk level above the world origin and its lowest foot just
+    /// Builds the simulator for `model` with `config`, the robot at rest in its standing posture
+    /// ([`RobotModel::stance`]; for Argos the thesis stance (2-44)–(2-46)) with the trunk level above the world origin and its lowest foot just
     /// touching a level plane at the terrain's height under the origin
     /// (`config.terrain.height(0, 0)`; on sloped or stepped terrain the other feet may float
     /// or penetrate: use [`Sim::reset`] with a [`RobotState`] to start elsewhere).
     ///
-    /// Errors: [`SimError::Config`] for an invalid `config`, [`SimError::State`] if the thesis
-    /// stance violates the model's joint limits.
+    /// Errors: [`SimError::Config`] for an invalid `config`, [`SimError::State`] if the standing
+    /// posture violates the model's joint limits.
     pub fn new(model: RobotModel, config: SimConfig) -> Result<Sim> {
         config.validate()?;
         let params = IntegrationParameters {
@@ -220,17 +262,13 @@ impl Sim {
         let mut links = [[trunk; 3]; 4];
         let mut axes = [Vector3::zeros(); NUM_JOINTS];
         for leg in &model.legs {
-            let s = leg.side();
-            let origins = [
-                (leg.hip_position - trunk_com, Matrix3::identity()),
-                (Vector3::new(0.0, s * leg.l3, 0.0), Matrix3::identity()),
-                (
-                    Vector3::new(0.0, 0.0, -leg.l1),
-                    *nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), leg.knee_offset)
-                        .matrix(),
-                ),
-            ];
-            let leg_axes = [Vector3::new(s, 0.0, 0.0), -Vector3::y(), -Vector3::y()];
+            // Joint k's frame in its parent body's frame: the trunk body sits at the trunk's CoM.
+            let origins: [(Vector3<f64>, Matrix3<f64>); JOINTS_PER_LEG] = std::array::from_fn(|k| {
+                let j = &leg.joints[k];
+                let origin = if k == 0 { leg.hip_position - trunk_com } else { j.origin };
+                (origin, j.rotation)
+            });
+            let leg_axes: [Vector3<f64>; JOINTS_PER_LEG] = std::array::from_fn(|k| leg.joints[k].axis);
             let mut parent = trunk;
             for k in 0..JOINTS_PER_LEG {
                 let inertial = &leg.links[k];
@@ -240,10 +278,14 @@ impl Sim {
                         .insert(body(inertial.mass, &inertial.com, &inertial.inertia));
                 let q_axis = Rotation::from_rotation_arc(Vector::X, n2g(&leg_axes[k]));
                 let r_origin = quat_n2g(&UnitQuaternion::from_matrix(&origins[k].1));
-                let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                let mut joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                     .local_frame1(Pose::from_parts(n2g(&origins[k].0), r_origin * q_axis))
-                    .local_frame2(Pose::from_parts(Vector::ZERO, q_axis))
-                    .build();
+                    .local_frame2(Pose::from_parts(Vector::ZERO, q_axis));
+                if config.joint_hard_stops {
+                    let l = &leg.limits[k];
+                    joint = joint.limits(JointAxis::AngX, [l.lower, l.upper]);
+                }
+                let joint = joint.build();
                 world
                     .multibodies
                     .insert(parent, child, joint, true)
@@ -282,13 +324,54 @@ impl Sim {
                 }
             }
         }
+        let trunk_link = world
+            .multibodies
+            .rigid_body_link(trunk)
+            .expect("trunk is in the multibody")
+            .id;
+        let body_spheres: Vec<BodySphere> = if config.body_contacts {
+            model
+                .collisions
+                .iter()
+                .flat_map(|shape| {
+                    let (body, link_id, offset) = match shape.body {
+                        argos_kin::Body::Trunk => (trunk, trunk_link, trunk_com),
+                        argos_kin::Body::Leg(leg, k) => {
+                            (links[leg.index()][k], link_ids[leg.index()][k], Vector3::zeros())
+                        }
+                    };
+                    // The foot is the end of the calf: a calf shape's points beyond the top of
+                    // the foot sphere along the knee-to-foot line are the foot's (a URDF's calf
+                    // shape often reaches into the foot, an inertia box past it).
+                    let foot = match shape.body {
+                        argos_kin::Body::Leg(leg, k) if k == JOINTS_PER_LEG - 1 => {
+                            let l = &model.legs[leg.index()];
+                            Some((l.foot.normalize(), l.foot.norm() - l.foot_radius))
+                        }
+                        _ => None,
+                    };
+                    contact_spheres(shape)
+                        .into_iter()
+                        .filter(move |(c, r)| foot.is_none_or(|(dir, top)| c.dot(&dir) + r < top))
+                        .map(move |(centre, radius)| BodySphere {
+                            body,
+                            link_id,
+                            centre: centre - offset,
+                            radius,
+                        })
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let n_spheres = body_spheres.len();
         let limits = model.joint_limits();
         let torque_limits =
             std::array::from_fn(|i| config.torque_limit.unwrap_or(limits[i].effort));
         let rng = StdRng::seed_from_u64(config.noise.seed);
         let stand = RobotState::standing(
             &model,
-            argos_kin::thesis_stance(),
+            model.stance,
             config.terrain.height(0.0, 0.0),
             0.0,
         );
@@ -306,6 +389,9 @@ impl Sim {
             torque_limits,
             contact: [FootContactState::default(); NUM_LEGS],
             foot_forces: [FootForce::default(); NUM_LEGS],
+            body_spheres,
+            body_contact: vec![FootContactState::default(); n_spheres],
+            body_forces: vec![FootForce::default(); n_spheres],
             tau: [0.0; NUM_JOINTS],
             drive: [Drive::Implicit; NUM_JOINTS],
             t: 0.0,
@@ -344,6 +430,8 @@ impl Sim {
         self.set_multibody_state(state);
         self.contact = [FootContactState::default(); NUM_LEGS];
         self.foot_forces = [FootForce::default(); NUM_LEGS];
+        self.body_contact.fill(FootContactState::default());
+        self.body_forces.fill(FootForce::default());
         self.tau = [0.0; NUM_JOINTS];
         self.t = 0.0;
         self.steps = 0;
@@ -471,16 +559,21 @@ impl Sim {
         let calf = self.links[leg][2];
         let (pos, rot) = self.body_pose(calf);
         (
-            pos + rot * Vector3::new(0.0, 0.0, -self.model.legs[leg].l2),
+            pos + rot * self.model.legs[leg].foot,
             calf,
         )
     }
 
-    fn point_velocity(&self, leg: usize, point: &Vector3<f64>) -> Vector3<f64> {
+    /// World velocity of `point` fixed to the Rapier body `body` (multibody link `link_id`).
+    fn point_velocity(
+        &self,
+        body: RigidBodyHandle,
+        link_id: usize,
+        point: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let mb = self.mb();
-        let calf = self.links[leg][2];
-        let twist = mb.body_jacobian(self.link_ids[leg][2]) * mb.generalized_velocity();
-        let com = g2n(self.world.bodies[calf].mass_properties().world_com);
+        let twist = mb.body_jacobian(link_id) * mb.generalized_velocity();
+        let com = g2n(self.world.bodies[body].mass_properties().world_com);
         let v = Vector3::new(twist[0], twist[1], twist[2]);
         let w = Vector3::new(twist[3], twist[4], twist[5]);
         v + w.cross(&(point - com))
@@ -492,12 +585,44 @@ impl Sim {
             let r = self.model.legs[i].foot_radius;
             let geom = self.config.terrain.contact(&centre, r);
             let vel = match geom {
-                Some(g) => self.point_velocity(i, &g.point),
+                Some(g) => self.point_velocity(self.links[i][2], self.link_ids[i][2], &g.point),
                 None => Vector3::zeros(),
             };
             self.foot_forces[i] =
                 foot_force(&self.config.contact, geom, &vel, &mut self.contact[i], dt);
         }
+        for s in 0..self.body_spheres.len() {
+            let b = self.body_spheres[s];
+            let (pos, rot) = self.body_pose(b.body);
+            let geom = self.config.terrain.contact(&(pos + rot * b.centre), b.radius);
+            let vel = match geom {
+                Some(g) => self.point_velocity(b.body, b.link_id, &g.point),
+                None => Vector3::zeros(),
+            };
+            self.body_forces[s] =
+                foot_force(&self.config.contact, geom, &vel, &mut self.body_contact[s], dt);
+        }
+    }
+
+    /// The contact forces on the trunk and leg links (not the feet) of the last substep, with
+    /// the Rapier body each acts on.
+    fn body_contact_forces(&self) -> impl Iterator<Item = (RigidBodyHandle, &FootForce)> {
+        self.body_spheres
+            .iter()
+            .zip(&self.body_forces)
+            .filter(|(_, f)| f.normal_force > 0.0 || f.force.norm() > 0.0)
+            .map(|(s, f)| (s.body, f))
+    }
+
+    /// The total ground force on the trunk and leg links (their collision shapes, not the
+    /// feet) of the last substep, world frame \[N\]: zero for a robot on its feet.
+    pub fn body_contact_force(&self) -> Vector3<f64> {
+        self.body_contact_forces().map(|(_, f)| f.force).sum()
+    }
+
+    /// How many of the trunk's and leg links' contact points touch the ground.
+    pub fn body_contact_points(&self) -> usize {
+        self.body_contact_forces().count()
     }
 
     /// Advances one control period with `command` and returns the observation at its end.
@@ -508,6 +633,7 @@ impl Sim {
             .map_err(|e| SimError::Command(e.to_string()))?;
         let before = self.state();
         let saved = (self.contact, self.foot_forces, self.tau, self.t, self.steps);
+        let saved_bodies = (self.body_contact.clone(), self.body_forces.clone());
         let h = self.config.physics_dt();
         for _ in 0..self.config.substeps {
             self.substep(command, h);
@@ -519,10 +645,12 @@ impl Sim {
         if let Some(what) = Self::implausible(&after) {
             let t = self.t;
             // Restore the state, its contact memory and the noise generator's position. The state
-            // before the step may lie outside the joint limits (there are no hard stops), so it
-            // is put back directly, not through `reset`'s validation.
+            // before the step may lie outside the joint limits (hard stops can be off, and a stop
+            // is reached from outside its limit by a constraint), so it is put back directly,
+            // not through `reset`'s validation.
             self.set_multibody_state(&before);
             (self.contact, self.foot_forces, self.tau, self.t, self.steps) = saved;
+            (self.body_contact, self.body_forces) = saved_bodies;
             return Err(SimError::Diverged { t, what });
         }
         Ok(self.observe())
@@ -635,6 +763,11 @@ impl Sim {
                 self.world.bodies[calf].add_force_at_point(n2g(&f.force), n2g(&f.point), false);
             }
         }
+        let body_forces: Vec<(RigidBodyHandle, FootForce)> =
+            self.body_contact_forces().map(|(b, f)| (b, *f)).collect();
+        for (b, f) in body_forces {
+            self.world.bodies[b].add_force_at_point(n2g(&f.force), n2g(&f.point), false);
+        }
         let (trunk_com, trunk_rot) = self.body_pose(self.trunk);
         for p in &self.config.pushes {
             if p.active(self.t) {
@@ -651,7 +784,11 @@ impl Sim {
     /// current substep, for the momentum balance.
     fn external_wrench(&self) -> (Vector3<f64>, Vector3<f64>) {
         let (mut f_sum, mut t_sum) = (Vector3::zeros(), Vector3::zeros());
-        for f in &self.foot_forces {
+        for f in self
+            .foot_forces
+            .iter()
+            .chain(self.body_contact_forces().map(|(_, f)| f))
+        {
             f_sum += f.force;
             t_sum += f.point.cross(&f.force);
         }

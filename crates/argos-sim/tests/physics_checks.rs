@@ -232,14 +232,17 @@ fn bad_input_is_a_typed_error_and_keeps_the_state() {
         Err(SimError::Config { .. })
     ));
 
-    // A URDF without feet.
-    let a = ARGOS_URDF.find("<joint name=\"FL_foot_joint\"").unwrap();
-    let b = a + ARGOS_URDF[a..].find("</joint>").unwrap() + "</joint>".len();
-    let text = format!("{}{}", &ARGOS_URDF[..a], &ARGOS_URDF[b..]);
-    assert!(matches!(
-        RobotModel::from_urdf_str(&text),
-        Err(KinError::UrdfMissingLeg { .. })
-    ));
+    // A URDF without a foot: the FL foot link and its joint removed.
+    let cut = |text: &str, start: &str, end: &str| {
+        let a = text.find(start).unwrap();
+        let b = a + text[a..].find(end).unwrap() + end.len();
+        format!("{}{}", &text[..a], &text[b..])
+    };
+    let text = cut(ARGOS_URDF, "<joint name=\"FL_foot_joint\"", "</joint>");
+    let text = cut(&text, "<link name=\"FL_foot\"", "</link>");
+    let e = RobotModel::from_urdf_str(&text).unwrap_err();
+    assert!(matches!(e, KinError::UrdfGeometry { .. }), "{e}");
+    assert!(e.to_string().contains("no foot found for leg FL"), "{e}");
 }
 
 #[test]
