@@ -24,7 +24,7 @@ use std::time::Instant;
 
 use argos_kin::{
     GRAVITY, JOINTS_PER_LEG, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation,
-    RobotModel, gravity_world, leg_joints, same_on_all_legs,
+    RobotModel, Similarity, gravity_world, leg_joints, same_on_all_legs,
 };
 use nalgebra::{Matrix2, Matrix3, Rotation3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -104,11 +104,13 @@ pub struct ForceDistributionParams {
     pub vmc: VmcGains,
     /// The force-distribution QP (4-40) (Table 4-4 and 4.3.8).
     pub qp: ForceQpParams,
-    /// Hip angle of the nominal stance \[rad\] (Table 4-3: −36°); sets the neutral foothold and
-    /// the desired trunk height ("the torso's height at the nominal position", 4.3.5).
-    pub nominal_hip: f64,
-    /// Knee angle of the nominal stance \[rad\] (Table 4-3: 72°).
-    pub nominal_knee: f64,
+    /// Joint angles of the nominal stance \[rad\], index `3 * leg + joint` (Table 4-3: ab/ad 0°,
+    /// hip −36°, knee 72° on every leg); sets the neutral foothold and the desired trunk height
+    /// ("the torso's height at the nominal position", 4.3.5).
+    pub nominal_stance: [f64; NUM_JOINTS],
+    /// Scale of the forward feed-forward force k_ffx v_x^d of (4-39), (4-49) (1 for Argos: the
+    /// thesis's 31.5 N; for another robot the mass ratio, [`ForceDistributionParams::for_robot`]).
+    pub feed_forward_scale: f64,
     /// Speed of the straight-down motion of a foot that lost contact (4.3.4) \[m/s\]. The
     /// thesis gives no value; 0.3 m/s finds a ground 3 cm low within 0.1 s without a hard
     /// impact.
@@ -167,8 +169,8 @@ impl Default for ForceDistributionParams {
             swing_gravity_compensation: true,
             vmc: VmcGains::default(),
             qp: ForceQpParams::default(),
-            nominal_hip: (-36f64).to_radians(),
-            nominal_knee: 72f64.to_radians(),
+            nominal_stance: same_on_all_legs(0.0, (-36f64).to_radians(), 72f64.to_radians()),
+            feed_forward_scale: 1.0,
             recovery_speed: 0.3,
             contact_threshold: 2.0,
             contact_loss_ticks: 3,
@@ -183,6 +185,81 @@ impl Default for ForceDistributionParams {
 }
 
 impl ForceDistributionParams {
+    /// The parameters for `model`: Argos's defaults (tuned on the thesis's robot) carried over
+    /// by dynamic similarity ([`Similarity`], λ the leg length ratio, μ the mass ratio, times
+    /// √λ), so that a robot of another size trots as Argos does at the same Froude number:
+    /// - the nominal stance is the robot's walking posture ([`RobotModel::walking_stance`]) and
+    ///   the trunk height follows from it; the gait period, swing time and settle time scale with
+    ///   √λ, the swing height with λ, the recovery speed with √λ;
+    /// - the swing PD with the leg's own inertia ratio (μ_leg λ² over τ² and τ: the same
+    ///   natural frequency in scaled time); the virtual model's force gains with μ (per metre
+    ///   μ/λ, per m/s μ/√λ), its torque gains with the trunk-plus-legs inertia ratio over τ²
+    ///   and τ, the integral terms and their bounds likewise;
+    /// - the QP's F_min and the contact threshold with μ (F_max stays 3 m g, its default), the
+    ///   forward feed-forward with μ.
+    ///
+    /// For Argos itself (the reference) the result is [`ForceDistributionParams::default`]. Every
+    /// field can still be overridden (`argos walk --params FILE`).
+    pub fn for_robot(model: &RobotModel) -> Result<Self, CtrlError> {
+        let argos = RobotModel::argos().map_err(|e| CtrlError::Parameter(e.to_string()))?;
+        let d = ForceDistributionParams::default();
+        if *model == argos {
+            return Ok(d);
+        }
+        let s = Similarity::between(&argos, model);
+        let (tau, len) = (s.time(), s.length);
+        let leg_mass = |m: &RobotModel| m.legs.iter().map(|l| l.mass()).sum::<f64>();
+        let inertia = |m: &RobotModel| {
+            m.composite_inertial(&m.stance).inertia.trace()
+        };
+        // Joint stiffness of a swing leg: inertia (μ_leg λ²) over τ².
+        let leg = leg_mass(model) / leg_mass(&argos) * len * len;
+        let (leg_k, leg_d) = (leg / (tau * tau), leg / tau);
+        // Trunk rotation: the whole robot's inertia ratio over τ² and τ.
+        let rot = inertia(model) / inertia(&argos);
+        let (rot_k, rot_d, rot_i) = (rot / (tau * tau), rot / tau, rot / (tau * tau * tau));
+        let (mu, force_per_m, force_per_mps) = (s.mass, s.linear_stiffness(), s.linear_damping());
+        let lin = [force_per_m, force_per_m, force_per_m];
+        let kp_scale = [lin[0], lin[1], lin[2], rot_k, rot_k, rot_k];
+        let kd_scale = [force_per_mps, force_per_mps, force_per_mps, rot_d, rot_d, rot_d];
+        // ki: on the velocity error (x, y: force per metre), height (force per m s), angles.
+        let ki_scale = [force_per_m, force_per_m, force_per_m / tau, rot_i, rot_i, rot_i];
+        let limit_scale = [mu, mu, mu, s.torque(), s.torque(), s.torque()];
+        let band_scale = [s.speed(), s.speed(), len, 1.0, 1.0, 1.0];
+        let scale6 = |v: [f64; 6], k: [f64; 6]| std::array::from_fn(|i| v[i] * k[i]);
+        let p = ForceDistributionParams {
+            gait: GaitSchedule {
+                period: d.gait.period * tau,
+                swing_duration: d.gait.swing_duration * tau,
+                offsets: d.gait.offsets,
+            },
+            swing_height: d.swing_height * len,
+            swing_kp: d.swing_kp.map(|k| k * leg_k),
+            swing_kd: d.swing_kd.map(|k| k * leg_d),
+            vmc: VmcGains {
+                kp: scale6(d.vmc.kp, kp_scale),
+                kd: scale6(d.vmc.kd, kd_scale),
+                kff_y: d.vmc.kff_y * force_per_mps,
+                kff_weight: d.vmc.kff_weight,
+            },
+            qp: ForceQpParams {
+                f_min: d.qp.f_min * mu,
+                ..d.qp
+            },
+            nominal_stance: model.walking_stance,
+            feed_forward_scale: mu,
+            recovery_speed: d.recovery_speed * s.speed(),
+            contact_threshold: d.contact_threshold * mu,
+            settle_time: d.settle_time * tau,
+            ki: scale6(d.ki, ki_scale),
+            integral_limit: scale6(d.integral_limit, limit_scale),
+            integral_error_band: scale6(d.integral_error_band, band_scale),
+            ..d
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
     /// These parameters with the swing gains of Table 4-2 (hip 100/10, knee 80/8, abad 1000/90).
     pub fn table_4_2_swing_gains(self) -> Self {
         ForceDistributionParams {
@@ -211,8 +288,7 @@ impl ForceDistributionParams {
         let finite = [
             self.eta,
             self.swing_height,
-            self.nominal_hip,
-            self.nominal_knee,
+            self.feed_forward_scale,
             self.recovery_speed,
             self.contact_threshold,
             self.settle_time,
@@ -220,6 +296,7 @@ impl ForceDistributionParams {
             self.follow_terrain,
         ]
         .iter()
+        .chain(&self.nominal_stance)
         .chain(&self.swing_kp)
         .chain(&self.swing_kd)
         .chain(&self.vmc.kp)
@@ -352,7 +429,7 @@ impl ForceDistributionController {
         params.validate()?;
         command.validate()?;
         let qp = ForceDistribution::new(&model, params.qp)?;
-        let q0 = same_on_all_legs(0.0, params.nominal_hip, params.nominal_knee);
+        let q0 = params.nominal_stance;
         let neutral = std::array::from_fn(|i| {
             let p = model.legs[i].foot_position(&leg_joints(&q0, LegId::ALL[i]));
             Vector2::new(p.x, p.y)
@@ -417,7 +494,7 @@ impl ForceDistributionController {
 
     /// The joint angles of the nominal stance (Table 4-3) for starting a run.
     pub fn initial_joint_angles(&self) -> [f64; NUM_JOINTS] {
-        same_on_all_legs(0.0, self.params.nominal_hip, self.params.nominal_knee)
+        self.params.nominal_stance
     }
 
     /// Desired CoM height above the ground \[m\].
@@ -732,7 +809,7 @@ impl ForceDistributionController {
         );
         let omega_err = r_yaw.transpose() * (d.w - trunk.w);
         let weight = self.model.total_mass() * GRAVITY;
-        let fff = forward_feed_forward(cmd.vx);
+        let fff = self.params.feed_forward_scale * forward_feed_forward(cmd.vx);
         let kffx = if cmd.vx != 0.0 { fff / cmd.vx } else { 0.0 };
         let wh = virtual_wrench(
             &self.params.vmc,

@@ -60,6 +60,16 @@ pub enum CtrlError {
     /// A controller parameter outside its domain.
     #[error("invalid controller parameter: {0}")]
     Parameter(String),
+    /// A controller that works for one robot only, given another.
+    #[error("{controller} is written for {supported} only, not for robot `{robot}`")]
+    UnsupportedRobot {
+        /// The controller.
+        controller: String,
+        /// The robots it supports.
+        supported: String,
+        /// The robot it was given.
+        robot: String,
+    },
 }
 
 /// A controller: one call per control period.

@@ -1,7 +1,8 @@
 //! A joint PD holding a fixed stance (thesis (2-47), gains of Table 2-6).
 
 use argos_kin::{
-    JOINTS_PER_LEG, JointCommand, JointTarget, NUM_JOINTS, Observation, check_finite, thesis_stance,
+    JOINTS_PER_LEG, JointCommand, JointTarget, NUM_JOINTS, Observation, RobotModel, Similarity,
+    check_finite, thesis_stance,
 };
 use serde::{Deserialize, Serialize};
 
@@ -31,6 +32,22 @@ impl Default for JointPdStand {
 }
 
 impl JointPdStand {
+    /// The stand controller for `model`: its standing posture ([`RobotModel::stance`]) held by
+    /// Table 2-6's gains carried over from Argos by similarity (joint stiffness μ λ, damping
+    /// μ λ √λ, [`Similarity`]); for Argos itself the defaults.
+    pub fn for_robot(model: &RobotModel) -> Result<Self, CtrlError> {
+        let argos = RobotModel::argos().map_err(|e| CtrlError::Parameter(e.to_string()))?;
+        let s = Similarity::between(&argos, model);
+        let d = JointPdStand::default();
+        let c = JointPdStand {
+            q_des: model.stance,
+            kp: d.kp.map(|k| k * s.torque()),
+            kd: d.kd.map(|k| k * s.rotational_damping()),
+        };
+        c.validate()?;
+        Ok(c)
+    }
+
     /// A stand controller for `q_des` with the same gains on every joint.
     pub fn new(q_des: [f64; NUM_JOINTS], kp: f64, kd: f64) -> Result<Self, CtrlError> {
         let c = JointPdStand {
@@ -84,6 +101,18 @@ impl Controller for JointPdStand {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn for_argos_is_the_default_and_scales_with_the_robot() {
+        let argos = RobotModel::argos().unwrap();
+        assert_eq!(JointPdStand::for_robot(&argos).unwrap(), JointPdStand::default());
+        let go1 = RobotModel::named("go1").unwrap();
+        let c = JointPdStand::for_robot(&go1).unwrap();
+        let s = Similarity::between(&argos, &go1);
+        assert_eq!(c.q_des, go1.stance);
+        assert!((c.kp[0] - 1e6 * s.mass * s.length).abs() < 1e-6);
+        assert!((c.kd[0] - 1e4 * s.mass * s.length * s.length.sqrt()).abs() < 1e-6);
+    }
 
     #[test]
     fn holds_the_stance_with_table_2_6_gains() {

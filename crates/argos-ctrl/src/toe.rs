@@ -67,6 +67,15 @@ pub struct ToeTrajectoryController {
 impl ToeTrajectoryController {
     /// The controller for `model` with `params`.
     pub fn new(model: RobotModel, params: ToeTrajectoryParams) -> Result<Self, CtrlError> {
+        // Its trajectories, IK and Jacobians are the thesis's planar formulas (4-3)–(4-11) with
+        // Argos's dimensions and joint signs.
+        if model != RobotModel::argos().map_err(|e| CtrlError::Parameter(e.to_string()))? {
+            return Err(CtrlError::UnsupportedRobot {
+                controller: "framework 1 (toe trajectories, 4.2)".into(),
+                supported: "the thesis's Argos".into(),
+                robot: model.name.clone(),
+            });
+        }
         let finite = [
             params.period,
             params.step_length,
@@ -141,7 +150,7 @@ impl ToeTrajectoryController {
     /// Desired foot centre and velocity of `leg` in its hip frame at time `t`.
     pub fn foot_reference(&self, leg: usize, t: f64) -> (Vector3<f64>, Vector3<f64>) {
         let c = self.nominal[leg];
-        let y = self.model.legs[leg].side() * self.model.legs[leg].l3;
+        let y = self.model.legs[leg].side() * self.model.legs[leg].l3();
         let half = 0.5 * self.params.step_length;
         match self.gait.phase(leg, t) {
             LegPhase::Swing { elapsed, .. } => (
@@ -302,5 +311,8 @@ mod tests {
             ..Default::default()
         };
         assert!(ToeTrajectoryController::new(RobotModel::argos().unwrap(), p).is_err());
+        let go1 = RobotModel::named("go1").unwrap();
+        let e = ToeTrajectoryController::new(go1, ToeTrajectoryParams::default()).unwrap_err();
+        assert!(matches!(e, CtrlError::UnsupportedRobot { .. }), "{e}");
     }
 }

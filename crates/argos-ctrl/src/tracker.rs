@@ -33,7 +33,7 @@
 
 use argos_kin::{
     GRAVITY, JointCommand, JointTarget, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
-    gravity_world, leg_joints, same_on_all_legs,
+    gravity_world, leg_joints,
 };
 use argos_to::trot::Plan;
 use nalgebra::{Matrix3, Vector3};
@@ -185,7 +185,7 @@ impl PlanTracker {
             ));
         }
         let qp = ForceDistribution::new(&model, params.qp)?;
-        let q0 = same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let q0 = model.walking_stance;
         Ok(PlanTracker {
             params,
             qp,
@@ -213,9 +213,10 @@ impl PlanTracker {
     }
 
     /// The joint angles whose feet stand on the plan's initial footholds with the trunk level
-    /// at the plan's initial CoM (hip −36°, knee 72° where IK has no answer).
+    /// at the plan's initial CoM (the walking posture, [`RobotModel::walking_stance`], where IK
+    /// has no answer; Argos: hip −36°, knee 72°).
     pub fn initial_joint_angles(&self) -> [f64; NUM_JOINTS] {
-        let mut q = same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let mut q = self.model.walking_stance;
         let com_body = self.model.com_body(&q);
         let x0 = &self.plan.states[0];
         let r0 = Vector3::new(x0[0], x0[1], x0[2]);

@@ -179,6 +179,11 @@ fn plan_tracker_commands_are_unchanged() {
     assert_eq!(h, PLAN_TRACKER);
 }
 
-/// Recorded with the controllers before their split into named steps.
-const FRAMEWORK_2: [u64; 2] = [0x4fd0_0cb9_88e4_11bc, 0xaaf4_7752_200e_ada4];
-const PLAN_TRACKER: u64 = 0xa033_30de_7af8_ba1a;
+/// Recorded with the controllers before their split into named steps; recorded again when the
+/// Argos model began to be read by the general URDF loader (argos-kin's `urdf` and `leg`: any
+/// quadruped's chain), whose forward kinematics, Jacobians and IK round differently in the last
+/// bits from the thesis formulas (2-6)–(2-18) it replaced (they agree to 1e-12,
+/// argos_kin::thesis); the fault counts (86 and 73 contact recoveries, 0 for the tracker) are
+/// those of the earlier hashes' runs.
+const FRAMEWORK_2: [u64; 2] = [0xb3ea_5896_5421_bcc1, 0x8308_c9f6_5611_65d4];
+const PLAN_TRACKER: u64 = 0x87f0_cc96_d547_9dc9;

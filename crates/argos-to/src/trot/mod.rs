@@ -263,13 +263,15 @@ impl TrotSetup {
     }
 
     /// Appendix F's problem with the robot's own numbers instead of the thesis's: total mass,
-    /// composite inertia and CoM at the nominal stance (hip −36°, knee 72°, Table 4-3), and the
-    /// nominal feet as the contact points (foot centre minus the foot radius) relative to that
-    /// CoM. This is the plan a simulated or real robot can track: its CoM height and footholds
-    /// are the robot's.
+    /// composite inertia and CoM at its walking posture ([`argos_kin::RobotModel::walking_stance`];
+    /// Argos: hip −36°, knee 72°, Table 4-3), and the nominal feet as the contact points (foot
+    /// centre minus the foot radius) relative to that CoM. This is the plan a simulated or real
+    /// robot can track: its CoM height and footholds are the robot's. For a robot of another
+    /// size than Argos, the durations, the foot box, the swing and the speed and height bounds
+    /// are carried over by dynamic similarity ([`argos_kin::Similarity`]: lengths λ, times √λ,
+    /// forces μ), so that it plans the trot Argos plans at the same Froude number.
     pub fn for_robot(model: &argos_kin::RobotModel, vx: f64) -> TrotSetup {
-        let q =
-            argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let q = model.walking_stance;
         let c = model.composite_inertial(&q);
         let feet = model.foot_positions_body(&q);
         let mut setup = TrotSetup::appendix_f(vx);
@@ -290,7 +292,32 @@ impl TrotSetup {
             weight: 100.0,
             retraction: 0.15,
         });
+        if let Ok(argos) = argos_kin::RobotModel::argos()
+            && argos != *model
+        {
+            setup.scale(argos_kin::Similarity::between(&argos, model));
+        }
         setup
+    }
+
+    /// Carries the durations, lengths, speeds and forces of the setup over to a robot `s` from
+    /// the one it was made for (the mass, inertia, nominal feet and height are the robot's own
+    /// and are not touched; the weights neither).
+    fn scale(&mut self, s: argos_kin::Similarity) {
+        let (len, tau) = (s.length, s.time());
+        self.schedule.h *= tau;
+        for b in self.box_lower.iter_mut().chain(self.box_upper.iter_mut()) {
+            for v in b.iter_mut() {
+                *v *= len;
+            }
+        }
+        self.final_normal_force *= s.force();
+        self.max_vertical_speed *= s.speed();
+        self.height_band *= len;
+        if let Some(sw) = &mut self.swing {
+            sw.height *= len;
+            sw.retraction *= len;
+        }
     }
 
     /// The initial state: at the origin, nominal height, level, moving at `vx`.

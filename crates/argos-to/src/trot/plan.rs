@@ -309,8 +309,7 @@ impl Plan {
         let s = self.sample(t);
         let x = &s.state;
         let rot = argos_kin::frames::rotation_from_euler(&Vector3::new(x[6], x[7], x[8]));
-        let q_nom =
-            argos_kin::robot::same_on_all_legs(0.0, (-36.0f64).to_radians(), 72.0f64.to_radians());
+        let q_nom = model.walking_stance;
         let origin = Vector3::new(x[0], x[1], x[2]) - rot * model.com_body(&q_nom);
         let mut out = PlanJoints {
             t,
