@@ -158,11 +158,13 @@ fn single_shooting_on_a_short_horizon_reaches_the_goal() {
 fn the_adaptive_barrier_is_an_option() {
     // Single shooting, setup 1, T = 1 s, N = 40 with IPOPT's adaptive barrier strategy: the
     // same goal and feasibility as the monotone default, at one of the problem's two local
-    // optima: the monotone one (J = 17.079074, IPOPT's too; 230 iterations) or the lower
-    // J = 14.963832 (since the adaptive probe is refined to 1e-8 only, 2026-12-21: 260
-    // iterations; before, 262 to the monotone one). This row is known to switch between the
-    // two with any rounding change (docs/solver-performance.md §11). With N = 20 IPOPT's
-    // adaptive run exceeds 3000 iterations.
+    // optima, IPOPT's J = 17.079074 or the lower J = 14.963832. The monotone default ends at
+    // the lower one (223 iterations) since argos keeps the filter after a restoration phase,
+    // as IPOPT does (2026-12-22; before, the filter was reset to one entry that rejected
+    // nothing, and it ended at IPOPT's after 230); the adaptive one too (260 iterations,
+    // since the adaptive probe is refined to 1e-8 only; before, 262 to IPOPT's). This row is
+    // known to switch between the two with any change of path (docs/solver-performance.md
+    // §11). With N = 20 IPOPT's adaptive run exceeds 3000 iterations.
     let args = [
         "two-link",
         "--method",
@@ -189,7 +191,7 @@ fn the_adaptive_barrier_is_an_option() {
         adaptive["objective"].as_f64().unwrap(),
         monotone["objective"].as_f64().unwrap(),
     );
-    assert!((jm - 17.079074).abs() < 1e-6 * jm, "monotone J {jm}");
+    assert!((jm - 14.963832).abs() < 1e-6 * jm, "monotone J {jm}");
     assert!(
         [jm, 14.963832].iter().any(|j| (ja - j).abs() < 1e-6 * j),
         "adaptive J {ja}, monotone J {jm}"

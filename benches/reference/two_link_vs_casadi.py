@@ -848,11 +848,16 @@ class TableRow:
         return _rel(self.argos["objective"], self.ipopt["objective"])
 
     @property
+    def lower(self) -> bool:
+        """argos ended at a lower local optimum than IPOPT's (the problems are nonconvex)."""
+        return self.argos["objective"] < self.ipopt["objective"] * (1.0 - OBJECTIVE_TOLERANCE)
+
+    @property
     def ok(self) -> bool:
         return (
             self.argos["status"] == "optimal"
             and self.ipopt["success"]
-            and self.rel_diff <= OBJECTIVE_TOLERANCE
+            and (self.rel_diff <= OBJECTIVE_TOLERANCE or self.lower)
         )
 
 
@@ -902,17 +907,21 @@ def table_report(rows: list[TableRow], repeats: int) -> str:
     ]
     if failed:
         lines.append("not converged: " + "; ".join(failed))
-    differ = [
-        f"{r.case.method} setup {r.case.setup} T {r.case.final_time or 'free'}"
-        for r in rows
-        if r.rel_diff > OBJECTIVE_TOLERANCE
-    ]
+    def name(r: TableRow) -> str:
+        return f"{r.case.method} setup {r.case.setup} T {r.case.final_time or 'free'}"
+
+    lower = [name(r) for r in rows if r.rel_diff > OBJECTIVE_TOLERANCE and r.lower]
+    higher = [name(r) for r in rows if r.rel_diff > OBJECTIVE_TOLERANCE and not r.lower]
     lines.append(
-        "every objective agrees with IPOPT's within 0.1 %"
-        if not differ
-        else "objectives that differ from IPOPT's by more than 0.1 % (different local optima "
-        "of the nonconvex problem, see docs/solver.md): " + "; ".join(differ)
+        "every objective agrees with IPOPT's within 0.1 % or is lower"
+        if not higher
+        else "objectives above IPOPT's by more than 0.1 % (different local optima of the "
+        "nonconvex problem, see docs/solver.md): " + "; ".join(higher)
     )
+    if lower:
+        lines.append(
+            "argos at a lower local optimum than IPOPT's (docs/solver.md): " + "; ".join(lower)
+        )
     return "\n".join(lines)
 
 

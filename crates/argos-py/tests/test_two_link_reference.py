@@ -62,11 +62,12 @@ def test_table_mode_rows_against_argos() -> None:
             assert row["final_time"] == case.final_time, label
         ours = nlp.two_link(case.method, segments=40, **case.argos_kwargs())
         assert ours["status"] == "optimal" and ours["max_violation"] < 2.5e-7, label  # relaxed bounds
-        rel = abs(ours["objective"] - row["objective"]) / abs(row["objective"])
-        # Issue #5: the objectives agree within 0.1 % on every row (measured 2026-12-17:
-        # single shooting setup 1 too, 17.079074 as IPOPT, since argos regularises the
-        # numerically singular factorisations as IPOPT does; multiple shooting setup 2
-        # T = 6 s, 29.569072 in IPOPT's 76 iterations).
+        rel = (ours["objective"] - row["objective"]) / abs(row["objective"])
+        # Issue #5: the objectives agree within 0.1 % on every row (multiple shooting setup 2
+        # T = 6 s: 29.569072 in IPOPT's 76 iterations), or argos is at a lower local optimum:
+        # single shooting setup 1 (T = 1 s) has two, IPOPT's J = 17.079074 and J = 14.963832,
+        # where argos ends (223 iterations) since it keeps the filter after a restoration
+        # phase as IPOPT does (it ended at IPOPT's before, 230 iterations; docs/solver.md).
         assert rel <= reference.OBJECTIVE_TOLERANCE, (label, ours["objective"], row)
         assert ours["final_time"] == pytest.approx(row["final_time"], abs=1e-4), label
         if case.method != reference.SHOOTING:
@@ -78,12 +79,12 @@ def test_table_mode_rows_against_argos() -> None:
 def test_table_side_by_side() -> None:
     """The script's ``--cases table``, the side-by-side that `argos two-link --table` no
     longer runs itself: argos (argos.nlp.two_link) beside IPOPT on every row, both converged,
-    every objective within 0.1 %, and the report says so."""
+    every objective within 0.1 % or lower (another local optimum), and the report says so."""
     rows = reference.table_compare(repeats=1)
     report = reference.table_report(rows, repeats=1)
     assert [r.case for r in rows] == reference.CASES_TABLE, report
     for r in rows:
         assert r.argos["status"] == "optimal" and r.ipopt["success"], report
-        assert r.rel_diff <= reference.OBJECTIVE_TOLERANCE, report
+        assert r.rel_diff <= reference.OBJECTIVE_TOLERANCE or r.lower, report
         assert r.ok, report
-    assert "every objective agrees with IPOPT's within 0.1 %" in report, report
+    assert "every objective agrees with IPOPT's within 0.1 % or is lower" in report, report
