@@ -193,8 +193,8 @@ impl ForceDistributionParams {
     ///   √λ, the swing height with λ, the recovery speed with √λ;
     /// - the swing PD with the leg's own inertia ratio (μ_leg λ² over τ² and τ: the same
     ///   natural frequency in scaled time); the virtual model's force gains with μ (per metre
-    ///   μ/λ, per m/s μ/√λ), its torque gains with the trunk-plus-legs inertia ratio over τ²
-    ///   and τ, the integral terms and their bounds likewise;
+    ///   μ/λ, per m/s μ/√λ), its roll, pitch and yaw gains with the whole robot's moment of
+    ///   inertia ratio about that axis over τ² and τ, the integral terms and bounds likewise;
     /// - the QP's F_min and the contact threshold with μ (F_max stays 3 m g, its default), the
     ///   forward feed-forward with μ.
     ///
@@ -209,21 +209,22 @@ impl ForceDistributionParams {
         let s = Similarity::between(&argos, model);
         let (tau, len) = (s.time(), s.length);
         let leg_mass = |m: &RobotModel| m.legs.iter().map(|l| l.mass()).sum::<f64>();
-        let inertia = |m: &RobotModel| {
-            m.composite_inertial(&m.stance).inertia.trace()
-        };
+        let inertia = |m: &RobotModel| m.composite_inertial(&m.walking_stance).inertia.diagonal();
         // Joint stiffness of a swing leg: inertia (μ_leg λ²) over τ².
         let leg = leg_mass(model) / leg_mass(&argos) * len * len;
         let (leg_k, leg_d) = (leg / (tau * tau), leg / tau);
-        // Trunk rotation: the whole robot's inertia ratio over τ² and τ.
-        let rot = inertia(model) / inertia(&argos);
-        let (rot_k, rot_d, rot_i) = (rot / (tau * tau), rot / tau, rot / (tau * tau * tau));
+        // Trunk rotation about each axis (roll, pitch, yaw): the whole robot's moment of
+        // inertia ratio about it, over τ² and τ (the same frequency and damping ratio in scaled
+        // time).
+        let rot = inertia(model).component_div(&inertia(&argos));
+        let rot_k = rot / (tau * tau);
+        let rot_d = rot / tau;
+        let rot_i = rot / (tau * tau * tau);
         let (mu, force_per_m, force_per_mps) = (s.mass, s.linear_stiffness(), s.linear_damping());
-        let lin = [force_per_m, force_per_m, force_per_m];
-        let kp_scale = [lin[0], lin[1], lin[2], rot_k, rot_k, rot_k];
-        let kd_scale = [force_per_mps, force_per_mps, force_per_mps, rot_d, rot_d, rot_d];
+        let kp_scale = [force_per_m, force_per_m, force_per_m, rot_k.x, rot_k.y, rot_k.z];
+        let kd_scale = [force_per_mps, force_per_mps, force_per_mps, rot_d.x, rot_d.y, rot_d.z];
         // ki: on the velocity error (x, y: force per metre), height (force per m s), angles.
-        let ki_scale = [force_per_m, force_per_m, force_per_m / tau, rot_i, rot_i, rot_i];
+        let ki_scale = [force_per_m, force_per_m, force_per_m / tau, rot_i.x, rot_i.y, rot_i.z];
         let limit_scale = [mu, mu, mu, s.torque(), s.torque(), s.torque()];
         let band_scale = [s.speed(), s.speed(), len, 1.0, 1.0, 1.0];
         let scale6 = |v: [f64; 6], k: [f64; 6]| std::array::from_fn(|i| v[i] * k[i]);

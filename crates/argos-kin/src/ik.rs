@@ -110,7 +110,7 @@ impl LegModel {
             return Err(self.unreachable(
                 p,
                 format!(
-                    "hip-to-foot distance {rho:.4} m exceeds the stretched leg l1 + l2 = {:.4} m",
+                    "hip-to-foot distance {rho:.4} m exceeds the fully stretched leg l1 + l2 = {:.4} m",
                     l1 + l2
                 ),
             ));

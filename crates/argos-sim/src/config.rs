@@ -216,6 +216,28 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
 }
 
 impl SimConfig {
+    /// The defaults with enough physics substeps for `model`'s feet: the contact force of a
+    /// foot is explicit in the step, and its damping b acts on the calf (with the foot, mass
+    /// m) as an explicit rate b h / m, which must stay below 2 (stability) and is kept ≤ 1
+    /// here: substeps = ⌈control period · b / m⌉ for the lightest calf. Argos and HyQ need one;
+    /// Go1, Go2 and A1 (calves of 0.2 kg) three; Solo12 (0.038 kg) fourteen (measured with
+    /// framework 2: with one substep Solo12's force-controlled stance legs chatter and it falls
+    /// standing, with ten it trots at 0.5 m/s; Go2 falls at 0.6 m/s with one and trots with
+    /// three).
+    pub fn for_robot(model: &argos_kin::RobotModel) -> SimConfig {
+        let c = SimConfig::default();
+        let lightest = model
+            .legs
+            .iter()
+            .map(|l| l.links[argos_kin::JOINTS_PER_LEG - 1].mass)
+            .fold(f64::INFINITY, f64::min);
+        let rate = c.control_period * c.contact.damping / lightest;
+        SimConfig {
+            substeps: (rate.ceil() as usize).max(1),
+            ..c
+        }
+    }
+
     /// Parses a TOML configuration; missing fields take their defaults. The result is validated.
     pub fn from_toml_str(text: &str) -> Result<SimConfig> {
         let c: SimConfig =
@@ -322,6 +344,20 @@ mod tests {
         assert_eq!(partial.substeps, 4);
         assert_eq!(partial.contact.stiffness, 1e5);
         assert_eq!(partial.contact.mu_static, 0.9);
+    }
+
+    #[test]
+    fn a_robot_gets_substeps_for_its_lightest_calf() {
+        let argos = argos_kin::RobotModel::argos().unwrap();
+        assert_eq!(SimConfig::for_robot(&argos), SimConfig::default());
+        for (name, want) in [("go1", 3), ("solo12", 14), ("hyq", 1)] {
+            let m = argos_kin::RobotModel::named(name).unwrap();
+            let calf = m.legs.iter().map(|l| l.links[2].mass).fold(f64::INFINITY, f64::min);
+            let c = SimConfig::for_robot(&m);
+            println!("{name}: calf {calf:.3} kg, {} substeps", c.substeps);
+            assert_eq!(c.substeps, want, "{name}");
+            assert!(c.control_period * c.contact.damping / c.substeps as f64 / calf <= 1.0);
+        }
     }
 
     #[test]
