@@ -261,8 +261,9 @@ pub struct OptimizeArgs {
     pub vx: f64,
     /// Gait cycles.
     pub steps: usize,
-    /// Segment duration \[s\].
-    pub h: f64,
+    /// Segment duration \[s\] (None: the setup's, Appendix F's 0.3 s for Argos, carried over by
+    /// similarity for another robot).
+    pub h: Option<f64>,
     /// Appendix F's numbers instead of the model's.
     pub thesis: bool,
     /// Foot box in the body frame.
@@ -320,7 +321,8 @@ impl OptimizeArgs {
         } else {
             TrotSetup::for_robot(model, self.vx)
         };
-        s.schedule = argos_to::trot::ContactSchedule::trot(self.steps, self.h, 2, 1);
+        let h = self.h.unwrap_or(s.schedule.h);
+        s.schedule = argos_to::trot::ContactSchedule::trot(self.steps, h, 2, 1);
         s.rotate_foot_box = self.rotate_foot_box;
         s.force_continuity = self.force_continuity;
         s.final_x_min = self.final_x;

@@ -103,6 +103,23 @@ impl WalkSetup {
         }
     }
 
+    /// Framework 2 for `model` ([`ForceDistributionParams::for_robot`]: Argos's parameters
+    /// carried over by similarity; the simulator with [`SimConfig::for_robot`]'s substeps; for
+    /// Argos the same as [`WalkSetup::force_distribution`]).
+    pub fn force_distribution_for(
+        model: &RobotModel,
+        command: WalkCommand,
+        duration: f64,
+    ) -> Result<Self, Error> {
+        Ok(WalkSetup {
+            controller: WalkController::ForceDistribution(ForceDistributionParams::for_robot(
+                model,
+            )?),
+            sim: SimConfig::for_robot(model),
+            ..Self::force_distribution(command, duration)
+        })
+    }
+
     /// Framework 1 with the parameters and ground of 4.2.3 (k = 1e4 N/m, b = 1e3 N s/m).
     pub fn toe_trajectory(duration: f64) -> Self {
         WalkSetup {
@@ -135,6 +152,33 @@ impl WalkSetup {
         });
         self
     }
+}
+
+/// `base` with the fields of `overrides` on top (a JSON object, e.g. a parameter file read
+/// from TOML; nested tables are merged field by field, so a file that sets `vmc.kp` keeps the
+/// base's `vmc.kd`). An unknown or mistyped field is an error, as when deserialising.
+pub fn overlay<T: Serialize + serde::de::DeserializeOwned>(
+    base: &T,
+    overrides: serde_json::Value,
+) -> Result<T, serde_json::Error> {
+    fn merge(into: &mut serde_json::Value, from: serde_json::Value) {
+        match (into, from) {
+            (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
+                for (k, v) in b {
+                    match a.get_mut(&k) {
+                        Some(slot) => merge(slot, v),
+                        None => {
+                            a.insert(k, v);
+                        }
+                    }
+                }
+            }
+            (slot, v) => *slot = v,
+        }
+    }
+    let mut value = serde_json::to_value(base)?;
+    merge(&mut value, overrides);
+    serde_json::from_value(value)
 }
 
 /// A finished walk.

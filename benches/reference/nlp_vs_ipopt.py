@@ -1072,7 +1072,6 @@ SHORT = ["Rosenbrock"] + [p.name for p in PROBLEMS if p.name.startswith("hs") an
 KNOWN_DISAGREEMENTS = {
     "hs013": "no KKT point at x*: both stop short of f* = 1, at different points",
     "hs016": "argos: the local minimum 23.1447 at (-0.5, 1/sqrt 2); IPOPT: f* = 0.25",
-    "hs027": "argos: RestorationFailed at |c| = 2; IPOPT: f* = 0.04",
     "hs057": "argos: Diverging (x2 -> 1e21 along a flat direction); IPOPT: 0.0306476",
     "hs097": "argos: HS98's local minimum 4.0712; IPOPT: 3.1358",
 }

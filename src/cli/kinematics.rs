@@ -25,13 +25,13 @@ pub struct StaticsArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Hip angle of every leg \[deg\] (default: the thesis stance, −45°).
+    /// Hip angle of every leg \[deg\] (default: the robot's standing posture; Argos: the thesis stance, −45°).
     #[arg(long, allow_negative_numbers = true)]
     pub hip: Option<f64>,
-    /// Knee angle of every leg \[deg\] (default: the thesis stance, 90°).
+    /// Knee angle of every leg \[deg\] (default: the standing posture; Argos: 90°).
     #[arg(long, allow_negative_numbers = true)]
     pub knee: Option<f64>,
-    /// Abduction angle of every leg \[deg\] (default: the thesis stance, 0°).
+    /// Abduction angle of every leg \[deg\] (default: the standing posture; Argos: 0°).
     #[arg(long, allow_negative_numbers = true)]
     pub abad: Option<f64>,
 }
@@ -70,6 +70,9 @@ pub struct FkArgs {
 /// The arguments of `argos model`.
 #[derive(Debug, clap::Args)]
 pub struct ModelArgs {
+    /// List the robots argos knows by name (`--robot NAME`) and where each is found.
+    #[arg(long)]
+    pub list: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -77,13 +80,17 @@ pub struct ModelArgs {
 
 /// `argos statics`: Table 2-7 for the stance of the arguments (default: the thesis's).
 pub fn statics(model: &RobotModel, a: &StaticsArgs) -> Result<String, CliError> {
-    let (ab, h, k) = (
-        deg_or(a.abad, thesis::THESIS_STANCE_ABAD),
-        deg_or(a.hip, thesis::THESIS_STANCE_HIP),
-        deg_or(a.knee, thesis::THESIS_STANCE_KNEE),
-    );
-    check_finite("stance angles", &[ab, h, k])?;
-    let s = solve_statics(model, &same_on_all_legs(ab, h, k), [true; 4])?;
+    let q = if a.abad.is_none() && a.hip.is_none() && a.knee.is_none() {
+        model.stance
+    } else {
+        same_on_all_legs(
+            deg_or(a.abad, thesis::THESIS_STANCE_ABAD),
+            deg_or(a.hip, thesis::THESIS_STANCE_HIP),
+            deg_or(a.knee, thesis::THESIS_STANCE_KNEE),
+        )
+    };
+    check_finite("stance angles", &q)?;
+    let s = solve_statics(model, &q, [true; 4])?;
     if a.json {
         to_json(&statics_json(&s))
     } else {
@@ -138,32 +145,73 @@ pub fn fk(model: &RobotModel, a: &FkArgs) -> Result<String, CliError> {
     ))
 }
 
-/// `argos model`: masses and lengths of the model, leg by leg.
+/// `argos model`: what was detected in the URDF, leg by leg: joints and their roles, lengths,
+/// masses, limits, the foot, the knee's bend and the standing posture.
 pub fn model(model: &RobotModel, a: &ModelArgs) -> Result<String, CliError> {
+    if a.list {
+        let mut s = String::new();
+        for name in argos_kin::known_robots() {
+            let at = if name == argos_kin::DEFAULT_ROBOT {
+                "built in (assets/argos.urdf, assets/argos.toml)".to_string()
+            } else {
+                argos_kin::find_robot(&name)?.display().to_string()
+            };
+            s.push_str(&format!("{name:<10} {at}\n"));
+        }
+        return Ok(s);
+    }
     if a.json {
         return to_json(model);
     }
+    let feet = model.foot_positions_body(&model.stance);
+    let h = (0..4).map(|i| model.legs[i].foot_radius - feet[i].z).sum::<f64>() / 4.0;
     let mut s = format!(
-        "{}: total mass {:.3} kg (trunk {:.3} kg)\n",
+        "{}: total mass {:.3} kg (trunk `{}` {:.3} kg); standing trunk height {:.3} m above the ground\n",
         model.name,
         model.total_mass(),
-        model.trunk.mass
+        model.trunk_link,
+        model.trunk.mass,
+        h
     );
     for l in &model.legs {
+        let g = &l.geometry;
         s.push_str(&format!(
-            "{}: hip at ({:.3}, {:.3}, {:.3}) m, l1 {:.5} m, l2 {:.5} m, l3 {:.3} m, knee offset {:.4} rad ({:.3}°), foot r {:.3} m, leg mass {:.3} kg\n",
+            "{}: hip at ({:.3}, {:.3}, {:.3}) m, leg mass {:.3} kg, l1 {:.5} m, l2 {:.5} m, l3 {:.4} m, stretched knee {:.4} rad ({:.2}°), knee bends {}, foot r {:.4} m, IK {}\n",
             l.id,
             l.hip_position.x,
             l.hip_position.y,
             l.hip_position.z,
-            l.l1,
-            l.l2,
-            l.l3,
-            l.knee_offset,
-            l.knee_offset.to_degrees(),
+            l.mass(),
+            g.l1,
+            g.l2,
+            g.l3,
+            g.knee_straight,
+            g.knee_straight.to_degrees(),
+            match l.knee_bend {
+                argos_kin::KneeBend::Backward => "backward",
+                argos_kin::KneeBend::Forward => "forward",
+            },
             l.foot_radius,
-            l.mass()
+            if g.planar { "closed form" } else { "damped Newton" },
         ));
+        let zero = l.frames(&nalgebra::Vector3::zeros());
+        for (k, role) in ["ab/ad", "hip", "knee"].iter().enumerate() {
+            let (j, lim, axis) = (&l.joints[k], &l.limits[k], zero.joint_axes[k]);
+            s.push_str(&format!(
+                "    {role:<5} `{}` axis at zero angles ({:+.3}, {:+.3}, {:+.3}), limits [{:.1}°, {:.1}°], {:.1} N m, {:.1} rad/s, body `{}` {:.3} kg, stance {:.2}°\n",
+                j.name,
+                axis.x,
+                axis.y,
+                axis.z,
+                lim.lower.to_degrees(),
+                lim.upper.to_degrees(),
+                lim.effort,
+                lim.velocity,
+                j.link,
+                l.links[k].mass,
+                model.stance[l.id.index() * 3 + k].to_degrees()
+            ));
+        }
     }
     Ok(s)
 }

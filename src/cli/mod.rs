@@ -43,9 +43,15 @@ pub use walk::{Framework, TerrainArg, WalkArgs};
 #[derive(Debug, Parser)]
 #[command(name = "argos", version, about)]
 pub struct Cli {
-    /// Robot description (default: the built-in assets/argos.urdf).
-    #[arg(long, global = true, value_name = "PATH")]
+    /// Robot description (default: the built-in assets/argos.urdf); a `NAME.toml` beside it is
+    /// read as its data file (docs/robots.md).
+    #[arg(long, global = true, value_name = "PATH", conflicts_with = "robot")]
     pub urdf: Option<PathBuf>,
+    /// A robot argos knows by name: `argos` (the default), or a directory of `ARGOS_ROBOT_PATH`
+    /// or of the repository's `assets/robots/` (go1, go2, a1, solo12, anymal_c, hyq; `argos
+    /// model --list` lists them).
+    #[arg(long, global = true, value_name = "NAME")]
+    pub robot: Option<String>,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -63,7 +69,7 @@ pub enum Command {
     /// Section 2.6: the robot standing in a stance under a joint PD (default: the thesis stance,
     /// Table 2-6 gains K_P = 1e6, K_D = 1e4, the stiff ground k = 1e5, b = 1e4) in the simulator.
     Stand(StandArgs),
-    /// Passive drop test: the robot, holding the thesis stance with the given PD, released
+    /// Passive drop test: the robot, holding its standing posture (Argos: the thesis stance) with the given PD, released
     /// above the default ground.
     Drop(DropArgs),
     /// Walk Argos in the simulator with a thesis framework: `vmc` (framework 2 of 4.3, optimal
@@ -94,8 +100,9 @@ pub enum Command {
 
 /// Runs a parsed command and returns what it prints on standard output.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
-    let model = load(&cli.urdf)?;
-    let urdf = || urdf_text(&cli.urdf);
+    let path = robot_path(cli)?;
+    let model = load(&path)?;
+    let urdf = || urdf_text(&path);
     match &cli.command {
         Command::Statics(a) => kinematics::statics(&model, a),
         Command::Ik(a) => kinematics::ik(&model, a),
@@ -107,6 +114,17 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Report(a) => report::report(a),
         Command::TwoLink(a) => two_link::two_link(a),
         Command::Optimize(a) => optimize::optimize(&model, &urdf()?, a),
+    }
+}
+
+/// The URDF file of `--urdf` or `--robot` (None: the built-in Argos).
+fn robot_path(cli: &Cli) -> Result<Option<PathBuf>, KinError> {
+    match (&cli.urdf, &cli.robot) {
+        (Some(p), _) => Ok(Some(p.clone())),
+        (None, Some(name)) if !name.eq_ignore_ascii_case(argos_kin::DEFAULT_ROBOT) => {
+            argos_kin::find_robot(name).map(Some)
+        }
+        _ => Ok(None),
     }
 }
 

@@ -67,9 +67,10 @@ pub struct OptimizeArgs {
     /// Gait cycles of the trot (Appendix F: 4).
     #[arg(long, default_value_t = 4)]
     pub steps: usize,
-    /// Segment duration h [s] (Appendix F: 0.3).
-    #[arg(long, default_value_t = 0.3, allow_hyphen_values = true)]
-    pub h: f64,
+    /// Segment duration h [s] (default: Appendix F's 0.3 for Argos, × √λ for another robot of
+    /// leg-length ratio λ).
+    #[arg(long, allow_hyphen_values = true)]
+    pub h: Option<f64>,
     /// The thesis's numbers (Appendix F's mass, inertia, nominal feet and height) instead
     /// of the robot model's; --track always uses the model's.
     #[arg(long)]

@@ -31,16 +31,18 @@ pub struct StandArgs {
     /// Ground: `stiff` (2.6 statics experiment) or `default` (walking ground of 2.5.2).
     #[arg(long, value_enum, default_value = "stiff")]
     pub ground: Ground,
-    /// PD gain K_P [N m/rad].
-    #[arg(long, default_value_t = 1e6)]
-    pub kp: f64,
-    /// PD gain K_D [N m s/rad].
-    #[arg(long, default_value_t = 1e4)]
-    pub kd: f64,
-    /// Hip angle of every leg [deg] (default −45°).
+    /// PD gain K_P [N m/rad] (default: Table 2-6's 1e6 for Argos, carried over by similarity
+    /// to another robot, `JointPdStand::for_robot`).
+    #[arg(long)]
+    pub kp: Option<f64>,
+    /// PD gain K_D [N m s/rad] (default: Table 2-6's 1e4 for Argos, by similarity otherwise).
+    #[arg(long)]
+    pub kd: Option<f64>,
+    /// Hip angle of every leg [deg] (default: the robot's standing posture, for Argos the
+    /// thesis stance with hip −45°, knee 90°).
     #[arg(long, allow_negative_numbers = true)]
     pub hip: Option<f64>,
-    /// Knee angle of every leg [deg] (default 90°).
+    /// Knee angle of every leg [deg] (default: the standing posture, for Argos 90°).
     #[arg(long, allow_negative_numbers = true)]
     pub knee: Option<f64>,
     /// Simulator configuration (TOML); replaces the `--ground` choice.
@@ -66,12 +68,12 @@ pub struct DropArgs {
     /// Simulated time [s].
     #[arg(long, default_value_t = 3.0)]
     pub duration: f64,
-    /// PD gain K_P [N m/rad] (0 with --kd 0: a limp robot).
-    #[arg(long, default_value_t = 1e6)]
-    pub kp: f64,
-    /// PD gain K_D [N m s/rad].
-    #[arg(long, default_value_t = 1e4)]
-    pub kd: f64,
+    /// PD gain K_P [N m/rad] (0 with --kd 0: a limp robot; default as for `stand`).
+    #[arg(long)]
+    pub kp: Option<f64>,
+    /// PD gain K_D [N m s/rad] (default as for `stand`).
+    #[arg(long)]
+    pub kd: Option<f64>,
     /// Simulator configuration (TOML).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
@@ -100,11 +102,15 @@ pub fn stand(model: &RobotModel, urdf: &str, a: &StandArgs) -> Result<String, Cl
             ..Default::default()
         },
     )?;
-    let q = same_on_all_legs(
-        statics::THESIS_STANCE_ABAD,
-        deg_or(a.hip, statics::THESIS_STANCE_HIP),
-        deg_or(a.knee, statics::THESIS_STANCE_KNEE),
-    );
+    let q = if a.hip.is_none() && a.knee.is_none() {
+        model.stance
+    } else {
+        same_on_all_legs(
+            statics::THESIS_STANCE_ABAD,
+            deg_or(a.hip, statics::THESIS_STANCE_HIP),
+            deg_or(a.knee, statics::THESIS_STANCE_KNEE),
+        )
+    };
     check_finite("stance angles", &q)?;
     let run = StandRun {
         q,
@@ -117,7 +123,7 @@ pub fn stand(model: &RobotModel, urdf: &str, a: &StandArgs) -> Result<String, Cl
     run_summary(&summary, a.json, "stand")
 }
 
-/// `argos drop`: the thesis stance released `--height` above the ground.
+/// `argos drop`: the standing posture (for Argos the thesis stance) released `--height` above the ground.
 pub fn drop(model: &RobotModel, urdf: &str, a: &DropArgs) -> Result<String, CliError> {
     positive_duration(a.duration)?;
     check_finite("drop height", &[a.height])?;
@@ -130,7 +136,7 @@ pub fn drop(model: &RobotModel, urdf: &str, a: &DropArgs) -> Result<String, CliE
     }
     let cfg = sim_config(&a.config, SimConfig::default())?;
     let run = StandRun {
-        q: statics::thesis_stance(),
+        q: model.stance,
         clearance: a.height,
         kp: a.kp,
         kd: a.kd,
@@ -144,8 +150,8 @@ pub fn drop(model: &RobotModel, urdf: &str, a: &DropArgs) -> Result<String, CliE
 struct StandRun {
     q: [f64; NUM_JOINTS],
     clearance: f64,
-    kp: f64,
-    kd: f64,
+    kp: Option<f64>,
+    kd: Option<f64>,
     duration: f64,
 }
 
@@ -167,7 +173,12 @@ impl StandRun {
             ground_z,
             self.clearance,
         ))?;
-        let mut ctrl = JointPdStand::new(self.q, self.kp, self.kd)?;
+        let gains = JointPdStand::for_robot(model)?;
+        let mut ctrl = JointPdStand::new(
+            self.q,
+            self.kp.unwrap_or(gains.kp[0]),
+            self.kd.unwrap_or(gains.kd[0]),
+        )?;
         let recorder = match out {
             Some(path) => Some(Recorder::create(
                 path,

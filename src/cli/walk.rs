@@ -107,7 +107,7 @@ pub struct WalkArgs {
 /// Table 4-5.
 pub fn walk(model: &RobotModel, urdf: &str, a: &WalkArgs) -> Result<String, CliError> {
     positive_duration(a.duration)?;
-    let setup = setup(a)?;
+    let setup = setup(model, a)?;
     if a.sweep {
         if a.controller != Framework::Vmc {
             return Err(CtrlError::Parameter(
@@ -136,7 +136,7 @@ pub fn walk(model: &RobotModel, urdf: &str, a: &WalkArgs) -> Result<String, CliE
 
 /// The walking run the arguments ask for: the framework (its parameters from `--params`), the
 /// simulator (`--config`), the terrain and the pushes.
-fn setup(a: &WalkArgs) -> Result<WalkSetup, CliError> {
+fn setup(model: &RobotModel, a: &WalkArgs) -> Result<WalkSetup, CliError> {
     let params_text = |path: &PathBuf| crate::error::read_text(path);
     let bad_toml = |path: &PathBuf, e: toml::de::Error| {
         CtrlError::Parameter(format!("{}: {e}", path.display()))
@@ -152,11 +152,15 @@ fn setup(a: &WalkArgs) -> Result<WalkSetup, CliError> {
             s
         }
         Framework::Vmc => {
-            let mut s = WalkSetup::force_distribution(command(a), a.duration);
-            if let Some(path) = &a.params {
-                s.controller = WalkController::ForceDistribution(
-                    toml::from_str(&params_text(path)?).map_err(|e| bad_toml(path, e))?,
-                );
+            let mut s = WalkSetup::force_distribution_for(model, command(a), a.duration)?;
+            if let (Some(path), WalkController::ForceDistribution(base)) = (&a.params, &s.controller) {
+                // The file's fields over the robot's parameters.
+                let over: serde_json::Value =
+                    toml::from_str(&params_text(path)?).map_err(|e| bad_toml(path, e))?;
+                let params = crate::walk::overlay(base, over).map_err(|e| {
+                    CtrlError::Parameter(format!("{}: {e}", path.display()))
+                })?;
+                s.controller = WalkController::ForceDistribution(params);
             }
             s
         }

@@ -271,7 +271,7 @@ pub(super) fn visual_entities(visuals: &[LinkVisual], t: f64) -> Value {
     for v in visuals {
         let pose = json!({
             "position": {"x": v.xyz[0], "y": v.xyz[1], "z": v.xyz[2]},
-            "orientation": quat(&UnitQuaternion::from_euler_angles(v.rpy[0], v.rpy[1], v.rpy[2])),
+            "orientation": quat(&v.orientation()),
         });
         let color = if v.link.ends_with("foot") {
             json!({"r": 0.15, "g": 0.15, "b": 0.15, "a": 1.0})

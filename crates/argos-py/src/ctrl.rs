@@ -264,9 +264,11 @@ impl PyToeTrajectoryController {
 /// The joint PD of thesis section 2.6 holding a fixed stance: every joint's driver runs
 /// tau = kp (q_des - q) - kd qd (2-47).
 ///
-/// ``q_des`` [rad], shape (12,), defaults to the thesis stance (``thesis_stance()``); ``kp``
-/// [N m/rad] and ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) and are a number for all
-/// joints or 3 numbers (abad, hip, knee) for every leg. A wrong length raises
+/// ``q_des`` [rad], shape (12,), defaults to the standing posture of ``model`` (a
+/// ``RobotModel``, default Argos: the thesis stance, ``thesis_stance()``); ``kp`` [N m/rad] and
+/// ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) for Argos, carried over to another
+/// robot by similarity, and are a number for all joints or 3 numbers (abad, hip, knee) for every
+/// leg. A wrong length raises
 /// InvalidInputError; NaN, infinity or a negative gain raises ControllerError.
 #[pyclass(module = "argos", name = "JointPdStand")]
 pub(crate) struct PyJointPdStand {
@@ -277,15 +279,16 @@ pub(crate) struct PyJointPdStand {
 impl PyJointPdStand {
     #[new]
     #[pyo3(
-        signature = (q_des = None, kp = None, kd = None),
-        text_signature = "(q_des=None, kp=1e6, kd=1e4)"
+        signature = (q_des = None, kp = None, kd = None, model = None),
+        text_signature = "(q_des=None, kp=1e6, kd=1e4, model=None)"
     )]
     fn new(
         q_des: Option<&Bound<'_, PyAny>>,
         kp: Option<&Bound<'_, PyAny>>,
         kd: Option<&Bound<'_, PyAny>>,
+        model: Option<PyRef<'_, PyRobotModel>>,
     ) -> PyResult<Self> {
-        let defaults = JointPdStand::default();
+        let defaults = JointPdStand::for_robot(&model_or_argos(model)?).py()?;
         let inner = JointPdStand {
             q_des: match q_des {
                 Some(q) => floats_n::<NUM_JOINTS>(q, "stand q_des")?,
@@ -447,9 +450,10 @@ impl PyForceDistributionController {
         model: Option<PyRef<'_, PyRobotModel>>,
     ) -> PyResult<Self> {
         let model = model_or_argos(model)?;
-        let params: ForceDistributionParams = match params_json(params)? {
-            Some(v) => serde_json::from_value(v).map_err(bad_params)?,
-            None => ForceDistributionParams::default(),
+        let base = ForceDistributionParams::for_robot(&model).py()?;
+        let params = match params_json(params)? {
+            Some(v) => argos::walk::overlay(&base, v).map_err(bad_params)?,
+            None => base,
         };
         let command = WalkCommand { vx, vy, yaw_rate };
         Ok(PyForceDistributionController {

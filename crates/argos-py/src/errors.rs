@@ -25,6 +25,12 @@ create_exception!(
 );
 create_exception!(
     argos,
+    NotAQuadrupedError,
+    UrdfError,
+    "The URDF is not a quadruped argos can model: a trunk with four chains of three revolute joints (an arm, a biped, a leg of two or four joints). The message says what was found."
+);
+create_exception!(
+    argos,
     UnreachableError,
     ArgosError,
     "An inverse-kinematics target outside the leg's workspace."
@@ -97,11 +103,13 @@ pub(crate) fn to_py_err(e: KinError) -> PyErr {
         | KinError::UrdfMissingLeg { .. }
         | KinError::UrdfGeometry { .. }
         | KinError::UrdfValue { .. } => UrdfError::new_err(msg),
+        KinError::NotAQuadruped(_) => NotAQuadrupedError::new_err(msg),
         KinError::Unreachable { .. } => UnreachableError::new_err(msg),
         KinError::JointLimit { .. } => JointLimitError::new_err(msg),
         KinError::NonFinite { .. }
         | KinError::WrongLength { .. }
         | KinError::UnknownName { .. }
+        | KinError::UnknownRobot { .. }
         | KinError::InvalidParameter(_) => InvalidInputError::new_err(msg),
         KinError::EulerSingularity { .. } => SingularityError::new_err(msg),
         KinError::NoEquilibrium(_) => StaticsError::new_err(msg),
@@ -199,6 +207,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ArgosError", py.get_type::<ArgosError>())?;
     m.add("UrdfError", py.get_type::<UrdfError>())?;
+    m.add("NotAQuadrupedError", py.get_type::<NotAQuadrupedError>())?;
     m.add("UnreachableError", py.get_type::<UnreachableError>())?;
     m.add("JointLimitError", py.get_type::<JointLimitError>())?;
     m.add("InvalidInputError", py.get_type::<InvalidInputError>())?;

@@ -38,6 +38,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySrbd>()?;
     m.add_class::<PyLipm>()?;
     m.add_function(wrap_pyfunction!(thesis_stance, m)?)?;
+    m.add_function(wrap_pyfunction!(known_robots, m)?)?;
     m.add_function(wrap_pyfunction!(rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(euler_from_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(euler_rate_map, m)?)?;
@@ -101,28 +102,56 @@ impl PyLeg {
         self.inner.id.index()
     }
 
-    /// Upper segment (thigh) length l1, hip joint to knee joint [m].
+    /// Thigh length l1: distance between the hip and knee axes [m].
     #[getter]
     fn l1(&self) -> f64 {
-        self.inner.l1
+        self.inner.l1()
     }
 
-    /// Lower segment (calf) length l2, knee joint to foot centre [m].
+    /// Calf length l2: knee axis to foot centre, across the leg plane [m].
     #[getter]
     fn l2(&self) -> f64 {
-        self.inner.l2
+        self.inner.l2()
     }
 
-    /// Roll segment length l3, abduction axis to the hip joint, lateral [m].
+    /// Lateral offset l3 of the leg plane from the ab/ad axis [m].
     #[getter]
     fn l3(&self) -> f64 {
-        self.inner.l3
+        self.inner.l3()
     }
 
-    /// Knee offset theta [rad]: th2eq = knee - theta.
+    /// The knee angle of the stretched leg [rad] (Argos: the knee offset theta, th2eq = knee -
+    /// theta).
     #[getter]
     fn knee_offset(&self) -> f64 {
-        self.inner.knee_offset
+        self.inner.knee_offset()
+    }
+
+    /// URDF names of the leg's joints in chain order (ab/ad, hip, knee).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// URDF names of the links the joints move (ab/ad body, thigh, calf).
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.inner.joints.iter().map(|j| j.link.clone()).collect()
+    }
+
+    /// Foot-sphere centre in the calf (knee joint's child link) frame [m].
+    #[getter]
+    fn foot_offset<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, self.inner.foot.as_slice())
+    }
+
+    /// Which way the knee bends on the IK branch: "backward" or "forward".
+    #[getter]
+    fn knee_bend(&self) -> &'static str {
+        match self.inner.knee_bend {
+            argos_kin::KneeBend::Backward => "backward",
+            argos_kin::KneeBend::Forward => "forward",
+        }
     }
 
     /// Foot sphere radius [m].
@@ -291,7 +320,11 @@ impl PyLeg {
     fn __repr__(&self) -> String {
         format!(
             "Leg('{}', l1={:.5}, l2={:.5}, l3={:.5}, knee_offset={:.5})",
-            self.inner.id, self.inner.l1, self.inner.l2, self.inner.l3, self.inner.knee_offset
+            self.inner.id,
+            self.inner.l1(),
+            self.inner.l2(),
+            self.inner.l3(),
+            self.inner.knee_offset()
         )
     }
 }
@@ -320,12 +353,51 @@ impl PyRobotModel {
         })
     }
 
-    /// Loads a robot from a URDF file (str or os.PathLike). Raises UrdfError.
+    /// Loads a robot from a URDF file (str or os.PathLike): legs found in the kinematic tree,
+    /// whatever the names. ``overrides`` is a robot data file (TOML; by default ``NAME.toml``
+    /// beside ``NAME.urdf`` when there is one). Raises UrdfError, or NotAQuadrupedError for a
+    /// URDF without four 3-joint legs.
     #[staticmethod]
-    fn from_urdf(path: PathBuf) -> PyResult<Self> {
+    #[pyo3(signature = (path, overrides = None))]
+    fn from_urdf(path: PathBuf, overrides: Option<PathBuf>) -> PyResult<Self> {
+        let inner = match overrides {
+            None => RobotModel::from_urdf_file(path).py()?,
+            Some(o) => {
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    argos_kin::KinError::UrdfIo {
+                        path: path.display().to_string(),
+                        message: e.to_string(),
+                    }
+                }).py()?;
+                let o = argos_kin::RobotOverrides::from_toml_file(&o).py()?;
+                RobotModel::from_urdf_str_with(&text, &o).py()?
+            }
+        };
+        Ok(PyRobotModel { inner })
+    }
+
+    /// The robot called ``name``: "argos", or a folder of ``assets/robots`` or of the
+    /// directories in ``ARGOS_ROBOT_PATH`` (``known_robots()`` lists them). Raises
+    /// InvalidInputError for an unknown name, with the known ones.
+    #[staticmethod]
+    fn named(name: &str) -> PyResult<Self> {
         Ok(PyRobotModel {
-            inner: RobotModel::from_urdf_file(path).py()?,
+            inner: RobotModel::named(name).py()?,
         })
+    }
+
+    /// The standing posture [rad], shape (12,): the robot data file's, or feet below the hips
+    /// at 0.8 of the stretched leg.
+    #[getter]
+    fn stance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.stance)
+    }
+
+    /// The nominal posture of a gait [rad], shape (12,): the data file's ``[walking_stance]``
+    /// (Argos: Table 4-3, hip -36 deg, knee 72 deg), else the standing posture.
+    #[getter]
+    fn walking_stance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.walking_stance)
     }
 
     /// Loads a robot from URDF text. Raises UrdfError.
@@ -728,6 +800,13 @@ impl PyLipm {
 // ---------------------------------------------------------------------------------------------
 // Frame functions
 // ---------------------------------------------------------------------------------------------
+
+/// The names ``RobotModel.named`` knows: "argos" first, then the robots found in
+/// ``ARGOS_ROBOT_PATH`` and ``assets/robots``.
+#[pyfunction]
+fn known_robots() -> Vec<String> {
+    argos_kin::known_robots()
+}
 
 /// The joint configuration of the thesis statics (2-44)-(2-46) on all four legs [rad],
 /// shape (12,): abad 0, hip -pi/4, knee pi/2.

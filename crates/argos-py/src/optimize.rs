@@ -280,7 +280,7 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 ///
 /// ``vx``: the target mean forward velocity [m/s] (the reference x(t) = vx t and the initial
 /// velocity). ``robot``: None for Appendix F's numbers (mass, inertia, nominal feet and height,
-/// as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
+/// as the thesis), or a ``RobotModel`` or a robot's name (``known_robots()``) for its numbers plus the swing shaping (8 cm
 /// apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
 /// without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
 /// bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``phase_bounds``:
@@ -288,7 +288,8 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
 /// gait (a run of segments with one contact set) lasts between these factors of its nominal
 /// duration, 0 < min_factor <= 1 <= max_factor, the horizon fixed; ``t`` and the evaluators
 /// then follow the plan's unequal segments, ``phase_durations`` lists them. ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
-/// double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
+/// double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s);
+/// ``h`` [s] defaults to 0.3 for Argos and to 0.3 s × sqrt(leg length ratio) for another ``robot``.
 /// ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
 /// it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
 /// between the quadratic pieces of a stance (4.4.13). ``terrain``: None or "flat", or
@@ -314,7 +315,7 @@ fn solve_error(py: Python<'_>, e: TrotError) -> PyErr {
     vx = 0.4,
     *,
     steps = 4,
-    h = 0.3,
+    h = None,
     swing_segments = 2,
     double_support_segments = 1,
     rotate_foot_box = false,
@@ -334,13 +335,13 @@ pub(crate) fn optimize(
     py: Python<'_>,
     vx: f64,
     steps: i64,
-    h: f64,
+    h: Option<f64>,
     swing_segments: i64,
     double_support_segments: i64,
     rotate_foot_box: bool,
     force_continuity: bool,
     terrain: Option<Bound<'_, PyAny>>,
-    robot: Option<PyRef<'_, crate::kin::PyRobotModel>>,
+    robot: Option<Bound<'_, PyAny>>,
     final_x_min: Option<f64>,
     phase_bounds: Option<(f64, f64)>,
     tol: f64,
@@ -381,8 +382,12 @@ pub(crate) fn optimize(
     {
         return Err(value_error(format!("final_x_min must be finite, got {x}")));
     }
-    let mut setup = match &robot {
-        Some(m) => TrotSetup::for_robot(&m.inner, vx),
+    let model = match robot.as_ref().filter(|r| !r.is_none()) {
+        Some(r) => Some(crate::runs::robot_arg(Some(r))?),
+        None => None,
+    };
+    let mut setup = match &model {
+        Some(m) => TrotSetup::for_robot(m, vx),
         None => TrotSetup::appendix_f(vx),
     };
     setup.final_x_min = final_x_min;
@@ -393,6 +398,7 @@ pub(crate) fn optimize(
                 max_factor,
             },
         );
+    let h = h.unwrap_or(setup.schedule.h);
     setup.schedule = ContactSchedule::trot(steps, h, swing, double);
     setup.rotate_foot_box = rotate_foot_box;
     setup.force_continuity = force_continuity;
@@ -410,7 +416,7 @@ pub(crate) fn optimize(
         Ok(solution) => Ok(PyTrotPlan {
             setup,
             solution,
-            model: robot.map(|m| m.inner.clone()),
+            model,
         }),
         Err(e) => Err(solve_error(py, e)),
     }
@@ -514,7 +520,7 @@ impl PyTrotPlan {
                     argos::ctrl::PlanTrackerParams::default(),
                     config,
                     hold,
-                    argos::kin::ARGOS_URDF,
+                    &model.urdf,
                     record.as_deref(),
                     250.0,
                     &mut go_on,

@@ -11,7 +11,7 @@ use argos::scenario::Flow;
 use argos::walk::{TerrainKind, WalkController, WalkResult, WalkSetup};
 use argos_ctrl::{ForceDistributionParams, LegMode, Telemetry, ToeTrajectoryParams, WalkCommand};
 use argos_kin::{
-    ARGOS_URDF, JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
+    JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
     check_finite,
 };
 use argos_sim::Sim;
@@ -24,8 +24,10 @@ use pyo3::types::PyDict;
 use crate::conversions::{array_n, bad_params, json_to_py, params_json, positive_rate, quat_wxyz};
 use crate::ctrl::{command_to_py, walk_command};
 use crate::errors::{
-    IntoPyResult, InvalidInputError, cli_to_py_err, report_to_py_err, stop_error, to_py_err,
+    IntoPyResult, InvalidInputError, cli_to_py_err, ctrl_to_py_err, report_to_py_err, stop_error,
+    to_py_err,
 };
+use crate::kin::PyRobotModel;
 use crate::sim::config::PySimConfig;
 
 /// Adds `walk`, `read_run` and `report`.
@@ -173,6 +175,9 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
 /// 1e3 N s/m); a ``terrain`` other than "flat" and the ``pushes`` are applied on top.
 /// ``record``: an MCAP file to record the run to as well (open it in Foxglove; ``read_run``
 /// reads back the arrays returned). ``record_rate`` [Hz]: rows per simulated second.
+/// ``robot``: the robot, a name (``known_robots()``) or a ``RobotModel`` (default Argos); for
+/// another robot framework 2's parameters and the simulator's substeps are carried over from
+/// Argos's (``ForceDistributionParams::for_robot``, docs/robots.md), ``params`` on top.
 ///
 /// Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
 /// ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
@@ -210,11 +215,12 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
         params = None,
         sim_config = None,
         record = None,
-        record_rate = 250.0
+        record_rate = 250.0,
+        robot = None
     ),
     text_signature = "(controller=\"vmc\", vx=0.4, vy=0.0, yaw_rate=0.0, duration=10.0, \
                       terrain=\"flat\", angle_deg=10.0, step_height=-0.03, pushes=None, \
-                      params=None, sim_config=None, record=None, record_rate=250.0)"
+                      params=None, sim_config=None, record=None, record_rate=250.0, robot=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
@@ -232,9 +238,11 @@ fn walk<'py>(
     sim_config: Option<PyRef<'py, PySimConfig>>,
     record: Option<PathBuf>,
     record_rate: f64,
+    robot: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let model = robot_arg(robot)?;
     let command = walk_command(vx, vy, yaw_rate)?;
-    let mut setup = walk_setup(controller, command, duration, params)?;
+    let mut setup = walk_setup(&model, controller, command, duration, params)?;
     if let Some(c) = sim_config {
         setup.sim = c.inner.clone();
     }
@@ -243,7 +251,6 @@ fn walk<'py>(
     }
     setup = with_pushes(setup, pushes)?;
     positive_rate("recording rate", record_rate)?;
-    let model = RobotModel::argos().py()?;
     let mut signals = SignalCheck::default();
     let result =
         py.detach(|| walk_collecting(&model, &setup, record.as_deref(), record_rate, &mut signals));
@@ -268,9 +275,31 @@ fn walk<'py>(
     Ok(d)
 }
 
+/// The robot of a `robot=` argument: None for Argos, a name (``known_robots()``) or a
+/// ``RobotModel``.
+pub(crate) fn robot_arg(robot: Option<&Bound<'_, PyAny>>) -> PyResult<RobotModel> {
+    match robot {
+        None => RobotModel::argos().py(),
+        Some(r) if r.is_none() => RobotModel::argos().py(),
+        Some(r) => {
+            if let Ok(m) = r.cast::<PyRobotModel>() {
+                return Ok(m.borrow().inner.clone());
+            }
+            let name: String = r.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(
+                    "robot must be a name (argos.known_robots()) or an argos.RobotModel",
+                )
+            })?;
+            RobotModel::named(&name).py()
+        }
+    }
+}
+
 /// The walk of `controller` ("vmc", alias "force_distribution" or "force-distribution", or
-/// "toe", alias "toe_trajectory") with its defaults and the parameters `params` on top.
+/// "toe", alias "toe_trajectory") for `model` with its defaults (framework 2:
+/// `ForceDistributionParams::for_robot`) and the parameters `params` on top.
 fn walk_setup(
+    model: &RobotModel,
     controller: &str,
     command: WalkCommand,
     duration: f64,
@@ -279,12 +308,12 @@ fn walk_setup(
     let params = params_json(params)?;
     let setup = match controller {
         "vmc" | "force_distribution" | "force-distribution" => {
+            let base = ForceDistributionParams::for_robot(model).map_err(ctrl_to_py_err)?;
             let mut s = WalkSetup::force_distribution(command, duration);
-            if let Some(v) = params {
-                s.controller = WalkController::ForceDistribution(
-                    serde_json::from_value::<ForceDistributionParams>(v).map_err(bad_params)?,
-                );
-            }
+            s.controller = WalkController::ForceDistribution(match params {
+                Some(v) => argos::walk::overlay(&base, v).map_err(bad_params)?,
+                None => base,
+            });
             s
         }
         "toe" | "toe_trajectory" => {
@@ -362,7 +391,7 @@ fn walk_collecting(
     let result = argos::walk::walk_observed(
         model,
         setup,
-        ARGOS_URDF,
+        &model.urdf,
         out,
         rate_hz,
         |sim, obs, cmd, tel| {

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use argos::record::Recorder;
 use argos::scenario::{self, Flow, RunSummary};
-use argos_kin::{ARGOS_URDF, NUM_JOINTS, check_finite};
+use argos_kin::{NUM_JOINTS, check_finite};
 use argos_sim::{RobotState, Sim, SimConfig};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -126,7 +126,7 @@ impl PySim {
         }
         positive_rate("recording rate", rate_hz)?;
         self.recorder =
-            Some(Recorder::create(&path, &self.inner, ARGOS_URDF, controller, rate_hz).py()?);
+            Some(Recorder::create(&path, &self.inner, &self.inner.model().urdf.clone(), controller, rate_hz).py()?);
         self.recorded_steps = 0;
         self.recording_start = self.inner.time();
         Ok(())
@@ -213,7 +213,7 @@ impl PySim {
         }
         let mut own = match &record {
             Some(path) => {
-                Some(Recorder::create(path, &self.inner, ARGOS_URDF, ctrl.name(), rate_hz).py()?)
+                Some(Recorder::create(path, &self.inner, &self.inner.model().urdf.clone(), ctrl.name(), rate_hz).py()?)
             }
             None => None,
         };

@@ -327,7 +327,7 @@ def test_unreachable_ik_target(model):
         "foot target [0.0000, -0.2300, -1.0780] m (hip frame) is unreachable for leg RR: "
         "hip-to-foot distance 1.0780 m exceeds the fully stretched leg l1 + l2 = 1.0680 m"
     )
-    with pytest.raises(argos.UnreachableError, match="below the roll segment length"):
+    with pytest.raises(argos.UnreachableError, match="below the leg plane.s offset l3"):
         leg.inverse_kinematics([0.0, -0.05, 0.0])
     with pytest.raises(argos.UnreachableError, match="below the folded leg"):
         leg.inverse_kinematics([0.0, -leg.l3, -0.1])
@@ -361,11 +361,19 @@ def test_malformed_urdf_string():
 
 
 def test_urdf_missing_a_leg(urdf_text):
+    # RR's knee welded: that chain has two joints, so this is not a quadruped argos can model.
+    text, n = re.subn(
+        r'<joint name="RR_knee_joint" type="revolute">', '<joint name="RR_knee_joint" type="fixed">', urdf_text
+    )
+    assert n == 1
+    with pytest.raises(argos.NotAQuadrupedError) as info:
+        argos.RobotModel.from_urdf_string(text)
+    assert "`RR_abad_joint` (2 joints)" in str(info.value)
+    # The knee joint removed: its calf is a second root.
     text, n = re.subn(r'<joint\s+name="RR_knee_joint".*?</joint>', "", urdf_text, flags=re.S)
     assert n == 1
-    with pytest.raises(argos.UrdfError) as info:
+    with pytest.raises(argos.UrdfError, match="2 root links"):
         argos.RobotModel.from_urdf_string(text)
-    assert str(info.value) == "URDF has no leg RR: joint `RR_knee_joint` is missing"
 
 
 def test_urdf_file_errors(tmp_path, urdf_text):
@@ -375,10 +383,11 @@ def test_urdf_file_errors(tmp_path, urdf_text):
     bad.write_text(urdf_text.replace('<mass value="25.0"/>', '<mass value="-25.0"/>'))
     with pytest.raises(argos.UrdfError, match="invalid value"):
         argos.RobotModel.from_urdf(str(bad))
-    flipped = tmp_path / "flipped.urdf"
-    flipped.write_text(urdf_text.replace('<axis xyz="0 -1 0"/>', '<axis xyz="0 1 0"/>', 1))
-    with pytest.raises(argos.UrdfError, match="not of the supported form"):
-        argos.RobotModel.from_urdf(flipped)
+    # A joint without an axis (a flipped axis is another robot, which argos models).
+    zero = tmp_path / "zero_axis.urdf"
+    zero.write_text(urdf_text.replace('<axis xyz="0 -1 0"/>', '<axis xyz="0 0 0"/>', 1))
+    with pytest.raises(argos.UrdfError, match="axis is zero"):
+        argos.RobotModel.from_urdf(zero)
 
 
 def _leg_calls(model):

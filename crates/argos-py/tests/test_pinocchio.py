@@ -1,8 +1,11 @@
-"""argos-kin against Pinocchio, an independent rigid-body library reading the same URDF.
+"""argos-kin against Pinocchio, an independent rigid-body library reading the same URDF, for
+Argos and every quadruped in ``assets/robots/`` (Go1, Go2, A1, Solo12, ANYmal C, HyQ).
 
 Pinocchio's configuration for a free-flyer model is q = [x, y, z, qx, qy, qz, qw, joints...]
 (nq = 19) and its velocity v = [v_lin, v_ang, joint rates...] (nv = 18). The joints' slots are
-looked up by name (``model.joints[model.getJointId(name)].idx_q / idx_v``), never assumed.
+looked up by the names argos detected (``Leg.joint_names``), never assumed; the foot is a frame
+added on the knee joint at argos's foot offset (``Leg.foot_offset``, in the calf frame), so the
+test checks the chain, and ``test_robots.py`` checks where the foot was found.
 """
 
 import numpy as np
@@ -10,39 +13,42 @@ import pinocchio as pin
 import pytest
 
 import argos
-from conftest import random_q12
+from conftest import REPO_ROOT, URDF_PATH, random_q12
 
 N_CONFIGS = 120
 POS_TOL = 1e-9  # m
 JAC_TOL = 1e-9  # m/rad
-TAU_TOL = 1e-6  # N m
+TAU_TOL = 1e-9  # N m
+
+ROBOT_URDFS = {"argos": URDF_PATH} | {
+    p.name: p / f"{p.name}.urdf" for p in sorted((REPO_ROOT / "assets" / "robots").iterdir()) if p.is_dir()
+}
 
 
 class Pin:
-    def __init__(self, urdf_path):
+    def __init__(self, urdf_path, model):
         self.model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
-        self.data = self.model.createData()
         m = self.model
         assert m.nq == 19 and m.nv == 18
         root = m.getJointId("root_joint")
         assert m.joints[root].idx_q == 0 and m.joints[root].idx_v == 0 and m.joints[root].nq == 7
         # Slots of argos's 12 joints (index 3*leg + joint) in pinocchio's q and v.
         self.idx_q, self.idx_v = [], []
-        for leg in argos.LEGS:
-            for joint in argos.JOINTS:
-                name = f"{leg}_{joint}_joint"
+        self.foot_frames = {}
+        for leg in model.legs:
+            for name in leg.joint_names:
                 assert m.existJointName(name), name
                 j = m.joints[m.getJointId(name)]
                 assert j.nq == 1 and j.nv == 1, name
                 self.idx_q.append(j.idx_q)
                 self.idx_v.append(j.idx_v)
+            knee = m.getJointId(leg.joint_names[2])
+            placement = pin.SE3(np.eye(3), np.asarray(leg.foot_offset))
+            frame = pin.Frame(f"argos_{leg.name}_foot", knee, placement, pin.FrameType.OP_FRAME)
+            self.foot_frames[leg.name] = m.addFrame(frame)
         assert sorted(self.idx_q) == list(range(7, 19))
         assert sorted(self.idx_v) == list(range(6, 18))
-        self.foot_frames = {}
-        for leg in argos.LEGS:
-            name = f"{leg}_foot"
-            assert m.existFrame(name), name
-            self.foot_frames[leg] = m.getFrameId(name)
+        self.data = m.createData()
         np.testing.assert_allclose(m.gravity.linear, [0.0, 0.0, -argos.GRAVITY])
 
     def q(self, q12, rotation=None, position=(0.0, 0.0, 0.0)):
@@ -54,16 +60,28 @@ class Pin:
         return q
 
 
+@pytest.fixture(scope="module", params=sorted(ROBOT_URDFS))
+def robot(request):
+    path = ROBOT_URDFS[request.param]
+    model = argos.RobotModel.from_urdf(path)
+    return model, Pin(path, model)
+
+
 @pytest.fixture(scope="module")
-def ref(urdf_path):
-    return Pin(urdf_path)
+def model(robot):
+    return robot[0]
+
+
+@pytest.fixture(scope="module")
+def ref(robot):
+    return robot[1]
 
 
 @pytest.fixture(scope="module")
 def configs(model):
     rng = np.random.default_rng(20240607)
     qs = [random_q12(model, rng) for _ in range(N_CONFIGS)]
-    qs.append(argos.thesis_stance())
+    qs.append(model.stance)
     return qs
 
 
@@ -81,7 +99,7 @@ def test_foot_positions(model, ref, configs):
             p_pin = ref.data.oMf[ref.foot_frames[leg]].translation
             err = np.abs(feet[i] - p_pin).max()
             worst = max(worst, err)
-            assert err < POS_TOL, f"{leg} foot at q12={q12}: argos {feet[i]} vs pinocchio {p_pin}"
+            assert err < POS_TOL, f"{model.name} {leg} foot at q12={q12}: argos {feet[i]} vs pinocchio {p_pin}"
             np.testing.assert_allclose(model.leg(leg).foot_position_body(q12[3 * i : 3 * i + 3]), feet[i])
     print(f"worst foot position error {worst:.2e} m")
 
@@ -127,7 +145,7 @@ def test_gravity_torques_rotated_base(model, ref, configs):
 
 
 def test_com_and_composite_inertia(model, ref, configs):
-    for q12 in configs[:30]:
+    for q12 in configs:
         q = ref.q(q12)
         com_pin = pin.centerOfMass(ref.model, ref.data, q)
         np.testing.assert_allclose(model.com_body(q12), com_pin, atol=1e-12)

@@ -334,7 +334,7 @@ def test_controller_parameters_and_errors() -> None:
     )
     assert 0.7 < ctrl.com_height < 1.1
     p = ctrl.params
-    assert {"gait", "vmc", "qp", "swing_height", "nominal_hip"} <= set(p)
+    assert {"gait", "vmc", "qp", "swing_height", "nominal_stance"} <= set(p)
     assert argos.ForceDistributionController(params=p).params == p
     high = argos.ForceDistributionController(params={"swing_height": 0.1})
     assert high.params["swing_height"] == 0.1

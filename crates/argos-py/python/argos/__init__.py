@@ -73,6 +73,7 @@ from ._argos import (
     TrotPlan,
     UnreachableError,
     UrdfError,
+    NotAQuadrupedError,
     __version__,
     euler_from_rotation,
     euler_rate_map,
@@ -81,6 +82,7 @@ from ._argos import (
     report,
     rotation_from_euler,
     thesis_stance,
+    known_robots,
     walk,
 )
 from . import nlp
@@ -112,6 +114,7 @@ __all__ = [
     "TrotPlan",
     "UnreachableError",
     "UrdfError",
+    "NotAQuadrupedError",
     "__version__",
     "euler_from_rotation",
     "euler_rate_map",
@@ -120,6 +123,7 @@ __all__ = [
     "report",
     "rotation_from_euler",
     "thesis_stance",
+    "known_robots",
     "walk",
 ]
 

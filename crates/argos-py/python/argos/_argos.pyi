@@ -71,6 +71,9 @@ class UnreachableError(ArgosError):
 class JointLimitError(ArgosError):
     """A joint angle outside the URDF joint limits (also: an IK target reachable only outside them)."""
 
+class NotAQuadrupedError(UrdfError):
+    """The URDF is not a quadruped argos can model: a trunk with four chains of three revolute joints (an arm, a biped, a leg of two or four joints). The message says what was found."""
+
 class InvalidInputError(ArgosError):
     """An input of the wrong length, containing NaN or infinity, an unknown name, or an invalid model parameter."""
 
@@ -151,16 +154,30 @@ class Leg:
         """
     @property
     def l1(self) -> float:
-        """Upper segment (thigh) length l1, hip joint to knee joint [m]."""
+        """Thigh length l1: distance between the hip and knee axes [m]."""
     @property
     def l2(self) -> float:
-        """Lower segment (calf) length l2, knee joint to foot centre [m]."""
+        """Calf length l2: knee axis to foot centre, across the leg plane [m]."""
     @property
     def l3(self) -> float:
-        """Roll segment length l3, abduction axis to the hip joint, lateral [m]."""
+        """Lateral offset l3 of the leg plane from the ab/ad axis [m]."""
     @property
     def knee_offset(self) -> float:
-        """Knee offset theta [rad]: th2eq = knee - theta."""
+        """The knee angle of the stretched leg [rad] (Argos: the knee offset theta, th2eq = knee -
+        theta).
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """URDF names of the leg's joints in chain order (ab/ad, hip, knee)."""
+    @property
+    def link_names(self) -> list[str]:
+        """URDF names of the links the joints move (ab/ad body, thigh, calf)."""
+    @property
+    def foot_offset(self) -> _Array:
+        """Foot-sphere centre in the calf (knee joint's child link) frame [m]."""
+    @property
+    def knee_bend(self) -> Literal["backward", "forward"]:
+        """Which way the knee bends on the IK branch: "backward" or "forward"."""
     @property
     def foot_radius(self) -> float:
         """Foot sphere radius [m]."""
@@ -233,8 +250,30 @@ class RobotModel:
     def argos() -> RobotModel:
         """The Argos robot of the thesis, from the URDF embedded at build time (assets/argos.urdf)."""
     @staticmethod
-    def from_urdf(path: str | os.PathLike[str]) -> RobotModel:
-        """Loads a robot from a URDF file (str or os.PathLike). Raises UrdfError."""
+    def from_urdf(
+        path: str | os.PathLike[str], overrides: str | os.PathLike[str] | None = None
+    ) -> RobotModel:
+        """Loads a robot from a URDF file (str or os.PathLike): legs found in the kinematic tree,
+        whatever the names. ``overrides`` is a robot data file (TOML; by default ``NAME.toml``
+        beside ``NAME.urdf`` when there is one). Raises UrdfError, or NotAQuadrupedError for a
+        URDF without four 3-joint legs.
+        """
+    @staticmethod
+    def named(name: str) -> RobotModel:
+        """The robot called ``name``: "argos", or a folder of ``assets/robots`` or of the
+        directories in ``ARGOS_ROBOT_PATH`` (``known_robots()`` lists them). Raises
+        InvalidInputError for an unknown name, with the known ones.
+        """
+    @property
+    def stance(self) -> _Array:
+        """The standing posture [rad], shape (12,): the robot data file's, or feet below the hips
+        at 0.8 of the stretched leg.
+        """
+    @property
+    def walking_stance(self) -> _Array:
+        """The nominal posture of a gait [rad], shape (12,): the data file's ``[walking_stance]``
+        (Argos: Table 4-3, hip -36 deg, knee 72 deg), else the standing posture.
+        """
     @staticmethod
     def from_urdf_string(text: str) -> RobotModel:
         """Loads a robot from URDF text. Raises UrdfError."""
@@ -464,6 +503,18 @@ class SimConfig:
         """
     @momentum_correction.setter
     def momentum_correction(self, value: bool) -> None: ...
+    @property
+    def joint_hard_stops(self) -> bool:
+        """Stop every joint at its URDF position limits (default True)."""
+    @joint_hard_stops.setter
+    def joint_hard_stops(self, value: bool) -> None: ...
+    @property
+    def body_contacts(self) -> bool:
+        """Ground contact for the trunk and leg links from the URDF's collision shapes, not only
+        the feet (default True).
+        """
+    @body_contacts.setter
+    def body_contacts(self, value: bool) -> None: ...
     def set_terrain_flat(self, height: float) -> None:
         """Flat ground z = ``height`` [m] (the default terrain, at height 0)."""
     def set_terrain_plane(self, height: float, slope: float, heading: float) -> None:
@@ -819,17 +870,20 @@ class JointPdStand:
     """The joint PD of thesis section 2.6 holding a fixed stance: every joint's driver runs
     tau = kp (q_des - q) - kd qd (2-47).
 
-    ``q_des`` [rad], shape (12,), defaults to the thesis stance (``thesis_stance()``); ``kp``
-    [N m/rad] and ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) and are a number for all
-    joints or 3 numbers (abad, hip, knee) for every leg. A wrong length raises
+    ``q_des`` [rad], shape (12,), defaults to the standing posture of ``model`` (a
+    ``RobotModel``, default Argos: the thesis stance, ``thesis_stance()``); ``kp`` [N m/rad] and
+    ``kd`` [N m s/rad] default to Table 2-6 (1e6 and 1e4) for Argos, carried over to another
+    robot by similarity, and are a number for all joints or 3 numbers (abad, hip, knee) for every
+    leg. A wrong length raises
     InvalidInputError; NaN, infinity or a negative gain raises ControllerError.
     """
 
     def __new__(
         cls,
         q_des: ArrayLike | None = None,
-        kp: ArrayLike | float = 1e6,
-        kd: ArrayLike | float = 1e4,
+        kp: ArrayLike | float | None = None,
+        kd: ArrayLike | float | None = None,
+        model: RobotModel | None = None,
     ) -> JointPdStand: ...
     def update(self, t: float, obs: Mapping[str, Any]) -> _JointCommand:
         """The joint command for time ``t`` [s] given the observation ``obs`` (the dict that
@@ -1097,6 +1151,7 @@ def walk(
     sim_config: SimConfig | None = None,
     record: str | os.PathLike[str] | None = None,
     record_rate: float = 250.0,
+    robot: str | RobotModel | None = None,
 ) -> dict[str, Any]:
     """Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
     (the steps of ``argos::walk::walk``, entirely in Rust with the GIL released), and returns the
@@ -1116,6 +1171,9 @@ def walk(
     1e3 N s/m); a ``terrain`` other than "flat" and the ``pushes`` are applied on top.
     ``record``: an MCAP file to record the run to as well (open it in Foxglove; ``read_run``
     reads back the arrays returned). ``record_rate`` [Hz]: rows per simulated second.
+    ``robot``: the robot, a name (``known_robots()``) or a ``RobotModel`` (default Argos); for
+    another robot framework 2's parameters and the simulator's substeps are carried over from
+    Argos's (``ForceDistributionParams::for_robot``, docs/robots.md), ``params`` on top.
 
     Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
     ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
@@ -1138,6 +1196,10 @@ def walk(
     >>> run["qp_forces"].shape  # (2500, 4, 3) at 250 Hz
     >>> run = argos.walk(terrain="step", pushes=[(0.0, 100.0, 4.0, 0.2)], record="walk.mcap")
     """
+
+def known_robots() -> list[str]:
+    """The names ``RobotModel.named`` knows: "argos" first, then the robots found in
+    ``ARGOS_ROBOT_PATH`` and ``assets/robots``."""
 
 def thesis_stance() -> _Array:
     """The joint configuration of the thesis statics (2-44)-(2-46) on all four legs [rad],
@@ -1177,13 +1239,13 @@ def optimize(
     vx: float = 0.4,
     *,
     steps: int = 4,
-    h: float = 0.3,
+    h: float | None = None,
     swing_segments: int = 2,
     double_support_segments: int = 1,
     rotate_foot_box: bool = False,
     force_continuity: bool = False,
     terrain: Literal["flat"] | _TrotTerrain | None = None,
-    robot: RobotModel | None = None,
+    robot: str | RobotModel | None = None,
     final_x_min: float | None = None,
     phase_bounds: tuple[float, float] | None = None,
     tol: float = 1e-8,
@@ -1202,7 +1264,7 @@ def optimize(
 
     ``vx``: the target mean forward velocity [m/s] (the reference x(t) = vx t and the initial
     velocity). ``robot``: None for Appendix F's numbers (mass, inertia, nominal feet and height,
-    as the thesis), or a ``RobotModel`` for its URDF's numbers plus the swing shaping (8 cm
+    as the thesis), or a ``RobotModel`` or a robot's name (``known_robots()``) for its numbers plus the swing shaping (8 cm
     apex) and tangential-force weight that a plan meant to be tracked needs (``argos optimize``
     without ``--thesis``; see docs/trajectory_optimization.md). ``final_x_min``: a hard lower
     bound on the final CoM x [m] (Appendix F's x reference is only a cost). ``phase_bounds``:
@@ -1210,7 +1272,8 @@ def optimize(
     gait (a run of segments with one contact set) lasts between these factors of its nominal
     duration, 0 < min_factor <= 1 <= max_factor, the horizon fixed; ``t`` and the evaluators
     then follow the plan's unequal segments, ``phase_durations`` lists them. ``steps``: gait cycles of the trot, each ``2 swing_segments + 2
-    double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s).
+    double_support_segments`` segments (Appendix F: 4 of 2 + 1, h = 0.3 s: 24 segments, 7.2 s);
+    ``h`` [s] defaults to 0.3 for Argos and to 0.3 s × sqrt(leg length ratio) for another ``robot``.
     ``rotate_foot_box``: the foot box in the body frame with the body rotation, as (4-60) writes
     it (False: without it, as Appendix F). ``force_continuity``: C1 continuity of the force
     between the quadratic pieces of a stance (4.4.13). ``terrain``: None or "flat", or

@@ -363,5 +363,12 @@ sim_config_pymethods! {
         /// Correct the trunk twist after every substep so that the total momentum changes by exactly
         /// the impulse of the external forces (default True).
         momentum_correction / set_momentum_correction: bool = momentum_correction;
+
+        /// Stop every joint at its URDF position limits (default True).
+        joint_hard_stops / set_joint_hard_stops: bool = joint_hard_stops;
+
+        /// Ground contact for the trunk and leg links from the URDF's collision shapes, not only
+        /// the feet (default True).
+        body_contacts / set_body_contacts: bool = body_contacts;
     }
 }
