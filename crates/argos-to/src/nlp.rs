@@ -91,6 +91,23 @@ pub(crate) struct Checked {
     pub hess: Vec<(usize, usize)>,
 }
 
+impl Checked {
+    /// The rows that get a slack: every inequality row (g_L ≠ g_U) in row order, as (row, slack
+    /// index) pairs, and for every row its slack index (None for an equality row). The one
+    /// slack numbering of the interior point's z = (x, s) and of the SQP's QP variables (d, Δs).
+    pub(crate) fn slack_rows(&self) -> (Vec<(usize, usize)>, Vec<Option<usize>>) {
+        let mut ineq = Vec::new();
+        let mut slack_of_row = vec![None; self.m];
+        for i in 0..self.m {
+            if self.g_l[i] != self.g_u[i] {
+                slack_of_row[i] = Some(ineq.len());
+                ineq.push((i, ineq.len()));
+            }
+        }
+        (ineq, slack_of_row)
+    }
+}
+
 /// Why a problem description is rejected.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ProblemError {

@@ -772,14 +772,7 @@ impl Sqp {
         validate(&options)?;
         let c = check(nlp)?;
         let (n, m) = (c.n, c.m);
-        let mut ineq = Vec::new();
-        let mut slack_of_row = vec![None; m];
-        for i in 0..m {
-            if c.g_l[i] != c.g_u[i] {
-                slack_of_row[i] = Some(ineq.len());
-                ineq.push((i, ineq.len()));
-            }
-        }
+        let (ineq, slack_of_row) = c.slack_rows();
         let (nh, nj) = (c.hess.len(), c.jac.len());
         let qp = Qp::new(n, m, c.hess, c.jac, ineq);
         let nz = qp.nz;

@@ -45,14 +45,7 @@ impl<'a> Problem<'a> {
     /// `bound_relax_factor` `relax`.
     pub fn new(nlp: &'a mut dyn Nlp, c: &Checked, relax: f64) -> Self {
         let (n, m) = (c.n, c.m);
-        let mut ineq = Vec::new();
-        let mut slack_of_row = vec![None; m];
-        for i in 0..m {
-            if c.g_l[i] != c.g_u[i] {
-                slack_of_row[i] = Some(ineq.len());
-                ineq.push((i, ineq.len()));
-            }
-        }
+        let (ineq, slack_of_row) = c.slack_rows();
         let nz = n + ineq.len();
         let mut l = c.x_l.clone();
         let mut u = c.x_u.clone();
