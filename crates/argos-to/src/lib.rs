@@ -9,7 +9,8 @@
 //!   thesis ref. \[61\]), inertia correction, second-order corrections and a feasibility
 //!   restoration phase;
 //! - [`sqp`]: sequential quadratic programming on the same KKT machinery, with a
-//!   real-time-iteration mode for NMPC;
+//!   real-time-iteration mode for NMPC; its [`SqpSolution`] has the fields of the interior
+//!   point's [`Solution`], its [`SqpStatus`] the names of [`Status`] for the reasons both share;
 //! - [`kkt`] and [`ldl`]: the KKT matrix and its sparse LDLᵀ factorisation (AMD ordering,
 //!   symbolic work once per problem, inertia from the pivots);
 //! - [`problems`]: Hock–Schittkowski and other test problems with their known optima;
@@ -43,3 +44,4 @@ mod vector;
 
 pub use ipm::{Barrier, BoundMultInit, IpmOptions, Solution, SolveError, Status, WarmStart, solve};
 pub use nlp::{EvalError, INF, Nlp, ProblemError};
+pub use sqp::{SqpSolution, SqpStatus};

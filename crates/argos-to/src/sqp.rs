@@ -34,7 +34,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::ipm::filter::{self, Filter};
-use crate::ipm::{WarmStart, push_inside};
+use crate::ipm::{Status, WarmStart, push_inside};
 use crate::kkt::{Kkt, KktOptions};
 use crate::nlp::{INF, Nlp, ProblemError, check};
 use crate::vector::{finite, norm_inf};
@@ -156,6 +156,34 @@ pub enum SqpStatus {
     CallbackFailed(String),
 }
 
+impl SqpStatus {
+    /// The reason as the interior point's [`Status`] where both solvers have it (optimal,
+    /// max_iterations, step_computation_failed, diverging, invalid_number, callback_failed);
+    /// None for the SQP's own, `LineSearchFailed` and `QpFailed`.
+    pub fn as_status(&self) -> Option<Status> {
+        match self {
+            SqpStatus::Optimal => Some(Status::Optimal),
+            SqpStatus::MaxIterations => Some(Status::MaxIterations),
+            SqpStatus::StepComputationFailed => Some(Status::StepComputationFailed),
+            SqpStatus::Diverging => Some(Status::Diverging),
+            SqpStatus::InvalidNumber(m) => Some(Status::InvalidNumber(m.clone())),
+            SqpStatus::CallbackFailed(m) => Some(Status::CallbackFailed(m.clone())),
+            SqpStatus::LineSearchFailed | SqpStatus::QpFailed(_) => None,
+        }
+    }
+
+    /// The status's snake-case name, as serde writes it: [`Status::name`] for a reason the
+    /// interior point shares (one spelling for both solvers), else `"line_search_failed"` or
+    /// `"qp_failed"`.
+    pub fn name(&self) -> &'static str {
+        match (self.as_status(), self) {
+            (Some(s), _) => s.name(),
+            (None, SqpStatus::QpFailed(_)) => "qp_failed",
+            (None, _) => "line_search_failed",
+        }
+    }
+}
+
 /// Why an SQP solve or a real-time iteration could not run.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum SqpError {
@@ -204,7 +232,8 @@ pub struct SqpIterationLog {
     pub second_order_correction: bool,
 }
 
-/// The result of an SQP solve.
+/// The result of an SQP solve: the fields of the interior point's [`crate::Solution`], with the
+/// same names and meanings, the SQP's [`SqpStatus`] and log, and its QP iterations.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SqpSolution {
     /// Why it stopped.
@@ -1596,4 +1625,29 @@ fn validate(options: &SqpOptions) -> Result<(), SqpError> {
 pub fn solve(nlp: &mut dyn Nlp, options: &SqpOptions) -> Result<SqpSolution, SqpError> {
     let mut sqp = Sqp::new(nlp, options.clone())?;
     sqp.solve(nlp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_names_are_serdes_tags_and_the_interior_points() {
+        for s in [
+            SqpStatus::Optimal,
+            SqpStatus::MaxIterations,
+            SqpStatus::LineSearchFailed,
+            SqpStatus::QpFailed(QpStatus::Singular),
+            SqpStatus::StepComputationFailed,
+            SqpStatus::Diverging,
+            SqpStatus::InvalidNumber("x".into()),
+            SqpStatus::CallbackFailed("y".into()),
+        ] {
+            let v = serde_json::to_value(&s).unwrap();
+            assert_eq!(v["kind"].as_str(), Some(s.name()), "{s:?}");
+            if let Some(ipm) = s.as_status() {
+                assert_eq!(serde_json::to_value(&ipm).unwrap(), v, "{s:?}");
+            }
+        }
+    }
 }
