@@ -1,12 +1,13 @@
 //! Table 3-1, Setup 1: the two-link swing-up with the effort objective (3-37), by the three
 //! transcriptions of OptimTraj (trapezoidal, Hermite–Simpson, RK4 multiple shooting), with the
-//! final time fixed at 4 s and free in [1, 6] s (Tables 3-2 and 3-3), on argos's own interior
-//! point. Writes the Hermite–Simpson trajectory as CSV.
+//! final time fixed at 4 s (the shared CasADi reference's: the thesis poses setup 1 with a free
+//! final time only, so the 4 s is given explicitly) and free in [1, 6] s (Table 3-2), on argos's
+//! own interior point. Writes the Hermite–Simpson trajectory as CSV.
 //!
 //! `cargo run --release --example two_link_setup1 -- [OUT.csv]`
 
 use argos::two_link::TwoLinkMethod;
-use argos::two_link::{Problem, report, require_optimal, solve, write_csv};
+use argos::two_link::{Problem, Setup, report, require_optimal, solve, write_csv};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let csv = std::env::args()
@@ -18,7 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             TwoLinkMethod::HermiteSimpson,
             TwoLinkMethod::MultipleShooting,
         ] {
-            let solved = solve(&Problem::new(method, 1, free_time, None, 40)?)?;
+            // Free: the setup's own final time; fixed: at 4 s, given.
+            let final_time = (!free_time).then_some(4.0);
+            let solved = solve(&Problem::new(method, Setup::One, None, final_time, 40)?)?;
             require_optimal(&solved)?;
             print!("{}", report(&solved));
             if method == TwoLinkMethod::HermiteSimpson && !free_time {

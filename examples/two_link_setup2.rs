@@ -8,7 +8,7 @@
 //! `cargo run --release --example two_link_setup2`
 
 use argos::two_link::TwoLinkMethod;
-use argos::two_link::{Problem, method_name, require_optimal, solve};
+use argos::two_link::{Problem, Setup, method_name, require_optimal, solve};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("method               final time   iterations   objective J   T [s]   max violation");
@@ -18,7 +18,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         TwoLinkMethod::MultipleShooting,
     ] {
         for free_time in [false, true] {
-            let r = solve(&Problem::new(method, 2, free_time, None, 40)?)?;
+            let r = solve(&Problem::new(
+                method,
+                Setup::Two,
+                Some(free_time),
+                None,
+                40,
+            )?)?;
             require_optimal(&r)?;
             let s = &r.solution;
             println!(

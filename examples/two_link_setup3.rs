@@ -8,7 +8,7 @@
 //! `cargo run --release --example two_link_setup3 -- [T]`
 
 use argos::two_link::TwoLinkMethod;
-use argos::two_link::{Problem, report, require_optimal, solve};
+use argos::two_link::{Problem, Setup, report, require_optimal, solve};
 use argos_to::ocp::rk4_step;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -17,7 +17,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|s| s.parse())
         .transpose()?
         .unwrap_or(1.5);
-    let p = Problem::new(TwoLinkMethod::SingleShooting, 2, false, Some(t_final), 40)?;
+    let p = Problem::new(
+        TwoLinkMethod::SingleShooting,
+        Setup::Two,
+        None,
+        Some(t_final),
+        40,
+    )?;
     let r = solve(&p)?;
     require_optimal(&r)?;
     print!("{}", report(&r));

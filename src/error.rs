@@ -26,6 +26,9 @@ pub enum Error {
     /// The NLP solver could not start (an invalid problem), or a two-link solve failed.
     #[error("NLP: {0}")]
     Nlp(String),
+    /// A two-link setup of Table 3-1 cannot be posed (argos_to::two_link::Setup::final_time).
+    #[error(transparent)]
+    Setup(#[from] argos_to::two_link::SetupError),
     /// The trajectory optimisation failed.
     #[error(transparent)]
     Optimize(#[from] argos_to::trot::TrotError),

@@ -74,6 +74,8 @@ fn two_link_prints_json_and_writes_csv_and_mcap() {
         "hermite-simpson",
         "--segments",
         "20",
+        "--final-time",
+        "4",
         "--json",
         "--csv",
         csv.to_str().unwrap(),
@@ -401,6 +403,10 @@ fn bad_input_is_an_error_not_a_panic() {
         &["two-link", "--free-time", "--final-time", "2"],
         "cannot be used with",
     );
+    check(
+        &["two-link", "--fixed-time", "--free-time"],
+        "cannot be used with",
+    );
     check(&["two-link", "--method", "rk4"], "invalid value 'rk4'");
     check(&["two-link", "--setup", "3"], "3 is not in 1..=2");
     check(&["two-link", "--barrier", "fast"], "invalid value 'fast'");
@@ -426,4 +432,48 @@ fn bad_input_is_an_error_not_a_panic() {
         &["two-link", "--mpc", "--segments", "10"],
         "cannot be used with",
     );
+}
+
+#[test]
+fn the_setups_final_time_is_the_one_rule() {
+    // argos_to::two_link::Setup::final_time, the rule Python's argos.nlp.two_link follows too:
+    // by default setup 1's final time is free (Table 3-2), setup 2's fixed at 6 s (Table 3-3);
+    // --free-time frees it, --fixed-time fixes setup 2's at 6 s, --final-time T fixes it at T.
+    let setting = |args: &[&str]| {
+        let mut all = vec!["two-link", "--segments", "10", "--json"];
+        all.extend_from_slice(args);
+        let v = json_of(&argos(&all));
+        assert_eq!(v["status"]["kind"], "optimal", "{args:?}: {v}");
+        (
+            v["final_time_setting"].clone(),
+            v["final_time"].as_f64().unwrap(),
+        )
+    };
+    let free = serde_json::json!({"Free": {"min": 1.0, "max": 6.0, "guess": 4.0}});
+    let fixed = |t: f64| serde_json::json!({ "Fixed": t });
+    let (s, t) = setting(&[]);
+    assert_eq!(s, free);
+    assert!((1.0 - 1e-7..=6.0 + 1e-7).contains(&t), "{t}");
+    assert_eq!(setting(&["--free-time"]).0, free);
+    assert_eq!(setting(&["--final-time", "4"]), (fixed(4.0), 4.0));
+    assert_eq!(setting(&["--setup", "2"]), (fixed(6.0), 6.0));
+    assert_eq!(
+        setting(&["--setup", "2", "--fixed-time"]),
+        (fixed(6.0), 6.0)
+    );
+    assert_eq!(setting(&["--setup", "2", "--free-time"]).0, free);
+    // Setup 1 has no fixed final time of its own: exit 2, one line, SetupError's message (the
+    // one Python's InvalidInputError carries).
+    let out = argos(&["two-link", "--fixed-time"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        err,
+        format!("error: {}\n", argos::two_link::SetupError::Setup1Fixed)
+    );
+    assert!(
+        err.contains("setup 1 (Table 3-2) has a free final time only"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
 }

@@ -77,7 +77,8 @@ pub enum Command {
     Report(ReportArgs),
     /// The two-link manipulator swing-up of thesis 3.6 solved by argos's own NLP solver:
     /// Table 3-1's setup 1 (objective (3-37)) or 2 ((3-49) with (3-50)), free final time in
-    /// [1, 6] s or fixed (setup 1: 4 s, setup 2: 6 s, or --final-time). Prints iterations,
+    /// [1, 6] s or fixed (setup 2: 6 s, or --final-time); by default the setup's own (setup 1
+    /// free, setup 2 fixed), as argos.nlp.two_link poses them. Prints iterations,
     /// solve time, objective and the largest constraint violation; writes the trajectory. A
     /// solve that does not converge is an error (exit 2) that names the solver's status.
     /// --table prints Tables 3-2 and 3-3 beside the thesis; --mpc runs the

@@ -7,7 +7,7 @@ use argos_to::nmpc::NmpcSolver;
 use clap::ValueEnum;
 
 use super::{BarrierArg, CliError, to_json};
-use crate::two_link::{self as tl, TwoLinkMethod};
+use crate::two_link::{self as tl, Setup, TwoLinkMethod};
 
 /// NMPC solvers of `argos two-link --mpc`.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
@@ -47,11 +47,16 @@ pub struct TwoLinkArgs {
     /// Table 3-1 setup: 1 or 2.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
     pub setup: u8,
-    /// Free final time in [1, 6] s (otherwise fixed).
-    #[arg(long, conflicts_with = "final_time")]
+    /// Free final time in [1, 6] s. Without --free-time, --fixed-time or --final-time, the
+    /// setup's own: free for setup 1 (Table 3-2), fixed at 6 s for setup 2 (Table 3-3).
+    #[arg(long, conflicts_with_all = ["final_time", "fixed_time"])]
     pub free_time: bool,
+    /// Fixed final time: 6 s for setup 2 (Table 3-3); setup 1 has a free one only (give
+    /// --final-time to fix it).
+    #[arg(long, conflicts_with = "final_time")]
+    pub fixed_time: bool,
     /// A fixed final time T [s] instead of the setup's (single shooting needs a short
-    /// one: setup 1 1 s, setup 2 1.5 s).
+    /// one: setup 1 1 s, setup 2 1.5 s; the CasADi reference fixes setup 1 at 4 s).
     #[arg(long, value_name = "T", value_parser = positive_seconds, allow_hyphen_values = true)]
     pub final_time: Option<f64>,
     /// Number of segments N.
@@ -63,11 +68,11 @@ pub struct TwoLinkArgs {
     /// Tables 3-2 and 3-3: every method and setup (N = 40) by argos and the thesis's
     /// numbers (CasADi+IPOPT beside argos: benches/reference/two_link_vs_casadi.py --cases
     /// table).
-    #[arg(long, conflicts_with_all = ["mpc", "method", "setup", "free_time", "final_time", "segments", "csv", "out"])]
+    #[arg(long, conflicts_with_all = ["mpc", "method", "setup", "free_time", "fixed_time", "final_time", "segments", "csv", "out"])]
     pub table: bool,
     /// The closed-loop NMPC of Setup 4 (3.6.4): multiple shooting, horizon 20, dt 0.05 s,
     /// weights (3-55), from hanging to upright.
-    #[arg(long, conflicts_with_all = ["method", "setup", "free_time", "final_time", "segments"])]
+    #[arg(long, conflicts_with_all = ["method", "setup", "free_time", "fixed_time", "final_time", "segments"])]
     pub mpc: bool,
     /// With --mpc: the solver of each step.
     #[arg(long, value_enum, requires = "mpc", default_value = "rti")]
@@ -128,7 +133,13 @@ fn mpc(a: &TwoLinkArgs) -> Result<String, CliError> {
 /// One open-loop solve, which must end optimal, its trajectory written as CSV and MCAP if
 /// asked.
 fn open_loop(a: &TwoLinkArgs) -> Result<String, CliError> {
-    let p = tl::Problem::new(a.method, a.setup, a.free_time, a.final_time, a.segments)?;
+    let setup = Setup::from_number(a.setup.into())?;
+    let free_time = match (a.free_time, a.fixed_time) {
+        (true, _) => Some(true),
+        (_, true) => Some(false),
+        _ => None,
+    };
+    let p = tl::Problem::new(a.method, setup, free_time, a.final_time, a.segments)?;
     let r = tl::solve_with(&p, a.barrier.into())?;
     tl::require_optimal(&r)?;
     let summary = tl::summary(&r);

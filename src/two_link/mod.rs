@@ -1,7 +1,8 @@
 //! `argos two-link`: the swing-up benchmarks of thesis 3.6 solved by argos's NLP solver.
 //!
 //! - [`solve`]: one open-loop solve (trapezoidal, Hermite–Simpson, RK4 multiple or single
-//!   shooting, [`TwoLinkMethod`]) of Table 3-1's setup 1 or 2;
+//!   shooting, [`TwoLinkMethod`]) of Table 3-1's setup 1 or 2 ([`Problem`], posed by the one
+//!   rule of the setups, `argos_to::two_link`'s [`Setup::final_time`]);
 //! - [`table`](mod@table): Tables 3-2 and 3-3 for argos beside the thesis's own numbers (the
 //!   side-by-side with CasADi+IPOPT on the identical transcriptions is
 //!   `benches/reference/two_link_vs_casadi.py`);
@@ -15,7 +16,7 @@ use std::path::Path;
 
 use argos_to::ocp::{FinalTime, Method, Objective};
 use argos_to::single_shooting::SingleShooting;
-use argos_to::two_link::{SwingUp, TwoLink};
+use argos_to::two_link::{SwingUp, TwoLink, check_segments};
 use argos_to::{Barrier, IpmOptions, Solution, Status};
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -24,6 +25,8 @@ use crate::Error;
 
 pub mod mpc;
 pub mod table;
+
+pub use argos_to::two_link::{Setup, SetupError};
 
 pub use mpc::{
     MPC_DT, MPC_GOAL_TOLERANCE, MPC_HORIZON, MpcRun, mpc, mpc_report, mpc_summary, mpc_trajectory,
@@ -63,8 +66,9 @@ pub struct Problem {
     /// The transcription.
     #[serde(serialize_with = "serialize_method")]
     pub method: TwoLinkMethod,
-    /// Table 3-1's setup: 1 (objective (3-37)) or 2 ((3-49) with (3-50)).
-    pub setup: u8,
+    /// Table 3-1's setup: 1 (objective (3-37)) or 2 ((3-49) with (3-50)); its number in JSON.
+    #[serde(serialize_with = "serialize_setup")]
+    pub setup: Setup,
     /// Segments N.
     pub segments: usize,
     /// The final time: free in [1, 6] s, or fixed.
@@ -75,64 +79,41 @@ fn serialize_method<S: serde::Serializer>(m: &TwoLinkMethod, s: S) -> Result<S::
     s.serialize_str(method_name(*m))
 }
 
+fn serialize_setup<S: serde::Serializer>(setup: &Setup, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_u8(setup.number())
+}
+
 impl Problem {
-    /// The CLI's problem: setup 1 or 2 of Table 3-1 by `method` on `segments` segments; the
-    /// final time is `final_time` \[s\] if given, else free in [1, 6] s with `free_time`, else
-    /// the setup's fixed one (setup 1: 4 s, the shared reference; setup 2: 6 s, Table 3-3).
+    /// The CLI's problem: `setup` of Table 3-1 by `method` on `segments` segments (at least
+    /// 1), its final time by the one rule of the setups, [`Setup::final_time`] (which
+    /// Python's `argos.nlp.two_link` uses too): a given `final_time` \[s\] fixes it; else
+    /// `free_time` Some(true) frees it in [1, 6] s, Some(false) fixes it at setup 2's 6 s (an
+    /// error for setup 1, free only in the thesis), None takes the setup's own (setup 1 free,
+    /// setup 2 fixed at 6 s).
     pub fn new(
         method: TwoLinkMethod,
-        setup: u8,
-        free_time: bool,
+        setup: Setup,
+        free_time: Option<bool>,
         final_time: Option<f64>,
         segments: usize,
-    ) -> Result<Self, Error> {
-        if segments == 0 {
-            return Err(Error::Nlp(
-                "the transcription needs at least one segment (--segments ≥ 1)".into(),
-            ));
-        }
-        if !(1..=2).contains(&setup) {
-            return Err(Error::Nlp(format!("setup {setup}: expected 1 or 2")));
-        }
-        let final_time = match final_time {
-            Some(t) if !(t.is_finite() && t > 0.0) => {
-                return Err(Error::Nlp(format!(
-                    "--final-time {t}: must be positive and finite"
-                )));
-            }
-            Some(t) => FinalTime::Fixed(t),
-            None if free_time => FinalTime::Free {
-                min: 1.0,
-                max: 6.0,
-                guess: 4.0,
-            },
-            None if setup == 1 => FinalTime::Fixed(4.0),
-            None => FinalTime::Fixed(6.0),
-        };
+    ) -> Result<Self, SetupError> {
         Ok(Problem {
             method,
             setup,
-            segments,
-            final_time,
+            segments: check_segments(segments)?,
+            final_time: setup.final_time(free_time, final_time)?,
         })
     }
 
-    /// The objective: (3-37) as the method's quadrature for setup 1, (3-49)'s node sum for 2.
+    /// The objective: (3-37) as the method's quadrature for setup 1, (3-49)'s node sum for 2
+    /// ([`Setup::objective`]).
     pub fn objective(&self) -> Objective {
-        if self.setup == 1 {
-            Objective::Integral
-        } else {
-            Objective::NodeSum
-        }
+        self.setup.objective()
     }
 
-    /// The manipulator with the setup's running cost.
+    /// The manipulator with the setup's running cost ([`Setup::model`]).
     pub fn model(&self) -> TwoLink {
-        if self.setup == 1 {
-            TwoLink::default()
-        } else {
-            TwoLink::default().with_tracking_cost()
-        }
+        self.setup.model()
     }
 
     fn transcription(&self) -> Option<Method> {
@@ -271,7 +252,7 @@ pub fn require_optimal(r: &Solved) -> Result<(), Error> {
         "the {} solve of setup {} did not converge: status {} after {} iterations, \
          objective {:.6}, max constraint violation {:.1e}, final state {:.1e} from the goal{hint}",
         method_name(r.problem.method),
-        r.problem.setup,
+        r.problem.setup.number(),
         status_text(&s.status),
         s.iterations,
         s.objective,
@@ -286,7 +267,7 @@ pub fn summary(r: &Solved) -> Value {
     let s = &r.solution;
     json!({
         "method": method_name(r.problem.method),
-        "setup": r.problem.setup,
+        "setup": r.problem.setup.number(),
         "segments": r.problem.segments,
         "final_time_setting": r.problem.final_time,
         "objective_kind": r.problem.objective(),
@@ -317,7 +298,7 @@ pub fn report(r: &Solved) -> String {
         "two-link swing-up (thesis 3.6), setup {}, {}, N = {}, final time {time}: {}\n\
          {} iterations, {:.2} ms ({:.2} ms in callbacks, {:.2} ms in the linear solver), objective {:.6}, T = {:.4} s, max constraint violation {:.1e}, final state {:.1e} from the goal\n\
          {} variables, {} constraints\n",
-        p.setup,
+        p.setup.number(),
         method_name(p.method),
         p.segments,
         status_name(&sol.status),

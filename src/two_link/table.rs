@@ -7,7 +7,7 @@ use argos_to::Status;
 use argos_to::ocp::FinalTime;
 use serde::Serialize;
 
-use super::{Problem, TwoLinkMethod, method_name, solve, status_name};
+use super::{Problem, Setup, TwoLinkMethod, method_name, solve, status_name};
 use crate::Error;
 
 /// argos's numbers on one problem of the table.
@@ -72,6 +72,7 @@ pub const SINGLE_SHOOTING_HORIZONS: [f64; 2] = [1.0, 1.5];
 
 /// The table's problems in order, with the thesis's numbers.
 pub fn table_problems() -> Vec<(Problem, Option<ThesisColumns>)> {
+    use Setup::{One, Two};
     use TwoLinkMethod::*;
     let th = |solve_time, iterations, grid_points, objective| {
         Some(ThesisColumns {
@@ -81,52 +82,33 @@ pub fn table_problems() -> Vec<(Problem, Option<ThesisColumns>)> {
             objective,
         })
     };
-    let free = FinalTime::Free {
-        min: 1.0,
-        max: 6.0,
-        guess: 4.0,
-    };
-    let p = |method, setup, final_time| Problem {
-        method,
-        setup,
-        segments: 40,
-        final_time,
+    // Each problem posed by the one rule of the setups (Problem::new, Setup::final_time) from
+    // (free_time, final_time): `free` in [1, 6] s, `fixed` at setup 2's 6 s, `short(t)` at
+    // single shooting's horizon t.
+    let (free, fixed) = ((Some(true), None), (Some(false), None));
+    let short = |t| (None, Some(t));
+    let p = |method, setup, (free_time, final_time)| {
+        Problem::new(method, setup, free_time, final_time, 40)
+            .expect("the tables' setups are posed as the thesis poses them")
     };
     vec![
         // Table 3-2.
-        (p(Trapezoidal, 1, free), th(2.88, 79, 30, 58.59)),
-        (p(HermiteSimpson, 1, free), th(10.45, 189, 40, 28.45)),
-        (p(MultipleShooting, 1, free), th(25.24, 204, 40, 32.93)),
+        (p(Trapezoidal, One, free), th(2.88, 79, 30, 58.59)),
+        (p(HermiteSimpson, One, free), th(10.45, 189, 40, 28.45)),
+        (p(MultipleShooting, One, free), th(25.24, 204, 40, 32.93)),
         (
-            p(
-                SingleShooting,
-                1,
-                FinalTime::Fixed(SINGLE_SHOOTING_HORIZONS[0]),
-            ),
+            p(SingleShooting, One, short(SINGLE_SHOOTING_HORIZONS[0])),
             None,
         ),
         // Table 3-3.
-        (p(Trapezoidal, 2, free), th(10.25, 196, 30, 10.43)),
+        (p(Trapezoidal, Two, free), th(10.25, 196, 30, 10.43)),
+        (p(Trapezoidal, Two, fixed), th(8.58, 192, 30, 11.35)),
+        (p(HermiteSimpson, Two, free), th(31.27, 400, 40, 10.33)),
+        (p(HermiteSimpson, Two, fixed), th(11.46, 191, 40, 11.05)),
+        (p(MultipleShooting, Two, free), th(73.95, 400, 40, 10.34)),
+        (p(MultipleShooting, Two, fixed), th(30.48, 196, 40, 11.82)),
         (
-            p(Trapezoidal, 2, FinalTime::Fixed(6.0)),
-            th(8.58, 192, 30, 11.35),
-        ),
-        (p(HermiteSimpson, 2, free), th(31.27, 400, 40, 10.33)),
-        (
-            p(HermiteSimpson, 2, FinalTime::Fixed(6.0)),
-            th(11.46, 191, 40, 11.05),
-        ),
-        (p(MultipleShooting, 2, free), th(73.95, 400, 40, 10.34)),
-        (
-            p(MultipleShooting, 2, FinalTime::Fixed(6.0)),
-            th(30.48, 196, 40, 11.82),
-        ),
-        (
-            p(
-                SingleShooting,
-                2,
-                FinalTime::Fixed(SINGLE_SHOOTING_HORIZONS[1]),
-            ),
+            p(SingleShooting, Two, short(SINGLE_SHOOTING_HORIZONS[1])),
             None,
         ),
     ]
@@ -150,7 +132,10 @@ pub fn table() -> Result<Table, Error> {
         let r = solve(&p)?;
         let s = &r.solution;
         rows.push(TableRow {
-            table: if p.setup == 1 { "3-2" } else { "3-3" },
+            table: match p.setup {
+                Setup::One => "3-2",
+                Setup::Two => "3-3",
+            },
             problem: p,
             label: label(&p),
             argos: SolverColumns {

@@ -125,10 +125,17 @@ pub(crate) fn cli_to_py_err(e: argos::cli::CliError) -> PyErr {
         e @ CliError::Io { .. } => RecordError::new_err(e.to_string()),
         e @ CliError::Json(_) => ArgosError::new_err(e.to_string()),
         e @ CliError::Nlp(_) => NlpError::new_err(e.to_string()),
+        CliError::Setup(e) => setup_to_py_err(e),
         CliError::Optimize(t) => optimize::trot_to_py_err(t),
         e @ CliError::Plot(_) => ArgosError::new_err(e.to_string()),
         CliError::Report(r) => report_to_py_err(r),
     }
+}
+
+/// A two-link setup that cannot be posed (`argos::to::two_link::SetupError`, the CLI's exit 2)
+/// as `argos.InvalidInputError`, with the same message.
+pub(crate) fn setup_to_py_err(e: argos::to::two_link::SetupError) -> PyErr {
+    InvalidInputError::new_err(e.to_string())
 }
 
 /// `argos report` errors: an unreadable run as `RecordError`, the rest as `ArgosError`.

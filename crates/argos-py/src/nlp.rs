@@ -26,10 +26,10 @@
 
 use argos::to::elements::Elements;
 use argos::to::nmpc::{self, NmpcError, NmpcOptions, NmpcSolver};
-use argos::to::ocp::{FinalTime, Method, Objective, Transcription};
+use argos::to::ocp::{FinalTime, Method};
 use argos::to::problems::{self, AdNlp, Reference, TestProblem};
 use argos::to::single_shooting::{ShootingError, SingleShooting};
-use argos::to::two_link::{SwingUp, TwoLink};
+use argos::to::two_link::{Setup, SetupError, SwingUp, TwoLink};
 use argos::to::{self, EvalError, INF, IpmOptions, Nlp, Solution, SolveError};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray};
@@ -812,8 +812,8 @@ fn two_link_method(name: &str) -> PyResult<TwoLinkMethod> {
     }
 }
 
-/// The swing-up `setup` (1 or 2 of Table 3-1) with `segments` and the final time: `final_time`
-/// fixes it, else the setup's (setup 1: free; setup 2: free or fixed at 6 s by `free_time`).
+/// The swing-up `setup` (1 or 2 of Table 3-1) with `segments` and the final time, posed by the
+/// one source of the setups, [`SwingUp::new`] (the rule: [`Setup::final_time`]).
 fn two_link_setup(
     method: Method,
     setup: i64,
@@ -821,34 +821,10 @@ fn two_link_setup(
     segments: i64,
     final_time: Option<f64>,
 ) -> PyResult<SwingUp> {
-    let mut s = match setup {
-        1 => {
-            if !free_time && final_time.is_none() {
-                return Err(invalid(
-                    "setup 1 (Table 3-2) has a free final time only; pass final_time to fix it"
-                        .into(),
-                ));
-            }
-            SwingUp::setup1(method)
-        }
-        2 => SwingUp::setup2(method, free_time),
-        _ => return Err(invalid(format!("setup must be 1 or 2, got {setup}"))),
-    };
-    if segments < 1 {
-        return Err(invalid(format!(
-            "segments must be at least 1, got {segments}"
-        )));
-    }
-    s.segments = segments as usize;
-    if let Some(t) = final_time {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(invalid(format!(
-                "final_time must be positive and finite, got {t}"
-            )));
-        }
-        s.final_time = FinalTime::Fixed(t);
-    }
-    Ok(s)
+    let bad = crate::errors::setup_to_py_err;
+    let setup = Setup::from_number(setup).map_err(bad)?;
+    let segments = usize::try_from(segments).map_err(|_| bad(SetupError::Segments(segments)))?;
+    SwingUp::new(method, setup, segments, Some(free_time), final_time).map_err(bad)
 }
 
 fn method_name(m: TwoLinkMethod) -> &'static str {
@@ -919,21 +895,6 @@ impl<N: Nlp> Nlp for StartAt<N> {
     }
 }
 
-/// The transcription that [`SwingUp::solve`] solves (its model chosen as there; the tests check
-/// that both give the same solve from the default guess).
-fn swing_up_transcription(setup: &SwingUp) -> Transcription<TwoLink> {
-    Transcription {
-        ocp: match setup.objective {
-            Objective::Integral => TwoLink::default(),
-            Objective::NodeSum => TwoLink::default().with_tracking_cost(),
-        },
-        method: setup.method,
-        segments: setup.segments,
-        final_time: setup.final_time,
-        objective: setup.objective,
-    }
-}
-
 /// A solved swing-up: the solver's result and the node trajectories (t, x, u).
 type Solved = (Solution, Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>);
 
@@ -945,7 +906,7 @@ fn solve_swing_up_from(
     options: &IpmOptions,
 ) -> Result<Solved, SolveError> {
     let mut nlp = StartAt {
-        nlp: swing_up_transcription(setup).nlp(),
+        nlp: setup.transcription().nlp(),
         start,
     };
     let sol = to::solve(&mut nlp, options)?;
@@ -1015,11 +976,7 @@ pub(crate) fn nlp_two_link<'py>(
     let result = match m {
         TwoLinkMethod::Transcribed(_) => {
             if let Some(z0) = &guess {
-                check_len(
-                    "initial_guess",
-                    swing_up_transcription(&s).num_variables(),
-                    z0.len(),
-                )?;
+                check_len("initial_guess", s.transcription().num_variables(), z0.len())?;
             }
             py.detach(|| match guess {
                 None => s.solve(&opts).map(|r| (r.solution, r.t, r.x, r.u)),
@@ -1028,13 +985,8 @@ pub(crate) fn nlp_two_link<'py>(
         }
         TwoLinkMethod::SingleShooting => {
             let shooting = |e: ShootingError| invalid(e.to_string());
-            let mut nlp = SingleShooting::new(
-                swing_up_transcription(&s).ocp,
-                s.segments,
-                s.final_time,
-                s.objective,
-            )
-            .map_err(shooting)?;
+            let mut nlp = SingleShooting::new(s.model(), s.segments, s.final_time, s.objective)
+                .map_err(shooting)?;
             if let Some(z0) = guess {
                 check_len("initial_guess", nlp.num_variables(), z0.len())?;
                 nlp = nlp.with_initial_guess(&z0).map_err(shooting)?;

@@ -3,6 +3,7 @@ interior point, in Rust): results, the decision-vector layout, boundary conditio
 restarts and errors. The comparison with CasADi+IPOPT is in test_two_link_reference.py."""
 
 import math
+import shutil
 import threading
 import time
 
@@ -308,3 +309,50 @@ def test_the_gil_is_released_during_the_solve() -> None:
     assert r["status"] == "optimal"
     # With the GIL held the ticker could not run during the solve.
     assert during >= 0.2 * r["solve_time"] / 0.002 * 0.5, (during, r["solve_time"])
+
+
+def test_table_3_1_final_time_rule() -> None:
+    """One rule for Python and the CLI (argos_to::two_link::Setup::final_time): setup 1 has a
+    free final time only (3.6.1, Table 3-2: the thesis gives it no fixed value), setup 2 a free
+    one or one fixed at 6 s (Table 3-3); a given final time fixes either."""
+    r = nlp.two_link("trapezoidal", segments=10)
+    assert r["setup"] == 1 and r["free_time"] and 1.0 - 1e-7 <= r["final_time"] <= 6.0 + 1e-7
+    with pytest.raises(argos.InvalidInputError, match=r"setup 1 \(Table 3-2\) has a free final"):
+        nlp.two_link("trapezoidal", segments=10, free_time=False)
+    r = nlp.two_link("trapezoidal", segments=10, free_time=False, final_time=4.0)
+    assert not r["free_time"] and r["final_time"] == 4.0
+    r = nlp.two_link("trapezoidal", setup=2, segments=10, free_time=False)
+    assert not r["free_time"] and r["final_time"] == 6.0
+    r = nlp.two_link("trapezoidal", setup=2, segments=10)
+    assert r["free_time"]
+
+
+@pytest.mark.skipif(shutil.which("cargo") is None, reason="needs cargo")
+def test_the_cli_poses_the_setups_as_python_does() -> None:
+    """`argos two-link` and argos.nlp.two_link pose a setup from the one source: the same final
+    time and the same solve (setup 1 without a final time is free in both; setup 2 without
+    --free-time is fixed at 6 s, as free_time=False)."""
+    import json
+    import subprocess
+
+    from conftest import REPO_ROOT
+
+    for cli_args, py_kwargs in [
+        ([], {}),
+        (["--setup", "2"], {"setup": 2, "free_time": False}),
+        (["--final-time", "4"], {"final_time": 4.0}),
+    ]:
+        out = subprocess.run(
+            ["cargo", "run", "--release", "-q", "--", "two-link", "--segments", "10", "--json"]
+            + cli_args,
+            cwd=REPO_ROOT,
+            capture_output=True,
+            text=True,
+            timeout=1200,
+        )
+        assert out.returncode == 0, out.stderr[-3000:]
+        cli = json.loads(out.stdout)
+        py = nlp.two_link("trapezoidal", segments=10, **py_kwargs)
+        assert ("Free" in cli["final_time_setting"]) == py["free_time"], (cli_args, cli)
+        assert cli["final_time"] == py["final_time"], cli_args
+        assert cli["iterations"] == py["iterations"] and cli["objective"] == py["objective"]

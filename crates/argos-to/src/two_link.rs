@@ -7,10 +7,15 @@
 //! equation's, not the coefficient's), and (3-33) writes M q̈ = N − u where (3-23)–(3-24) give
 //! u = M q̈ + N, i.e. q̈ = M⁻¹(u − N), which argos uses (with it q = 0 is the stable hanging
 //! equilibrium, as the thesis says).
+//!
+//! The open-loop setups of Table 3-1 ([`Setup`]) have their one source here: objective, model,
+//! and the rule for the final time ([`Setup::final_time`]), for every method (the CLI's `argos
+//! two-link` and Python's `argos.nlp.two_link` pose them through [`SwingUp::new`]).
+
+use thiserror::Error;
 
 use crate::ad::Scalar;
-
-use crate::ocp::Ocp;
+use crate::ocp::{FinalTime, Method, Objective, Ocp, Transcription};
 
 /// Parameters of the two-link manipulator.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -154,18 +159,123 @@ impl Ocp for TwoLink {
     }
 }
 
+/// The final time free in [t_FL, t_FU] = [1, 6] s (3.6.1, 3.6.2), from a guess of 4 s.
+pub const FREE_FINAL_TIME: FinalTime = FinalTime::Free {
+    min: 1.0,
+    max: 6.0,
+    guess: 4.0,
+};
+
+/// Setup 2's fixed final time \[s\]: both bounds set equal to 6 s (3.6.2, Table 3-3).
+pub const SETUP_2_FIXED_FINAL_TIME: f64 = 6.0;
+
+/// Why a two-link setup cannot be posed.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SetupError {
+    /// A setup other than 1 or 2.
+    #[error("setup must be 1 or 2, got {0}")]
+    Setup(i64),
+    /// Fewer than one segment.
+    #[error("segments must be at least 1, got {0}: a transcription needs at least one segment")]
+    Segments(i64),
+    /// A given final time that is not positive and finite.
+    #[error("final_time must be positive and finite, got {0}")]
+    FinalTime(f64),
+    /// Setup 1 with a fixed final time and no value for it.
+    #[error(
+        "setup 1 (Table 3-2) has a free final time only; give a final time to fix it (the \
+         shared CasADi reference fixes it at 4 s)"
+    )]
+    Setup1Fixed,
+}
+
+/// The open-loop setups of Table 3-1: the problems of 3.6.1 and 3.6.2, by any method (setups 3
+/// and 4 are single shooting and NMPC with setup 2's objective).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Setup {
+    /// Setup 1 (3.6.1): objective (3-37), the final time free in [1, 6] s (Table 3-2).
+    One,
+    /// Setup 2 (3.6.2): objective (3-49) with the weights (3-50), the final time free in
+    /// [1, 6] s or fixed at 6 s (Table 3-3).
+    Two,
+}
+
+impl Setup {
+    /// Setup `n` (1 or 2).
+    pub fn from_number(n: i64) -> Result<Setup, SetupError> {
+        match n {
+            1 => Ok(Setup::One),
+            2 => Ok(Setup::Two),
+            _ => Err(SetupError::Setup(n)),
+        }
+    }
+
+    /// The setup's number in Table 3-1.
+    pub fn number(self) -> u8 {
+        match self {
+            Setup::One => 1,
+            Setup::Two => 2,
+        }
+    }
+
+    /// The objective: (3-37) ∫u² by the method's quadrature (setup 1), or (3-49)'s node sum
+    /// (setup 2).
+    pub fn objective(self) -> Objective {
+        match self {
+            Setup::One => Objective::Integral,
+            Setup::Two => Objective::NodeSum,
+        }
+    }
+
+    /// The manipulator with the setup's running cost.
+    pub fn model(self) -> TwoLink {
+        match self {
+            Setup::One => TwoLink::default(),
+            Setup::Two => TwoLink::default().with_tracking_cost(),
+        }
+    }
+
+    /// The final time, the one rule for every interface. A given `final_time` \[s\] fixes it
+    /// at that value (it must be positive and finite), for either setup. Otherwise, with
+    /// `free_time` Some(true), it is free in [1, 6] s ([`FREE_FINAL_TIME`]); with Some(false)
+    /// fixed: at 6 s for setup 2 (Table 3-3), and an error for setup 1, which the thesis poses
+    /// with a free final time only (3.6.1, Table 3-2: no fixed value to take); with None the
+    /// setup's own: free for setup 1, fixed at 6 s for setup 2.
+    pub fn final_time(
+        self,
+        free_time: Option<bool>,
+        final_time: Option<f64>,
+    ) -> Result<FinalTime, SetupError> {
+        match (final_time, free_time, self) {
+            (Some(t), _, _) if !(t.is_finite() && t > 0.0) => Err(SetupError::FinalTime(t)),
+            (Some(t), _, _) => Ok(FinalTime::Fixed(t)),
+            (None, Some(true), _) | (None, None, Setup::One) => Ok(FREE_FINAL_TIME),
+            (None, Some(false), Setup::One) => Err(SetupError::Setup1Fixed),
+            (None, _, Setup::Two) => Ok(FinalTime::Fixed(SETUP_2_FIXED_FINAL_TIME)),
+        }
+    }
+}
+
+/// `segments` if it is at least 1.
+pub fn check_segments(segments: usize) -> Result<usize, SetupError> {
+    if segments == 0 {
+        return Err(SetupError::Segments(0));
+    }
+    Ok(segments)
+}
+
 /// A two-link swing-up as the thesis's setups pose it (Table 3-1), transcribed and solved.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SwingUp {
     /// The method.
-    pub method: crate::ocp::Method,
+    pub method: Method,
     /// Segments N.
     pub segments: usize,
     /// Final time.
-    pub final_time: crate::ocp::FinalTime,
+    pub final_time: FinalTime,
     /// Objective: (3-37) ∫u² (`Integral`, with `TwoLink::weights` None) or (3-49) node sum with
     /// the weights (3-50).
-    pub objective: crate::ocp::Objective,
+    pub objective: Objective,
 }
 
 /// The solved swing-up: the solver's result and the node trajectories.
@@ -186,37 +296,60 @@ pub struct SwingUpResult {
 }
 
 impl SwingUp {
-    /// Setup 1 of Table 3-1 for `method`: objective (3-37), final time free in [1, 6] s
-    /// (Table 3-2), N = 40.
-    pub fn setup1(method: crate::ocp::Method) -> Self {
-        SwingUp {
+    /// `setup` of Table 3-1 by `method` on `segments` segments (at least 1), its final time by
+    /// the one rule [`Setup::final_time`]. For single shooting
+    /// ([`crate::single_shooting::SingleShooting`]) the method is not used: take the segments,
+    /// final time, objective and [`SwingUp::model`].
+    pub fn new(
+        method: Method,
+        setup: Setup,
+        segments: usize,
+        free_time: Option<bool>,
+        final_time: Option<f64>,
+    ) -> Result<Self, SetupError> {
+        Ok(SwingUp {
             method,
-            segments: 40,
-            final_time: crate::ocp::FinalTime::Free {
-                min: 1.0,
-                max: 6.0,
-                guess: 4.0,
-            },
-            objective: crate::ocp::Objective::Integral,
-        }
+            segments: check_segments(segments)?,
+            final_time: setup.final_time(free_time, final_time)?,
+            objective: setup.objective(),
+        })
+    }
+
+    /// Setup 1 of Table 3-1 for `method`: objective (3-37), final time free in [1, 6] s
+    /// (Table 3-2), N = 40 ([`SwingUp::new`] with the setup's own final time).
+    pub fn setup1(method: Method) -> Self {
+        Self::new(method, Setup::One, 40, None, None)
+            .expect("setup 1 on 40 segments with its own final time is valid")
     }
 
     /// Setup 2 of Table 3-1: objective (3-49) with (3-50), final time free in [1, 6] s or fixed
-    /// at 6 s (Table 3-3), N = 40.
-    pub fn setup2(method: crate::ocp::Method, free_time: bool) -> Self {
-        SwingUp {
-            method,
-            segments: 40,
-            final_time: if free_time {
-                crate::ocp::FinalTime::Free {
-                    min: 1.0,
-                    max: 6.0,
-                    guess: 4.0,
-                }
-            } else {
-                crate::ocp::FinalTime::Fixed(6.0)
-            },
-            objective: crate::ocp::Objective::NodeSum,
+    /// at 6 s (Table 3-3), N = 40 ([`SwingUp::new`]).
+    pub fn setup2(method: Method, free_time: bool) -> Self {
+        Self::new(method, Setup::Two, 40, Some(free_time), None)
+            .expect("setup 2 on 40 segments without a given final time is valid")
+    }
+
+    /// The setup, from the objective: (3-37) is setup 1's, (3-49) setup 2's.
+    pub fn setup(&self) -> Setup {
+        match self.objective {
+            Objective::Integral => Setup::One,
+            Objective::NodeSum => Setup::Two,
+        }
+    }
+
+    /// The manipulator with the setup's running cost ([`Setup::model`]).
+    pub fn model(&self) -> TwoLink {
+        self.setup().model()
+    }
+
+    /// The transcription that [`SwingUp::solve`] solves.
+    pub fn transcription(&self) -> Transcription<TwoLink> {
+        Transcription {
+            ocp: self.model(),
+            method: self.method,
+            segments: self.segments,
+            final_time: self.final_time,
+            objective: self.objective,
         }
     }
 
@@ -225,18 +358,8 @@ impl SwingUp {
         &self,
         options: &crate::ipm::IpmOptions,
     ) -> Result<SwingUpResult, crate::ipm::SolveError> {
-        let model = match self.objective {
-            crate::ocp::Objective::Integral => TwoLink::default(),
-            crate::ocp::Objective::NodeSum => TwoLink::default().with_tracking_cost(),
-        };
-        let mut nlp = crate::ocp::Transcription {
-            ocp: model,
-            method: self.method,
-            segments: self.segments,
-            final_time: self.final_time,
-            objective: self.objective,
-        }
-        .nlp();
+        let model = self.model();
+        let mut nlp = self.transcription().nlp();
         let solution = crate::ipm::solve(&mut nlp, options)?;
         let (t, x, u) = nlp.elements.unpack(&solution.x);
         Ok(SwingUpResult {

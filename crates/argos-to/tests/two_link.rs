@@ -268,6 +268,89 @@ fn the_setups_of_tables_3_2_and_3_3_solve() {
 }
 
 #[test]
+fn table_3_1_final_time_rule() {
+    // One rule for the CLI and Python (argos_to::two_link::Setup::final_time): setup 1 is posed
+    // with a free final time only (3.6.1, Table 3-2), setup 2 free or fixed at 6 s (Table 3-3);
+    // a given final time fixes either.
+    use argos_to::two_link::{FREE_FINAL_TIME, Setup, SetupError, SwingUp};
+    let (one, two) = (Setup::One, Setup::Two);
+    assert_eq!(one.final_time(None, None), Ok(FREE_FINAL_TIME));
+    assert_eq!(one.final_time(Some(true), None), Ok(FREE_FINAL_TIME));
+    assert_eq!(
+        one.final_time(Some(false), None),
+        Err(SetupError::Setup1Fixed)
+    );
+    assert_eq!(
+        one.final_time(Some(false), Some(4.0)),
+        Ok(FinalTime::Fixed(4.0))
+    );
+    assert_eq!(
+        one.final_time(Some(true), Some(4.0)),
+        Ok(FinalTime::Fixed(4.0))
+    );
+    assert_eq!(two.final_time(None, None), Ok(FinalTime::Fixed(6.0)));
+    assert_eq!(two.final_time(Some(false), None), Ok(FinalTime::Fixed(6.0)));
+    assert_eq!(two.final_time(Some(true), None), Ok(FREE_FINAL_TIME));
+    assert_eq!(two.final_time(None, Some(1.5)), Ok(FinalTime::Fixed(1.5)));
+    for t in [0.0, -1.0, f64::INFINITY] {
+        assert_eq!(two.final_time(None, Some(t)), Err(SetupError::FinalTime(t)));
+    }
+    assert!(matches!(
+        one.final_time(None, Some(f64::NAN)),
+        Err(SetupError::FinalTime(_))
+    ));
+    let msg = SetupError::Setup1Fixed.to_string();
+    assert!(
+        msg.contains("setup 1") && msg.contains("free final time only"),
+        "{msg}"
+    );
+    assert_eq!(Setup::from_number(3), Err(SetupError::Setup(3)));
+    assert_eq!(Setup::from_number(2).map(Setup::number), Ok(2));
+    assert_eq!(
+        FREE_FINAL_TIME,
+        FinalTime::Free {
+            min: 1.0,
+            max: 6.0,
+            guess: 4.0
+        }
+    );
+    // SwingUp::new and the thesis's setups (setup1 / setup2, N = 40), field by field.
+    let m = Method::HermiteSimpson;
+    let swing = |segments, final_time, objective| SwingUp {
+        method: m,
+        segments,
+        final_time,
+        objective,
+    };
+    let s1 = swing(40, FREE_FINAL_TIME, Objective::Integral);
+    assert_eq!(SwingUp::setup1(m), s1);
+    assert_eq!(SwingUp::new(m, one, 40, None, None), Ok(s1.clone()));
+    let s2_free = swing(40, FREE_FINAL_TIME, Objective::NodeSum);
+    assert_eq!(SwingUp::setup2(m, true), s2_free);
+    assert_eq!(SwingUp::new(m, two, 40, Some(true), None), Ok(s2_free));
+    let s2_fixed = swing(40, FinalTime::Fixed(6.0), Objective::NodeSum);
+    assert_eq!(SwingUp::setup2(m, false), s2_fixed);
+    assert_eq!(SwingUp::new(m, two, 40, None, None), Ok(s2_fixed));
+    assert_eq!(
+        SwingUp::new(m, one, 10, Some(false), Some(4.0)),
+        Ok(swing(10, FinalTime::Fixed(4.0), Objective::Integral))
+    );
+    assert_eq!(
+        SwingUp::new(m, one, 40, Some(false), None),
+        Err(SetupError::Setup1Fixed)
+    );
+    assert_eq!(
+        SwingUp::new(m, one, 0, None, None),
+        Err(SetupError::Segments(0))
+    );
+    assert_eq!(SwingUp::setup1(m).setup(), one);
+    assert_eq!(
+        SwingUp::setup2(m, false).model(),
+        TwoLink::default().with_tracking_cost()
+    );
+}
+
+#[test]
 fn nmpc_swings_up_with_multiple_shooting() {
     // Setup 4 of 3.6.4 in closed loop: horizon 20, sampling 0.05 s, (3-53) with (3-55), no
     // terminal constraint, warm-started from the shifted solution. The shared CasADi reference
