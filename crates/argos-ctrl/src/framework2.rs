@@ -962,10 +962,7 @@ impl Controller for ForceDistributionController {
             footholds: legs.footholds,
             desired_feet: legs.desired_feet,
             qp: qp_tick,
-            support_margin: {
-                let (poly, n) = crate::gait::support_polygon(&xy, &stance);
-                crate::gait::stability_margin(&poly[..n], &trunk.com.xy())
-            },
+            support_margin: crate::gait::support_margin(&xy, &stance, &trunk.com.xy()),
         };
         Ok(legs.command)
     }

@@ -1,6 +1,7 @@
 //! Gait schedules: which leg is in swing or stance at time t, as data (period, swing
 //! duration, per-leg phase offsets); the support polygon of the stance feet (in footprint or
-//! counter-clockwise order) and the static stability margin of a point in it.
+//! counter-clockwise order) and the static stability margin of a point in it (the controllers'
+//! [`support_margin`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -193,6 +194,18 @@ pub fn stability_margin(polygon: &[Vector2<f64>], p: &Vector2<f64>) -> Option<f6
     }
 }
 
+/// The static stability margin of `p` in the support polygon of the feet in `stance`:
+/// [`stability_margin`] of [`support_polygon`] (footprint order) — what the controllers report
+/// as `Telemetry::support_margin`. None with no foot in stance.
+pub fn support_margin(
+    feet: &[Vector2<f64>; NUM_LEGS],
+    stance: &[bool; NUM_LEGS],
+    p: &Vector2<f64>,
+) -> Option<f64> {
+    let (polygon, n) = support_polygon(feet, stance);
+    stability_margin(&polygon[..n], p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,6 +241,56 @@ mod tests {
         assert!(stability_margin(&tri[..n], &Vector2::new(0.2, 0.0)).unwrap() > 0.0);
         assert!(stability_margin(&tri[..n], &Vector2::new(-0.3, -0.1)).unwrap() < 0.0);
         assert!(stability_margin(&[], &Vector2::zeros()).is_none());
+    }
+
+    #[test]
+    fn margins_by_hand() {
+        // A square of four feet, side 0.4 m, about the origin (FL, FR, RL, RR).
+        let square = [
+            Vector2::new(0.2, 0.2),
+            Vector2::new(0.2, -0.2),
+            Vector2::new(-0.2, 0.2),
+            Vector2::new(-0.2, -0.2),
+        ];
+        let all = [true; NUM_LEGS];
+        let at = |feet, stance, x, y| support_margin(feet, stance, &Vector2::new(x, y)).unwrap();
+        let close = |a: f64, b: f64| assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        // Inside: the distance to the nearest edge.
+        close(at(&square, &all, 0.0, 0.0), 0.2);
+        close(at(&square, &all, 0.1, 0.05), 0.1);
+        close(at(&square, &all, -0.05, -0.15), 0.05);
+        // On an edge: 0; outside: minus the distance to the nearest edge, or to a corner.
+        close(at(&square, &all, 0.2, 0.1), 0.0);
+        close(at(&square, &all, 0.3, 0.0), -0.1);
+        close(at(&square, &all, 0.3, -0.3), -(0.02f64).sqrt());
+        // The triangle FL, FR, RL of a 0.86 × 0.46 footprint: its hypotenuse FR–RL is the line
+        // 0.46 x + 0.86 y = 0, |n| = √0.9512.
+        let feet = [
+            Vector2::new(0.43, 0.23),
+            Vector2::new(0.43, -0.23),
+            Vector2::new(-0.43, 0.23),
+            Vector2::new(-0.43, -0.23),
+        ];
+        let tri = [true, true, true, false];
+        let hyp = (0.9512f64).sqrt();
+        // (0.1, 0): 0.046/|n| from the hypotenuse, 0.33 and 0.23 from the other edges.
+        close(at(&feet, &tri, 0.1, 0.0), 0.046 / hyp);
+        // (0.3, 0): 0.13 from the front edge x = 0.43 (0.138/|n| = 0.1415 from the hypotenuse).
+        close(at(&feet, &tri, 0.3, 0.0), 0.13);
+        // (−0.1, −0.1): behind the hypotenuse, its foot of the perpendicular inside FR–RL.
+        close(at(&feet, &tri, -0.1, -0.1), -0.132 / hyp);
+        // The diagonal pair FL–RR of a trot, the line 0.23 x − 0.43 y = 0: 0 on it, minus the
+        // distance off it, minus the distance to the nearer foot beyond its ends.
+        let diagonal = [true, false, false, true];
+        close(at(&feet, &diagonal, 0.0, 0.0), 0.0);
+        close(at(&feet, &diagonal, 0.0, 0.1), -0.043 / (0.2378f64).sqrt());
+        close(at(&feet, &diagonal, 0.53, 0.23), -0.1);
+        // One foot: minus the distance to it; none: no margin.
+        close(at(&feet, &[false, true, false, false], 0.43, 0.07), -0.3);
+        assert_eq!(
+            support_margin(&feet, &[false; NUM_LEGS], &Vector2::zeros()),
+            None
+        );
     }
 
     #[test]

@@ -40,7 +40,9 @@ pub mod vmc;
 pub use ellipse::EllipseSwing;
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkCommand};
-pub use gait::{GaitSchedule, LegPhase, stability_margin, support_polygon, support_polygon_ccw};
+pub use gait::{
+    GaitSchedule, LegPhase, stability_margin, support_margin, support_polygon, support_polygon_ccw,
+};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};

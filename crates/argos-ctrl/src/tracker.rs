@@ -736,10 +736,7 @@ impl Controller for PlanTracker {
             footholds,
             desired_feet,
             qp: qp_tick,
-            support_margin: {
-                let (poly, n) = crate::gait::support_polygon(&xy, &stance);
-                crate::gait::stability_margin(&poly[..n], &measured.com.xy())
-            },
+            support_margin: crate::gait::support_margin(&xy, &stance, &measured.com.xy()),
         };
         Ok(out)
     }
