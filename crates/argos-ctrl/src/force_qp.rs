@@ -85,6 +85,26 @@ pub struct ForceDistribution {
     faults: u64,
 }
 
+/// The wrench A x of (4-42) that `forces` at the contact points `r` (relative to the CoM) of
+/// the feet in `stance` exert about the CoM: (Σ fᵢ, Σ rᵢ × fᵢ), world axes — the right-hand
+/// sides of the single-rigid-body equations m (r̈ − g) = Σ fᵢ and I ω̇ + ω × I ω = Σ rᵢ × fᵢ
+/// (`argos_kin::srbd`; `crates/argos-ctrl/tests/srbd_agree.rs` holds them to each other).
+pub fn contact_wrench(
+    stance: &[bool; NUM_LEGS],
+    r: &[Vector3<f64>; NUM_LEGS],
+    forces: &[Vector3<f64>; NUM_LEGS],
+) -> [f64; 6] {
+    let mut w = [0.0; 6];
+    for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
+        let t = r[i].cross(&forces[i]);
+        for a in 0..3 {
+            w[a] += forces[i][a];
+            w[3 + a] += t[a];
+        }
+    }
+    w
+}
+
 fn skew(v: &Vector3<f64>) -> SMatrix<f64, 3, 3> {
     SMatrix::<f64, 3, 3>::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
@@ -476,15 +496,10 @@ impl ForceDistribution {
         wrench: &[f64; 6],
         forces: &[Vector3<f64>; NUM_LEGS],
     ) -> f64 {
-        let mut w = [0.0; 6];
+        let w = contact_wrench(stance, r, forces);
         let mut reg = 0.0;
         for i in 0..NUM_LEGS {
             if stance[i] {
-                let t = r[i].cross(&forces[i]);
-                for a in 0..3 {
-                    w[a] += forces[i][a];
-                    w[3 + a] += t[a];
-                }
                 reg += self.params.force_weight * forces[i].norm_squared();
             }
         }

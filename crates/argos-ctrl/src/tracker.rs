@@ -538,14 +538,7 @@ impl PlanTracker {
                 Vector3::zeros()
             }
         });
-        let mut w_ref = [0.0; 6];
-        for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
-            let m = r[i].cross(&f_ref[i]);
-            for k in 0..3 {
-                w_ref[k] += f_ref[i][k];
-                w_ref[3 + k] += m[k];
-            }
-        }
+        let w_ref = crate::force_qp::contact_wrench(&stance, r, &f_ref);
         let sol_ref = self.qp.solve(stance, r, &w_ref);
         if !sol_ref.solved {
             self.faults.qp_failures += 1;

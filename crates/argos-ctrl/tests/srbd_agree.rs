@@ -9,22 +9,31 @@
 //! 3. the f64 right-hand side the trot's [`Plan`] stores as its derivatives (the cubic Hermite
 //!    interpolation of the plan uses it).
 //!
+//! 4. the wrench model of the force-distribution QP (4-40)–(4-43) of both walking controllers,
+//!    `argos_ctrl::force_qp::contact_wrench` (A x of (4-42): Σ fᵢ and Σ rᵢ × fᵢ about the CoM).
+//!
 //! Checked: 1 and 3 give the same ẋ at every point; the defects of 2 are Hermite–Simpson of
 //! 1's ẋ; 2's Jacobian with respect to a midpoint's state and forces is −(4/6) h times 1's
-//! analytic Jacobians; 1's Jacobians match central differences. This test lives in
-//! argos-ctrl, the crate that depends on both argos-kin and argos-to.
+//! analytic Jacobians; 1's Jacobians match central differences; the accelerations that 4's
+//! wrench gives through the same rigid body (r̈ = Σf/m + g, ω̇ = I⁻¹(Σ r×f − ω × I ω)) are 1's.
+//! What 4 does not model, by design: the controllers choose the wrench they ask the QP for (the
+//! virtual wrench (4-39) of framework 2, the plan's wrench plus a PD in the tracker) without
+//! the gyroscopic term ω × I ω or the Euler-rate map, so their accelerations are not compared;
+//! the wrench itself is the SRBD's. This test lives in argos-ctrl, the crate that depends on
+//! both argos-kin and argos-to.
 
 // Numeric loops index several arrays at once (as in the crate).
 #![allow(clippy::needless_range_loop)]
 
 use std::collections::HashMap;
 
+use argos_ctrl::force_qp::contact_wrench;
 use argos_kin::RobotModel;
 use argos_kin::srbd::{FootStack, Mat12, Srbd, SrbdState};
 use argos_to::Nlp;
 use argos_to::elements::{ElementNlp, Elements};
 use argos_to::trot::{Plan, TrotProblem, TrotSetup};
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// Relative tolerance of values computed along different, equally exact routes.
@@ -292,5 +301,38 @@ fn reference_jacobians_match_central_differences() {
                 "point {p} block {which}: relative difference {e:e}"
             );
         }
+    }
+}
+
+#[test]
+fn the_force_qps_wrench_gives_the_reference_accelerations() {
+    let mut rng = StdRng::seed_from_u64(15);
+    for setup in setups() {
+        let srbd = reference(&setup);
+        let mut worst: f64 = 0.0;
+        for _ in 0..3 {
+            let pt = RandomPoint::new(&setup, &mut rng);
+            for p in 0..pt.plan.states.len() {
+                let x = &pt.plan.states[p];
+                let com = Vector3::new(x[0], x[1], x[2]);
+                let w_body = Vector3::new(x[9], x[10], x[11]);
+                // Every foot in the QP's stance: a swing foot's force is 0 in the plan, as in 1.
+                let r = std::array::from_fn(|i| Vector3::from(pt.plan.feet[p][i]) - com);
+                let f = std::array::from_fn(|i| Vector3::from(pt.plan.forces[p][i]));
+                let w = contact_wrench(&[true; 4], &r, &f);
+                let acc = Vector3::new(w[0], w[1], w[2]) / srbd.mass + srbd.gravity;
+                let torque = Vector3::new(w[3], w[4], w[5]);
+                let wdot = srbd.inertia_inv * (torque - w_body.cross(&(srbd.inertia * w_body)));
+                let xdot = rhs_1(&srbd, &pt.plan, p);
+                let (e_acc, e_wdot) = (
+                    rel(xdot.fixed_rows::<3>(3).as_slice(), acc.as_slice()),
+                    rel(xdot.fixed_rows::<3>(9).as_slice(), wdot.as_slice()),
+                );
+                assert!(e_acc < TOL, "point {p}: r̈ relative difference {e_acc:e}");
+                assert!(e_wdot < TOL, "point {p}: ω̇ relative difference {e_wdot:e}");
+                worst = worst.max(e_acc).max(e_wdot);
+            }
+        }
+        println!("force QP's wrench vs Srbd::rhs: largest relative difference {worst:e}");
     }
 }

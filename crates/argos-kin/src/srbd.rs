@@ -7,7 +7,8 @@
 //! stored in a plan; so there are three implementations of one model. This one is the f64
 //! reference with analytic derivatives (tested against finite differences) and what the Python
 //! binding exposes as `argos.Srbd`; `crates/argos-ctrl/tests/srbd_agree.rs` holds the three
-//! to each other (values and Jacobians to 1e-12).
+//! to each other (values and Jacobians to 1e-12), and the wrench of the walking controllers'
+//! force QP (`argos_ctrl::force_qp::contact_wrench`) to this model's accelerations.
 //!
 //! State x = [r, ṙ, θ, ω] ∈ ℝ¹² (4-55): CoM position, CoM velocity, Euler ZYX angles
 //! `[roll, pitch, yaw]`, angular velocity in the world frame. Inputs: foot contact points
