@@ -539,14 +539,7 @@ impl PlanTracker {
                 Vector3::zeros()
             }
         });
-        let mut w_ref = [0.0; 6];
-        for i in (0..NUM_LEGS).filter(|&i| stance[i]) {
-            let m = r[i].cross(&f_ref[i]);
-            for k in 0..3 {
-                w_ref[k] += f_ref[i][k];
-                w_ref[3 + k] += m[k];
-            }
-        }
+        let w_ref = crate::force_qp::contact_wrench(&stance, r, &f_ref);
         let sol_ref = self.qp.solve(stance, r, &w_ref);
         if !sol_ref.solved {
             self.faults.qp_failures += 1;
@@ -737,10 +730,7 @@ impl Controller for PlanTracker {
             footholds,
             desired_feet,
             qp: qp_tick,
-            support_margin: {
-                let (poly, n) = crate::gait::support_polygon(&xy, &stance);
-                crate::gait::stability_margin(&poly[..n], &measured.com.xy())
-            },
+            support_margin: crate::gait::support_margin(&xy, &stance, &measured.com.xy()),
         };
         Ok(out)
     }
