@@ -7,7 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 use argos::ctrl::WalkCommand;
-use argos::kin::{ARGOS_URDF, RobotModel};
+use argos::kin::RobotModel;
 use argos::record::{CHANNELS, schemas};
 use argos::scenario::Flow;
 use argos::walk::{WalkSetup, walk};
@@ -229,14 +229,14 @@ fn schema_leaf_ok(node: &Value, leaf: Leaf) -> bool {
     }
 }
 
-/// A framework 2 walk recorded to MCAP, decoded: topic → its JSON messages.
-fn recorded_walk() -> BTreeMap<String, Vec<Value>> {
-    let dir = std::env::temp_dir().join(format!("argos-foxglove-{}", std::process::id()));
+/// A framework 2 walk of `robot` recorded to MCAP, decoded: topic → its JSON messages.
+fn recorded_walk(robot: &str) -> BTreeMap<String, Vec<Value>> {
+    let dir = std::env::temp_dir().join(format!("argos-foxglove-{robot}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path: PathBuf = dir.join("walk.mcap");
-    let model = RobotModel::argos().unwrap();
-    let setup = WalkSetup::force_distribution(WalkCommand::forward(0.4), 1.0);
-    let r = walk(&model, &setup, ARGOS_URDF, Some(&path), 100.0, &mut |_| {
+    let model = RobotModel::named(robot).unwrap();
+    let setup = WalkSetup::force_distribution_for(&model, WalkCommand::forward(0.4), 1.0).unwrap();
+    let r = walk(&model, &setup, &model.urdf, Some(&path), 100.0, &mut |_| {
         Flow::Continue
     })
     .unwrap();
@@ -261,7 +261,7 @@ fn recorded_walk() -> BTreeMap<String, Vec<Value>> {
 #[test]
 fn every_topic_frame_and_message_path_of_the_layout_is_in_a_recorded_run() {
     let doc = layout();
-    let run = recorded_walk();
+    let run = recorded_walk("argos");
     let schema_of: BTreeMap<&str, Value> = schemas().into_iter().collect();
     let channel_schema: BTreeMap<&str, &str> = CHANNELS.into_iter().collect();
     let schema_for = |topic: &str| -> &Value {
@@ -355,7 +355,7 @@ fn every_topic_frame_and_message_path_of_the_layout_is_in_a_recorded_run() {
         }
     }
     let follow = three_d["followTf"].as_str().expect("followTf");
-    assert_eq!(follow, RobotModel::argos().unwrap().trunk_link);
+    assert_eq!(follow, argos::record::TRUNK_FRAME);
     assert!(frames.contains(follow), "{follow} not on /tf: {frames:?}");
     assert!(matches!(
         three_d["followMode"].as_str(),
@@ -378,6 +378,31 @@ fn every_topic_frame_and_message_path_of_the_layout_is_in_a_recorded_run() {
             }
         }
     }
+}
+
+#[test]
+fn another_robot_is_drawn_in_its_own_link_frames_and_followed_by_the_layout() {
+    // ANYmal C: its links are named LF_HIP, LF_THIGH, …, its trunk `base`.
+    let run = recorded_walk("anymal_c");
+    let mut frames = BTreeSet::new();
+    for m in &run["/tf"] {
+        for t in m["transforms"].as_array().unwrap() {
+            frames.insert(t["child_frame_id"].as_str().unwrap().to_string());
+        }
+    }
+    let follow = layout()["configById"]["3D!argos3d"]["followTf"].as_str().unwrap().to_string();
+    assert!(frames.contains(&follow), "{follow} not on /tf: {frames:?}");
+    let mut drawn = 0;
+    for m in &run["/robot"] {
+        for e in m["entities"].as_array().unwrap() {
+            let f = e["frame_id"].as_str().unwrap();
+            assert!(frames.contains(f), "/robot: entity in unknown frame {f}: {frames:?}");
+            drawn += 1;
+        }
+    }
+    assert!(drawn > 4, "the robot is drawn ({drawn} entities)");
+    let description = run["/robot_description"][0]["data"].as_str().unwrap();
+    assert!(description.contains("<robot name=\"anymal\""), "/robot_description is its URDF");
 }
 
 #[test]

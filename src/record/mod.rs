@@ -42,6 +42,11 @@ pub use write::{McapWriter, Recorder, write_plan, write_two_link};
 /// Newtons per metre of drawn contact-force arrow.
 pub const FORCE_ARROW_SCALE: f64 = 500.0;
 
+/// The frame on `/tf` that follows the trunk whatever the robot's trunk link is called (the
+/// Foxglove layout's display frame): the trunk link itself when it has this name (Argos), else
+/// a child of it at its origin.
+pub const TRUNK_FRAME: &str = "trunk";
+
 /// Recording and reading errors.
 #[derive(Debug, Error)]
 pub enum RecordError {

@@ -312,6 +312,11 @@ impl<W: Write + Seek> Recorder<W> {
                 json!({"timestamp": time(t), "parent_frame_id": "world", "child_frame_id": name, "translation": v3(&p), "rotation": quat(&q)})
             })
             .collect();
+        if self.model.trunk_link != super::TRUNK_FRAME {
+            transforms.push(json!({"timestamp": time(t), "parent_frame_id": self.model.trunk_link,
+                "child_frame_id": super::TRUNK_FRAME, "translation": v3(&Vector3::zeros()),
+                "rotation": quat(&UnitQuaternion::identity())}));
+        }
         for (i, leg) in LegId::ALL.iter().enumerate() {
             transforms.push(json!({"timestamp": time(t), "parent_frame_id": "world", "child_frame_id": format!("{leg}_foot"),
                 "translation": v3(&feet[i]), "rotation": quat(&UnitQuaternion::identity())}));

@@ -40,7 +40,7 @@ impl LegModel {
         let mut first_err = None;
         for abad in self.abad_roots(target)? {
             let q = self.hip_knee(abad, target)?;
-            match self.into_limits(&q) {
+            match self.wrapped_into_limits(&q) {
                 Ok(q) => return Ok(q),
                 Err(err) => {
                     first_err.get_or_insert(err);
@@ -138,7 +138,7 @@ impl LegModel {
 
     /// `q` with each angle moved by whole turns into its limits (the turn nearest zero where
     /// several fit), or the limit it cannot meet.
-    fn into_limits(&self, q: &Vector3<f64>) -> Result<Vector3<f64>> {
+    fn wrapped_into_limits(&self, q: &Vector3<f64>) -> Result<Vector3<f64>> {
         let two_pi = 2.0 * std::f64::consts::PI;
         let mut out = *q;
         for j in LegJoint::ALL {

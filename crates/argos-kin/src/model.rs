@@ -249,7 +249,8 @@ pub struct RobotModel {
     /// The nominal posture of a gait (framework 2's neutral footholds and trunk height, the
     /// trot plan's nominal feet): the data file's `[walking_stance]`, else the standing posture.
     pub walking_stance: [f64; NUM_JOINTS],
-    /// Primitive visuals of all links (for drawing only).
+    /// Primitive visuals of all links (for drawing only; a mesh drawn as its link's
+    /// inertia-equivalent box).
     pub visuals: Vec<LinkVisual>,
     /// Primitive collision shapes of the trunk and the legs (feet excluded: they are
     /// `LegModel::foot`), each collision mesh replaced by its link's inertia-equivalent box.

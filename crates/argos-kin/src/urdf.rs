@@ -288,22 +288,24 @@ impl Group<'_> {
 
     /// The primitive shapes of the group's links, in its frame (`visual` or collision).
     ///
-    /// A collision mesh (argos reads no mesh files) is replaced by its link's
-    /// inertia-equivalent box (`inertia_box`) for the first `mesh_links` members of the group
+    /// A mesh (argos reads no mesh files) is replaced by its link's inertia-equivalent box
+    /// (`inertia_box`) for the first `mesh_links` members of the group
     /// (the calf's fixed children are its foot, which is `LegModel::foot`, not a box); these
     /// boxes come after the primitives, so the primitives keep their order.
     fn shapes(&self, visual: bool, frame: &str, body: Body, mesh_links: usize) -> Vec<LinkVisual> {
         let mut out = Vec::new();
         let mut boxes = Vec::new();
         for (m, (link, rot, pos)) in self.members.iter().enumerate() {
-            let has_mesh = link
-                .collision
-                .iter()
-                .any(|c| matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }));
-            if !visual && has_mesh && m < mesh_links {
-                if let Some(b) = inertia_box(link, rot, pos, frame, body) {
-                    boxes.push(b);
-                }
+            let has_mesh = if visual {
+                link.visual.iter().any(|v| matches!(v.geometry, urdf_rs::Geometry::Mesh { .. }))
+            } else {
+                link.collision.iter().any(|c| matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }))
+            };
+            if has_mesh
+                && m < mesh_links
+                && let Some(b) = inertia_box(link, rot, pos, frame, body)
+            {
+                boxes.push(b);
             }
             let items: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if visual {
                 link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
@@ -482,14 +484,14 @@ pub(crate) fn load(text: &str, overrides: &RobotOverrides) -> Result<RobotModel>
     }
     let order = assign_legs(&chains, overrides)?;
     let mut legs = Vec::with_capacity(NUM_LEGS);
-    let mut visuals = trunk_group.shapes(true, root, Body::Trunk, 0);
+    let mut visuals = trunk_group.shapes(true, root, Body::Trunk, usize::MAX);
     let mut collisions = trunk_group.shapes(false, root, Body::Trunk, usize::MAX);
     for (leg, &ci) in LegId::ALL.iter().zip(order.iter()) {
         let chain = &chains[ci];
         let (model, foot_shape) = leg_from_chain(*leg, chain, overrides)?;
         for (k, body) in chain.bodies.iter().enumerate() {
             let frame = model.joints[k].link.as_str();
-            visuals.extend(body.shapes(true, frame, Body::Leg(*leg, k), 0));
+            visuals.extend(body.shapes(true, frame, Body::Leg(*leg, k), usize::MAX));
             let mesh_links = if k == JOINTS_PER_LEG - 1 { 1 } else { usize::MAX };
             collisions.extend(
                 body.shapes(false, frame, Body::Leg(*leg, k), mesh_links)

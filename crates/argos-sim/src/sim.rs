@@ -14,7 +14,7 @@
 //! integrator applied it.
 
 use argos_kin::{
-    JOINTS_PER_LEG, JointCommand, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel, leg_joints,
+    JOINTS_PER_LEG, JointCommand, NUM_JOINTS, NUM_LEGS, Observation, RobotModel, leg_joints,
 };
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::SeedableRng;
@@ -862,8 +862,9 @@ impl Sim {
         std::array::from_fn(|i| self.foot_kinematics(i).0)
     }
 
-    /// World poses of the trunk frame and every leg link frame (abad, thigh, calf per leg), for
-    /// visualisation: `(name, position, orientation)` with the URDF link names.
+    /// World poses of the trunk frame and every leg link frame (the links moved by the ab/ad,
+    /// hip and knee joints, per leg), for visualisation: `(name, position, orientation)` with the
+    /// URDF link names (the frames `RobotModel::visuals` are drawn in).
     pub fn link_poses(&self) -> Vec<(String, Vector3<f64>, UnitQuaternion<f64>)> {
         let s = self.state();
         let mut out = vec![(
@@ -871,11 +872,10 @@ impl Sim {
             s.base_position,
             s.base_orientation,
         )];
-        let names = ["abad", "thigh", "calf"];
-        for leg in LegId::ALL {
-            for (k, name) in names.iter().enumerate() {
-                let (p, r) = self.body_pose(self.links[leg.index()][k]);
-                out.push((format!("{leg}_{name}"), p, r));
+        for leg in &self.model.legs {
+            for (k, joint) in leg.joints.iter().enumerate() {
+                let (p, r) = self.body_pose(self.links[leg.id.index()][k]);
+                out.push((joint.link.clone(), p, r));
             }
         }
         out
