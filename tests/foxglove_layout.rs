@@ -390,19 +390,28 @@ fn another_robot_is_drawn_in_its_own_link_frames_and_followed_by_the_layout() {
             frames.insert(t["child_frame_id"].as_str().unwrap().to_string());
         }
     }
-    let follow = layout()["configById"]["3D!argos3d"]["followTf"].as_str().unwrap().to_string();
+    let follow = layout()["configById"]["3D!argos3d"]["followTf"]
+        .as_str()
+        .unwrap()
+        .to_string();
     assert!(frames.contains(&follow), "{follow} not on /tf: {frames:?}");
     let mut drawn = 0;
     for m in &run["/robot"] {
         for e in m["entities"].as_array().unwrap() {
             let f = e["frame_id"].as_str().unwrap();
-            assert!(frames.contains(f), "/robot: entity in unknown frame {f}: {frames:?}");
+            assert!(
+                frames.contains(f),
+                "/robot: entity in unknown frame {f}: {frames:?}"
+            );
             drawn += 1;
         }
     }
     assert!(drawn > 4, "the robot is drawn ({drawn} entities)");
     let description = run["/robot_description"][0]["data"].as_str().unwrap();
-    assert!(description.contains("<robot name=\"anymal\""), "/robot_description is its URDF");
+    assert!(
+        description.contains("<robot name=\"anymal\""),
+        "/robot_description is its URDF"
+    );
 }
 
 #[test]

@@ -21,12 +21,18 @@ use argos_to::trot::TrotSetup;
 /// The trunk origin's height above the ground in the standing posture \[m\].
 fn standing_height(m: &RobotModel) -> f64 {
     let feet = m.foot_positions_body(&m.stance);
-    (0..4).map(|i| m.legs[i].foot_radius - feet[i].z).sum::<f64>() / 4.0
+    (0..4)
+        .map(|i| m.legs[i].foot_radius - feet[i].z)
+        .sum::<f64>()
+        / 4.0
 }
 
 fn run(model: &RobotModel, command: WalkCommand, duration: f64) -> WalkResult {
     let setup = WalkSetup::force_distribution_for(model, command, duration).unwrap();
-    walk(model, &setup, &model.urdf, None, 50.0, &mut |_| Flow::Continue).unwrap()
+    walk(model, &setup, &model.urdf, None, 50.0, &mut |_| {
+        Flow::Continue
+    })
+    .unwrap()
 }
 
 /// Trots at `froude` for 10 s, then turns and steps sideways at Argos's test commands
@@ -58,7 +64,10 @@ fn trots(name: &str, froude: f64) {
     );
     let w = r.summary.steady_mean_yaw_rate;
     println!("{name}: yaw rate {w:.4} rad/s for {yaw:.4}");
-    assert!(!r.summary.fell && (w - yaw).abs() < 0.1 * yaw, "{name}: yaw rate {w} for {yaw}");
+    assert!(
+        !r.summary.fell && (w - yaw).abs() < 0.1 * yaw,
+        "{name}: yaw rate {w} for {yaw}"
+    );
 
     let vy = 0.1 * s.speed();
     let r = run(
@@ -74,7 +83,10 @@ fn trots(name: &str, froude: f64) {
     println!("{name}: lateral {got:.4} m/s for {vy:.4}");
     // Argos's own test allows 20 % (0.02 of 0.1 m/s); the similarity carries the gains over
     // only approximately (measured: −22 % for ANYmal C, +26 % for A1, +23 % for Go2).
-    assert!(!r.summary.fell && (got - vy).abs() < 0.3 * vy, "{name}: v_y {got} for {vy}");
+    assert!(
+        !r.summary.fell && (got - vy).abs() < 0.3 * vy,
+        "{name}: v_y {got} for {vy}"
+    );
 }
 
 #[test]

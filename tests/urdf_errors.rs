@@ -127,7 +127,10 @@ fn cli_reports_bad_urdf_and_unreachable_targets() {
 #[test]
 fn cli_reports_robots_it_cannot_model_in_one_line() {
     let argos = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_argos")).args(args).output().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_argos"))
+            .args(args)
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr).to_string();
         (out.status.code(), err)
     };
@@ -145,13 +148,23 @@ fn cli_reports_robots_it_cannot_model_in_one_line() {
     )
     .unwrap();
     for (args, says) in [
-        (vec!["--urdf", arm.to_str().unwrap(), "model"], "not a quadruped"),
+        (
+            vec!["--urdf", arm.to_str().unwrap(), "model"],
+            "not a quadruped",
+        ),
         (vec!["--robot", "nosuch", "model"], "unknown robot `nosuch`"),
-        (vec!["--robot", "go1", "walk", "--controller", "toe"], "framework 1"),
+        (
+            vec!["--robot", "go1", "walk", "--controller", "toe"],
+            "framework 1",
+        ),
     ] {
         let (code, err) = argos(&args);
         assert_eq!(code, Some(2), "{args:?}: {err}");
-        assert_eq!(err.trim().lines().count(), 1, "{args:?}: one line, got {err}");
+        assert_eq!(
+            err.trim().lines().count(),
+            1,
+            "{args:?}: one line, got {err}"
+        );
         assert!(err.contains(says), "{args:?}: {err}");
     }
     let (code, _) = argos(&["--robot", "go1", "--urdf", arm.to_str().unwrap(), "model"]);

@@ -164,7 +164,10 @@ pub fn model(model: &RobotModel, a: &ModelArgs) -> Result<String, CliError> {
         return to_json(model);
     }
     let feet = model.foot_positions_body(&model.stance);
-    let h = (0..4).map(|i| model.legs[i].foot_radius - feet[i].z).sum::<f64>() / 4.0;
+    let h = (0..4)
+        .map(|i| model.legs[i].foot_radius - feet[i].z)
+        .sum::<f64>()
+        / 4.0;
     let mut s = format!(
         "{}: total mass {:.3} kg (trunk `{}` {:.3} kg); standing trunk height {:.3} m above the ground\n",
         model.name,

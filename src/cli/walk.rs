@@ -153,13 +153,14 @@ fn setup(model: &RobotModel, a: &WalkArgs) -> Result<WalkSetup, CliError> {
         }
         Framework::Vmc => {
             let mut s = WalkSetup::force_distribution_for(model, command(a), a.duration)?;
-            if let (Some(path), WalkController::ForceDistribution(base)) = (&a.params, &s.controller) {
+            if let (Some(path), WalkController::ForceDistribution(base)) =
+                (&a.params, &s.controller)
+            {
                 // The file's fields over the robot's parameters.
                 let over: serde_json::Value =
                     toml::from_str(&params_text(path)?).map_err(|e| bad_toml(path, e))?;
-                let params = crate::walk::overlay(base, over).map_err(|e| {
-                    CtrlError::Parameter(format!("{}: {e}", path.display()))
-                })?;
+                let params = crate::walk::overlay(base, over)
+                    .map_err(|e| CtrlError::Parameter(format!("{}: {e}", path.display())))?;
                 s.controller = WalkController::ForceDistribution(params);
             }
             s

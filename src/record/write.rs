@@ -313,9 +313,11 @@ impl<W: Write + Seek> Recorder<W> {
             })
             .collect();
         if self.model.trunk_link != super::TRUNK_FRAME {
-            transforms.push(json!({"timestamp": time(t), "parent_frame_id": self.model.trunk_link,
+            transforms.push(
+                json!({"timestamp": time(t), "parent_frame_id": self.model.trunk_link,
                 "child_frame_id": super::TRUNK_FRAME, "translation": v3(&Vector3::zeros()),
-                "rotation": quat(&UnitQuaternion::identity())}));
+                "rotation": quat(&UnitQuaternion::identity())}),
+            );
         }
         for (i, leg) in LegId::ALL.iter().enumerate() {
             transforms.push(json!({"timestamp": time(t), "parent_frame_id": "world", "child_frame_id": format!("{leg}_foot"),

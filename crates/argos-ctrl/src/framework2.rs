@@ -221,10 +221,31 @@ impl ForceDistributionParams {
         let rot_d = rot / tau;
         let rot_i = rot / (tau * tau * tau);
         let (mu, force_per_m, force_per_mps) = (s.mass, s.linear_stiffness(), s.linear_damping());
-        let kp_scale = [force_per_m, force_per_m, force_per_m, rot_k.x, rot_k.y, rot_k.z];
-        let kd_scale = [force_per_mps, force_per_mps, force_per_mps, rot_d.x, rot_d.y, rot_d.z];
+        let kp_scale = [
+            force_per_m,
+            force_per_m,
+            force_per_m,
+            rot_k.x,
+            rot_k.y,
+            rot_k.z,
+        ];
+        let kd_scale = [
+            force_per_mps,
+            force_per_mps,
+            force_per_mps,
+            rot_d.x,
+            rot_d.y,
+            rot_d.z,
+        ];
         // ki: on the velocity error (x, y: force per metre), height (force per m s), angles.
-        let ki_scale = [force_per_m, force_per_m, force_per_m / tau, rot_i.x, rot_i.y, rot_i.z];
+        let ki_scale = [
+            force_per_m,
+            force_per_m,
+            force_per_m / tau,
+            rot_i.x,
+            rot_i.y,
+            rot_i.z,
+        ];
         let limit_scale = [mu, mu, mu, s.torque(), s.torque(), s.torque()];
         let band_scale = [s.speed(), s.speed(), len, 1.0, 1.0, 1.0];
         let scale6 = |v: [f64; 6], k: [f64; 6]| std::array::from_fn(|i| v[i] * k[i]);

@@ -105,7 +105,10 @@ mod tests {
     #[test]
     fn for_argos_is_the_default_and_scales_with_the_robot() {
         let argos = RobotModel::argos().unwrap();
-        assert_eq!(JointPdStand::for_robot(&argos).unwrap(), JointPdStand::default());
+        assert_eq!(
+            JointPdStand::for_robot(&argos).unwrap(),
+            JointPdStand::default()
+        );
         let go1 = RobotModel::named("go1").unwrap();
         let c = JointPdStand::for_robot(&go1).unwrap();
         let s = Similarity::between(&argos, &go1);

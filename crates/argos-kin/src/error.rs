@@ -26,7 +26,9 @@ pub enum KinError {
         what: String,
     },
     /// A robot name that resolves to no URDF (`argos_kin::robots`).
-    #[error("unknown robot `{name}` (known: {known}; or give --urdf PATH, or add its folder to ARGOS_ROBOT_PATH)")]
+    #[error(
+        "unknown robot `{name}` (known: {known}; or give --urdf PATH, or add its folder to ARGOS_ROBOT_PATH)"
+    )]
     UnknownRobot {
         /// Name given.
         name: String,

@@ -173,7 +173,11 @@ impl LegModel {
         let damping = 1e-4 * reach * reach;
         let mut q = Vector3::from_fn(|k, _| {
             let l = &self.limits[k];
-            if l.contains(0.0) { 0.0 } else { 0.5 * (l.lower + l.upper) }
+            if l.contains(0.0) {
+                0.0
+            } else {
+                0.5 * (l.lower + l.upper)
+            }
         });
         let mut err = target - self.foot_position(&q);
         for _ in 0..ITERATIONS {

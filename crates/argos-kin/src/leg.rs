@@ -244,7 +244,11 @@ impl LegModel {
 
     /// +1 if this leg's knee bends by turning its joint positively from the stretched angle.
     pub fn bend_sign(&self) -> f64 {
-        if self.bend_of_sign(1.0) == self.knee_bend { 1.0 } else { -1.0 }
+        if self.bend_of_sign(1.0) == self.knee_bend {
+            1.0
+        } else {
+            -1.0
+        }
     }
 
     /// The foot centre (hip frame) of the standing posture: in the leg plane at zero ab/ad,

@@ -31,10 +31,10 @@
 pub mod error;
 pub mod frames;
 pub mod ids;
+pub mod ik;
 pub mod interface;
 pub mod leg;
 pub mod lipm;
-pub mod ik;
 pub mod model;
 pub mod overrides;
 pub mod robot;
@@ -52,12 +52,12 @@ pub use interface::{JointCommand, JointTarget, Observation};
 pub use leg::LegFrames;
 pub use lipm::Lipm;
 pub use model::{
-    ARGOS_TOML, ARGOS_URDF, Body, ChainJoint, Inertial, JointLimits, KneeBend, LegGeometry, LegModel,
-    LinkVisual, RobotModel, VisualShape,
+    ARGOS_TOML, ARGOS_URDF, Body, ChainJoint, Inertial, JointLimits, KneeBend, LegGeometry,
+    LegModel, LinkVisual, RobotModel, VisualShape,
 };
 pub use overrides::{LegOverride, RobotOverrides, StanceOverride};
+pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 pub use robots::{DEFAULT_ROBOT, find_robot, known_robots};
 pub use similarity::Similarity;
-pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 pub use srbd::{FootStack, Srbd, SrbdJacobians, SrbdState};
 pub use statics::{LegStatics, StaticsSolution, solve_statics, thesis_stance};

@@ -57,7 +57,11 @@ impl StanceOverride {
     pub fn joints(&self) -> Option<[f64; NUM_JOINTS]> {
         let deg = self.joints_deg.as_ref()?;
         Some(std::array::from_fn(|i| {
-            let k = if deg.len() == JOINTS_PER_LEG { i % JOINTS_PER_LEG } else { i };
+            let k = if deg.len() == JOINTS_PER_LEG {
+                i % JOINTS_PER_LEG
+            } else {
+                i
+            };
             deg[k].to_radians()
         }))
     }
@@ -66,7 +70,10 @@ impl StanceOverride {
     fn check(&self, section: &str) -> std::result::Result<(), String> {
         if let Some(d) = &self.joints_deg {
             if d.len() != JOINTS_PER_LEG && d.len() != NUM_JOINTS {
-                return Err(format!("{section}.joints_deg has {} values, expected 3 or 12", d.len()));
+                return Err(format!(
+                    "{section}.joints_deg has {} values, expected 3 or 12",
+                    d.len()
+                ));
             }
             if d.iter().any(|v| !v.is_finite()) {
                 return Err(format!("{section}.joints_deg contains NaN or infinity"));
@@ -78,7 +85,9 @@ impl StanceOverride {
             return Err(format!("{section}.extension = {e} must lie in (0, 1)"));
         }
         if self.joints_deg.is_some() && self.extension.is_some() {
-            return Err(format!("give {section}.joints_deg or {section}.extension, not both"));
+            return Err(format!(
+                "give {section}.joints_deg or {section}.extension, not both"
+            ));
         }
         Ok(())
     }
@@ -110,8 +119,8 @@ impl RobotOverrides {
 
     /// Parses a data file's text.
     pub fn from_toml_str(text: &str) -> Result<RobotOverrides> {
-        let o: RobotOverrides =
-            toml::from_str(text).map_err(|e| KinError::InvalidParameter(format!("robot data file: {e}")))?;
+        let o: RobotOverrides = toml::from_str(text)
+            .map_err(|e| KinError::InvalidParameter(format!("robot data file: {e}")))?;
         o.validate()?;
         Ok(o)
     }
@@ -142,7 +151,10 @@ impl RobotOverrides {
 
     fn validate(&self) -> Result<()> {
         let bad = |m: String| Err(KinError::InvalidParameter(format!("robot data file: {m}")));
-        for (section, posture) in [("stance", &self.stance), ("walking_stance", &self.walking_stance)] {
+        for (section, posture) in [
+            ("stance", &self.stance),
+            ("walking_stance", &self.walking_stance),
+        ] {
             if let Err(m) = posture.check(section) {
                 return bad(m);
             }
@@ -151,7 +163,9 @@ impl RobotOverrides {
             if let Some(r) = o.foot_radius
                 && !(r.is_finite() && r >= 0.0)
             {
-                return bad(format!("legs.{leg}.foot_radius = {r} must be finite and ≥ 0"));
+                return bad(format!(
+                    "legs.{leg}.foot_radius = {r} must be finite and ≥ 0"
+                ));
             }
         }
         Ok(())
@@ -180,7 +194,10 @@ mod tests {
             "[legs.FL]\nfoot_radius = -1.0\n",
         ] {
             assert!(
-                matches!(RobotOverrides::from_toml_str(bad), Err(KinError::InvalidParameter(_))),
+                matches!(
+                    RobotOverrides::from_toml_str(bad),
+                    Err(KinError::InvalidParameter(_))
+                ),
                 "{bad}"
             );
         }

@@ -27,9 +27,12 @@ pub fn robot_search_path() -> Vec<PathBuf> {
 }
 
 fn urdf_in(dir: &Path, name: &str) -> Option<PathBuf> {
-    [dir.join(name).join(format!("{name}.urdf")), dir.join(format!("{name}.urdf"))]
-        .into_iter()
-        .find(|p| p.is_file())
+    [
+        dir.join(name).join(format!("{name}.urdf")),
+        dir.join(format!("{name}.urdf")),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
 }
 
 /// The names of the robots found, the default first.

@@ -35,12 +35,7 @@ impl Similarity {
     /// The leg length of `model` that the length ratio compares: thigh plus calf, averaged over
     /// the four legs \[m\].
     pub fn leg_length(model: &RobotModel) -> f64 {
-        model
-            .legs
-            .iter()
-            .map(|l| l.l1() + l.l2())
-            .sum::<f64>()
-            / model.legs.len() as f64
+        model.legs.iter().map(|l| l.l1() + l.l2()).sum::<f64>() / model.legs.len() as f64
     }
 
     /// From `reference` to `model`.

@@ -216,7 +216,6 @@ fn origin_parts(joint: &urdf_rs::Joint) -> Result<(Vector3<f64>, Vector3<f64>)> 
     Ok((xyz, rpy))
 }
 
-
 /// A rigid group: a link and every link fixed to it (poses in the first link's frame), and the
 /// movable joints that leave it (with the pose of their parent link in that frame).
 struct Group<'a> {
@@ -234,13 +233,25 @@ impl<'a> UrdfIndex<'a> {
         let mut seen = HashSet::new();
         while let Some((name, rot, pos)) = stack.pop() {
             if !seen.insert(name) {
-                return Err(geometry_err(name, "is reached twice: the URDF is not a tree"));
+                return Err(geometry_err(
+                    name,
+                    "is reached twice: the URDF is not a tree",
+                ));
             }
             g.members.push((self.links[name], rot, pos));
-            for j in self.children_of.get(name).map(|v| v.as_slice()).unwrap_or(&[]) {
+            for j in self
+                .children_of
+                .get(name)
+                .map(|v| v.as_slice())
+                .unwrap_or(&[])
+            {
                 if j.joint_type == urdf_rs::JointType::Fixed {
                     let (xyz, rpy) = origin_parts(j)?;
-                    stack.push((j.child.link.as_str(), rot * rpy_matrix(&rpy), pos + rot * xyz));
+                    stack.push((
+                        j.child.link.as_str(),
+                        rot * rpy_matrix(&rpy),
+                        pos + rot * xyz,
+                    ));
                 } else {
                     g.exits.push((j, rot, pos));
                 }
@@ -266,13 +277,18 @@ impl Group<'_> {
         let i = self.inertial()?;
         let name = &self.members[0].0.name;
         if i.mass <= 0.0 {
-            return Err(value_err(name, format!("{what} has no mass (missing or zero <inertial>)")));
+            return Err(value_err(
+                name,
+                format!("{what} has no mass (missing or zero <inertial>)"),
+            ));
         }
         let eig = i.inertia.symmetric_eigenvalues();
         if eig.iter().any(|&e| e <= 0.0) {
             return Err(value_err(
                 name,
-                format!("{what} has an inertia tensor that is not positive definite (eigenvalues {eig:?})"),
+                format!(
+                    "{what} has an inertia tensor that is not positive definite (eigenvalues {eig:?})"
+                ),
             ));
         }
         let (a, b, c) = (eig[0], eig[1], eig[2]);
@@ -280,7 +296,9 @@ impl Group<'_> {
         if a + b < c - tol || a + c < b - tol || b + c < a - tol {
             return Err(value_err(
                 name,
-                format!("{what} has principal moments {eig:?} that violate the triangle inequality"),
+                format!(
+                    "{what} has principal moments {eig:?} that violate the triangle inequality"
+                ),
             ));
         }
         Ok(i)
@@ -297,9 +315,13 @@ impl Group<'_> {
         let mut boxes = Vec::new();
         for (m, (link, rot, pos)) in self.members.iter().enumerate() {
             let has_mesh = if visual {
-                link.visual.iter().any(|v| matches!(v.geometry, urdf_rs::Geometry::Mesh { .. }))
+                link.visual
+                    .iter()
+                    .any(|v| matches!(v.geometry, urdf_rs::Geometry::Mesh { .. }))
             } else {
-                link.collision.iter().any(|c| matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }))
+                link.collision
+                    .iter()
+                    .any(|c| matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }))
             };
             if has_mesh
                 && m < mesh_links
@@ -308,9 +330,15 @@ impl Group<'_> {
                 boxes.push(b);
             }
             let items: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if visual {
-                link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+                link.visual
+                    .iter()
+                    .map(|v| (&v.origin, &v.geometry))
+                    .collect()
             } else {
-                link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+                link.collision
+                    .iter()
+                    .map(|c| (&c.origin, &c.geometry))
+                    .collect()
             };
             for (origin, geometry) in items {
                 let shape = match geometry {
@@ -359,7 +387,9 @@ fn inertia_box(
     let eig = nalgebra::SymmetricEigen::new(i.inertia);
     let e = eig.eigenvalues;
     let total = e.sum();
-    let size: Vec<f64> = (0..3).map(|k| (6.0 * (total - 2.0 * e[k]) / i.mass).sqrt()).collect();
+    let size: Vec<f64> = (0..3)
+        .map(|k| (6.0 * (total - 2.0 * e[k]) / i.mass).sqrt())
+        .collect();
     if !size.iter().all(|a| a.is_finite() && *a > 0.0) {
         return None;
     }
@@ -375,7 +405,9 @@ fn inertia_box(
         body,
         xyz: [p.x, p.y, p.z],
         rpy: [roll, pitch, yaw],
-        shape: VisualShape::Box { size: [size[0], size[1], size[2]] },
+        shape: VisualShape::Box {
+            size: [size[0], size[1], size[2]],
+        },
     })
 }
 
@@ -409,7 +441,10 @@ fn follow_chain<'a>(
                     first.0.name,
                     joint.child.link,
                     many.len(),
-                    many.iter().map(|e| e.0.name.as_str()).collect::<Vec<_>>().join(", ")
+                    many.iter()
+                        .map(|e| e.0.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )));
             }
         };
@@ -492,7 +527,11 @@ pub(crate) fn load(text: &str, overrides: &RobotOverrides) -> Result<RobotModel>
         for (k, body) in chain.bodies.iter().enumerate() {
             let frame = model.joints[k].link.as_str();
             visuals.extend(body.shapes(true, frame, Body::Leg(*leg, k), usize::MAX));
-            let mesh_links = if k == JOINTS_PER_LEG - 1 { 1 } else { usize::MAX };
+            let mesh_links = if k == JOINTS_PER_LEG - 1 {
+                1
+            } else {
+                usize::MAX
+            };
             collisions.extend(
                 body.shapes(false, frame, Body::Leg(*leg, k), mesh_links)
                     .into_iter()
@@ -543,7 +582,9 @@ fn assign_legs(chains: &[Chain<'_>], overrides: &RobotOverrides) -> Result<[usiz
                 .position(|c| c.joints[0].0.name == name)
                 .ok_or_else(|| KinError::UrdfMissingLeg {
                     leg,
-                    what: format!("first joint `{name}` (not the first joint of a chain from the trunk)"),
+                    what: format!(
+                        "first joint `{name}` (not the first joint of a chain from the trunk)"
+                    ),
                 })?;
             if order.contains(&ci) {
                 return Err(KinError::InvalidParameter(format!(
@@ -571,7 +612,12 @@ fn assign_legs(chains: &[Chain<'_>], overrides: &RobotOverrides) -> Result<[usiz
         chains
             .iter()
             .zip(&hips)
-            .map(|(c, h)| format!("`{}` at ({:.3}, {:.3}, {:.3})", c.joints[0].0.name, h.x, h.y, h.z))
+            .map(|(c, h)| {
+                format!(
+                    "`{}` at ({:.3}, {:.3}, {:.3})",
+                    c.joints[0].0.name, h.x, h.y, h.z
+                )
+            })
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -583,9 +629,16 @@ fn assign_legs(chains: &[Chain<'_>], overrides: &RobotOverrides) -> Result<[usiz
         )));
     }
     let mut order = [0; NUM_LEGS];
-    for (pair, legs) in [(&by_x[0..2], [LegId::FL, LegId::FR]), (&by_x[2..4], [LegId::RL, LegId::RR])] {
+    for (pair, legs) in [
+        (&by_x[0..2], [LegId::FL, LegId::FR]),
+        (&by_x[2..4], [LegId::RL, LegId::RR]),
+    ] {
         let (a, b) = (pair[0], pair[1]);
-        let (left, right) = if hips[a].y > hips[b].y { (a, b) } else { (b, a) };
+        let (left, right) = if hips[a].y > hips[b].y {
+            (a, b)
+        } else {
+            (b, a)
+        };
         if hips[left].y - hips[right].y < APART {
             return Err(KinError::NotAQuadruped(format!(
                 "cannot tell the left leg from the right one by the y of their hip joints: {}",
@@ -600,16 +653,24 @@ fn assign_legs(chains: &[Chain<'_>], overrides: &RobotOverrides) -> Result<[usiz
 
 /// The foot in the last body: its centre, radius and which of the body's collision shapes
 /// it is (so that the shape is not also a collision body).
-fn find_foot(leg: LegId, calf: &Group<'_>, overrides: &RobotOverrides) -> Result<(Vector3<f64>, f64, Option<usize>)> {
+fn find_foot(
+    leg: LegId,
+    calf: &Group<'_>,
+    overrides: &RobotOverrides,
+) -> Result<(Vector3<f64>, f64, Option<usize>)> {
     let o = overrides.leg(leg);
     let radius_override = o.and_then(|o| o.foot_radius);
     if let Some(name) = o.and_then(|o| o.foot_link.as_deref()) {
-        let (_, _, pos) = calf.members.iter().find(|(l, _, _)| l.name == name).ok_or_else(|| {
-            KinError::UrdfMissingLeg {
+        let (_, _, pos) = calf
+            .members
+            .iter()
+            .find(|(l, _, _)| l.name == name)
+            .ok_or_else(|| KinError::UrdfMissingLeg {
                 leg,
-                what: format!("foot link `{name}` (not a link fixed to the leg's last moving link)"),
-            }
-        })?;
+                what: format!(
+                    "foot link `{name}` (not a link fixed to the leg's last moving link)"
+                ),
+            })?;
         return Ok((*pos, radius_override.unwrap_or(0.0), None));
     }
     // Collision spheres, in the order `shapes(false, ..)` lists the body's collision shapes.
@@ -627,19 +688,35 @@ fn find_foot(leg: LegId, calf: &Group<'_>, overrides: &RobotOverrides) -> Result
             }
         }
     }
-    if let Some((centre, radius, i)) = spheres.into_iter().max_by(|a, b| a.0.norm().total_cmp(&b.0.norm())) {
+    if let Some((centre, radius, i)) = spheres
+        .into_iter()
+        .max_by(|a, b| a.0.norm().total_cmp(&b.0.norm()))
+    {
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(value_err(&calf.members[0].0.name, "the foot sphere's radius must be positive"));
+            return Err(value_err(
+                &calf.members[0].0.name,
+                "the foot sphere's radius must be positive",
+            ));
         }
         return Ok((centre, radius_override.unwrap_or(radius), Some(i)));
     }
     let farthest = |members: Vec<&(&urdf_rs::Link, Matrix3<f64>, Vector3<f64>)>| {
-        members.into_iter().max_by(|a, b| a.2.norm().total_cmp(&b.2.norm())).map(|m| m.2)
+        members
+            .into_iter()
+            .max_by(|a, b| a.2.norm().total_cmp(&b.2.norm()))
+            .map(|m| m.2)
     };
-    let named: Vec<_> = calf.members.iter().skip(1).filter(|(l, _, _)| l.name.to_ascii_lowercase().contains("foot")).collect();
+    let named: Vec<_> = calf
+        .members
+        .iter()
+        .skip(1)
+        .filter(|(l, _, _)| l.name.to_ascii_lowercase().contains("foot"))
+        .collect();
     if let Some(p) = farthest(named.clone()) {
         let link = named.iter().find(|m| m.2 == p).map(|m| m.0);
-        let radius = radius_override.or_else(|| link.and_then(sphere_radius)).unwrap_or(0.0);
+        let radius = radius_override
+            .or_else(|| link.and_then(sphere_radius))
+            .unwrap_or(0.0);
         return Ok((p, radius, None));
     }
     if let Some(p) = farthest(calf.members.iter().skip(1).collect()) {
@@ -665,9 +742,18 @@ fn sphere_radius(link: &urdf_rs::Link) -> Option<f64> {
         .then(|| (2.5 * (lo + hi) / 2.0 / i.mass).sqrt())
 }
 
-fn leg_from_chain(leg: LegId, chain: &Chain<'_>, overrides: &RobotOverrides) -> Result<(LegModel, Option<usize>)> {
+fn leg_from_chain(
+    leg: LegId,
+    chain: &Chain<'_>,
+    overrides: &RobotOverrides,
+) -> Result<(LegModel, Option<usize>)> {
     let mut joints = Vec::with_capacity(JOINTS_PER_LEG);
-    let mut limits = [JointLimits { lower: 0.0, upper: 0.0, effort: 0.0, velocity: 0.0 }; JOINTS_PER_LEG];
+    let mut limits = [JointLimits {
+        lower: 0.0,
+        upper: 0.0,
+        effort: 0.0,
+        velocity: 0.0,
+    }; JOINTS_PER_LEG];
     let mut hip_position = Vector3::zeros();
     for (k, (j, rot, pos)) in chain.joints.iter().enumerate() {
         limits[k] = expect_revolute(j)?;
@@ -699,7 +785,8 @@ fn leg_from_chain(leg: LegId, chain: &Chain<'_>, overrides: &RobotOverrides) -> 
     for (k, body) in chain.bodies.iter().enumerate() {
         links[k] = body.body_inertial(&format!("the body moved by joint `{}`", joints[k].name))?;
     }
-    let (foot, foot_radius, foot_shape) = find_foot(leg, &chain.bodies[JOINTS_PER_LEG - 1], overrides)?;
+    let (foot, foot_radius, foot_shape) =
+        find_foot(leg, &chain.bodies[JOINTS_PER_LEG - 1], overrides)?;
     let geometry = LegGeometry::of(&joints, &foot);
     if geometry.l1 < 1e-6 || geometry.l2 < 1e-6 {
         return Err(geometry_err(
@@ -743,7 +830,8 @@ fn posture(legs: &[LegModel; NUM_LEGS], given: &StanceOverride) -> Result<[f64; 
             let mut q = [0.0; NUM_JOINTS];
             for leg in legs {
                 let angles = leg.inverse_kinematics(&leg.standing_foot(extension))?;
-                q[leg.id.index() * JOINTS_PER_LEG..][..JOINTS_PER_LEG].copy_from_slice(angles.as_slice());
+                q[leg.id.index() * JOINTS_PER_LEG..][..JOINTS_PER_LEG]
+                    .copy_from_slice(angles.as_slice());
             }
             q
         }

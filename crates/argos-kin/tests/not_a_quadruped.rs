@@ -17,7 +17,10 @@ fn robot(legs: usize, joints: usize, inertial: Option<&str>) -> String {
     );
     for l in 0..legs {
         let (x, y) = if legs <= 4 {
-            (if l < 2 { 0.3 } else { -0.3 }, if l % 2 == 0 { 0.15 } else { -0.15 })
+            (
+                if l < 2 { 0.3 } else { -0.3 },
+                if l % 2 == 0 { 0.15 } else { -0.15 },
+            )
         } else {
             (0.1 * l as f64, 0.0)
         };
@@ -66,7 +69,10 @@ fn arms_bipeds_and_legs_of_other_joint_counts_are_not_quadrupeds() {
     ] {
         let e = error_of(&robot(legs, joints, None));
         let msg = e.to_string();
-        assert!(matches!(e, KinError::NotAQuadruped(_)), "{legs}×{joints}: {msg}");
+        assert!(
+            matches!(e, KinError::NotAQuadruped(_)),
+            "{legs}×{joints}: {msg}"
+        );
         assert!(msg.contains(found), "{legs}×{joints}: {msg}");
     }
 }
@@ -94,11 +100,18 @@ fn missing_zero_and_nan_inertials_are_value_errors() {
 
 #[test]
 fn nan_in_a_joint_and_unparsable_text_are_errors() {
-    let text = robot(4, 3, None).replacen(r#"<origin xyz="0 0 -0.2"/>"#, r#"<origin xyz="0 NaN -0.2"/>"#, 1);
+    let text = robot(4, 3, None).replacen(
+        r#"<origin xyz="0 0 -0.2"/>"#,
+        r#"<origin xyz="0 NaN -0.2"/>"#,
+        1,
+    );
     let e = error_of(&text);
     assert!(matches!(e, KinError::UrdfValue { .. }), "{e}");
     assert!(matches!(error_of("<robot"), KinError::UrdfParse(_)));
     let e = RobotModel::named("no_such_robot").unwrap_err();
     assert!(matches!(e, KinError::UnknownRobot { .. }), "{e}");
-    assert!(e.to_string().contains("go1"), "the error lists the known robots: {e}");
+    assert!(
+        e.to_string().contains("go1"),
+        "the error lists the known robots: {e}"
+    );
 }

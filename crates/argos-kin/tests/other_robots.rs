@@ -34,7 +34,10 @@ fn six_quadrupeds_load_with_their_legs_where_the_hips_sit() {
             println!(
                 "   {} joints {:?} l1 {:.4} l2 {:.4} l3 {:.4} straight {:+.3} bend {:?} foot r {:.4} planar {} stance {:?}",
                 leg.id,
-                leg.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
+                leg.joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>(),
                 g.l1,
                 g.l2,
                 g.l3,
@@ -46,12 +49,18 @@ fn six_quadrupeds_load_with_their_legs_where_the_hips_sit() {
             );
         }
         let hips: Vec<Vector3<f64>> = m.legs.iter().map(|l| l.hip_position).collect();
-        assert!(hips[LegId::FL.index()].x > hips[LegId::RL.index()].x, "{name}");
+        assert!(
+            hips[LegId::FL.index()].x > hips[LegId::RL.index()].x,
+            "{name}"
+        );
         let feet = m.foot_positions_body(&m.stance);
         for leg in LegId::ALL {
             let p = feet[leg.index()];
             assert_eq!(p.y > 0.0, leg.is_left(), "{name} {leg}: foot y {}", p.y);
-            assert!(p.z < -0.1, "{name} {leg}: the stance foot is below the trunk");
+            assert!(
+                p.z < -0.1,
+                "{name} {leg}: the stance foot is below the trunk"
+            );
         }
     }
 }
@@ -78,7 +87,11 @@ fn ik_round_trips_and_jacobians_match_finite_differences() {
                 for k in 0..3 {
                     let mut dq = Vector3::zeros();
                     dq[k] = h;
-                    fd.set_column(k, &((leg.foot_position(&(q + dq)) - leg.foot_position(&(q - dq))) / (2.0 * h)));
+                    fd.set_column(
+                        k,
+                        &((leg.foot_position(&(q + dq)) - leg.foot_position(&(q - dq)))
+                            / (2.0 * h)),
+                    );
                 }
                 assert!((leg.jacobian(&q) - fd).norm() < 1e-8, "{name} {}", leg.id);
             }
@@ -86,7 +99,11 @@ fn ik_round_trips_and_jacobians_match_finite_differences() {
             // above the ab/ad axis): their feet are reached on the leg's own branch when that is
             // within the limits.
             assert!(worst < 1e-9, "{name} {}: IK round trip {worst:e}", leg.id);
-            assert!(solved > 100, "{name} {}: only {solved} of 500 solved", leg.id);
+            assert!(
+                solved > 100,
+                "{name} {}: only {solved} of 500 solved",
+                leg.id
+            );
         }
     }
 }

@@ -363,12 +363,12 @@ impl PyRobotModel {
         let inner = match overrides {
             None => RobotModel::from_urdf_file(path).py()?,
             Some(o) => {
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    argos_kin::KinError::UrdfIo {
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| argos_kin::KinError::UrdfIo {
                         path: path.display().to_string(),
                         message: e.to_string(),
-                    }
-                }).py()?;
+                    })
+                    .py()?;
                 let o = argos_kin::RobotOverrides::from_toml_file(&o).py()?;
                 RobotModel::from_urdf_str_with(&text, &o).py()?
             }

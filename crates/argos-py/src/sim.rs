@@ -125,8 +125,16 @@ impl PySim {
             ));
         }
         positive_rate("recording rate", rate_hz)?;
-        self.recorder =
-            Some(Recorder::create(&path, &self.inner, &self.inner.model().urdf.clone(), controller, rate_hz).py()?);
+        self.recorder = Some(
+            Recorder::create(
+                &path,
+                &self.inner,
+                &self.inner.model().urdf.clone(),
+                controller,
+                rate_hz,
+            )
+            .py()?,
+        );
         self.recorded_steps = 0;
         self.recording_start = self.inner.time();
         Ok(())
@@ -212,9 +220,16 @@ impl PySim {
             ));
         }
         let mut own = match &record {
-            Some(path) => {
-                Some(Recorder::create(path, &self.inner, &self.inner.model().urdf.clone(), ctrl.name(), rate_hz).py()?)
-            }
+            Some(path) => Some(
+                Recorder::create(
+                    path,
+                    &self.inner,
+                    &self.inner.model().urdf.clone(),
+                    ctrl.name(),
+                    rate_hz,
+                )
+                .py()?,
+            ),
             None => None,
         };
         let PySim {

@@ -352,7 +352,11 @@ mod tests {
         assert_eq!(SimConfig::for_robot(&argos), SimConfig::default());
         for (name, want) in [("go1", 3), ("solo12", 14), ("hyq", 1)] {
             let m = argos_kin::RobotModel::named(name).unwrap();
-            let calf = m.legs.iter().map(|l| l.links[2].mass).fold(f64::INFINITY, f64::min);
+            let calf = m
+                .legs
+                .iter()
+                .map(|l| l.links[2].mass)
+                .fold(f64::INFINITY, f64::min);
             let c = SimConfig::for_robot(&m);
             println!("{name}: calf {calf:.3} kg, {} substeps", c.substeps);
             assert_eq!(c.substeps, want, "{name}");

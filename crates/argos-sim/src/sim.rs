@@ -134,7 +134,10 @@ fn contact_spheres(shape: &argos_kin::LinkVisual) -> Vec<(Vector3<f64>, f64)> {
             .map(|i| {
                 let a = std::f64::consts::TAU * (i % RIM_POINTS) as f64 / RIM_POINTS as f64;
                 let z = if i < RIM_POINTS { -0.5 } else { 0.5 } * length;
-                (p + r * Vector3::new(radius * a.cos(), radius * a.sin(), z), 0.0)
+                (
+                    p + r * Vector3::new(radius * a.cos(), radius * a.sin(), z),
+                    0.0,
+                )
             })
             .collect(),
     }
@@ -263,12 +266,18 @@ impl Sim {
         let mut axes = [Vector3::zeros(); NUM_JOINTS];
         for leg in &model.legs {
             // Joint k's frame in its parent body's frame: the trunk body sits at the trunk's CoM.
-            let origins: [(Vector3<f64>, Matrix3<f64>); JOINTS_PER_LEG] = std::array::from_fn(|k| {
-                let j = &leg.joints[k];
-                let origin = if k == 0 { leg.hip_position - trunk_com } else { j.origin };
-                (origin, j.rotation)
-            });
-            let leg_axes: [Vector3<f64>; JOINTS_PER_LEG] = std::array::from_fn(|k| leg.joints[k].axis);
+            let origins: [(Vector3<f64>, Matrix3<f64>); JOINTS_PER_LEG] =
+                std::array::from_fn(|k| {
+                    let j = &leg.joints[k];
+                    let origin = if k == 0 {
+                        leg.hip_position - trunk_com
+                    } else {
+                        j.origin
+                    };
+                    (origin, j.rotation)
+                });
+            let leg_axes: [Vector3<f64>; JOINTS_PER_LEG] =
+                std::array::from_fn(|k| leg.joints[k].axis);
             let mut parent = trunk;
             for k in 0..JOINTS_PER_LEG {
                 let inertial = &leg.links[k];
@@ -336,9 +345,11 @@ impl Sim {
                 .flat_map(|shape| {
                     let (body, link_id, offset) = match shape.body {
                         argos_kin::Body::Trunk => (trunk, trunk_link, trunk_com),
-                        argos_kin::Body::Leg(leg, k) => {
-                            (links[leg.index()][k], link_ids[leg.index()][k], Vector3::zeros())
-                        }
+                        argos_kin::Body::Leg(leg, k) => (
+                            links[leg.index()][k],
+                            link_ids[leg.index()][k],
+                            Vector3::zeros(),
+                        ),
                     };
                     // The foot is the end of the calf: a calf shape's points beyond the top of
                     // the foot sphere along the knee-to-foot line are the foot's (a URDF's calf
@@ -369,12 +380,8 @@ impl Sim {
         let torque_limits =
             std::array::from_fn(|i| config.torque_limit.unwrap_or(limits[i].effort));
         let rng = StdRng::seed_from_u64(config.noise.seed);
-        let stand = RobotState::standing(
-            &model,
-            model.stance,
-            config.terrain.height(0.0, 0.0),
-            0.0,
-        );
+        let stand =
+            RobotState::standing(&model, model.stance, config.terrain.height(0.0, 0.0), 0.0);
         let mut sim = Sim {
             model,
             config,
@@ -558,10 +565,7 @@ impl Sim {
     fn foot_kinematics(&self, leg: usize) -> (Vector3<f64>, RigidBodyHandle) {
         let calf = self.links[leg][2];
         let (pos, rot) = self.body_pose(calf);
-        (
-            pos + rot * self.model.legs[leg].foot,
-            calf,
-        )
+        (pos + rot * self.model.legs[leg].foot, calf)
     }
 
     /// World velocity of `point` fixed to the Rapier body `body` (multibody link `link_id`).
@@ -594,13 +598,21 @@ impl Sim {
         for s in 0..self.body_spheres.len() {
             let b = self.body_spheres[s];
             let (pos, rot) = self.body_pose(b.body);
-            let geom = self.config.terrain.contact(&(pos + rot * b.centre), b.radius);
+            let geom = self
+                .config
+                .terrain
+                .contact(&(pos + rot * b.centre), b.radius);
             let vel = match geom {
                 Some(g) => self.point_velocity(b.body, b.link_id, &g.point),
                 None => Vector3::zeros(),
             };
-            self.body_forces[s] =
-                foot_force(&self.config.contact, geom, &vel, &mut self.body_contact[s], dt);
+            self.body_forces[s] = foot_force(
+                &self.config.contact,
+                geom,
+                &vel,
+                &mut self.body_contact[s],
+                dt,
+            );
         }
     }
 

@@ -1,9 +1,7 @@
 //! The simulator on every quadruped argos knows: each stands in its standing posture, a joint
 //! driven past its limit stops there, and a robot that falls comes to rest on the ground.
 
-use argos_kin::{
-    JointCommand, JointTarget, NUM_LEGS, RobotModel, Similarity, known_robots,
-};
+use argos_kin::{JointCommand, JointTarget, NUM_LEGS, RobotModel, Similarity, known_robots};
 use argos_sim::{RobotState, Sim, SimConfig};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -64,7 +62,11 @@ fn every_robot_stands_five_seconds_without_slipping() {
             (fz - weight).abs() < 1e-3 * weight,
             "{name}: the feet carry {fz} N of {weight} N"
         );
-        assert_eq!(sim.body_contact_points(), 0, "{name}: only the feet touch the ground");
+        assert_eq!(
+            sim.body_contact_points(),
+            0,
+            "{name}: only the feet touch the ground"
+        );
         assert!(h > 0.9 * h0, "{name}: the trunk sank from {h0} to {h}");
     }
 }
@@ -136,7 +138,10 @@ fn a_fallen_robot_comes_to_rest_on_the_ground_above_it() {
             s.base_linear_velocity.norm(),
             f.z / weight
         );
-        assert!(s.base_position.z > 0.0, "{name}: the trunk is above the ground");
+        assert!(
+            s.base_position.z > 0.0,
+            "{name}: the trunk is above the ground"
+        );
         assert!(s.base_linear_velocity.norm() < 0.05, "{name}: at rest");
         assert!(
             f.z > 0.5 * weight,
@@ -156,6 +161,9 @@ fn a_fallen_robot_comes_to_rest_on_the_ground_above_it() {
         for _ in 0..1000 {
             ghost.step(&limp).unwrap();
         }
-        assert!(ghost.state().base_position.z < 0.0, "{name}: without them it falls through");
+        assert!(
+            ghost.state().base_position.z < 0.0,
+            "{name}: without them it falls through"
+        );
     }
 }
