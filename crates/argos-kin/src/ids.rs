@@ -172,7 +172,8 @@ mod tests {
                 joint: LegJoint::Knee
             }
             .to_string(),
-            "RL_knee"
+            format!("{}_{}", LegId::RL.name(), LegJoint::Knee.name()),
+            "a joint id reads as its leg and its role"
         );
     }
 

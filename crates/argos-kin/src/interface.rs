@@ -178,13 +178,14 @@ mod tests {
     fn command_validation_names_the_joint() {
         let mut cmd = JointCommand::zero();
         assert!(cmd.validate().is_ok());
-        cmd.joint_mut(JointId {
+        let joint = JointId {
             leg: LegId::RL,
             joint: LegJoint::Hip,
-        })
-        .q_des = f64::NAN;
+        };
+        cmd.joint_mut(joint).q_des = f64::NAN;
         let err = cmd.validate().unwrap_err();
-        assert!(err.to_string().contains("RL_hip"), "{err}");
+        // The error names the joint by its id.
+        assert!(err.to_string().contains(&joint.to_string()), "{err}");
         let mut cmd = JointCommand::zero();
         cmd.joints[0].kd = -1.0;
         assert!(matches!(cmd.validate(), Err(KinError::InvalidParameter(_))));

@@ -33,6 +33,19 @@ pub struct ThesisLeg {
     pub side: f64,
 }
 
+/// sin/cos of ab/ad (s3, c3), hip (s1, c1) and hip + knee − θ (sa, ca); the thigh-plus-calf
+/// projections x = l1 s1 + l2 sa and e = l1 c1 + l2 ca.
+struct Terms {
+    s3: f64,
+    c3: f64,
+    s1: f64,
+    c1: f64,
+    sa: f64,
+    ca: f64,
+    x: f64,
+    e: f64,
+}
+
 impl ThesisLeg {
     /// The thesis parameters of a leg, read from its chain's geometry.
     pub fn of(leg: &LegModel) -> ThesisLeg {
@@ -47,23 +60,43 @@ impl ThesisLeg {
 
     /// Foot centre in the hip frame, (2-6)–(2-9).
     pub fn foot_position(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        let s = self.side;
+        let Terms { s3, c3, x, e, .. } = self.terms(q);
+        Vector3::new(
+            x,
+            self.side * (self.l3 * c3 + e * s3),
+            self.l3 * s3 - e * c3,
+        )
+    }
+
+    /// The sines, cosines and sagittal projections that (2-6)–(2-12) share.
+    fn terms(&self, q: &Vector3<f64>) -> Terms {
         let (s3, c3) = q[0].sin_cos();
         let (s1, c1) = q[1].sin_cos();
         let (sa, ca) = (q[1] + q[2] - self.theta).sin_cos();
-        let x = self.l1 * s1 + self.l2 * sa;
-        let e = self.l1 * c1 + self.l2 * ca;
-        Vector3::new(x, s * (self.l3 * c3 + e * s3), self.l3 * s3 - e * c3)
+        Terms {
+            s3,
+            c3,
+            s1,
+            c1,
+            sa,
+            ca,
+            x: self.l1 * s1 + self.l2 * sa,
+            e: self.l1 * c1 + self.l2 * ca,
+        }
     }
 
     /// Geometric Jacobian (2-12), columns (abad, hip, knee).
     pub fn jacobian(&self, q: &Vector3<f64>) -> Matrix3<f64> {
         let s = self.side;
-        let (s3, c3) = q[0].sin_cos();
-        let (s1, c1) = q[1].sin_cos();
-        let (sa, ca) = (q[1] + q[2] - self.theta).sin_cos();
-        let x = self.l1 * s1 + self.l2 * sa;
-        let e = self.l1 * c1 + self.l2 * ca;
+        let Terms {
+            s3,
+            c3,
+            sa,
+            ca,
+            x,
+            e,
+            ..
+        } = self.terms(q);
         let (l2c, l2s) = (self.l2 * ca, self.l2 * sa);
         Matrix3::new(
             0.0,
@@ -81,12 +114,18 @@ impl ThesisLeg {
     /// J̇ q̇ (2-14).
     pub fn jdot_qdot(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
         let s = self.side;
-        let (s3, c3) = q[0].sin_cos();
-        let (s1, c1) = q[1].sin_cos();
-        let (sa, ca) = (q[1] + q[2] - self.theta).sin_cos();
+        let Terms {
+            s3,
+            c3,
+            s1,
+            c1,
+            sa,
+            ca,
+            e,
+            ..
+        } = self.terms(q);
         let (w3, w1) = (qd[0], qd[1]);
         let wa = qd[1] + qd[2];
-        let e = self.l1 * c1 + self.l2 * ca;
         let e_d = -self.l1 * s1 * w1 - self.l2 * sa * wa;
         let x_dd = -self.l1 * s1 * w1 * w1 - self.l2 * sa * wa * wa;
         let e_dd = -self.l1 * c1 * w1 * w1 - self.l2 * ca * wa * wa;
