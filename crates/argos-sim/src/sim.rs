@@ -143,6 +143,11 @@ fn contact_spheres(shape: &argos_kin::LinkVisual) -> Vec<(Vector3<f64>, f64)> {
     }
 }
 
+/// Whether a contact force acts (the point touches the ground).
+fn touches(f: &FootForce) -> bool {
+    f.normal_force > 0.0 || f.force.norm() > 0.0
+}
+
 /// Drive mode of one joint in the last substep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Drive {
@@ -207,6 +212,9 @@ pub struct Sim {
     body_spheres: Vec<BodySphere>,
     body_contact: Vec<FootContactState>,
     body_forces: Vec<FootForce>,
+    /// `body_contact` and `body_forces` at the start of the current step (put back if it
+    /// diverges); allocated once.
+    body_saved: (Vec<FootContactState>, Vec<FootForce>),
     tau: [f64; NUM_JOINTS],
     drive: [Drive; NUM_JOINTS],
     t: f64,
@@ -399,6 +407,10 @@ impl Sim {
             body_spheres,
             body_contact: vec![FootContactState::default(); n_spheres],
             body_forces: vec![FootForce::default(); n_spheres],
+            body_saved: (
+                vec![FootContactState::default(); n_spheres],
+                vec![FootForce::default(); n_spheres],
+            ),
             tau: [0.0; NUM_JOINTS],
             drive: [Drive::Implicit; NUM_JOINTS],
             t: 0.0,
@@ -622,7 +634,7 @@ impl Sim {
         self.body_spheres
             .iter()
             .zip(&self.body_forces)
-            .filter(|(_, f)| f.normal_force > 0.0 || f.force.norm() > 0.0)
+            .filter(|(_, f)| touches(f))
             .map(|(s, f)| (s.body, f))
     }
 
@@ -645,7 +657,8 @@ impl Sim {
             .map_err(|e| SimError::Command(e.to_string()))?;
         let before = self.state();
         let saved = (self.contact, self.foot_forces, self.tau, self.t, self.steps);
-        let saved_bodies = (self.body_contact.clone(), self.body_forces.clone());
+        self.body_saved.0.copy_from_slice(&self.body_contact);
+        self.body_saved.1.copy_from_slice(&self.body_forces);
         let h = self.config.physics_dt();
         for _ in 0..self.config.substeps {
             self.substep(command, h);
@@ -662,7 +675,8 @@ impl Sim {
             // not through `reset`'s validation.
             self.set_multibody_state(&before);
             (self.contact, self.foot_forces, self.tau, self.t, self.steps) = saved;
-            (self.body_contact, self.body_forces) = saved_bodies;
+            self.body_contact.copy_from_slice(&self.body_saved.0);
+            self.body_forces.copy_from_slice(&self.body_saved.1);
             return Err(SimError::Diverged { t, what });
         }
         Ok(self.observe())
@@ -770,15 +784,19 @@ impl Sim {
         }
         for i in 0..NUM_LEGS {
             let f = self.foot_forces[i];
-            if f.normal_force > 0.0 || f.force.norm() > 0.0 {
+            if touches(&f) {
                 let calf = self.links[i][2];
                 self.world.bodies[calf].add_force_at_point(n2g(&f.force), n2g(&f.point), false);
             }
         }
-        let body_forces: Vec<(RigidBodyHandle, FootForce)> =
-            self.body_contact_forces().map(|(b, f)| (b, *f)).collect();
-        for (b, f) in body_forces {
-            self.world.bodies[b].add_force_at_point(n2g(&f.force), n2g(&f.point), false);
+        for (sphere, f) in self.body_spheres.iter().zip(&self.body_forces) {
+            if touches(f) {
+                self.world.bodies[sphere.body].add_force_at_point(
+                    n2g(&f.force),
+                    n2g(&f.point),
+                    false,
+                );
+            }
         }
         let (trunk_com, trunk_rot) = self.body_pose(self.trunk);
         for p in &self.config.pushes {
