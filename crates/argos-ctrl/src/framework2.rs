@@ -1084,6 +1084,22 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_defaults_are_argos_and_its_data_file_holds_table_4_3_once_more() {
+        let argos = RobotModel::argos().unwrap();
+        let d = ForceDistributionParams::default();
+        // Table 4-3's stance is written here and in assets/argos.toml: they must agree.
+        assert_eq!(d.nominal_stance, argos.walking_stance);
+        assert_eq!(ForceDistributionParams::for_robot(&argos).unwrap(), d);
+        let go1 = RobotModel::named("go1").unwrap();
+        let p = ForceDistributionParams::for_robot(&go1).unwrap();
+        assert_eq!(p.nominal_stance, go1.walking_stance);
+        let s = argos_kin::Similarity::between(&argos, &go1);
+        assert!((p.gait.period - d.gait.period * s.time()).abs() < 1e-12);
+        assert!((p.swing_height - d.swing_height * s.length).abs() < 1e-12);
+        assert!((p.qp.f_min - d.qp.f_min * s.mass).abs() < 1e-12);
+    }
+
+    #[test]
     fn feed_forward_of_4_49_is_31_5_newton() {
         for v in [0.2, 0.35, 0.5, 0.9] {
             assert!((forward_feed_forward(v) - 31.5).abs() < 1e-9);

@@ -165,6 +165,12 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_thesis_stance_is_argos_s_standing_posture() {
+        // (2-44)–(2-46) are written here and in assets/argos.toml: they must agree.
+        assert_eq!(crate::RobotModel::argos().unwrap().stance, thesis_stance());
+    }
+
+    #[test]
     fn forces_balance_the_weight_and_moments() {
         let model = RobotModel::argos().unwrap();
         let s = solve_statics(&model, &thesis_stance(), [true; 4]).unwrap();

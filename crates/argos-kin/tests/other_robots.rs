@@ -66,7 +66,7 @@ fn six_quadrupeds_load_with_their_legs_where_the_hips_sit() {
 }
 
 #[test]
-fn ik_round_trips_and_jacobians_match_finite_differences() {
+fn ik_round_trips_and_jacobians_and_jdot_match_finite_differences() {
     let mut rng = StdRng::seed_from_u64(7);
     for (name, m) in robots() {
         for leg in &m.legs {
@@ -94,6 +94,16 @@ fn ik_round_trips_and_jacobians_match_finite_differences() {
                     );
                 }
                 assert!((leg.jacobian(&q) - fd).norm() < 1e-8, "{name} {}", leg.id);
+                // J̇q̇ = d/dt (J q̇) along q(t) = q + t q̇.
+                let qd = Vector3::from_fn(|_, _| rng.random_range(-5.0..5.0));
+                let jd_fd = (leg.jacobian(&(q + qd * h)) * qd - leg.jacobian(&(q - qd * h)) * qd)
+                    / (2.0 * h);
+                let jd = leg.jdot_qdot(&q, &qd);
+                assert!(
+                    (jd - jd_fd).norm() < 1e-6 * jd.norm().max(1.0),
+                    "{name} {}: J̇q̇ {jd:?} vs {jd_fd:?}",
+                    leg.id
+                );
             }
             // Half the random joint configurations bend the knee the other way (or put the leg
             // above the ab/ad axis): their feet are reached on the leg's own branch when that is
