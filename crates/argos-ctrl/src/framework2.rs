@@ -203,9 +203,8 @@ impl ForceDistributionParams {
     pub fn for_robot(model: &RobotModel) -> Result<Self, CtrlError> {
         let argos = RobotModel::argos().map_err(|e| CtrlError::Parameter(e.to_string()))?;
         let d = ForceDistributionParams::default();
-        if *model == argos {
-            return Ok(d);
-        }
+        // For Argos every ratio is exactly 1 and its walking stance is Table 4-3's, so this is
+        // `default()` bit for bit (tested), without a special case.
         let s = Similarity::between(&argos, model);
         let (tau, len) = (s.time(), s.length);
         let leg_mass = |m: &RobotModel| m.legs.iter().map(|l| l.mass()).sum::<f64>();

@@ -292,9 +292,9 @@ impl TrotSetup {
             weight: 100.0,
             retraction: 0.15,
         });
-        if let Ok(argos) = argos_kin::RobotModel::argos()
-            && argos != *model
-        {
+        // Argos's own ratios are exactly 1: its setup is unchanged bit for bit. (The embedded
+        // Argos model always loads; argos-kin's tests read it.)
+        if let Ok(argos) = argos_kin::RobotModel::argos() {
             setup.scale(argos_kin::Similarity::between(&argos, model));
         }
         setup
