@@ -31,7 +31,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut fm, mut fq, mut fsw, mut n) = (0.0, 0.0, 0.0, 0.0);
     let mut prev: Option<argos::ctrl::Telemetry> = None;
     let mut land_err = Vec::new();
-    let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, tel| {
+    let summary = scenario::run(&mut sim, &mut ctrl, secs, |_, obs, _, ctrl| {
+        let tel = ctrl.telemetry();
         if let (Some(t), Some(p)) = (tel, prev.as_ref()) {
             for i in 0..4 {
                 if p.leg_mode[i] == LegMode::Swing && t.leg_mode[i] != LegMode::Swing {

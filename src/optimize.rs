@@ -185,8 +185,8 @@ pub fn track(
         &mut ctrl,
         t_end + hold,
         recorder,
-        |sim, obs, _, tel| {
-            if let Some(tel) = tel {
+        |sim, obs, _, ctrl| {
+            if let Some(tel) = ctrl.telemetry() {
                 // The controller's tick time, from the plan's start.
                 let t_plan = tel.t - *t_start.get_or_insert(tel.t);
                 let mut planned = plan.state(t_plan.min(t_end));

@@ -4,7 +4,7 @@
 use std::io::{Seek, Write};
 use std::time::Instant;
 
-use argos_ctrl::{Controller, Telemetry};
+use argos_ctrl::Controller;
 use argos_kin::{JointCommand, NUM_JOINTS, NUM_LEGS, Observation};
 use argos_sim::Sim;
 use nalgebra::Vector3;
@@ -117,9 +117,10 @@ pub enum Flow {
     Stop(String),
 }
 
-/// Runs `controller` on `sim` for `duration` seconds. `observer` sees every observation,
-/// command and the controller's telemetry (recording, progress, fall detection) and may stop
-/// the run. A controller error is
+/// Runs `controller` on `sim` for `duration` seconds. `observer` sees every observation (the
+/// simulator's, its base state the truth: a controller behind an estimator sees its own),
+/// command and the controller after its tick (its telemetry and estimate: recording, progress,
+/// fall detection) and may stop the run. A controller error is
 /// survived by repeating the last good command (or the zero command at the start), up to
 /// [`MAX_CONSECUTIVE_CONTROLLER_FAULTS`] in a row; a simulator error ends the run. The summary
 /// always describes what happened up to the end.
@@ -127,7 +128,7 @@ pub fn run(
     sim: &mut Sim,
     controller: &mut dyn Controller,
     duration: f64,
-    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
+    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, &dyn Controller) -> Flow,
 ) -> RunSummary {
     let start = Instant::now();
     let mut obs = sim.observe();
@@ -217,7 +218,7 @@ pub fn run(
                     touchdown[i] = None;
                 }
             }
-            if let Flow::Stop(why) = observer(sim, &obs, &cmd, controller.telemetry()) {
+            if let Flow::Stop(why) = observer(sim, &obs, &cmd, &*controller) {
                 stop = StopReason::Stopped(why);
                 break;
             }
@@ -273,20 +274,21 @@ pub fn run_recorded<W: Write + Seek>(
     controller: &mut dyn Controller,
     duration: f64,
     mut recorder: Option<Recorder<W>>,
-    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
+    mut observer: impl FnMut(&Sim, &Observation, &JointCommand, &dyn Controller) -> Flow,
 ) -> Result<RunSummary, Error> {
     let mut record_error = None;
-    let summary = run(sim, controller, duration, |sim, obs, cmd, tel| {
+    let summary = run(sim, controller, duration, |sim, obs, cmd, ctrl| {
         if let Some(r) = recorder.as_mut() {
             let res = r
                 .record(sim, obs, cmd)
-                .and_then(|_| tel.map_or(Ok(()), |t| r.record_controller(t)));
+                .and_then(|_| ctrl.telemetry().map_or(Ok(()), |t| r.record_controller(t)))
+                .and_then(|_| ctrl.estimate().map_or(Ok(()), |e| r.record_estimate(e)));
             if let Err(e) = res {
                 record_error = Some(e);
                 return Flow::Stop("recording failed".into());
             }
         }
-        observer(sim, obs, cmd, tel)
+        observer(sim, obs, cmd, ctrl)
     });
     if let Some(r) = recorder {
         r.finish(&summary)?;

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use argos_ctrl::{
-    Controller, FaultCounts, ForceDistributionController, ForceDistributionParams, Telemetry,
-    ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
+    Controller, EstimatedController, EstimatorParams, FaultCounts, ForceDistributionController,
+    ForceDistributionParams, ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{JointCommand, NUM_JOINTS, Observation, RobotModel};
 use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
@@ -90,6 +90,10 @@ pub struct WalkSetup {
     pub duration: f64,
     /// The simulator configuration (terrain and pushes included).
     pub sim: SimConfig,
+    /// Run the controller on a state estimate from the IMU, the encoders and the contact
+    /// switches ([`EstimatedController`]) instead of the simulator's true base state (None,
+    /// the default).
+    pub estimator: Option<EstimatorParams>,
 }
 
 impl WalkSetup {
@@ -100,6 +104,7 @@ impl WalkSetup {
             command,
             duration,
             sim: SimConfig::default(),
+            estimator: None,
         }
     }
 
@@ -133,7 +138,14 @@ impl WalkSetup {
                 },
                 ..Default::default()
             },
+            estimator: None,
         }
+    }
+
+    /// With the controller run on a state estimate with `params`.
+    pub fn estimated(mut self, params: EstimatorParams) -> Self {
+        self.estimator = Some(params);
+        self
     }
 
     /// With `terrain`.
@@ -207,7 +219,7 @@ pub fn walk(
 }
 
 /// [`walk`] with an `observer` of every control period, called after the recorder with the
-/// simulator, the observation, the command and the controller's telemetry; its
+/// simulator, the observation, the command and the controller (its telemetry and estimate); its
 /// [`Flow::Stop`] ends the run (e.g. the Python binding collects its arrays here).
 pub fn walk_observed(
     model: &RobotModel,
@@ -215,7 +227,7 @@ pub fn walk_observed(
     urdf: &str,
     out: Option<&Path>,
     record_rate: f64,
-    observer: impl FnMut(&Sim, &Observation, &JointCommand, Option<&Telemetry>) -> Flow,
+    observer: impl FnMut(&Sim, &Observation, &JointCommand, &dyn Controller) -> Flow,
 ) -> Result<WalkResult, Error> {
     if !(setup.duration.is_finite() && setup.duration > 0.0) {
         return Err(Error::Ctrl(argos_ctrl::CtrlError::Parameter(format!(
@@ -226,7 +238,7 @@ pub fn walk_observed(
     setup.command.validate()?;
     let ground_z = setup.sim.terrain.height(0.0, 0.0);
     let mut sim = Sim::new(model.clone(), setup.sim.clone())?;
-    let (mut ctrl, q0): (Box<dyn Controller>, [f64; NUM_JOINTS]) = match &setup.controller {
+    let (mut ctrl, q0): (Box<dyn Controller + Send>, [f64; NUM_JOINTS]) = match &setup.controller {
         WalkController::Toe(p) => {
             let c = ToeTrajectoryController::new(model.clone(), p.clone())?;
             let q0 = c.initial_joint_angles();
@@ -238,6 +250,9 @@ pub fn walk_observed(
             (Box::new(c), q0)
         }
     };
+    if let Some(params) = setup.estimator {
+        ctrl = Box::new(EstimatedController::new(model, params, ctrl)?);
+    }
     sim.reset(&RobotState::standing(model, q0, ground_z, 0.0))?;
     let recorder = match out {
         Some(path) => Some(Recorder::create(

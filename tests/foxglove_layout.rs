@@ -235,7 +235,10 @@ fn recorded_walk(robot: &str) -> BTreeMap<String, Vec<Value>> {
     std::fs::create_dir_all(&dir).unwrap();
     let path: PathBuf = dir.join("walk.mcap");
     let model = RobotModel::named(robot).unwrap();
-    let setup = WalkSetup::force_distribution_for(&model, WalkCommand::forward(0.4), 1.0).unwrap();
+    // On the state estimate, so that `/estimate` is recorded beside the truth.
+    let setup = WalkSetup::force_distribution_for(&model, WalkCommand::forward(0.4), 1.0)
+        .unwrap()
+        .estimated(argos::ctrl::EstimatorParams::default());
     let r = walk(&model, &setup, &model.urdf, Some(&path), 100.0, &mut |_| {
         Flow::Continue
     })

@@ -129,7 +129,29 @@ pub fn schemas() -> Vec<(&'static str, Value)> {
         ),
         ("argos.ControllerState", controller_schema()),
         ("argos.PlanState", plan_schema()),
+        ("argos.BaseEstimate", estimate_schema()),
+        (
+            "argos.Imu",
+            json!({"title": "argos.Imu", "type": "object", "properties": {
+            "timestamp": time_schema(), "t": {"type": "number"}, "gyro": vec3_schema(), "accel": vec3_schema()},
+            "required": ["timestamp", "t", "gyro", "accel"]}),
+        ),
     ]
+}
+
+fn estimate_schema() -> Value {
+    let count = json!({"type": "integer"});
+    json!({"title": "argos.BaseEstimate", "type": "object", "properties": {
+        "timestamp": time_schema(), "t": {"type": "number"}, "position": vec3_schema(), "orientation": quat_schema(),
+        "euler": {"type": "object", "properties": {"roll": {"type": "number"}, "pitch": {"type": "number"}, "yaw": {"type": "number"}}, "required": ["roll", "pitch", "yaw"]},
+        "linear_velocity": vec3_schema(), "angular_velocity": vec3_schema(), "gyro_bias": vec3_schema(),
+        "position_sd": vec3_schema(), "velocity_sd": vec3_schema(),
+        "foot_trust": per_leg_schema(json!({"type": "number"})),
+        "slipping": per_leg_schema(json!({"type": "boolean"})),
+        "faults": {"type": "object", "properties": {"imu_rejected": count, "imu_missing": count,
+            "covariance_repairs": count, "slips": count, "update_failures": count}}
+    }, "required": ["timestamp", "t", "position", "orientation", "euler", "linear_velocity", "angular_velocity",
+        "position_sd", "velocity_sd", "foot_trust", "slipping", "faults"]})
 }
 
 fn plan_schema() -> Value {
@@ -168,7 +190,7 @@ fn controller_schema() -> Value {
 }
 
 /// Topic → schema name of every channel argos writes.
-pub const CHANNELS: [(&str, &str); 11] = [
+pub const CHANNELS: [(&str, &str); 13] = [
     ("/tf", "foxglove.FrameTransforms"),
     ("/robot", "foxglove.SceneUpdate"),
     ("/contact_forces", "foxglove.SceneUpdate"),
@@ -180,6 +202,8 @@ pub const CHANNELS: [(&str, &str); 11] = [
     ("/controller_scene", "foxglove.SceneUpdate"),
     ("/plan", "argos.PlanState"),
     ("/plan_scene", "foxglove.SceneUpdate"),
+    ("/imu", "argos.Imu"),
+    ("/estimate", "argos.BaseEstimate"),
 ];
 
 /// The `/plan` message (`argos.PlanState`) and the `/plan_scene` update of a plan at time `t`

@@ -7,7 +7,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
-use argos_ctrl::Telemetry;
+use argos_ctrl::{BaseEstimate, Telemetry};
 use argos_kin::{JointCommand, JointId, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel};
 use argos_sim::Sim;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -337,6 +337,10 @@ impl<W: Write + Seek> Recorder<W> {
             "euler": {"roll": e.x, "pitch": e.y, "yaw": e.z}, "linear_velocity": v3(&obs.base_linear_velocity),
             "angular_velocity": v3(&obs.base_angular_velocity)});
         self.put("/base", t, &base)?;
+        if let Some(imu) = &obs.imu {
+            let msg = json!({"timestamp": time(t), "t": t, "gyro": v3(&imu.gyro), "accel": v3(&imu.accel)});
+            self.put("/imu", t, &msg)?;
+        }
         let mut foot_msg = json!({"timestamp": time(t), "t": t});
         let forces = sim.foot_forces();
         let mut arrows = Vec::new();
@@ -415,6 +419,30 @@ impl<W: Write + Seek> Recorder<W> {
             &scene(t, "controller", arrows, spheres),
         )?;
         Ok(())
+    }
+
+    /// Records the state estimate a controller ran on, for the control period just passed to
+    /// [`Recorder::record`] (written at the same rate), beside the truth on `/base`.
+    pub fn record_estimate(&mut self, est: &BaseEstimate) -> Result<(), RecordError> {
+        if !self.last_written {
+            return Ok(());
+        }
+        let t = est.t;
+        let e =
+            argos_kin::frames::euler_from_rotation(est.orientation.to_rotation_matrix().matrix());
+        let mut trust = json!({});
+        let mut slipping = json!({});
+        for (i, leg) in LegId::ALL.iter().enumerate() {
+            trust[leg.name()] = json!(est.foot_trust[i]);
+            slipping[leg.name()] = json!(est.slipping[i]);
+        }
+        let msg = json!({"timestamp": time(t), "t": t, "position": v3(&est.position),
+            "orientation": quat(&est.orientation), "euler": {"roll": e.x, "pitch": e.y, "yaw": e.z},
+            "linear_velocity": v3(&est.linear_velocity), "angular_velocity": v3(&est.angular_velocity),
+            "gyro_bias": v3(&est.gyro_bias), "position_sd": v3(&est.position_sd),
+            "velocity_sd": v3(&est.velocity_sd), "foot_trust": trust, "slipping": slipping,
+            "faults": est.faults});
+        self.put("/estimate", t, &msg)
     }
 
     /// Writes the summary (a [`crate::scenario::RunSummary`] or any JSON-serialisable value with at least a

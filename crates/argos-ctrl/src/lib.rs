@@ -18,6 +18,9 @@
 //! [`PlanTracker`] follows a plan of the trajectory optimisation of 4.4 (`argos_to::trot`): the
 //! plan's forces plus a base PD through the same force QP, swing feet on the plan's splines.
 //!
+//! [`estimator`]: the trunk's pose and twist from the IMU, encoders and contact switches
+//! ([`StateEstimator`]); [`EstimatedController`] runs any controller on it.
+//!
 //! Shared by them: [`gait`] (schedules, the support polygon and its stability margin) and
 //! [`telemetry`] (the internals of a tick: [`Telemetry`], [`LegMode`], [`FaultCounts`]).
 #![warn(missing_docs)]
@@ -25,6 +28,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod ellipse;
+pub mod estimator;
 pub mod footstep;
 pub mod force_qp;
 pub mod framework2;
@@ -38,6 +42,9 @@ pub mod tracker;
 pub mod vmc;
 
 pub use ellipse::EllipseSwing;
+pub use estimator::{
+    BaseEstimate, EstimatedController, EstimatorFaults, EstimatorParams, StateEstimator,
+};
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkCommand};
 pub use gait::{
@@ -95,5 +102,11 @@ pub trait Controller {
     /// The recoverable faults survived so far.
     fn faults(&self) -> FaultCounts {
         FaultCounts::default()
+    }
+
+    /// The state estimate the controller ran on in its last tick, for controllers behind an
+    /// estimator ([`EstimatedController`]).
+    fn estimate(&self) -> Option<&BaseEstimate> {
+        None
     }
 }

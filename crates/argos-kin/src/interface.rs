@@ -90,8 +90,24 @@ impl JointCommand {
     }
 }
 
+/// One sample of a trunk-mounted IMU, in the trunk frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ImuSample {
+    /// Angular velocity measured by the gyro \[rad/s\].
+    pub gyro: Vector3<f64>,
+    /// Specific force measured by the accelerometer (acceleration minus gravity; +g up at
+    /// rest) \[m/s²\].
+    pub accel: Vector3<f64>,
+}
+
 /// What the robot's sensors report at one instant (thesis 2.1: joint encoders, IMU/estimator,
 /// foot pressure sensors).
+///
+/// The base pose and twist are what the controller is given: the simulator's truth in a
+/// ground-truth run, or a state estimator's output when one is in the loop
+/// (`argos_ctrl::EstimatedController` replaces them from [`Observation::imu`], the joint
+/// encoders and the contact flags). The simulator's truth for evaluation is
+/// `argos_sim::Sim::ground_truth`, out of a controller's reach.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Observation {
     /// Time \[s\].
@@ -112,8 +128,11 @@ pub struct Observation {
     pub base_angular_velocity: Vector3<f64>,
     /// Ground reaction force on each foot, world frame \[N\] (the foot force sensors).
     pub foot_forces: [Vector3<f64>; NUM_LEGS],
-    /// Whether each foot touches the ground.
+    /// Whether each foot touches the ground (the foot sensor's reading).
     pub contact: [bool; NUM_LEGS],
+    /// The IMU sample of this control period, if one arrived (the IMU may run slower than the
+    /// control loop, or drop a sample).
+    pub imu: Option<ImuSample>,
 }
 
 impl Observation {
@@ -130,6 +149,7 @@ impl Observation {
             base_angular_velocity: Vector3::zeros(),
             foot_forces: [Vector3::zeros(); NUM_LEGS],
             contact: [false; NUM_LEGS],
+            imu: None,
         }
     }
 

@@ -48,7 +48,7 @@ mod urdf;
 pub use error::{KinError, Result, check_finite};
 pub use frames::BasePose;
 pub use ids::{JOINTS_PER_LEG, JointId, LegId, LegJoint, NUM_JOINTS, NUM_LEGS};
-pub use interface::{JointCommand, JointTarget, Observation};
+pub use interface::{ImuSample, JointCommand, JointTarget, Observation};
 pub use leg::LegFrames;
 pub use lipm::Lipm;
 pub use model::{

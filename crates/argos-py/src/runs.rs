@@ -394,7 +394,8 @@ fn walk_collecting(
         &model.urdf,
         out,
         rate_hz,
-        |sim, obs, cmd, tel| {
+        |sim, obs, cmd, ctrl| {
+            let tel = ctrl.telemetry();
             arrays
                 .get_or_insert_with(|| RunArrays::new(sim, rate_hz))
                 .record(sim, obs, cmd, tel);

@@ -244,7 +244,8 @@ impl PySim {
         let controller_name = ctrl.name().to_string();
         let outcome = py.detach(|| {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                scenario::run(inner, ctrl, duration, |sim, obs, cmd, tel| {
+                scenario::run(inner, ctrl, duration, |sim, obs, cmd, ctrl| {
+                    let tel = ctrl.telemetry();
                     if let Some(r) = rec.as_mut()
                         && let Err(e) = r
                             .record(sim, obs, cmd)

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, SimError};
+use crate::sensors::SensorConfig;
 use crate::terrain::Terrain;
 
 /// Friction law between foot and ground.
@@ -161,8 +162,10 @@ pub struct SimConfig {
     pub torque_limit: Option<f64>,
     /// Pushes on the trunk.
     pub pushes: Vec<Push>,
-    /// Sensor noise.
+    /// Gaussian noise on the observation's joint and base fields.
     pub noise: NoiseConfig,
+    /// The robot's own sensors: IMU, encoder resolution, contact threshold.
+    pub sensors: SensorConfig,
     /// Correct the trunk twist after every substep so that the robot's total momentum changes by
     /// exactly the impulse of the external forces (docs/simulator.md). On by default.
     pub momentum_correction: bool,
@@ -186,6 +189,7 @@ impl Default for SimConfig {
             torque_limit: None,
             pushes: Vec::new(),
             noise: NoiseConfig::default(),
+            sensors: SensorConfig::default(),
             momentum_correction: true,
             joint_hard_stops: true,
             body_contacts: true,
@@ -324,6 +328,7 @@ impl SimConfig {
         ] {
             non_negative(f, v)?;
         }
+        self.sensors.validate(self.control_period)?;
         self.terrain.validate()?;
         Ok(())
     }

@@ -23,11 +23,13 @@
 pub mod config;
 pub mod contact;
 pub mod error;
+pub mod sensors;
 pub mod sim;
 pub mod terrain;
 
 pub use config::{ContactConfig, FrictionModel, NoiseConfig, Push, SimConfig};
 pub use contact::{FootContactState, FootForce};
 pub use error::{Result, SimError};
+pub use sensors::{ImuConfig, SensorConfig};
 pub use sim::{RobotState, Sim};
 pub use terrain::{ContactGeometry, Terrain};

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::SimConfig;
 use crate::contact::{FootContactState, FootForce, foot_force};
 use crate::error::{Result, SimError};
+use crate::sensors::{Imu, SensorConfig};
 
 fn g2n(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
@@ -220,6 +221,7 @@ pub struct Sim {
     t: f64,
     steps: u64,
     rng: StdRng,
+    imu: Imu,
 }
 
 impl Sim {
@@ -416,6 +418,7 @@ impl Sim {
             t: 0.0,
             steps: 0,
             rng,
+            imu: Imu::new(&SensorConfig::default(), 0.0, Vector3::zeros()),
         };
         sim.reset(&stand)?;
         Ok(sim)
@@ -455,6 +458,9 @@ impl Sim {
         self.t = 0.0;
         self.steps = 0;
         self.rng = StdRng::seed_from_u64(self.config.noise.seed);
+        self.imu = Imu::new(&self.config.sensors, 0.0, state.base_linear_velocity);
+        self.imu
+            .sample_at_rest(&state.base_orientation, &Vector3::from(self.config.gravity));
         // Contact forces of the new state, so that the first observation is consistent.
         self.update_contacts(0.0);
         Ok(())
@@ -679,6 +685,14 @@ impl Sim {
             self.body_forces.copy_from_slice(&self.body_saved.1);
             return Err(SimError::Diverged { t, what });
         }
+        let g = Vector3::from(self.config.gravity);
+        self.imu.advance(
+            self.t,
+            &after.base_orientation,
+            &after.base_angular_velocity,
+            &after.base_linear_velocity,
+            &g,
+        );
         Ok(self.observe())
     }
 
@@ -833,12 +847,15 @@ impl Sim {
         (f_sum, t_sum)
     }
 
-    /// The observation of the current state (with sensor noise if configured).
+    /// The observation of the current state: the sensors ([`crate::SensorConfig`]: encoders,
+    /// contact switches, the IMU sample of this control period) and the base state as the
+    /// truth (with [`crate::NoiseConfig`]'s noise if configured).
     pub fn observe(&mut self) -> Observation {
         let s = self.state();
+        let sensors = self.config.sensors;
         let mut obs = Observation {
             t: self.t,
-            q: s.q,
+            q: s.q.map(|q| sensors.encoder(q)),
             qd: s.qd,
             tau: self.tau,
             base_position: s.base_position,
@@ -846,7 +863,10 @@ impl Sim {
             base_linear_velocity: s.base_linear_velocity,
             base_angular_velocity: s.base_angular_velocity,
             foot_forces: std::array::from_fn(|i| self.foot_forces[i].force),
-            contact: std::array::from_fn(|i| self.foot_forces[i].normal_force > 0.0),
+            contact: std::array::from_fn(|i| {
+                self.foot_forces[i].normal_force > sensors.contact_threshold
+            }),
+            imu: self.imu.sample(),
         };
         let n = self.config.noise;
         let rng = &mut self.rng;
@@ -875,6 +895,17 @@ impl Sim {
             obs.base_orientation = UnitQuaternion::from_scaled_axis(rv) * obs.base_orientation;
         }
         obs
+    }
+
+    /// The simulator's true base state (and joints), for evaluation and recording: what a
+    /// state estimator's output is compared with. The same as [`Sim::state`].
+    pub fn ground_truth(&self) -> RobotState {
+        self.state()
+    }
+
+    /// The IMU's current gyro and accelerometer biases \[rad/s, m/s²\] (trunk frame).
+    pub fn imu_biases(&self) -> (Vector3<f64>, Vector3<f64>) {
+        self.imu.biases()
     }
 
     /// Per foot: the contact force of the last substep.
