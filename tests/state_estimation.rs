@@ -1,15 +1,16 @@
 //! The controllers on the state estimate (docs/estimation.md): standing and framework 2
 //! walking with the IMU, encoders and contact switches only, the estimate held against the
-//! simulator's truth.
+//! simulator's truth; a slipping foot and a stuck contact sensor.
 
-use argos::ctrl::{EstimatorParams, WalkCommand};
-use argos::kin::{ARGOS_URDF, RobotModel};
-use argos::scenario::Flow;
-use argos::sim::SimConfig;
-use argos::walk::{WalkResult, WalkSetup, walk_observed};
-use nalgebra::Vector3;
+use argos::ctrl::{
+    BaseEstimate, Controller, CtrlError, EstimatedController, EstimatorParams,
+    ForceDistributionController, ForceDistributionParams, JointPdStand, WalkCommand,
+};
+use argos::kin::{JointCommand, Observation, RobotModel};
+use argos::scenario::{self, Flow, RunSummary};
+use argos::sim::{FrictionPatch, RobotState, Sim, SimConfig};
 
-/// How far the estimate was from the truth over a run.
+/// How far the estimate was from the truth over a run (after `from` seconds).
 #[derive(Debug, Default)]
 struct Errors {
     /// RMS of |v̂ − v| \[m/s\].
@@ -20,23 +21,26 @@ struct Errors {
     final_position: f64,
     /// Horizontal path length of the truth \[m\].
     distance: f64,
-    /// NEES of the velocity (3 dof) averaged over the run: 3 for a consistent filter.
+    /// The velocity's NEES (3 dof) averaged over the run: 3 for a consistent filter.
     mean_velocity_nees: f64,
+    /// Per tick: time, |v̂ − v|, the largest velocity standard deviation.
+    trace: Vec<(f64, f64, f64)>,
 }
 
 /// Sensors as a robot has them: the default MEMS IMU and 16-bit joint encoders.
-fn robot_sensors(mut sim: SimConfig) -> SimConfig {
+fn robot_sensors() -> SimConfig {
+    let mut sim = SimConfig::default();
     sim.sensors.encoder_resolution = std::f64::consts::TAU / 65536.0;
     sim
 }
 
-fn run(setup: &WalkSetup) -> (WalkResult, Errors) {
-    let model = RobotModel::argos().unwrap();
+/// Runs `ctrl` (which must be behind an estimator) on `sim` for `duration` and compares its
+/// estimate with the truth.
+fn measure(sim: &mut Sim, ctrl: &mut dyn Controller, duration: f64) -> (RunSummary, Errors) {
     let mut e = Errors::default();
     let (mut n, mut v2, mut nees) = (0usize, 0.0, 0.0);
-    let mut previous: Option<argos::sim::RobotState> = None;
-    let mut last_xy: Option<Vector3<f64>> = None;
-    let r = walk_observed(&model, setup, ARGOS_URDF, None, 50.0, |sim, _, _, ctrl| {
+    let mut previous: Option<RobotState> = None;
+    let summary = scenario::run(sim, ctrl, duration, |sim, _, _, ctrl| {
         let truth = sim.ground_truth();
         // The estimate is of the observation the controller was given, one period back.
         if let (Some(est), Some(then)) = (ctrl.estimate(), previous.as_ref()) {
@@ -50,29 +54,83 @@ fn run(setup: &WalkSetup) -> (WalkResult, Errors) {
             let (rt, pt, _) = then.base_orientation.euler_angles();
             e.max_tilt = e.max_tilt.max((re - rt).abs()).max((pe - pt).abs());
             e.final_position = (est.position - then.base_position).xy().norm();
+            e.distance += (truth.base_position - then.base_position).xy().norm();
+            e.trace.push((est.t, dv.norm(), est.velocity_sd.max()));
         }
-        if let Some(p) = last_xy {
-            e.distance += (truth.base_position - p).xy().norm();
-        }
-        last_xy = Some(truth.base_position);
         previous = Some(truth);
         Flow::Continue
-    })
-    .unwrap();
+    });
     e.velocity_rms = (v2 / n as f64).sqrt();
     e.mean_velocity_nees = nees / n as f64;
-    (r, e)
+    (summary, e)
+}
+
+/// Framework 2 at `vx` behind an estimator on `config`, and the simulator ready to start it.
+fn framework_2(vx: f64, config: SimConfig) -> (Sim, EstimatedController) {
+    let model = RobotModel::argos().unwrap();
+    let inner = ForceDistributionController::new(
+        model.clone(),
+        ForceDistributionParams::default(),
+        WalkCommand::forward(vx),
+    )
+    .unwrap();
+    let mut sim = Sim::new(model.clone(), config).unwrap();
+    sim.reset(&RobotState::standing(
+        &model,
+        inner.initial_joint_angles(),
+        0.0,
+        0.0,
+    ))
+    .unwrap();
+    let ctrl =
+        EstimatedController::new(&model, EstimatorParams::default(), Box::new(inner)).unwrap();
+    (sim, ctrl)
+}
+
+#[test]
+fn standing_10_s_on_the_estimate() {
+    let model = RobotModel::argos().unwrap();
+    let mut sim = Sim::new(model.clone(), robot_sensors()).unwrap();
+    let stand = JointPdStand::for_robot(&model).unwrap();
+    let mut ctrl =
+        EstimatedController::new(&model, EstimatorParams::default(), Box::new(stand)).unwrap();
+    let (s, e) = measure(&mut sim, &mut ctrl, 10.0);
+    println!(
+        "standing: velocity RMS {:.4} m/s, tilt {:.3}°, drift {:.4} m, NEES {:.2}",
+        e.velocity_rms,
+        e.max_tilt.to_degrees(),
+        e.final_position,
+        e.mean_velocity_nees
+    );
+    assert!(!s.fell);
+    assert!(
+        e.velocity_rms <= 0.05,
+        "velocity RMS {:.4} m/s",
+        e.velocity_rms
+    );
+    assert!(
+        e.max_tilt.to_degrees() <= 1.0,
+        "tilt {:.3}°",
+        e.max_tilt.to_degrees()
+    );
+    // Standing, the position must not drift at all (nothing is walked): within 1 cm.
+    assert!(e.final_position <= 0.01, "drift {:.4} m", e.final_position);
 }
 
 #[test]
 fn framework_2_walks_20_s_at_0_4_m_s_on_the_estimate() {
-    let mut setup = WalkSetup::force_distribution(WalkCommand::forward(0.4), 20.0)
-        .estimated(EstimatorParams::default());
-    setup.sim = robot_sensors(setup.sim);
-    let (r, e) = run(&setup);
-    println!("{e:?}\n{:?}", r.summary);
-    assert!(!r.summary.fell);
-    let vx = r.summary.steady_mean_base_velocity[0];
+    let (mut sim, mut ctrl) = framework_2(0.4, robot_sensors());
+    let (s, e) = measure(&mut sim, &mut ctrl, 20.0);
+    println!(
+        "walking: velocity RMS {:.4} m/s, tilt {:.3}°, drift {:.3} m over {:.2} m, NEES {:.2}",
+        e.velocity_rms,
+        e.max_tilt.to_degrees(),
+        e.final_position,
+        e.distance,
+        e.mean_velocity_nees
+    );
+    assert!(!s.fell);
+    let vx = s.steady_mean_base_velocity[0];
     assert!((vx - 0.4).abs() < 0.03 * 0.4, "v_x {vx}");
     assert!(
         e.velocity_rms <= 0.05,
@@ -89,5 +147,103 @@ fn framework_2_walks_20_s_at_0_4_m_s_on_the_estimate() {
         e.max_tilt.to_degrees() <= 1.0,
         "tilt {:.3}°",
         e.max_tilt.to_degrees()
+    );
+}
+
+#[test]
+fn a_foot_slipping_on_a_low_friction_patch_is_ridden_out() {
+    let mut config = robot_sensors();
+    config.friction_patches.push(FrictionPatch {
+        x: [1.6, 2.0],
+        y: [-1.0, 1.0],
+        mu_static: 0.15,
+        mu_kinetic: 0.1,
+    });
+    let (mut sim, mut ctrl) = framework_2(0.4, config);
+    let (s, e) = measure(&mut sim, &mut ctrl, 10.0);
+    let faults = ctrl.estimate().unwrap().faults;
+    println!(
+        "slip: max foot slip {:.3} m, {faults:?}, velocity RMS {:.4}",
+        s.max_foot_slip, e.velocity_rms
+    );
+    assert!(!s.fell);
+    assert!(
+        s.max_foot_slip >= 0.05,
+        "the patch must make a foot slip 5 cm: {:.3} m",
+        s.max_foot_slip
+    );
+    assert!(faults.slips > 0, "the slip gate never fired");
+    // The estimate recovers: its error over the last 2 s is as small as on good ground.
+    let tail: Vec<f64> = e.trace.iter().filter(|x| x.0 > 8.0).map(|x| x.1).collect();
+    let tail_rms = (tail.iter().map(|v| v * v).sum::<f64>() / tail.len() as f64).sqrt();
+    assert!(
+        tail_rms <= 0.05,
+        "velocity RMS after the patch {tail_rms:.4}"
+    );
+}
+
+/// `inner` with foot `leg`'s contact switch and force sensor stuck at "loaded" from `from` for
+/// `duration` seconds (the foot in fact swinging part of the time).
+struct StuckContact {
+    inner: EstimatedController,
+    leg: usize,
+    from: f64,
+    duration: f64,
+}
+
+impl Controller for StuckContact {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
+        self.inner.reset(obs)
+    }
+    fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
+        let mut o = *obs;
+        if t >= self.from && t < self.from + self.duration {
+            o.contact[self.leg] = true;
+            o.foot_forces[self.leg].z = 300.0;
+        }
+        self.inner.update(t, &o)
+    }
+    fn estimate(&self) -> Option<&BaseEstimate> {
+        self.inner.estimate()
+    }
+}
+
+#[test]
+fn a_contact_sensor_stuck_for_50_ms_is_caught_by_the_slip_gate() {
+    let (mut sim, inner) = framework_2(0.4, robot_sensors());
+    // Find a time at which foot 0 swings: run the same walk to 4 s and look.
+    let mut probe = framework_2(0.4, robot_sensors());
+    let mut swing_start = None;
+    scenario::run(&mut probe.0, &mut probe.1, 4.0, |_, obs, _, _| {
+        if obs.t > 3.0 && !obs.contact[0] && swing_start.is_none() {
+            swing_start = Some(obs.t);
+        }
+        Flow::Continue
+    });
+    let from = swing_start.expect("foot 0 swings") + 0.02;
+    let mut ctrl = StuckContact {
+        inner,
+        leg: 0,
+        from,
+        duration: 0.05,
+    };
+    let (s, e) = measure(&mut sim, &mut ctrl, 6.0);
+    let faults = ctrl.estimate().unwrap().faults;
+    let window: Vec<f64> = e
+        .trace
+        .iter()
+        .filter(|x| x.0 >= from && x.0 < from + 0.3)
+        .map(|x| x.1)
+        .collect();
+    let worst = window.iter().copied().fold(0.0, f64::max);
+    println!("stuck contact at {from:.3} s: worst |dv| {worst:.3} m/s, {faults:?}");
+    assert!(!s.fell);
+    assert!(faults.slips > 0, "the gate must see the swinging foot");
+    assert!(
+        worst < 0.15,
+        "velocity error {worst:.3} m/s while the sensor was stuck"
     );
 }

@@ -119,6 +119,28 @@ impl Push {
     }
 }
 
+/// A rectangle of the ground with its own friction (ice, wet rock, a low-μ patch), the rest of
+/// the contact law as everywhere.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionPatch {
+    /// x range \[m\] (world).
+    pub x: [f64; 2],
+    /// y range \[m\] (world).
+    pub y: [f64; 2],
+    /// Static friction coefficient on the patch.
+    pub mu_static: f64,
+    /// Kinetic friction coefficient on the patch (≤ `mu_static`).
+    pub mu_kinetic: f64,
+}
+
+impl FrictionPatch {
+    /// Whether the point (x, y) lies on the patch.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        (self.x[0]..=self.x[1]).contains(&x) && (self.y[0]..=self.y[1]).contains(&y)
+    }
+}
+
 /// Gaussian sensor noise (standard deviations; zero = noiseless, the default).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -162,6 +184,9 @@ pub struct SimConfig {
     pub torque_limit: Option<f64>,
     /// Pushes on the trunk.
     pub pushes: Vec<Push>,
+    /// Patches of the ground with other friction coefficients (the first that contains a
+    /// contact point applies).
+    pub friction_patches: Vec<FrictionPatch>,
     /// Gaussian noise on the observation's joint and base fields.
     pub noise: NoiseConfig,
     /// The robot's own sensors: IMU, encoder resolution, contact threshold.
@@ -188,6 +213,7 @@ impl Default for SimConfig {
             terrain: Terrain::default(),
             torque_limit: None,
             pushes: Vec::new(),
+            friction_patches: Vec::new(),
             noise: NoiseConfig::default(),
             sensors: SensorConfig::default(),
             momentum_correction: true,
@@ -220,6 +246,19 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
 }
 
 impl SimConfig {
+    /// The contact law at the ground point (x, y): [`SimConfig::contact`] with the friction of
+    /// the first patch there.
+    pub fn contact_at(&self, x: f64, y: f64) -> ContactConfig {
+        match self.friction_patches.iter().find(|p| p.contains(x, y)) {
+            Some(p) => ContactConfig {
+                mu_static: p.mu_static,
+                mu_kinetic: p.mu_kinetic,
+                ..self.contact
+            },
+            None => self.contact,
+        }
+    }
+
     /// The defaults with enough physics substeps for `model`'s feet: the contact force of a
     /// foot is explicit in the step, and its damping b acts on the calf (with the foot, mass
     /// m) as an explicit rate b h / m, which must stay below 2 (stability) and is kept ≤ 1
@@ -313,6 +352,23 @@ impl SimConfig {
                 return Err(SimError::Config {
                     field: format!("pushes[{i}]"),
                     reason: "values must be finite, duration ≥ 0".into(),
+                });
+            }
+        }
+        for (i, p) in self.friction_patches.iter().enumerate() {
+            let finite = p.x.iter().chain(&p.y).all(|v| v.is_finite());
+            if !finite || p.x[0] > p.x[1] || p.y[0] > p.y[1] {
+                return Err(SimError::Config {
+                    field: format!("friction_patches[{i}]"),
+                    reason: "ranges must be finite with min ≤ max".into(),
+                });
+            }
+            non_negative(&format!("friction_patches[{i}].mu_static"), p.mu_static)?;
+            non_negative(&format!("friction_patches[{i}].mu_kinetic"), p.mu_kinetic)?;
+            if p.mu_kinetic > p.mu_static {
+                return Err(SimError::Config {
+                    field: format!("friction_patches[{i}].mu_kinetic"),
+                    reason: "must not exceed mu_static".into(),
                 });
             }
         }

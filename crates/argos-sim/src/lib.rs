@@ -27,7 +27,7 @@ pub mod sensors;
 pub mod sim;
 pub mod terrain;
 
-pub use config::{ContactConfig, FrictionModel, NoiseConfig, Push, SimConfig};
+pub use config::{ContactConfig, FrictionModel, FrictionPatch, NoiseConfig, Push, SimConfig};
 pub use contact::{FootContactState, FootForce};
 pub use error::{Result, SimError};
 pub use sensors::{ImuConfig, SensorConfig};

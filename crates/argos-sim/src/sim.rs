@@ -610,8 +610,13 @@ impl Sim {
                 Some(g) => self.point_velocity(self.links[i][2], self.link_ids[i][2], &g.point),
                 None => Vector3::zeros(),
             };
-            self.foot_forces[i] =
-                foot_force(&self.config.contact, geom, &vel, &mut self.contact[i], dt);
+            let law = match geom {
+                Some(g) if !self.config.friction_patches.is_empty() => {
+                    self.config.contact_at(g.point.x, g.point.y)
+                }
+                _ => self.config.contact,
+            };
+            self.foot_forces[i] = foot_force(&law, geom, &vel, &mut self.contact[i], dt);
         }
         for s in 0..self.body_spheres.len() {
             let b = self.body_spheres[s];
