@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use argos_ctrl::{
-    Controller, EstimatedController, EstimatorParams, FaultCounts, ForceDistributionController,
-    ForceDistributionParams, ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
+    Controller, EstimatedController, EstimatorFaults, EstimatorParams, FaultCounts,
+    ForceDistributionController, ForceDistributionParams, ToeTrajectoryController,
+    ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{JointCommand, NUM_JOINTS, Observation, RobotModel};
 use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
@@ -202,6 +203,8 @@ pub struct WalkResult {
     pub command: WalkCommand,
     /// The recoverable faults the controller survived.
     pub faults: FaultCounts,
+    /// The faults the state estimator survived, for a run on the estimate.
+    pub estimator: Option<EstimatorFaults>,
 }
 
 /// Runs `setup` with `model`, recording to `out` at `record_rate` \[Hz\] if given.
@@ -270,6 +273,7 @@ pub fn walk_observed(
         summary,
         command: setup.command,
         faults: ctrl.faults(),
+        estimator: ctrl.estimate().map(|e| e.faults),
     })
 }
 

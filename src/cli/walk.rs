@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use argos_ctrl::{CtrlError, WalkCommand};
+use argos_ctrl::{CtrlError, EstimatorParams, WalkCommand};
 use argos_kin::{RobotModel, check_finite};
 use clap::ValueEnum;
 use serde_json::json;
@@ -89,6 +89,14 @@ pub struct WalkArgs {
     /// toe); --terrain and --push are applied on top.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// Run the controller on the state estimate (IMU, joint encoders and contact switches;
+    /// docs/estimation.md) instead of the simulator's true base state.
+    #[arg(long)]
+    pub estimator: bool,
+    /// Estimator parameters (TOML of `EstimatorParams`, over its defaults); implies
+    /// --estimator.
+    #[arg(long, value_name = "FILE")]
+    pub estimator_params: Option<PathBuf>,
     /// Record the run to this MCAP file (open it in Foxglove).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -183,6 +191,15 @@ fn setup(model: &RobotModel, a: &WalkArgs) -> Result<WalkSetup, CliError> {
     for p in &a.push {
         setup = setup.push([p[0], p[1], 0.0], p[2], p[3]);
     }
+    if let Some(path) = &a.estimator_params {
+        let over: serde_json::Value =
+            toml::from_str(&params_text(path)?).map_err(|e| bad_toml(path, e))?;
+        let params = crate::walk::overlay(&EstimatorParams::default(), over)
+            .map_err(|e| CtrlError::Parameter(format!("{}: {e}", path.display())))?;
+        setup = setup.estimated(params);
+    } else if a.estimator {
+        setup = setup.estimated(EstimatorParams::default());
+    }
     Ok(setup)
 }
 
@@ -274,6 +291,12 @@ fn walk_text(a: &WalkArgs, r: &WalkResult) -> Result<String, CliError> {
         "faults survived: {} IK, {} contact-loss recoveries, {} QP fallbacks\n",
         r.faults.ik, r.faults.contact_recoveries, r.faults.qp_failures
     ));
+    if let Some(e) = &r.estimator {
+        s.push_str(&format!(
+            "on the state estimate: {} IMU samples rejected, {} missing, {} slipping-foot updates, {} covariance repairs\n",
+            e.imu_rejected, e.imu_missing, e.slips, e.covariance_repairs
+        ));
+    }
     Ok(s)
 }
 

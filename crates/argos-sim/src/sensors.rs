@@ -44,6 +44,8 @@ pub struct ImuConfig {
     pub gyro_range: f64,
     /// Accelerometer range: readings saturate at ± this \[m/s²\].
     pub accel_range: f64,
+    /// The first sample after a reset is the mean of this long at rest \[s\].
+    pub startup_average: f64,
 }
 
 impl Default for ImuConfig {
@@ -58,6 +60,7 @@ impl Default for ImuConfig {
             accel_bias: [0.0; 3],
             gyro_range: 2000f64.to_radians(),
             accel_range: 16.0 * argos_kin::GRAVITY,
+            startup_average: 1.0,
         }
     }
 }
@@ -129,6 +132,7 @@ impl SensorConfig {
             ("imu.gyro_bias_random_walk", i.gyro_bias_random_walk),
             ("imu.accel_noise_density", i.accel_noise_density),
             ("imu.accel_bias_random_walk", i.accel_bias_random_walk),
+            ("imu.startup_average", i.startup_average),
             ("encoder_resolution", self.encoder_resolution),
             ("contact_threshold", self.contact_threshold),
         ] {
@@ -212,20 +216,26 @@ impl Imu {
         self.last = (t, *v);
     }
 
-    /// A sample of a trunk at rest in `orientation` (the reading at start-up).
+    /// The reading of a trunk at rest in `orientation` at start-up: the mean of
+    /// `startup_average` seconds of samples (the alignment a robot makes standing still
+    /// before it walks), so its white noise is that of one sample over √(rate · time).
     pub(crate) fn sample_at_rest(
         &mut self,
         orientation: &UnitQuaternion<f64>,
         gravity: &Vector3<f64>,
     ) {
-        let dt = 1.0 / self.config.rate;
-        self.sample = Some(self.measure(
-            orientation,
-            &Vector3::zeros(),
-            &Vector3::zeros(),
-            gravity,
-            dt,
-        ));
+        let c = self.config;
+        let n = (c.rate * c.startup_average).max(1.0);
+        self.config = ImuConfig {
+            gyro_noise_density: c.gyro_noise_density / n.sqrt(),
+            accel_noise_density: c.accel_noise_density / n.sqrt(),
+            gyro_bias_random_walk: 0.0,
+            accel_bias_random_walk: 0.0,
+            ..c
+        };
+        let z = Vector3::zeros();
+        self.sample = Some(self.measure(orientation, &z, &z, gravity, 1.0 / c.rate));
+        self.config = c;
     }
 
     /// A reading of the trunk's `omega` and `accel_world` (world frame), `dt` after the

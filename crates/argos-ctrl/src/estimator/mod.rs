@@ -540,3 +540,116 @@ fn check_joints(obs: &Observation) -> Result<(), CtrlError> {
         .and_then(|_| check_finite("estimator joint speeds", &obs.qd))
         .map_err(|e| CtrlError::Observation(e.to_string()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An observation of Argos standing still in its stance, level, with an ideal IMU sample.
+    fn standing(t: f64) -> Observation {
+        let model = RobotModel::argos().unwrap();
+        let mut obs = Observation::at_rest();
+        obs.t = t;
+        obs.q = model.stance;
+        obs.contact = [true; NUM_LEGS];
+        let load = model.total_mass() * GRAVITY / NUM_LEGS as f64;
+        obs.foot_forces = [Vector3::new(0.0, 0.0, load); NUM_LEGS];
+        obs.imu = Some(ImuSample {
+            gyro: Vector3::zeros(),
+            accel: Vector3::new(0.0, 0.0, GRAVITY),
+        });
+        obs
+    }
+
+    fn estimator() -> StateEstimator {
+        let model = RobotModel::argos().unwrap();
+        let mut e = StateEstimator::new(&model, EstimatorParams::default()).unwrap();
+        e.reset(&standing(0.0)).unwrap();
+        e
+    }
+
+    #[test]
+    fn bad_and_missing_imu_samples_are_counted_and_the_filter_keeps_predicting() {
+        let mut e = estimator();
+        let mut t = 0.0;
+        let mut step = |e: &mut StateEstimator, imu: Option<ImuSample>| {
+            t += 1e-3;
+            let mut obs = standing(t);
+            obs.imu = imu;
+            *e.update(&obs).unwrap()
+        };
+        let nan = ImuSample {
+            gyro: Vector3::new(f64::NAN, 0.0, 0.0),
+            accel: Vector3::new(0.0, 0.0, GRAVITY),
+        };
+        let saturated = ImuSample {
+            gyro: Vector3::zeros(),
+            accel: Vector3::new(0.0, 0.0, 16.0 * GRAVITY),
+        };
+        let a = step(&mut e, Some(nan));
+        let b = step(&mut e, Some(saturated));
+        let c = step(&mut e, None);
+        let d = step(&mut e, None);
+        assert_eq!(d.faults.imu_rejected, 2);
+        // The last good sample was at t = 0: from 2 ms on the gap exceeds 1.5 periods.
+        assert_eq!(d.faults.imu_missing, 3);
+        for x in [a, b, c, d] {
+            assert!(x.position.iter().all(|v| v.is_finite()));
+            assert!(x.orientation.angle() < 1e-9, "held the level sample");
+            assert!(x.linear_velocity.norm() < 1e-3, "{}", x.linear_velocity);
+        }
+    }
+
+    #[test]
+    fn a_covariance_that_is_not_positive_definite_is_repaired_and_counted() {
+        let mut e = estimator();
+        let mut p = Covariance::identity() * 1e-4;
+        p[(3, 3)] = -1.0;
+        e.set_covariance(p);
+        let est = *e.update(&standing(1e-3)).unwrap();
+        assert_eq!(est.faults.covariance_repairs, 1);
+        assert!(e.filter().p.cholesky().is_some());
+        assert!(est.velocity_sd.iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn bad_joint_readings_and_time_are_typed_errors() {
+        let mut e = estimator();
+        let mut obs = standing(1e-3);
+        obs.q[4] = f64::NAN;
+        assert!(matches!(e.update(&obs), Err(CtrlError::Observation(_))));
+        assert!(matches!(
+            e.update(&standing(0.0)),
+            Err(CtrlError::Observation(_))
+        ));
+        let bad = EstimatorParams {
+            foot_velocity_sd: -1.0,
+            ..Default::default()
+        };
+        let model = RobotModel::argos().unwrap();
+        assert!(matches!(
+            StateEstimator::new(&model, bad),
+            Err(CtrlError::Parameter(_))
+        ));
+    }
+
+    #[test]
+    fn standing_still_the_estimate_stays_put() {
+        let mut e = estimator();
+        let p0 = e.estimate().position;
+        for k in 1..=2000 {
+            e.update(&standing(k as f64 * 1e-3)).unwrap();
+        }
+        let est = e.estimate();
+        assert!((est.position - p0).norm() < 1e-9, "{}", est.position - p0);
+        assert!(est.linear_velocity.norm() < 1e-9);
+        // The height is the stance's: the feet's contact points at z = 0.
+        let model = RobotModel::argos().unwrap();
+        let feet = model.foot_positions_body(&model.stance);
+        let z = -(0..NUM_LEGS)
+            .map(|i| feet[i].z - model.legs[i].foot_radius)
+            .sum::<f64>()
+            / NUM_LEGS as f64;
+        assert!((est.position.z - z).abs() < 1e-12);
+    }
+}
