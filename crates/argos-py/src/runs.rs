@@ -9,7 +9,9 @@ use argos::cli::CliError;
 use argos::record::RunData;
 use argos::scenario::Flow;
 use argos::walk::{TerrainKind, WalkController, WalkResult, WalkSetup};
-use argos_ctrl::{ForceDistributionParams, LegMode, Telemetry, ToeTrajectoryParams, WalkCommand};
+use argos_ctrl::{
+    EstimatorParams, ForceDistributionParams, LegMode, Telemetry, ToeTrajectoryParams, WalkCommand,
+};
 use argos_kin::{
     JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
     check_finite,
@@ -178,6 +180,10 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
 /// ``robot``: the robot, a name (``known_robots()``) or a ``RobotModel`` (default Argos); for
 /// another robot framework 2's parameters and the simulator's substeps are carried over from
 /// Argos's (``ForceDistributionParams::for_robot``, docs/robots.md), ``params`` on top.
+/// ``estimator``: True to run the controller on the state estimate from the IMU, the joint
+/// encoders and the contact switches instead of the simulator's true base state, or a dict of
+/// the estimator's parameters over its defaults (docs/estimation.md); the returned robot
+/// arrays stay the truth.
 ///
 /// Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
 /// ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
@@ -185,7 +191,9 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
 /// no rows for "toe") with ``summary``: the run summary (the keys of ``Sim.run``'s, among them
 /// ``steady_mean_base_velocity``, ``steady_mean_yaw_rate`` [rad/s], ``fell`` and ``qp``:
 /// ``{solves, failures, median_us, p99_us, max_iterations}``, None for "toe"); ``faults``:
-/// ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``.
+/// ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``; with an
+/// estimator, ``estimator_faults``: ``{imu_rejected, imu_missing, covariance_repairs, slips,
+/// update_failures}``.
 ///
 /// Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
 /// terrain or the pushes, a negative push time or a non-positive ``record_rate``;
@@ -216,11 +224,13 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
         sim_config = None,
         record = None,
         record_rate = 250.0,
-        robot = None
+        robot = None,
+        estimator = None
     ),
     text_signature = "(controller=\"vmc\", vx=0.4, vy=0.0, yaw_rate=0.0, duration=10.0, \
                       terrain=\"flat\", angle_deg=10.0, step_height=-0.03, pushes=None, \
-                      params=None, sim_config=None, record=None, record_rate=250.0, robot=None)"
+                      params=None, sim_config=None, record=None, record_rate=250.0, robot=None, \
+                      estimator=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
@@ -239,6 +249,7 @@ fn walk<'py>(
     record: Option<PathBuf>,
     record_rate: f64,
     robot: Option<&Bound<'py, PyAny>>,
+    estimator: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = robot_arg(robot)?;
     let command = walk_command(vx, vy, yaw_rate)?;
@@ -250,6 +261,9 @@ fn walk<'py>(
         setup = setup.on(kind);
     }
     setup = with_pushes(setup, pushes)?;
+    if let Some(params) = estimator_arg(estimator)? {
+        setup = setup.estimated(params);
+    }
     positive_rate("recording rate", record_rate)?;
     let mut signals = SignalCheck::default();
     let result =
@@ -271,8 +285,26 @@ fn walk<'py>(
     f.set_item("contact_recoveries", result.faults.contact_recoveries)?;
     f.set_item("qp_failures", result.faults.qp_failures)?;
     d.set_item("faults", f)?;
+    if let Some(e) = &result.estimator {
+        d.set_item("estimator_faults", json_to_py(py, serde_json::to_value(e))?)?;
+    }
     d.set_item("command", command_to_py(py, &result.command)?)?;
     Ok(d)
+}
+
+/// The estimator of an `estimator=` argument: None or False for none, True for the defaults, a
+/// dict of `EstimatorParams` fields over the defaults.
+fn estimator_arg(estimator: Option<&Bound<'_, PyAny>>) -> PyResult<Option<EstimatorParams>> {
+    let Some(e) = estimator.filter(|e| !e.is_none()) else {
+        return Ok(None);
+    };
+    if let Ok(on) = e.extract::<bool>() {
+        return Ok(on.then(EstimatorParams::default));
+    }
+    let over = params_json(Some(e))?.unwrap_or(serde_json::Value::Null);
+    argos::walk::overlay(&EstimatorParams::default(), over)
+        .map(Some)
+        .map_err(bad_params)
 }
 
 /// The robot of a `robot=` argument: None for Argos, a name (``known_robots()``) or a

@@ -51,7 +51,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// the unit quaternion body -> world in the order **(w, x, y, z)**; ``base_euler`` [rad] (3,),
 /// Euler ZYX [roll, pitch, yaw]; ``base_linear_velocity`` [m/s] and ``base_angular_velocity``
 /// [rad/s] (3,), world frame; ``foot_forces`` [N] (4, 3), the ground reaction on each foot,
-/// world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool. Sensor noise, if configured,
+/// world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool; ``imu``: None or the trunk IMU's
+/// sample of this control period, ``{"gyro": (3,) rad/s, "accel": (3,) m/s²}`` in the trunk
+/// frame (the specific force: +g up at rest; docs/estimation.md). Sensor noise, if configured,
 /// applies to observations only, not to ``state()`` and the other queries.
 #[pyclass(module = "argos", name = "Sim")]
 struct PySim {

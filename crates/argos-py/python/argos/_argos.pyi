@@ -578,7 +578,9 @@ class Sim:
     the unit quaternion body -> world in the order **(w, x, y, z)**; ``base_euler`` [rad] (3,),
     Euler ZYX [roll, pitch, yaw]; ``base_linear_velocity`` [m/s] and ``base_angular_velocity``
     [rad/s] (3,), world frame; ``foot_forces`` [N] (4, 3), the ground reaction on each foot,
-    world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool. Sensor noise, if configured,
+    world frame, rows FL, FR, RL, RR; ``contact`` (4,) bool; ``imu``: None or the trunk IMU's
+    sample of this control period, ``{"gyro": (3,) rad/s, "accel": (3,) m/s²}`` in the trunk
+    frame (the specific force: +g up at rest; docs/estimation.md). Sensor noise, if configured,
     applies to observations only, not to ``state()`` and the other queries.
     """
 
@@ -1152,6 +1154,7 @@ def walk(
     record: str | os.PathLike[str] | None = None,
     record_rate: float = 250.0,
     robot: str | RobotModel | None = None,
+    estimator: bool | Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
     (the steps of ``argos::walk::walk``, entirely in Rust with the GIL released), and returns the
@@ -1174,6 +1177,10 @@ def walk(
     ``robot``: the robot, a name (``known_robots()``) or a ``RobotModel`` (default Argos); for
     another robot framework 2's parameters and the simulator's substeps are carried over from
     Argos's (``ForceDistributionParams::for_robot``, docs/robots.md), ``params`` on top.
+    ``estimator``: True to run the controller on the state estimate from the IMU, the joint
+    encoders and the contact switches instead of the simulator's true base state, or a dict of
+    the estimator's parameters over its defaults (docs/estimation.md); the returned robot
+    arrays stay the truth.
 
     Returns the dict of ``read_run`` (robot arrays of N rows; the controller's internals
     ``controller_t``, ``stride_phase``, ``leg_mode`` (0 swing, 1 stance, 2 recovery),
@@ -1181,7 +1188,9 @@ def walk(
     no rows for "toe") with ``summary``: the run summary (the keys of ``Sim.run``'s, among them
     ``steady_mean_base_velocity``, ``steady_mean_yaw_rate`` [rad/s], ``fell`` and ``qp``:
     ``{solves, failures, median_us, p99_us, max_iterations}``, None for "toe"); ``faults``:
-    ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``.
+    ``{ik, contact_recoveries, qp_failures}``; ``command``: ``{vx, vy, yaw_rate}``; with an
+    estimator, ``estimator_faults``: ``{imu_rejected, imu_missing, covariance_repairs, slips,
+    update_failures}``.
 
     Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
     terrain or the pushes, a negative push time or a non-positive ``record_rate``;

@@ -39,6 +39,15 @@ pub(crate) fn observation_dict<'py>(
     )?;
     d.set_item("foot_forces", rows_to_arr2(py, &o.foot_forces))?;
     d.set_item("contact", PyArray1::<bool>::from_slice(py, &o.contact))?;
+    match &o.imu {
+        Some(s) => {
+            let imu = PyDict::new(py);
+            imu.set_item("gyro", arr1(py, s.gyro.as_slice()))?;
+            imu.set_item("accel", arr1(py, s.accel.as_slice()))?;
+            d.set_item("imu", imu)?;
+        }
+        None => d.set_item("imu", py.None())?,
+    }
     Ok(d)
 }
 
@@ -146,7 +155,32 @@ pub(crate) fn observation_from_py(obs: &Bound<'_, PyAny>) -> PyResult<Observatio
         base_angular_velocity: v3("base_angular_velocity", "observation base_angular_velocity")?,
         foot_forces,
         contact: std::array::from_fn(|i| contact[i]),
+        imu: imu_from_py(obs)?,
     })
+}
+
+/// The optional ``imu`` entry of an observation dict: None (or absent) or
+/// ``{"gyro": (3,), "accel": (3,)}``.
+fn imu_from_py(obs: &Bound<'_, PyAny>) -> PyResult<Option<argos_kin::ImuSample>> {
+    let Ok(imu) = obs.get_item("imu") else {
+        return Ok(None);
+    };
+    if imu.is_none() {
+        return Ok(None);
+    }
+    let v3 = |key: &str| -> PyResult<Vector3<f64>> {
+        let item = imu
+            .get_item(key)
+            .map_err(|_| InvalidInputError::new_err(format!("observation imu lacks `{key}`")))?;
+        Ok(Vector3::from(floats_n::<3>(
+            &item,
+            &format!("observation imu {key}"),
+        )?))
+    };
+    Ok(Some(argos_kin::ImuSample {
+        gyro: v3("gyro")?,
+        accel: v3("accel")?,
+    }))
 }
 
 /// A joint command as the keyword arguments of `Sim.step`: 12-arrays ``q_des`` [rad],
