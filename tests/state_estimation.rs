@@ -27,10 +27,14 @@ struct Errors {
     trace: Vec<(f64, f64, f64)>,
 }
 
-/// Sensors as a robot has them: the default MEMS IMU and 16-bit joint encoders.
+/// Sensors as a robot has them: the default MEMS IMU with turn-on biases as a calibrated one
+/// leaves them (0.03 °/s, 3 mg: an accelerometer bias b tilts the estimate by b / g, which no
+/// filter can tell from a tilt at rest) and 16-bit joint encoders.
 fn robot_sensors() -> SimConfig {
     let mut sim = SimConfig::default();
     sim.sensors.encoder_resolution = std::f64::consts::TAU / 65536.0;
+    sim.sensors.imu.gyro_bias = [5e-4, -3e-4, 4e-4];
+    sim.sensors.imu.accel_bias = [0.03, -0.02, 0.03];
     sim
 }
 
@@ -246,4 +250,52 @@ fn a_contact_sensor_stuck_for_50_ms_is_caught_by_the_slip_gate() {
         worst < 0.15,
         "velocity error {worst:.3} m/s while the sensor was stuck"
     );
+}
+
+#[test]
+fn framework_2_on_the_estimate_rides_out_its_pushes_the_step_and_the_slopes() {
+    use argos::walk::{TerrainKind, WalkSetup, walk};
+    let model = RobotModel::argos().unwrap();
+    let a = 10f64.to_radians();
+    let on_estimate = |vx: f64, secs: f64| {
+        let mut s = WalkSetup::force_distribution(WalkCommand::forward(vx), secs)
+            .estimated(EstimatorParams::default());
+        s.sim = robot_sensors();
+        s
+    };
+    // Framework 2's limits on the truth (docs/controllers.md): pushes of 350 N lateral and
+    // 300 N forward for 0.2 s, a 3 cm step down, 10° slopes.
+    for (name, setup) in [
+        (
+            "350 N lateral",
+            on_estimate(0.4, 6.0).push([0.0, 350.0, 0.0], 3.0, 0.2),
+        ),
+        (
+            "300 N forward",
+            on_estimate(0.4, 6.0).push([300.0, 0.0, 0.0], 3.0, 0.2),
+        ),
+        (
+            "3 cm step down",
+            on_estimate(0.4, 8.0).on(TerrainKind::Step { height: -0.03 }),
+        ),
+        (
+            "10° up",
+            on_estimate(0.3, 12.0).on(TerrainKind::Ramp { angle: a }),
+        ),
+        (
+            "10° down",
+            on_estimate(0.3, 12.0).on(TerrainKind::Ramp { angle: -a }),
+        ),
+    ] {
+        let r = walk(&model, &setup, &model.urdf, None, 50.0, &mut |_| {
+            Flow::Continue
+        })
+        .unwrap();
+        let s = &r.summary;
+        let vx = s.steady_mean_base_velocity[0];
+        println!("{name}: fell {}, v_x {vx:.3}, {:?}", s.fell, r.estimator);
+        assert!(!s.fell, "{name}: fell on the estimate");
+        assert_eq!(s.stop, argos::scenario::StopReason::Completed, "{name}");
+        assert!(r.estimator.is_some());
+    }
 }

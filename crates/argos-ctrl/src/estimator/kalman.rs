@@ -5,9 +5,12 @@
 //! two measurements: its position relative to the trunk (forward kinematics) and the trunk
 //! velocity that keeps it still.
 //!
-//! The state, 18 numbers: x = \[p, v, f₁, f₂, f₃, f₄\].
-//! - Prediction over dt with the world acceleration a: p ← p + v dt + ½ a dt², v ← v + a dt,
-//!   the feet stay; a swing foot's process noise is inflated so that it is free to move.
+//! The state, 21 numbers: x = \[p, v, b, f₁, f₂, f₃, f₄\], b the accelerometer's bias in the
+//! trunk frame (it also takes up a small tilt error, which looks the same to the filter).
+//! - Prediction over dt with the measured specific force rotated into the world, a_m, and the
+//!   trunk orientation R: a = a_m − R b + g, p ← p + v dt + ½ a dt², v ← v + a dt, b and the
+//!   feet stay (a stance foot's contact point moves with its rolling centre); a swing foot's
+//!   process noise is inflated so that it is free to move.
 //! - Measurement of foot i: yᵖ = fᵢ − p (the kinematic foot position, rotated into the world)
 //!   and yᵛ = v (minus the foot's velocity relative to the trunk, rotated).
 //!
@@ -17,8 +20,10 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-/// State dimension: position, velocity, four feet.
-pub const STATE_DIM: usize = 18;
+/// State dimension: position, velocity, accelerometer bias, four feet.
+pub const STATE_DIM: usize = 21;
+/// Index of the accelerometer bias in the state.
+pub const BIAS: usize = 6;
 /// The state vector.
 pub type State = SVector<f64, STATE_DIM>;
 /// The state covariance.
@@ -29,7 +34,20 @@ type MeasJac = SMatrix<f64, 6, STATE_DIM>;
 
 /// Index of the first component of foot `i` in the state.
 pub fn foot_index(i: usize) -> usize {
-    6 + 3 * i
+    9 + 3 * i
+}
+
+/// The process noise intensities of one prediction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProcessNoise {
+    /// Trunk position \[m/√s\].
+    pub position: f64,
+    /// Trunk velocity per world axis \[m/s/√s\].
+    pub velocity: Vector3<f64>,
+    /// Accelerometer bias \[m/s²/√s\].
+    pub bias: f64,
+    /// Each foot's position \[m/√s\].
+    pub feet: [f64; 4],
 }
 
 /// The filter: state and covariance.
@@ -56,27 +74,33 @@ pub struct FootMeasurement {
 }
 
 impl LegOdometryKf {
-    /// The state transition matrix over `dt`.
-    pub fn transition(dt: f64) -> Covariance {
+    /// The state transition matrix over `dt` with the trunk orientation `r`.
+    pub fn transition(r: &Matrix3<f64>, dt: f64) -> Covariance {
         let mut a = Covariance::identity();
         a.fixed_view_mut::<3, 3>(0, 3)
             .copy_from(&(Matrix3::identity() * dt));
+        a.fixed_view_mut::<3, 3>(0, BIAS)
+            .copy_from(&(-r * (0.5 * dt * dt)));
+        a.fixed_view_mut::<3, 3>(3, BIAS).copy_from(&(-r * dt));
         a
     }
 
-    /// The prediction of the state over `dt` with world acceleration `accel` and the feet's
-    /// known velocities `feet` (a rolling foot's contact point moves with its centre).
+    /// The prediction of the state over `dt` with the world acceleration `accel` before the
+    /// bias correction (the specific force rotated by `r`, plus gravity) and the feet's known
+    /// velocities `feet` (a rolling foot's contact point moves with its centre).
     pub fn predicted_state(
         x: &State,
         accel: &Vector3<f64>,
+        r: &Matrix3<f64>,
         feet: &[Vector3<f64>; 4],
         dt: f64,
     ) -> State {
         let mut next = *x;
         let v = x.fixed_rows::<3>(3).into_owned();
+        let a = accel - r * x.fixed_rows::<3>(BIAS);
         next.fixed_rows_mut::<3>(0)
-            .copy_from(&(x.fixed_rows::<3>(0) + v * dt + accel * (0.5 * dt * dt)));
-        next.fixed_rows_mut::<3>(3).copy_from(&(v + accel * dt));
+            .copy_from(&(x.fixed_rows::<3>(0) + v * dt + a * (0.5 * dt * dt)));
+        next.fixed_rows_mut::<3>(3).copy_from(&(v + a * dt));
         for (i, u) in feet.iter().enumerate() {
             let f = foot_index(i);
             next.fixed_rows_mut::<3>(f)
@@ -85,24 +109,24 @@ impl LegOdometryKf {
         next
     }
 
-    /// Predicts over `dt`: position and velocity with their white-noise intensities
-    /// `q_position` \[m/√s\] and `q_velocity` (per world axis) \[m/s/√s\], each foot moving at
-    /// `feet[i]` with noise `q_feet[i]` \[m/√s\].
+    /// Predicts over `dt` (see [`LegOdometryKf::predicted_state`]) with the white-noise
+    /// intensities of `noise`.
     pub fn predict(
         &mut self,
         accel: &Vector3<f64>,
+        r: &Matrix3<f64>,
         feet: &[Vector3<f64>; 4],
         dt: f64,
-        q_position: f64,
-        q_velocity: &Vector3<f64>,
-        q_feet: &[f64; 4],
+        noise: &ProcessNoise,
     ) {
-        self.x = Self::predicted_state(&self.x, accel, feet, dt);
-        let a = Self::transition(dt);
+        self.x = Self::predicted_state(&self.x, accel, r, feet, dt);
+        let a = Self::transition(r, dt);
         self.p = a * self.p * a.transpose();
+        let (q_position, q_velocity, q_feet) = (noise.position, &noise.velocity, &noise.feet);
         for k in 0..3 {
             self.p[(k, k)] += q_position * q_position * dt;
             self.p[(3 + k, 3 + k)] += q_velocity[k] * q_velocity[k] * dt;
+            self.p[(BIAS + k, BIAS + k)] += noise.bias * noise.bias * dt;
             for (i, q) in q_feet.iter().enumerate() {
                 let j = foot_index(i) + k;
                 self.p[(j, j)] += q * q * dt;
@@ -214,14 +238,15 @@ mod tests {
         let kf = filter();
         let (accel, dt, h) = (Vector3::new(0.3, -0.4, 0.2), 2e-3, 1e-6);
         let feet = [Vector3::new(0.01, 0.0, -0.02); 4];
-        let a = LegOdometryKf::transition(dt);
+        let r = *nalgebra::Rotation3::from_euler_angles(0.1, -0.2, 0.7).matrix();
+        let a = LegOdometryKf::transition(&r, dt);
         for j in 0..STATE_DIM {
             let mut plus = kf.x;
             plus[j] += h;
             let mut minus = kf.x;
             minus[j] -= h;
-            let col = (LegOdometryKf::predicted_state(&plus, &accel, &feet, dt)
-                - LegOdometryKf::predicted_state(&minus, &accel, &feet, dt))
+            let col = (LegOdometryKf::predicted_state(&plus, &accel, &r, &feet, dt)
+                - LegOdometryKf::predicted_state(&minus, &accel, &r, &feet, dt))
                 / (2.0 * h);
             assert!((col - a.column(j)).amax() < 1e-9, "transition column {j}");
             for i in 0..4 {

@@ -27,7 +27,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::CtrlError;
-use kalman::{Covariance, State, foot_index};
+use kalman::{BIAS, Covariance, ProcessNoise, State, foot_index};
 
 /// The estimator's tuning. The noises are the filter's model of its inputs, not the sensors'
 /// data-sheet values: the leg odometry's errors (foot rolling, impacts, link compliance) are
@@ -58,6 +58,11 @@ pub struct EstimatorParams {
     /// Process noise of the trunk's vertical velocity (the accelerometer's own noise; a tilt
     /// error changes it only to second order) \[m/s/√s\].
     pub process_vertical_velocity: f64,
+    /// Process noise of the accelerometer-bias state (the sensor's bias walk and the slowly
+    /// changing tilt error it also takes up) \[m/s²/√s\].
+    pub process_accel_bias: f64,
+    /// Initial standard deviation of the accelerometer bias \[m/s²\].
+    pub initial_accel_bias_sd: f64,
     /// Process noise of a stance foot's position \[m/√s\].
     pub process_stance_foot: f64,
     /// Process noise of a swing foot's position \[m/√s\] (large: it moves freely).
@@ -102,6 +107,8 @@ impl Default for EstimatorParams {
             process_position: 0.005,
             process_velocity: 0.15,
             process_vertical_velocity: 0.02,
+            process_accel_bias: 0.01,
+            initial_accel_bias_sd: 0.1,
             process_stance_foot: 0.005,
             process_swing_foot: 5.0,
             foot_position_sd: 0.01,
@@ -128,6 +135,8 @@ impl EstimatorParams {
             ("process_position", self.process_position),
             ("process_velocity", self.process_velocity),
             ("process_vertical_velocity", self.process_vertical_velocity),
+            ("process_accel_bias", self.process_accel_bias),
+            ("initial_accel_bias_sd", self.initial_accel_bias_sd),
             ("process_stance_foot", self.process_stance_foot),
             ("process_swing_foot", self.process_swing_foot),
             ("foot_position_sd", self.foot_position_sd),
@@ -308,6 +317,7 @@ impl StateEstimator {
         for k in 0..3 {
             cov[(k, k)] = pm.initial_position_sd.powi(2);
             cov[(3 + k, 3 + k)] = pm.initial_velocity_sd.powi(2);
+            cov[(BIAS + k, BIAS + k)] = pm.initial_accel_bias_sd.powi(2);
             for i in 0..NUM_LEGS {
                 let j = foot_index(i) + k;
                 cov[(j, j)] = pm.initial_position_sd.powi(2) + pm.foot_position_sd.powi(2);
@@ -431,19 +441,18 @@ impl StateEstimator {
                 Vector3::zeros()
             }
         });
-        let q_velocity = Vector3::new(
-            p.process_velocity,
-            p.process_velocity,
-            p.process_vertical_velocity,
-        );
-        self.kf.predict(
-            &accel,
-            &rolling,
-            dt,
-            p.process_position,
-            &q_velocity,
-            &q_feet,
-        );
+        let noise = ProcessNoise {
+            position: p.process_position,
+            velocity: Vector3::new(
+                p.process_velocity,
+                p.process_velocity,
+                p.process_vertical_velocity,
+            ),
+            bias: p.process_accel_bias,
+            feet: q_feet,
+        };
+        let r = *self.attitude.orientation().to_rotation_matrix().matrix();
+        self.kf.predict(&accel, &r, &rolling, dt, &noise);
     }
 
     /// What each leg's encoders and the gyro say about its foot, world axes: the foot's
