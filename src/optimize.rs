@@ -3,8 +3,10 @@
 
 use std::path::Path;
 
-use argos_ctrl::{Controller, FaultCounts, PlanTracker, PlanTrackerParams};
-use argos_kin::{LegId, RobotModel, leg_joints};
+use argos_ctrl::{
+    Controller, EstimatedController, EstimatorParams, FaultCounts, PlanTracker, PlanTrackerParams,
+};
+use argos_kin::{LegId, Observation, RobotModel, leg_joints};
 use argos_sim::{RobotState, Sim, SimConfig};
 use argos_to::trot::{Plan, TrotSetup, TrotSolution};
 use nalgebra::Vector3;
@@ -124,13 +126,15 @@ pub struct TrackSample {
 /// Runs the simulator with a [`PlanTracker`] following `plan` for its horizon plus `hold`
 /// seconds, from the plan's initial velocity (stance feet at rest on the ground). The plan is
 /// shifted so that its initial CoM is the robot's; a step of the plan's terrain is put into
-/// the simulator's terrain at the shifted place.
+/// the simulator's terrain at the shifted place. With `estimator`, the tracker runs on the state
+/// estimate ([`EstimatedController`]); the errors are the truth's either way.
 #[allow(clippy::too_many_arguments)]
 pub fn track(
     model: &RobotModel,
     plan: &Plan,
     terrain: &argos_to::trot::Terrain,
     params: PlanTrackerParams,
+    estimator: Option<EstimatorParams>,
     mut sim_config: SimConfig,
     hold: f64,
     urdf: &str,
@@ -138,8 +142,12 @@ pub fn track(
     record_rate: f64,
     progress: Progress,
 ) -> Result<TrackResult, Error> {
-    let mut ctrl = PlanTracker::new(model.clone(), plan.clone(), params)?;
-    let q0 = ctrl.initial_joint_angles();
+    let tracker = PlanTracker::new(model.clone(), plan.clone(), params)?;
+    let q0 = tracker.initial_joint_angles();
+    let mut ctrl: Box<dyn Controller + Send> = match estimator {
+        Some(p) => Box::new(EstimatedController::new(model, p, Box::new(tracker))?),
+        None => Box::new(tracker),
+    };
     let ground = sim_config.terrain.height(0.0, 0.0);
     let mut state = RobotState::standing(model, q0, ground, 0.0);
     let x0 = &plan.states[0];
@@ -180,12 +188,18 @@ pub fn track(
     let mut max_error: f64 = 0.0;
     let mut t_start = None;
     let mut last = None;
+    // The true CoM at the controller's tick: of the observation before the step.
+    let com_of = |o: &Observation| {
+        o.base_position + *o.base_orientation.to_rotation_matrix().matrix() * model.com_body(&o.q)
+    };
+    let mut tick_com = com_of(&sim.observe());
     let summary = scenario::run_recorded(
         &mut sim,
-        &mut ctrl,
+        ctrl.as_mut(),
         t_end + hold,
         recorder,
         |sim, obs, _, ctrl| {
+            let c = std::mem::replace(&mut tick_com, com_of(obs));
             if let Some(tel) = ctrl.telemetry() {
                 // The controller's tick time, from the plan's start.
                 let t_plan = tel.t - *t_start.get_or_insert(tel.t);
@@ -193,7 +207,6 @@ pub fn track(
                 planned[0] += offset.x;
                 planned[1] += offset.y;
                 let p = Vector3::new(planned[0], planned[1], planned[2]);
-                let c = tel.com;
                 last = Some((p, c));
                 if t_plan <= t_end {
                     max_error = max_error.max((p - c).xy().norm());
@@ -278,6 +291,8 @@ pub struct OptimizeArgs {
     pub free_phases: Option<[f64; 2]>,
     /// Track the plan in the simulator.
     pub track: bool,
+    /// Track it on the state estimate instead of the simulator's truth.
+    pub estimator: bool,
     /// Standing time after the plan \[s\].
     pub hold: f64,
     /// Plan JSON output.
@@ -394,6 +409,7 @@ pub fn command(model: &RobotModel, args: &OptimizeArgs, urdf: &str) -> Result<St
                 &sol.plan,
                 &setup.terrain,
                 PlanTrackerParams::default(),
+                args.estimator.then(EstimatorParams::default),
                 sim_config,
                 args.hold,
                 urdf,

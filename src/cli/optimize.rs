@@ -97,6 +97,10 @@ pub struct OptimizeArgs {
     /// Track the plan in the simulator.
     #[arg(long)]
     pub track: bool,
+    /// Track it on the state estimate (IMU, encoders, contact switches; docs/estimation.md)
+    /// instead of the simulator's true base state.
+    #[arg(long, requires = "track")]
+    pub estimator: bool,
     /// Seconds the tracked robot stands after the plan ends.
     #[arg(long, default_value_t = 1.0)]
     pub hold: f64,
@@ -146,6 +150,7 @@ impl From<&OptimizeArgs> for crate::optimize::OptimizeArgs {
             final_x: a.final_x,
             free_phases: a.free_phases,
             track: a.track,
+            estimator: a.estimator,
             hold: a.hold,
             plan_json: a.plan_json.clone(),
             out: a.out.clone(),

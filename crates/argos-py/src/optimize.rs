@@ -518,6 +518,7 @@ impl PyTrotPlan {
                     &plan,
                     &terrain,
                     argos::ctrl::PlanTrackerParams::default(),
+                    None,
                     config,
                     hold,
                     &model.urdf,

@@ -290,8 +290,9 @@ impl StateEstimator {
         self.kf.p = p;
     }
 
-    /// Starts at `obs`, the robot standing still on level ground: roll and pitch from its IMU
-    /// sample (level without one), x, y and yaw 0, the height from the feet, at rest.
+    /// Starts at `obs`, the robot on level ground: roll and pitch from its IMU sample (level
+    /// without one), x, y and yaw 0, the height from the feet, the velocity that its feet in
+    /// contact imply (all four feet if none has closed its switch yet: put onto the ground).
     pub fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
         check_joints(obs)?;
         self.imu = obs.imu.filter(|s| self.usable(s)).map(|s| (obs.t, s));
@@ -306,8 +307,25 @@ impl StateEstimator {
             |i: usize| r * feet[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius);
         let height = -(0..NUM_LEGS).map(|i| contact(i).z).sum::<f64>() / NUM_LEGS as f64;
         let p = Vector3::new(0.0, 0.0, height);
+        // The velocity the feet on the ground imply (the robot may start moving).
+        let sample = self.imu.map_or(
+            ImuSample {
+                gyro: Vector3::zeros(),
+                accel: Vector3::new(0.0, 0.0, GRAVITY),
+            },
+            |(_, s)| s,
+        );
+        let legs = self.leg_odometry(obs, &sample);
+        // (With no switch closed yet, e.g. feet put just onto the ground, all four feet.)
+        let any = obs.contact.iter().any(|c| *c);
+        let stance: Vec<Vector3<f64>> = (0..NUM_LEGS)
+            .filter(|&i| obs.contact[i] || !any)
+            .map(|i| legs[i].trunk_velocity)
+            .collect();
+        let v = stance.iter().sum::<Vector3<f64>>() / stance.len() as f64;
         let mut x = State::zeros();
         x.fixed_rows_mut::<3>(0).copy_from(&p);
+        x.fixed_rows_mut::<3>(3).copy_from(&v);
         for i in 0..NUM_LEGS {
             x.fixed_rows_mut::<3>(foot_index(i))
                 .copy_from(&(p + contact(i)));
