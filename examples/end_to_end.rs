@@ -95,6 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &sol.plan,
         &trot.terrain,
         PlanTrackerParams::default(),
+        None,
         SimConfig::default(),
         1.0,
         argos::kin::ARGOS_URDF,

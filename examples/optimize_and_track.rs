@@ -30,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &sol.plan,
         &setup.terrain,
         PlanTrackerParams::default(),
+        None,
         SimConfig::default(),
         1.0,
         argos_kin::ARGOS_URDF,
