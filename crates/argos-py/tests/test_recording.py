@@ -10,7 +10,7 @@ from mcap.reader import make_reader
 
 import argos
 
-TOPICS = {"/tf", "/robot", "/contact_forces", "/robot_description", "/joints", "/base", "/feet"}
+TOPICS = {"/tf", "/robot", "/contact_forces", "/robot_description", "/joints", "/base", "/feet", "/imu"}
 
 
 @pytest.fixture(scope="module")

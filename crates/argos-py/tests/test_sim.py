@@ -72,8 +72,11 @@ def test_section_2_6_feet_carry_the_weight(stand):
 
 def test_observation_layout(stand):
     sim, obs = stand
-    assert set(obs) == set(OBS_KEYS)
+    assert set(obs) == set(OBS_KEYS) | {"imu"}
     assert isinstance(obs["t"], float)
+    # The IMU sample of the period: trunk-frame gyro and specific force (about +g up standing).
+    assert obs["imu"]["gyro"].shape == obs["imu"]["accel"].shape == (3,)
+    assert obs["imu"]["accel"][2] == pytest.approx(9.81, abs=0.1)
     for key, shape in OBS_KEYS.items():
         if shape:
             assert obs[key].shape == shape, key

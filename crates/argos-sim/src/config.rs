@@ -384,7 +384,7 @@ impl SimConfig {
         ] {
             non_negative(f, v)?;
         }
-        self.sensors.validate(self.control_period)?;
+        self.sensors.validate()?;
         self.terrain.validate()?;
         Ok(())
     }

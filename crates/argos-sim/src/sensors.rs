@@ -6,9 +6,10 @@
 //! The IMU sits at the trunk frame's origin with the trunk's axes. The accelerometer reports
 //! the mean acceleration over the sample interval (what an IMU's anti-aliasing filter passes)
 //! minus gravity, both in the trunk frame; the gyro reports the trunk's angular velocity at the
-//! sample instant. Noise is discretised from the continuous densities the data sheets give:
-//! σ = density · √rate for the white noise, σ = random walk · √(1 / rate) per sample for the
-//! bias.
+//! sample instant. Noise is discretised from the continuous densities the data sheets give: a
+//! reading that stands for an interval Δt (one sample period, or the control period when the
+//! IMU is faster and its samples are averaged) has white noise σ = density / √Δt and its bias
+//! walks by σ = random walk · √Δt.
 
 use argos_kin::ImuSample;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -26,7 +27,8 @@ use crate::error::{Result, SimError};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImuConfig {
-    /// Sample rate \[Hz\] (at most the control rate: one sample per control period).
+    /// Sample rate \[Hz\]. The observation carries at most one sample per control period: an
+    /// IMU faster than the control loop delivers the mean of its samples over the period.
     pub rate: f64,
     /// Gyro white-noise density \[rad/s/√Hz\].
     pub gyro_noise_density: f64,
@@ -108,8 +110,8 @@ impl Default for SensorConfig {
 }
 
 impl SensorConfig {
-    /// Rejects negative, NaN or infinite parameters and an IMU faster than the control loop.
-    pub fn validate(&self, control_period: f64) -> Result<()> {
+    /// Rejects negative, NaN or infinite parameters.
+    pub fn validate(&self) -> Result<()> {
         let i = &self.imu;
         let bad = |field: &str, reason: String| {
             Err(SimError::Config {
@@ -117,14 +119,10 @@ impl SensorConfig {
                 reason,
             })
         };
-        if !(i.rate.is_finite() && i.rate > 0.0 && i.rate * control_period <= 1.0 + 1e-9) {
+        if !(i.rate.is_finite() && i.rate > 0.0) {
             return bad(
                 "imu.rate",
-                format!(
-                    "must be positive and at most the control rate {} Hz, got {}",
-                    1.0 / control_period,
-                    i.rate
-                ),
+                format!("must be positive and finite, got {}", i.rate),
             );
         }
         for (f, v) in [
@@ -260,9 +258,8 @@ impl Imu {
                 }
             })
         };
-        let sqrt_rate = c.rate.sqrt();
-        let gyro_noise = gauss(c.gyro_noise_density * sqrt_rate);
-        let accel_noise = gauss(c.accel_noise_density * sqrt_rate);
+        let gyro_noise = gauss(c.gyro_noise_density / dt.sqrt());
+        let accel_noise = gauss(c.accel_noise_density / dt.sqrt());
         self.gyro_bias += gauss(c.gyro_bias_random_walk * dt.sqrt());
         self.accel_bias += gauss(c.accel_bias_random_walk * dt.sqrt());
         let clip = |x: Vector3<f64>, range: f64| x.map(|e| e.clamp(-range, range));
