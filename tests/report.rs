@@ -107,7 +107,11 @@ fn check_report(dir: &Path, json: &serde_json::Value, expected: &[&str]) {
 /// figures; the summary table is in the index; the measured body wrench carries the weight.
 #[test]
 fn reports_of_both_frameworks() {
-    for (ctrl, extra) in [("vmc", &["--vx", "0.4"][..]), ("toe", &[][..])] {
+    // Framework 2 on the state estimate (its report adds estimate.png), framework 1 on the truth.
+    for (ctrl, extra) in [
+        ("vmc", &["--vx", "0.4", "--estimator"][..]),
+        ("toe", &[][..]),
+    ] {
         let dir = tmp(ctrl);
         let mcap = dir.join("run.mcap");
         let rep = dir.join("report");
@@ -128,10 +132,20 @@ fn reports_of_both_frameworks() {
         ]);
         let v = argos_json(&args);
         assert_eq!(v["summary"]["fell"], false);
-        check_report(&rep, &v["report"], &RUN_FIGURES);
-        let skipped = v["report"]["skipped"].as_array().unwrap();
-        assert_eq!(skipped.len(), 1, "{skipped:?}");
-        assert_eq!(skipped[0][0], "tracking_error.png");
+        let mut expected = RUN_FIGURES.to_vec();
+        let skipped: Vec<&str> = v["report"]["skipped"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s[0].as_str().unwrap())
+            .collect();
+        if ctrl == "vmc" {
+            expected.insert(3, "estimate.png");
+            assert_eq!(skipped, ["tracking_error.png"]);
+        } else {
+            assert_eq!(skipped, ["estimate.png", "tracking_error.png"]);
+        }
+        check_report(&rep, &v["report"], &expected);
         let md = std::fs::read_to_string(rep.join("index.md")).unwrap();
         assert!(md.contains("| `steady_mean_base_velocity` |"), "{md}");
         assert!(md.contains("| `fell` | false |"), "{md}");
@@ -229,6 +243,7 @@ fn report_of_a_plan_alone() {
     assert_eq!(
         skipped,
         [
+            "estimate.png",
             "joint_angles.png",
             "joint_velocities.png",
             "joint_torques.png",
@@ -299,7 +314,9 @@ fn report_of_a_tracked_plan() {
     let mut expected = RUN_FIGURES.to_vec();
     expected.push("tracking_error.png");
     check_report(&rep, &v["report"], &expected);
-    assert!(v["report"]["skipped"].as_array().unwrap().is_empty());
+    let skipped = v["report"]["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+    assert_eq!(skipped[0][0], "estimate.png");
     let run = read_run(&mcap).unwrap();
     assert!(!run.plan_t.is_empty() && !run.controller_t.is_empty());
     let d: f64 = (0..2)

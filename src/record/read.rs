@@ -83,6 +83,18 @@ pub struct RunData {
     pub plan_forces: Vec<[[f64; 3]; NUM_LEGS]>,
     /// Planned contact flags.
     pub plan_contact: Vec<[bool; NUM_LEGS]>,
+    /// State-estimate rows (`/estimate`, a run on the estimate; empty otherwise): time \[s\].
+    pub estimate_t: Vec<f64>,
+    /// Estimated trunk position \[m\].
+    pub estimate_position: Vec<[f64; 3]>,
+    /// Estimated trunk roll, pitch, yaw \[rad\].
+    pub estimate_euler: Vec<[f64; 3]>,
+    /// Estimated trunk velocity \[m/s\].
+    pub estimate_linear_velocity: Vec<[f64; 3]>,
+    /// Standard deviations of the estimated position \[m\].
+    pub estimate_position_sd: Vec<[f64; 3]>,
+    /// Standard deviations of the estimated velocity \[m/s\].
+    pub estimate_velocity_sd: Vec<[f64; 3]>,
     /// The simulator configuration (TOML) the run used.
     pub config_toml: String,
     /// The URDF of the simulated robot (`/robot_description`; empty for a plan alone).
@@ -181,6 +193,22 @@ fn collect(
                 .push(xyz(&v["desired_euler"], "desired_euler")?);
             run.desired_velocity
                 .push(xyz(&v["desired_velocity"], "desired_velocity")?);
+        }
+        "/estimate" => {
+            let e = &v["euler"];
+            run.estimate_t.push(num(&v["t"], "t")?);
+            run.estimate_position.push(xyz(&v["position"], "position")?);
+            run.estimate_euler.push([
+                num(&e["roll"], "roll")?,
+                num(&e["pitch"], "pitch")?,
+                num(&e["yaw"], "yaw")?,
+            ]);
+            run.estimate_linear_velocity
+                .push(xyz(&v["linear_velocity"], "linear_velocity")?);
+            run.estimate_position_sd
+                .push(xyz(&v["position_sd"], "position_sd")?);
+            run.estimate_velocity_sd
+                .push(xyz(&v["velocity_sd"], "velocity_sd")?);
         }
         "/plan" => {
             let legs3 = |key: &str| legs_xyz(&v[key], key);

@@ -13,12 +13,13 @@ use crate::plot::{
 };
 use crate::record::RunData;
 
-/// Which parts a run has: robot states, controller rows, a plan.
+/// Which parts a run has: robot states, controller rows, a plan, a state estimate.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Has {
     sim: bool,
     ctrl: bool,
     plan: bool,
+    estimate: bool,
 }
 
 impl Has {
@@ -27,6 +28,7 @@ impl Has {
             sim: !run.t.is_empty(),
             ctrl: !run.controller_t.is_empty(),
             plan: !run.plan_t.is_empty(),
+            estimate: !run.estimate_t.is_empty(),
         }
     }
 }
@@ -184,6 +186,72 @@ const JOINT_FIGURES: [&str; 3] = [
 ];
 
 /// The name of joint `j` on a panel.
+/// `estimate.png`: the state estimate the controller ran on against the simulator's truth:
+/// velocity, height, roll and pitch, each with the estimate's ±2σ where it has one.
+pub(super) fn estimate(w: &mut Writer, run: &RunData, has: Has) -> Result<(), ReportError> {
+    const FILE: &str = "estimate.png";
+    if !has.sim {
+        w.skip(FILE, "no simulated run");
+        return Ok(());
+    }
+    if !has.estimate {
+        w.skip(
+            FILE,
+            "the run is on the simulator's truth (no state estimate)",
+        );
+        return Ok(());
+    }
+    let (te, tt) = (&run.estimate_t, &run.t);
+    let mut panels = Vec::new();
+    for (k, axis) in AXES.iter().enumerate() {
+        panels.push(Panel {
+            y_label: format!("v_{axis} [m/s]"),
+            series: vec![
+                Series::new(
+                    "truth",
+                    ts(tt, |i| run.base_linear_velocity[i][k]),
+                    SIMULATED,
+                ),
+                Series::new(
+                    "estimate",
+                    ts(te, |i| run.estimate_linear_velocity[i][k]),
+                    OTHER,
+                ),
+                Series::new(
+                    "estimate + 2σ",
+                    ts(te, |i| {
+                        run.estimate_linear_velocity[i][k] + 2.0 * run.estimate_velocity_sd[i][k]
+                    }),
+                    LIMIT,
+                ),
+            ],
+        });
+    }
+    panels.push(Panel {
+        y_label: "trunk z [m]".into(),
+        series: vec![
+            Series::new("truth", ts(tt, |i| run.base_position[i][2]), SIMULATED),
+            Series::new("estimate", ts(te, |i| run.estimate_position[i][2]), OTHER),
+        ],
+    });
+    for (k, name) in [(0, "roll"), (1, "pitch")] {
+        panels.push(Panel {
+            y_label: format!("{name} [deg]"),
+            series: vec![
+                Series::new("truth", ts(tt, |i| deg(run.base_euler[i][k])), SIMULATED),
+                Series::new("estimate", ts(te, |i| deg(run.estimate_euler[i][k])), OTHER),
+            ],
+        });
+    }
+    w.panels(
+        FILE,
+        "State estimate against the truth",
+        "docs/estimation.md",
+        &panels,
+        2,
+    )
+}
+
 fn joint_name(j: usize) -> String {
     JointId::from_index(j).map_or(format!("joint {j}"), |id| id.to_string())
 }

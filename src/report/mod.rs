@@ -9,6 +9,7 @@
 //! | `com_position.png` | CoM x, y, z: simulated, the controller's desired CoM, the plan | Fig. 4-4, 4-17, 4-35 |
 //! | `com_velocity.png` | CoM velocity: simulated, commanded (4-37), planned | Fig. 4-5, 4-18 |
 //! | `orientation.png` | roll, pitch, yaw: simulated, desired, planned | Fig. 4-6, 4-20, 4-36 |
+//! | `estimate.png` | the state estimate against the truth: velocity (with +2σ), height, roll, pitch (runs on the estimate) | docs/estimation.md |
 //! | `joint_angles.png` | per joint, desired vs actual angle | Fig. 4-7, 4-22–4-24 |
 //! | `joint_velocities.png` | per joint, desired vs actual speed | Fig. 4-25–4-27 |
 //! | `joint_torques.png` | per joint, applied and feed-forward torque, the URDF's limits | Fig. 4-8, 4-31, 4-40 |
@@ -123,6 +124,7 @@ pub fn report(run_path: &Path, out_dir: &Path, title: Option<&str>) -> Result<Re
     figures::com_position(&mut w, &run, has)?;
     figures::com_velocity(&mut w, &run, has)?;
     figures::orientation(&mut w, &run, has)?;
+    figures::estimate(&mut w, &run, has)?;
     figures::joints(&mut w, &run, has, model.as_ref())?;
     figures::foot_trajectories(&mut w, &run, has)?;
     figures::foot_forces(&mut w, &run, has)?;

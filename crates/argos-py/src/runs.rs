@@ -10,7 +10,8 @@ use argos::record::RunData;
 use argos::scenario::Flow;
 use argos::walk::{TerrainKind, WalkController, WalkResult, WalkSetup};
 use argos_ctrl::{
-    EstimatorParams, ForceDistributionParams, LegMode, Telemetry, ToeTrajectoryParams, WalkCommand,
+    BaseEstimate, EstimatorParams, ForceDistributionParams, LegMode, Telemetry,
+    ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{
     JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
@@ -55,6 +56,12 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// 2 contact-loss recovery; ``desired_com`` and ``com`` (M, 3) [m]; ``wrench`` (M, 6), the
 /// virtual wrench (force [N], torque about the CoM [N m]); ``qp_forces`` (M, 4, 3) [N];
 /// ``footholds`` (M, 4, 3) [m]; ``qp_solve_time`` (M,) [s], NaN where no QP ran.
+///
+/// The state estimate the controller ran on, one row per recorded period of a run on the
+/// estimate (K = 0 rows otherwise; the ``base_*`` arrays are always the truth):
+/// ``estimate_t`` (K,) [s], the control tick's time; ``estimate_position``,
+/// ``estimate_euler`` [rad], ``estimate_linear_velocity`` [m/s] and their standard deviations
+/// ``estimate_position_sd``, ``estimate_velocity_sd`` (K, 3).
 #[pyfunction]
 fn read_run<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let run = argos::record::read_run(&path).py()?;
@@ -151,6 +158,19 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
     d.set_item("qp_forces", c43(&run.qp_forces).into_pyarray(py))?;
     d.set_item("footholds", c43(&run.footholds).into_pyarray(py))?;
     d.set_item("qp_solve_time", run.qp_solve_time.clone().into_pyarray(py))?;
+    // The state estimate the controller ran on (zero rows for a run on the truth).
+    let k = run.estimate_t.len();
+    d.set_item("estimate_t", run.estimate_t.clone().into_pyarray(py))?;
+    let e3 = |rows: &Vec<[f64; 3]>| Array2::from_shape_fn((k, 3), |(i, j)| rows[i][j]);
+    for (key, v) in [
+        ("estimate_position", &run.estimate_position),
+        ("estimate_euler", &run.estimate_euler),
+        ("estimate_linear_velocity", &run.estimate_linear_velocity),
+        ("estimate_position_sd", &run.estimate_position_sd),
+        ("estimate_velocity_sd", &run.estimate_velocity_sd),
+    ] {
+        d.set_item(key, e3(v).into_pyarray(py))?;
+    }
     d.set_item("config_toml", run.config_toml.clone())?;
     match &run.summary {
         Some(v) => d.set_item("summary", json_to_py(py, Ok(v.clone()))?)?,
@@ -427,10 +447,9 @@ fn walk_collecting(
         out,
         rate_hz,
         |sim, obs, cmd, ctrl| {
-            let tel = ctrl.telemetry();
             arrays
                 .get_or_insert_with(|| RunArrays::new(sim, rate_hz))
-                .record(sim, obs, cmd, tel);
+                .record(sim, obs, cmd, ctrl.telemetry(), ctrl.estimate());
             signals.tick()
         },
     )?;
@@ -468,13 +487,15 @@ impl RunArrays {
         }
     }
 
-    /// One control period: `obs` after the step under `cmd`, the controller's `tel` of it.
+    /// One control period: `obs` after the step under `cmd`, the controller's `tel` and
+    /// `estimate` of it.
     fn record(
         &mut self,
         sim: &Sim,
         obs: &Observation,
         cmd: &JointCommand,
         tel: Option<&Telemetry>,
+        estimate: Option<&BaseEstimate>,
     ) {
         let write = self.ticks.is_multiple_of(self.every);
         self.ticks += 1;
@@ -514,6 +535,16 @@ impl RunArrays {
                 .push(t.qp.map_or(f64::NAN, |q| q.solve_time));
             r.desired_euler.push(t.desired_euler.into());
             r.desired_velocity.push(t.desired_velocity.into());
+        }
+        if let Some(e) = estimate {
+            r.estimate_t.push(e.t);
+            r.estimate_position.push(e.position.into());
+            let m = e.orientation.to_rotation_matrix();
+            r.estimate_euler
+                .push(argos::kin::frames::euler_from_rotation(m.matrix()).into());
+            r.estimate_linear_velocity.push(e.linear_velocity.into());
+            r.estimate_position_sd.push(e.position_sd.into());
+            r.estimate_velocity_sd.push(e.velocity_sd.into());
         }
     }
 }

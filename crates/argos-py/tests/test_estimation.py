@@ -16,9 +16,18 @@ def test_walk_on_the_estimate_tracks_the_command():
     # On the estimate the steady speed is within 5 % of the command (the Rust test holds
     # 20 s runs to 3 %); the arrays returned are the truth.
     assert abs(s["steady_mean_base_velocity"][0] - 0.4) < 0.05 * 0.4
+    # The estimate as arrays, a row per recorded period beside the truth's (its time is the
+    # control tick's, one period before the row's).
+    k = len(run["estimate_t"])
+    assert k == len(run["t"]) and run["estimate_velocity_sd"].shape == (k, 3)
+    np.testing.assert_allclose(run["estimate_t"] + 1e-3, run["t"], atol=1e-9)
+    dv = run["estimate_linear_velocity"] - run["base_linear_velocity"]
+    assert np.sqrt(np.mean(np.sum(dv**2, axis=1))) < 0.06
+    assert np.abs(np.degrees(run["estimate_euler"][:, :2] - run["base_euler"][:, :2])).max() < 1.0
     faults = run["estimator_faults"]
     assert faults["imu_rejected"] == 0 and faults["covariance_repairs"] == 0
-    assert "estimator_faults" not in argos.walk(vx=0.4, duration=0.2)
+    truth = argos.walk(vx=0.4, duration=0.2)
+    assert "estimator_faults" not in truth and len(truth["estimate_t"]) == 0
 
 
 def test_estimator_parameters_are_checked():

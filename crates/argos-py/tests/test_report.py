@@ -35,7 +35,7 @@ def test_report_of_a_framework_2_walk(tmp_path):
         "body_wrench.png",
         "top_view.png",
     ]
-    assert [s[0] for s in rep["skipped"]] == ["tracking_error.png"]
+    assert [s[0] for s in rep["skipped"]] == ["estimate.png", "tracking_error.png"]
     assert rep["title"] == "two seconds of trot"
     for f in files:
         w, h, colours, ink = _png_stats(tmp_path / "report" / f)

@@ -300,23 +300,24 @@ impl StateEstimator {
             Some((_, s)) => AttitudeFilter::from_gravity(&s.accel),
             None => AttitudeFilter::level(),
         };
-        let r = self.attitude.orientation();
-        let feet = self.model.foot_positions_body(&obs.q);
-        // The contact points (the bottoms of the foot spheres) on the ground at z = 0.
-        let contact =
-            |i: usize| r * feet[i] - Vector3::new(0.0, 0.0, self.model.legs[i].foot_radius);
-        let height = -(0..NUM_LEGS).map(|i| contact(i).z).sum::<f64>() / NUM_LEGS as f64;
+        self.kf = LegOdometryKf {
+            x: self.initial_state(obs),
+            p: self.initial_covariance(),
+        };
+        self.t = obs.t;
+        self.faults = EstimatorFaults::default();
+        self.publish(obs, [false; NUM_LEGS]);
+        Ok(())
+    }
+
+    /// The filter's state at a reset: the contact points (the bottoms of the foot spheres) on
+    /// the ground at z = 0 below the start, the trunk above them at x = y = 0, moving as the
+    /// feet in contact say (all four feet if none has closed its switch yet: the feet were
+    /// just put onto the ground), the accelerometer bias zero.
+    fn initial_state(&self, obs: &Observation) -> State {
+        let legs = self.leg_odometry(obs, &self.held_sample());
+        let height = -legs.iter().map(|l| l.contact_point.z).sum::<f64>() / NUM_LEGS as f64;
         let p = Vector3::new(0.0, 0.0, height);
-        // The velocity the feet on the ground imply (the robot may start moving).
-        let sample = self.imu.map_or(
-            ImuSample {
-                gyro: Vector3::zeros(),
-                accel: Vector3::new(0.0, 0.0, GRAVITY),
-            },
-            |(_, s)| s,
-        );
-        let legs = self.leg_odometry(obs, &sample);
-        // (With no switch closed yet, e.g. feet put just onto the ground, all four feet.)
         let any = obs.contact.iter().any(|c| *c);
         let stance: Vec<Vector3<f64>> = (0..NUM_LEGS)
             .filter(|&i| obs.contact[i] || !any)
@@ -326,12 +327,17 @@ impl StateEstimator {
         let mut x = State::zeros();
         x.fixed_rows_mut::<3>(0).copy_from(&p);
         x.fixed_rows_mut::<3>(3).copy_from(&v);
-        for i in 0..NUM_LEGS {
+        for (i, leg) in legs.iter().enumerate() {
             x.fixed_rows_mut::<3>(foot_index(i))
-                .copy_from(&(p + contact(i)));
+                .copy_from(&(p + leg.contact_point));
         }
+        x
+    }
+
+    /// The filter's covariance at a reset, from the initial standard deviations.
+    fn initial_covariance(&self) -> Covariance {
+        let pm = &self.params;
         let mut cov = Covariance::zeros();
-        let pm = self.params;
         for k in 0..3 {
             cov[(k, k)] = pm.initial_position_sd.powi(2);
             cov[(3 + k, 3 + k)] = pm.initial_velocity_sd.powi(2);
@@ -341,11 +347,7 @@ impl StateEstimator {
                 cov[(j, j)] = pm.initial_position_sd.powi(2) + pm.foot_position_sd.powi(2);
             }
         }
-        self.kf = LegOdometryKf { x, p: cov };
-        self.t = obs.t;
-        self.faults = EstimatorFaults::default();
-        self.publish(obs, [false; NUM_LEGS]);
-        Ok(())
+        cov
     }
 
     /// One estimator step with the sensors of `obs` (its base fields are not read).
@@ -401,6 +403,12 @@ impl StateEstimator {
         if obs.t - last > 1.5 / self.params.imu_rate {
             self.faults.imu_missing += 1;
         }
+        self.held_sample()
+    }
+
+    /// The last good IMU sample; before any, the reading of a trunk at rest in the estimated
+    /// orientation.
+    fn held_sample(&self) -> ImuSample {
         self.imu.map_or(
             ImuSample {
                 gyro: Vector3::zeros(),

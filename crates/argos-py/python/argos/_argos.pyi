@@ -1114,6 +1114,12 @@ def read_run(path: str | os.PathLike[str]) -> dict[str, Any]:
     2 contact-loss recovery; ``desired_com`` and ``com`` (M, 3) [m]; ``wrench`` (M, 6), the
     virtual wrench (force [N], torque about the CoM [N m]); ``qp_forces`` (M, 4, 3) [N];
     ``footholds`` (M, 4, 3) [m]; ``qp_solve_time`` (M,) [s], NaN where no QP ran.
+
+    The state estimate the controller ran on, one row per recorded period of a run on the
+    estimate (K = 0 rows otherwise; the ``base_*`` arrays are always the truth):
+    ``estimate_t`` (K,) [s], the control tick's time; ``estimate_position``,
+    ``estimate_euler`` [rad], ``estimate_linear_velocity`` [m/s] and their standard deviations
+    ``estimate_position_sd``, ``estimate_velocity_sd`` (K, 3).
     """
 
 def report(
