@@ -299,3 +299,43 @@ fn framework_2_on_the_estimate_rides_out_its_pushes_the_step_and_the_slopes() {
         assert!(r.estimator.is_some());
     }
 }
+
+/// `argos optimize --track --estimator`: the plan tracker runs on the estimate, and the
+/// recording has the estimate beside the truth. (It does not yet track as well as on the truth:
+/// docs/estimation.md.)
+#[test]
+fn the_plan_tracker_runs_on_the_estimate_from_the_cli() {
+    let dir = std::env::temp_dir().join(format!("argos-track-estimate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mcap = dir.join("track.mcap");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args([
+            "optimize",
+            "--vx",
+            "0.4",
+            "--track",
+            "--estimator",
+            "--hold",
+            "0",
+        ])
+        .args(["--json", "--out"])
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["track"]["final_position_error"].as_f64().is_some(), "{v}");
+    let run = argos::record::read_run(&mcap).unwrap();
+    assert!(!run.estimate_t.is_empty() && run.estimate_t.len() <= run.t.len());
+    // Without --track the flag is refused (clap's `requires`), exit code 2.
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_argos"))
+        .args(["optimize", "--vx", "0.4", "--estimator"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
