@@ -81,6 +81,16 @@ const RUN_FIGURES: [&str; 10] = [
     "top_view.png",
 ];
 
+/// The files a report left out (`argos ... --json`'s `report.skipped`), in figure order.
+fn skipped_figures(v: &serde_json::Value) -> Vec<&str> {
+    v["report"]["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s[0].as_str().unwrap())
+        .collect()
+}
+
 fn check_report(dir: &Path, json: &serde_json::Value, expected: &[&str]) {
     let written: Vec<&str> = json["figures"]
         .as_array()
@@ -133,12 +143,7 @@ fn reports_of_both_frameworks() {
         let v = argos_json(&args);
         assert_eq!(v["summary"]["fell"], false);
         let mut expected = RUN_FIGURES.to_vec();
-        let skipped: Vec<&str> = v["report"]["skipped"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|s| s[0].as_str().unwrap())
-            .collect();
+        let skipped = skipped_figures(&v);
         if ctrl == "vmc" {
             expected.insert(3, "estimate.png");
             assert_eq!(skipped, ["tracking_error.png"]);
@@ -234,12 +239,7 @@ fn report_of_a_plan_alone() {
             "top_view.png",
         ],
     );
-    let skipped: Vec<&str> = v["report"]["skipped"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s[0].as_str().unwrap())
-        .collect();
+    let skipped = skipped_figures(&v);
     assert_eq!(
         skipped,
         [
@@ -314,9 +314,7 @@ fn report_of_a_tracked_plan() {
     let mut expected = RUN_FIGURES.to_vec();
     expected.push("tracking_error.png");
     check_report(&rep, &v["report"], &expected);
-    let skipped = v["report"]["skipped"].as_array().unwrap();
-    assert_eq!(skipped.len(), 1, "{skipped:?}");
-    assert_eq!(skipped[0][0], "estimate.png");
+    assert_eq!(skipped_figures(&v), ["estimate.png"]);
     let run = read_run(&mcap).unwrap();
     assert!(!run.plan_t.is_empty() && !run.controller_t.is_empty());
     let d: f64 = (0..2)
