@@ -19,6 +19,8 @@
 //! - [`ocp`]: optimal-control problems and their transcriptions (trapezoidal, Hermite–Simpson,
 //!   RK4 multiple shooting), and the one RK4 step ([`ocp::rk4`]) that multiple shooting, single
 //!   shooting and the NMPC plant share;
+//! - [`ocp_qp`]: stage-structured QPs of optimal control (the MPC problems) and their
+//!   interior point on a Riccati recursion, cost linear in the horizon;
 //! - [`single_shooting`]: RK4 single shooting (thesis 3.3.1) of an optimal-control problem;
 //! - [`nmpc`]: nonlinear model predictive control with shift-and-warm-start (thesis 3.4);
 //! - [`two_link`]: the two-link manipulator of thesis 3.6;
@@ -34,6 +36,7 @@ pub mod ldl;
 pub mod nlp;
 pub mod nmpc;
 pub mod ocp;
+pub mod ocp_qp;
 pub mod problems;
 pub mod single_shooting;
 pub mod sqp;

@@ -1,0 +1,598 @@
+//! The interior point of an [`OcpQp`] on a Riccati recursion: Mehrotra's predictor-corrector
+//! (a primal-dual path-following method), whose Newton systems are solved stage by stage.
+//!
+//! Each iteration (see [`RiccatiQp::solve`]):
+//! 1. residuals: dynamics, inequalities (with slacks s ≥ 0), stationarity (the costates
+//!    eliminated backwards), complementarity μ = sᵀλ / m; stop when all are below tolerance;
+//! 2. factorise: the inequalities' barrier curvature W = λ / s enters each stage's Hessian,
+//!    and one backward sweep gives the cost-to-go matrices P_k and the Cholesky factors of the
+//!    reduced control Hessians R_k + B_kᵀ P_{k+1} B_k + D_kᵀ W D_k (the only factorisations);
+//! 3. predictor: the affine-scaling direction (σ = 0), one backward sweep of vectors and one
+//!    forward roll-out on the factors of 2;
+//! 4. corrector: the centring σ = (μ_aff / μ)³ and Mehrotra's second-order term, a second
+//!    sweep on the same factors;
+//! 5. step: the largest step keeping s and λ positive, times 0.995.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::dense::cholesky_in_place;
+use super::{OcpQp, QpError};
+
+/// Options of [`RiccatiQp`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpOptions {
+    /// Tolerance on the scaled residuals and on μ.
+    pub tol: f64,
+    /// Iteration limit.
+    pub max_iter: usize,
+    /// Fraction of the step to the boundary of s, λ > 0.
+    pub fraction_to_boundary: f64,
+}
+
+impl Default for QpOptions {
+    fn default() -> Self {
+        QpOptions {
+            tol: 1e-9,
+            max_iter: 50,
+            fraction_to_boundary: 0.995,
+        }
+    }
+}
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpStatus {
+    /// Every residual below tolerance.
+    Solved,
+    /// The iteration limit was reached first (the iterate is the last one).
+    MaxIterations,
+}
+
+impl QpStatus {
+    /// A short name for logs.
+    pub fn name(&self) -> &'static str {
+        match self {
+            QpStatus::Solved => "solved",
+            QpStatus::MaxIterations => "max_iterations",
+        }
+    }
+}
+
+/// The outcome of a solve; the iterate itself is read from the solver ([`RiccatiQp::x`],
+/// [`RiccatiQp::u`], [`RiccatiQp::multipliers`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpSolution {
+    /// How it ended.
+    pub status: QpStatus,
+    /// Interior-point iterations.
+    pub iterations: usize,
+    /// The objective at the final iterate.
+    pub objective: f64,
+    /// ‖dynamics and inequality residuals‖∞.
+    pub primal_residual: f64,
+    /// ‖stationarity residual‖∞.
+    pub dual_residual: f64,
+    /// Complementarity sᵀλ / m.
+    pub mu: f64,
+}
+
+/// The iterate and the scratch of one stage.
+#[derive(Debug, Clone)]
+struct StageWork {
+    x: DVector<f64>,
+    u: DVector<f64>,
+    s: DVector<f64>,
+    lam: DVector<f64>,
+    dx: DVector<f64>,
+    du: DVector<f64>,
+    ds: DVector<f64>,
+    dlam: DVector<f64>,
+    /// Mehrotra's corrector term Δs_aff ∘ Δλ_aff.
+    corr: DVector<f64>,
+    /// W = λ / s.
+    w: DVector<f64>,
+    /// Inequality residual C x + D u + s − d.
+    rp: DVector<f64>,
+    /// Dynamics residual A x + B u + c − x_{k+1}.
+    e: DVector<f64>,
+    /// Cost gradients ∇_x, ∇_u (then the Newton linear terms).
+    gx: DVector<f64>,
+    gu: DVector<f64>,
+    /// Costate π_k.
+    pi: DVector<f64>,
+    /// v = λ + (λ ∘ r_p − r_c) / s.
+    v: DVector<f64>,
+    /// C Δx + D Δu.
+    gdz: DVector<f64>,
+    /// W C, W D.
+    wc: DMatrix<f64>,
+    wd: DMatrix<f64>,
+    /// P_{k+1} A, P_{k+1} B.
+    pa: DMatrix<f64>,
+    pb: DMatrix<f64>,
+    /// Cholesky factor L of the reduced control Hessian.
+    l: DMatrix<f64>,
+    /// Y = L⁻¹ H_ux.
+    y: DMatrix<f64>,
+    /// Cost-to-go P_k and p_k.
+    p_mat: DMatrix<f64>,
+    p_vec: DVector<f64>,
+    /// z = L⁻¹ h_u.
+    z: DVector<f64>,
+    /// l = p_{k+1} + P_{k+1} e_k (next-state sized) and h_x (state sized).
+    lvec: DVector<f64>,
+    hx: DVector<f64>,
+}
+
+impl StageWork {
+    fn new(nx: usize, nu: usize, nc: usize, nx_next: usize) -> StageWork {
+        let v = DVector::zeros;
+        let m = DMatrix::zeros;
+        StageWork {
+            x: v(nx),
+            u: v(nu),
+            s: v(nc),
+            lam: v(nc),
+            dx: v(nx),
+            du: v(nu),
+            ds: v(nc),
+            dlam: v(nc),
+            corr: v(nc),
+            w: v(nc),
+            rp: v(nc),
+            e: v(nx_next),
+            gx: v(nx),
+            gu: v(nu),
+            pi: v(nx),
+            v: v(nc),
+            gdz: v(nc),
+            wc: m(nc, nx),
+            wd: m(nc, nu),
+            pa: m(nx_next, nx),
+            pb: m(nx_next, nu),
+            l: m(nu, nu),
+            y: m(nu, nx),
+            p_mat: m(nx, nx),
+            p_vec: v(nx),
+            z: v(nu),
+            lvec: v(nx_next),
+            hx: v(nx),
+        }
+    }
+}
+
+/// The Riccati interior point for OCP-QPs of one shape (built once per shape; solves allocate
+/// nothing).
+#[derive(Debug, Clone)]
+pub struct RiccatiQp {
+    options: QpOptions,
+    work: Vec<StageWork>,
+    /// The dimensions it was built for, (nx, nu, nc) per stage.
+    dims: Vec<(usize, usize, usize)>,
+}
+
+impl RiccatiQp {
+    /// A solver for problems shaped like `qp`.
+    pub fn new(qp: &OcpQp, options: QpOptions) -> Result<RiccatiQp, QpError> {
+        qp.validate()?;
+        if !(options.tol > 0.0 && options.max_iter > 0) {
+            return Err(QpError::Dimensions(
+                "tolerance and iteration limit must be positive".into(),
+            ));
+        }
+        let n = qp.horizon();
+        let dims: Vec<_> = qp.stages.iter().map(|s| (s.nx(), s.nu(), s.nc())).collect();
+        let work = (0..=n)
+            .map(|k| {
+                let (nx, nu, nc) = dims[k];
+                let next = if k < n { dims[k + 1].0 } else { 0 };
+                StageWork::new(nx, nu, nc, next)
+            })
+            .collect();
+        Ok(RiccatiQp {
+            options,
+            work,
+            dims,
+        })
+    }
+
+    /// The state x_k of the last solve.
+    pub fn x(&self, k: usize) -> &DVector<f64> {
+        &self.work[k].x
+    }
+
+    /// The control u_k of the last solve.
+    pub fn u(&self, k: usize) -> &DVector<f64> {
+        &self.work[k].u
+    }
+
+    /// The inequality multipliers λ_k of the last solve.
+    pub fn multipliers(&self, k: usize) -> &DVector<f64> {
+        &self.work[k].lam
+    }
+
+    /// Solves `qp` from a cold start: controls zero, states rolled out, slacks and multipliers
+    /// one (slacks at least the constraint margin).
+    pub fn solve(&mut self, qp: &OcpQp) -> Result<QpSolution, QpError> {
+        self.check_shape(qp)?;
+        for k in 0..self.work.len() {
+            self.work[k].u.fill(0.0);
+        }
+        self.roll_out(qp);
+        self.init_slacks(qp, 1.0);
+        self.iterate(qp)
+    }
+
+    /// Solves `qp` starting from the iterate already in the solver (the previous solution,
+    /// shifted by the caller with [`RiccatiQp::shift`] for the next MPC tick): its controls,
+    /// slacks and multipliers, the states rolled out from the controls, every slack and
+    /// multiplier at least `floor` (away from the boundary, where an interior point cannot
+    /// move).
+    pub fn solve_warm(&mut self, qp: &OcpQp, floor: f64) -> Result<QpSolution, QpError> {
+        self.check_shape(qp)?;
+        if !(floor > 0.0 && floor.is_finite()) {
+            return Err(QpError::Dimensions(format!(
+                "warm-start floor must be positive, got {floor}"
+            )));
+        }
+        self.roll_out(qp);
+        for wk in &mut self.work {
+            wk.s.apply(|v| *v = v.max(floor));
+            wk.lam.apply(|v| *v = v.max(floor));
+        }
+        self.iterate(qp)
+    }
+
+    /// Moves the controls, slacks and multipliers one stage earlier (the MPC shift) where the
+    /// neighbouring stages have the same shape; the last stage's are kept.
+    pub fn shift(&mut self) {
+        for k in 0..self.work.len() - 1 {
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let (cur, next) = (&mut a[k], &b[0]);
+            if cur.u.len() == next.u.len() {
+                cur.u.copy_from(&next.u);
+            }
+            if cur.s.len() == next.s.len() {
+                cur.s.copy_from(&next.s);
+                cur.lam.copy_from(&next.lam);
+            }
+        }
+    }
+
+    /// Sets the control of stage `k` (a warm start).
+    pub fn set_u(&mut self, k: usize, u: &DVector<f64>) -> Result<(), QpError> {
+        if k >= self.work.len() || self.work[k].u.len() != u.len() {
+            return Err(QpError::Dimensions(format!(
+                "control {k} of length {}",
+                u.len()
+            )));
+        }
+        self.work[k].u.copy_from(u);
+        Ok(())
+    }
+
+    fn check_shape(&self, qp: &OcpQp) -> Result<(), QpError> {
+        qp.validate()?;
+        let same = qp.stages.len() == self.dims.len()
+            && qp
+                .stages
+                .iter()
+                .zip(&self.dims)
+                .all(|(s, d)| (s.nx(), s.nu(), s.nc()) == *d);
+        if same {
+            Ok(())
+        } else {
+            Err(QpError::Dimensions(
+                "the problem's shape is not the one the solver was built for".into(),
+            ))
+        }
+    }
+
+    /// The interior-point loop.
+    fn iterate(&mut self, qp: &OcpQp) -> Result<QpSolution, QpError> {
+        let o = self.options;
+        let mut iterations = 0;
+        loop {
+            let res = self.residuals(qp);
+            let converged = res.primal <= o.tol * res.primal_scale
+                && res.dual <= o.tol * res.dual_scale
+                && res.mu <= o.tol;
+            if converged || iterations >= o.max_iter {
+                let status = if converged {
+                    QpStatus::Solved
+                } else {
+                    QpStatus::MaxIterations
+                };
+                return Ok(QpSolution {
+                    status,
+                    iterations,
+                    objective: self.objective(qp),
+                    primal_residual: res.primal,
+                    dual_residual: res.dual,
+                    mu: res.mu,
+                });
+            }
+            self.factorise(qp)?;
+            // Predictor: the affine-scaling direction.
+            self.newton_direction(qp, None);
+            let alpha_aff = self.max_step(1.0);
+            let mu_aff = self.mu_after(alpha_aff);
+            let sigma = (mu_aff / res.mu).powi(3).min(1.0);
+            for wk in &mut self.work {
+                wk.corr.copy_from(&wk.ds);
+                wk.corr.component_mul_assign(&wk.dlam);
+            }
+            // Corrector: centring plus Mehrotra's second-order term, on the same factors.
+            self.newton_direction(qp, Some(sigma * res.mu));
+            let alpha = self.max_step(o.fraction_to_boundary);
+            self.take_step(alpha);
+            iterations += 1;
+        }
+    }
+
+    /// x_1 … x_N from x_0 and the controls.
+    fn roll_out(&mut self, qp: &OcpQp) {
+        self.work[0].x.copy_from(&qp.x0);
+        for k in 0..qp.horizon() {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let (cur, next) = (&a[k], &mut b[0]);
+            next.x.copy_from(&st.c);
+            next.x.gemv(1.0, &st.a, &cur.x, 1.0);
+            next.x.gemv(1.0, &st.b, &cur.u, 1.0);
+        }
+    }
+
+    /// Slacks s = max(d − C x − D u, floor), multipliers λ = floor / … so that s λ = floor².
+    fn init_slacks(&mut self, qp: &OcpQp, floor: f64) {
+        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+            wk.s.copy_from(&st.d);
+            wk.s.gemv(-1.0, &st.cx, &wk.x, 1.0);
+            wk.s.gemv(-1.0, &st.du, &wk.u, 1.0);
+            for i in 0..wk.s.len() {
+                wk.s[i] = wk.s[i].max(floor);
+                wk.lam[i] = floor * floor / wk.s[i];
+            }
+        }
+    }
+
+    /// The objective from the gradients [`RiccatiQp::residuals`] left in the work:
+    /// f = ½ (xᵀ∇_x + uᵀ∇_u) + ½ (qᵀx + rᵀu) (no allocation).
+    fn objective(&self, qp: &OcpQp) -> f64 {
+        let mut f = 0.0;
+        for (st, wk) in qp.stages.iter().zip(&self.work) {
+            f += 0.5 * (wk.x.dot(&wk.gx) + wk.u.dot(&wk.gu) + st.q.dot(&wk.x) + st.r.dot(&wk.u));
+        }
+        f
+    }
+
+    /// Residuals of the current iterate; leaves ∇f in gx, gu and r_p, e in the work.
+    fn residuals(&mut self, qp: &OcpQp) -> Residuals {
+        let n = qp.horizon();
+        let (mut primal, mut dual, mut comp, mut m) = (0f64, 0f64, 0.0, 0usize);
+        let (mut d_scale, mut g_scale) = (0f64, 0f64);
+        for k in 0..=n {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let wk = &mut a[k];
+            // Inequalities.
+            wk.rp.copy_from(&wk.s);
+            wk.rp -= &st.d;
+            wk.rp.gemv(1.0, &st.cx, &wk.x, 1.0);
+            wk.rp.gemv(1.0, &st.du, &wk.u, 1.0);
+            primal = primal.max(wk.rp.amax());
+            d_scale = d_scale.max(st.d.amax());
+            comp += wk.s.dot(&wk.lam);
+            m += wk.s.len();
+            // Cost gradients.
+            wk.gx.copy_from(&st.q);
+            wk.gx.gemv(1.0, &st.q_xx, &wk.x, 1.0);
+            wk.gx.gemv_tr(1.0, &st.s_ux, &wk.u, 1.0);
+            wk.gu.copy_from(&st.r);
+            wk.gu.gemv(1.0, &st.r_uu, &wk.u, 1.0);
+            wk.gu.gemv(1.0, &st.s_ux, &wk.x, 1.0);
+            g_scale = g_scale.max(wk.gx.amax()).max(wk.gu.amax());
+            // Dynamics.
+            if k < n {
+                let next = &b[0];
+                wk.e.copy_from(&st.c);
+                wk.e -= &next.x;
+                wk.e.gemv(1.0, &st.a, &wk.x, 1.0);
+                wk.e.gemv(1.0, &st.b, &wk.u, 1.0);
+                primal = primal.max(wk.e.amax());
+            }
+        }
+        // Stationarity in u with the costates eliminated backwards:
+        // π_N = ∇x_N + C_Nᵀλ_N, π_k = ∇x_k + C_kᵀλ_k + A_kᵀπ_{k+1}, r_u = ∇u + Dᵀλ + Bᵀπ_{k+1}.
+        for k in (0..=n).rev() {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let wk = &mut a[k];
+            wk.pi.copy_from(&wk.gx);
+            wk.pi.gemv_tr(1.0, &st.cx, &wk.lam, 1.0);
+            if k < n {
+                let next = &b[0];
+                wk.pi.gemv_tr(1.0, &st.a, &next.pi, 1.0);
+                // r_u kept in hx's place would need a buffer of nu: use z (free until factorise).
+                wk.z.copy_from(&wk.gu);
+                wk.z.gemv_tr(1.0, &st.du, &wk.lam, 1.0);
+                wk.z.gemv_tr(1.0, &st.b, &next.pi, 1.0);
+                dual = dual.max(wk.z.amax());
+            }
+        }
+        Residuals {
+            primal,
+            dual,
+            mu: if m > 0 { comp / m as f64 } else { 0.0 },
+            primal_scale: 1.0 + d_scale,
+            dual_scale: 1.0 + g_scale,
+        }
+    }
+
+    /// The backward sweep of matrices: W, P_k, the factors L_k and Y_k = L_k⁻¹ H_ux.
+    fn factorise(&mut self, qp: &OcpQp) -> Result<(), QpError> {
+        let n = qp.horizon();
+        for k in (0..=n).rev() {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let wk = &mut a[k];
+            for i in 0..wk.w.len() {
+                wk.w[i] = wk.lam[i] / wk.s[i];
+            }
+            // W C and W D.
+            wk.wc.copy_from(&st.cx);
+            wk.wd.copy_from(&st.du);
+            for i in 0..wk.w.len() {
+                let wi = wk.w[i];
+                wk.wc.row_mut(i).scale_mut(wi);
+                wk.wd.row_mut(i).scale_mut(wi);
+            }
+            // H_xx into p_mat (it becomes P_k below).
+            wk.p_mat.copy_from(&st.q_xx);
+            wk.p_mat.gemm_tr(1.0, &st.cx, &wk.wc, 1.0);
+            if k == n {
+                continue;
+            }
+            let next = &b[0];
+            wk.pa.gemm(1.0, &next.p_mat, &st.a, 0.0);
+            wk.pb.gemm(1.0, &next.p_mat, &st.b, 0.0);
+            wk.p_mat.gemm_tr(1.0, &st.a, &wk.pa, 1.0);
+            // H_uu into l, H_ux into y.
+            wk.l.copy_from(&st.r_uu);
+            wk.l.gemm_tr(1.0, &st.b, &wk.pb, 1.0);
+            wk.l.gemm_tr(1.0, &st.du, &wk.wd, 1.0);
+            wk.y.copy_from(&st.s_ux);
+            wk.y.gemm_tr(1.0, &st.b, &wk.pa, 1.0);
+            wk.y.gemm_tr(1.0, &st.du, &wk.wc, 1.0);
+            if !cholesky_in_place(&mut wk.l) {
+                return Err(QpError::NotConvex { stage: k });
+            }
+            wk.l.solve_lower_triangular_mut(&mut wk.y);
+            // P_k = H_xx − Yᵀ Y, kept symmetric.
+            wk.p_mat.gemm_tr(-1.0, &wk.y, &wk.y, 1.0);
+            symmetrise(&mut wk.p_mat);
+        }
+        Ok(())
+    }
+
+    /// The Newton direction on the factors of [`RiccatiQp::factorise`]: the affine-scaling one
+    /// (`centre` None: r_c = s ∘ λ) or the corrected one (r_c = s ∘ λ + Δs_aff ∘ Δλ_aff − σμ).
+    fn newton_direction(&mut self, qp: &OcpQp, centre: Option<f64>) {
+        let n = qp.horizon();
+        // Linear terms g = ∇f + Gᵀ v, v = λ + (λ ∘ r_p − r_c) / s.
+        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+            for i in 0..wk.v.len() {
+                let rc = match centre {
+                    None => wk.s[i] * wk.lam[i],
+                    Some(sm) => wk.s[i] * wk.lam[i] + wk.corr[i] - sm,
+                };
+                wk.v[i] = wk.lam[i] + (wk.lam[i] * wk.rp[i] - rc) / wk.s[i];
+            }
+            wk.hx.copy_from(&wk.gx);
+            wk.hx.gemv_tr(1.0, &st.cx, &wk.v, 1.0);
+            wk.z.copy_from(&wk.gu);
+            wk.z.gemv_tr(1.0, &st.du, &wk.v, 1.0);
+        }
+        // Backward sweep of vectors: p_N = g_x,N; l = p_{k+1} + P_{k+1} e_k,
+        // h_u = g_u + Bᵀ l, h_x = g_x + Aᵀ l, z = L⁻¹ h_u, p_k = h_x − Yᵀ z.
+        for k in (0..=n).rev() {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let wk = &mut a[k];
+            if k == n {
+                wk.p_vec.copy_from(&wk.hx);
+                continue;
+            }
+            let next = &b[0];
+            wk.lvec.copy_from(&next.p_vec);
+            wk.lvec.gemv(1.0, &next.p_mat, &wk.e, 1.0);
+            wk.z.gemv_tr(1.0, &st.b, &wk.lvec, 1.0);
+            wk.hx.gemv_tr(1.0, &st.a, &wk.lvec, 1.0);
+            wk.l.solve_lower_triangular_mut(&mut wk.z);
+            wk.p_vec.copy_from(&wk.hx);
+            wk.p_vec.gemv_tr(-1.0, &wk.y, &wk.z, 1.0);
+        }
+        // Forward roll-out: Δx_0 = 0, Δu = −L⁻ᵀ (Y Δx + z), Δx' = A Δx + B Δu + e.
+        self.work[0].dx.fill(0.0);
+        for k in 0..=n {
+            let st = &qp.stages[k];
+            let (a, b) = self.work.split_at_mut(k + 1);
+            let wk = &mut a[k];
+            if k < n {
+                wk.du.copy_from(&wk.z);
+                wk.du.gemv(1.0, &wk.y, &wk.dx, 1.0);
+                wk.l.tr_solve_lower_triangular_mut(&mut wk.du);
+                wk.du.neg_mut();
+                let next = &mut b[0];
+                next.dx.copy_from(&wk.e);
+                next.dx.gemv(1.0, &st.a, &wk.dx, 1.0);
+                next.dx.gemv(1.0, &st.b, &wk.du, 1.0);
+            }
+            // Δs = −r_p − G Δz, Δλ = W G Δz + (v − λ).
+            wk.gdz.fill(0.0);
+            wk.gdz.gemv(1.0, &st.cx, &wk.dx, 0.0);
+            wk.gdz.gemv(1.0, &st.du, &wk.du, 1.0);
+            for i in 0..wk.ds.len() {
+                wk.ds[i] = -wk.rp[i] - wk.gdz[i];
+                wk.dlam[i] = wk.w[i] * wk.gdz[i] + wk.v[i] - wk.lam[i];
+            }
+        }
+    }
+
+    /// The largest α ≤ 1 with s + α Δs, λ + α Δλ ≥ (1 − τ) (s, λ), τ = `fraction`.
+    fn max_step(&self, fraction: f64) -> f64 {
+        let mut alpha: f64 = 1.0;
+        for wk in &self.work {
+            for i in 0..wk.s.len() {
+                if wk.ds[i] < 0.0 {
+                    alpha = alpha.min(-fraction * wk.s[i] / wk.ds[i]);
+                }
+                if wk.dlam[i] < 0.0 {
+                    alpha = alpha.min(-fraction * wk.lam[i] / wk.dlam[i]);
+                }
+            }
+        }
+        alpha
+    }
+
+    fn mu_after(&self, alpha: f64) -> f64 {
+        let (mut c, mut m) = (0.0, 0usize);
+        for wk in &self.work {
+            for i in 0..wk.s.len() {
+                c += (wk.s[i] + alpha * wk.ds[i]) * (wk.lam[i] + alpha * wk.dlam[i]);
+            }
+            m += wk.s.len();
+        }
+        if m > 0 { c / m as f64 } else { 0.0 }
+    }
+
+    fn take_step(&mut self, alpha: f64) {
+        for wk in &mut self.work {
+            wk.x.axpy(alpha, &wk.dx, 1.0);
+            wk.u.axpy(alpha, &wk.du, 1.0);
+            wk.s.axpy(alpha, &wk.ds, 1.0);
+            wk.lam.axpy(alpha, &wk.dlam, 1.0);
+        }
+    }
+}
+
+/// Residual norms of an iterate.
+struct Residuals {
+    primal: f64,
+    dual: f64,
+    mu: f64,
+    primal_scale: f64,
+    dual_scale: f64,
+}
+
+/// (M + Mᵀ) / 2 in place.
+fn symmetrise(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for i in 0..n {
+        for j in 0..i {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
+    }
+}
