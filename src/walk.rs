@@ -5,8 +5,8 @@ use std::path::Path;
 
 use argos_ctrl::{
     Controller, EstimatedController, EstimatorFaults, EstimatorParams, FaultCounts,
-    ForceDistributionController, ForceDistributionParams, ToeTrajectoryController,
-    ToeTrajectoryParams, WalkCommand,
+    ForceDistributionController, ForceDistributionParams, MpcController, MpcParams,
+    ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{JointCommand, NUM_JOINTS, Observation, RobotModel};
 use argos_sim::{ContactConfig, Push, RobotState, Sim, SimConfig, Terrain};
@@ -26,6 +26,8 @@ pub enum WalkController {
     Toe(ToeTrajectoryParams),
     /// Framework 2 (4.3): virtual model and force-distribution QP.
     ForceDistribution(ForceDistributionParams),
+    /// Framework 2's leg layer with the stance forces of the convex MPC (thesis 5.2).
+    Mpc(MpcParams),
 }
 
 /// Terrains the CLI names (`--terrain`); any [`Terrain`] can be given through a sim config.
@@ -121,6 +123,15 @@ impl WalkSetup {
             controller: WalkController::ForceDistribution(ForceDistributionParams::for_robot(
                 model,
             )?),
+            sim: SimConfig::for_robot(model),
+            ..Self::force_distribution(command, duration)
+        })
+    }
+
+    /// The MPC controller for `model` ([`MpcParams::for_robot`]) at `command`.
+    pub fn mpc_for(model: &RobotModel, command: WalkCommand, duration: f64) -> Result<Self, Error> {
+        Ok(WalkSetup {
+            controller: WalkController::Mpc(MpcParams::for_robot(model)?),
             sim: SimConfig::for_robot(model),
             ..Self::force_distribution(command, duration)
         })
@@ -249,6 +260,11 @@ pub fn walk_observed(
         }
         WalkController::ForceDistribution(p) => {
             let c = ForceDistributionController::new(model.clone(), p.clone(), setup.command)?;
+            let q0 = c.initial_joint_angles();
+            (Box::new(c), q0)
+        }
+        WalkController::Mpc(p) => {
+            let c = MpcController::new(model.clone(), p.clone(), setup.command)?;
             let q0 = c.initial_joint_angles();
             (Box::new(c), q0)
         }

@@ -33,6 +33,7 @@ pub mod footstep;
 pub mod force_qp;
 pub mod framework2;
 pub mod gait;
+pub mod mpc;
 pub mod pose;
 pub mod stand;
 pub mod swing;
@@ -50,6 +51,7 @@ pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkC
 pub use gait::{
     GaitSchedule, LegPhase, stability_margin, support_margin, support_polygon, support_polygon_ccw,
 };
+pub use mpc::{ConvexMpc, ConvexMpcParams, MpcController, MpcParams};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};

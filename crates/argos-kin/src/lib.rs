@@ -59,5 +59,5 @@ pub use overrides::{LegOverride, RobotOverrides, StanceOverride};
 pub use robot::{GRAVITY, gravity_world, leg_joints, same_on_all_legs};
 pub use robots::{DEFAULT_ROBOT, find_robot, known_robots};
 pub use similarity::Similarity;
-pub use srbd::{FootStack, Srbd, SrbdJacobians, SrbdState};
+pub use srbd::{FootStack, Mat12, Srbd, SrbdJacobians, SrbdState};
 pub use statics::{LegStatics, StaticsSolution, solve_statics, thesis_stance};

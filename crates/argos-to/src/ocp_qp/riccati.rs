@@ -223,11 +223,11 @@ impl RiccatiQp {
         self.iterate(qp)
     }
 
-    /// Solves `qp` starting from the iterate already in the solver (the previous solution,
-    /// shifted by the caller with [`RiccatiQp::shift`] for the next MPC tick): its controls,
-    /// slacks and multipliers, the states rolled out from the controls, every slack and
-    /// multiplier at least `floor` (away from the boundary, where an interior point cannot
-    /// move).
+    /// Solves `qp` starting from the controls and multipliers already in the solver (the
+    /// previous solution, shifted by the caller with [`RiccatiQp::shift`] for the next MPC
+    /// tick, or controls set with [`RiccatiQp::set_u`]): the states rolled out from the
+    /// controls, the slacks the constraint margins, slacks and multipliers at least `floor`
+    /// (away from the boundary, where an interior point cannot move).
     pub fn solve_warm(&mut self, qp: &OcpQp, floor: f64) -> Result<QpSolution, QpError> {
         self.check_shape(qp)?;
         if !(floor > 0.0 && floor.is_finite()) {
@@ -236,7 +236,10 @@ impl RiccatiQp {
             )));
         }
         self.roll_out(qp);
-        for wk in &mut self.work {
+        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+            wk.s.copy_from(&st.d);
+            wk.s.gemv(-1.0, &st.cx, &wk.x, 1.0);
+            wk.s.gemv(-1.0, &st.du, &wk.u, 1.0);
             wk.s.apply(|v| *v = v.max(floor));
             wk.lam.apply(|v| *v = v.max(floor));
         }
@@ -259,16 +262,17 @@ impl RiccatiQp {
         }
     }
 
-    /// Sets the control of stage `k` (a warm start).
-    pub fn set_u(&mut self, k: usize, u: &DVector<f64>) -> Result<(), QpError> {
-        if k >= self.work.len() || self.work[k].u.len() != u.len() {
-            return Err(QpError::Dimensions(format!(
-                "control {k} of length {}",
-                u.len()
-            )));
+    /// The control of stage `k`, to set a warm start in place.
+    pub fn u_mut(&mut self, k: usize) -> &mut DVector<f64> {
+        &mut self.work[k].u
+    }
+
+    /// Sets every multiplier to zero (the next [`RiccatiQp::solve_warm`] starts them at its
+    /// floor): for a warm start from controls alone.
+    pub fn forget_multipliers(&mut self) {
+        for wk in &mut self.work {
+            wk.lam.fill(0.0);
         }
-        self.work[k].u.copy_from(u);
-        Ok(())
     }
 
     fn check_shape(&self, qp: &OcpQp) -> Result<(), QpError> {

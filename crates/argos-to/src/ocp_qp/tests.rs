@@ -238,6 +238,7 @@ fn a_warm_start_from_the_solution_converges_in_a_few_iterations() {
     let cold = s.solve(&qp).unwrap();
     let u: Vec<_> = (0..4).map(|k| s.u(k).clone()).collect();
     let warm = s.solve_warm(&qp, 1e-4).unwrap();
+    assert!(s.u_mut(0).len() == 3);
     assert_eq!(warm.status, QpStatus::Solved);
     assert!(warm.iterations < cold.iterations, "{warm:?} vs {cold:?}");
     for k in 0..4 {

@@ -33,10 +33,15 @@ use crate::ellipse::EllipseSwing;
 use crate::footstep::{DEFAULT_ETA, foothold};
 use crate::force_qp::{ForceDistribution, ForceQpParams};
 use crate::gait::{GaitSchedule, LegPhase};
+use crate::mpc::{ConvexMpc, ConvexMpcParams};
 use crate::pose::desired_trunk_position;
 use crate::telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
 use crate::vmc::{VmcGains, kff_x, virtual_wrench};
 use crate::{Controller, CtrlError};
+
+mod mpc_forces;
+
+use mpc_forces::MpcForces;
 
 /// The high-level command of 4.3 ((4-17), (4-37)): heading-frame velocities and yaw rate.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -400,6 +405,8 @@ pub struct ForceDistributionController {
     recoveries: u64,
     qp_solves: u64,
     qp_failures: u64,
+    /// The convex MPC in place of the virtual model and the force QP (an [`crate::MpcController`]).
+    mpc: Option<Box<MpcForces>>,
 }
 
 /// A ground plane z = z0 + gx (x − x0) + gy (y − y0) (world frame).
@@ -493,7 +500,25 @@ impl ForceDistributionController {
             recoveries: 0,
             qp_solves: 0,
             qp_failures: 0,
+            mpc: None,
         })
+    }
+
+    /// The same leg layer (gait, footholds, swing, stance torques, contact handling) with the
+    /// stance forces from the convex MPC `mpc` instead of the virtual model and the force QP
+    /// (which stays as the fallback when an MPC solve fails).
+    pub(crate) fn with_mpc(
+        model: RobotModel,
+        params: ForceDistributionParams,
+        mpc: ConvexMpcParams,
+        command: WalkCommand,
+    ) -> Result<Self, CtrlError> {
+        let srbd = argos_kin::Srbd::from_robot(&model, &params.nominal_stance)
+            .map_err(|e| CtrlError::Parameter(e.to_string()))?;
+        let mpc = ConvexMpc::new(srbd, mpc)?;
+        let mut c = ForceDistributionController::new(model, params, command)?;
+        c.mpc = Some(Box::new(MpcForces::new(mpc)));
+        Ok(c)
     }
 
     /// The parameters.
@@ -536,6 +561,11 @@ impl ForceDistributionController {
     /// QP solves so far.
     pub fn qp_solves(&self) -> u64 {
         self.qp_solves
+    }
+
+    /// The MPC and its last plan, for a controller built with one.
+    pub(crate) fn mpc_plan(&self) -> Option<&ConvexMpc> {
+        self.mpc.as_deref().map(|m| m.mpc())
     }
 
     /// QP solves that did not report solved (fallback forces used).
@@ -1000,7 +1030,11 @@ impl ForceDistributionController {
 
 impl Controller for ForceDistributionController {
     fn name(&self) -> &str {
-        "force_distribution"
+        if self.mpc.is_some() {
+            "mpc"
+        } else {
+            "force_distribution"
+        }
     }
 
     fn reset(&mut self, obs: &Observation) -> Result<(), CtrlError> {
@@ -1021,6 +1055,9 @@ impl Controller for ForceDistributionController {
         }
         self.ground = GroundPlane::fit(&self.contacts);
         self.integral = [0.0; 6];
+        if let Some(m) = &mut self.mpc {
+            m.reset();
+        }
         Ok(())
     }
 
@@ -1039,9 +1076,14 @@ impl Controller for ForceDistributionController {
         // Pose finder (4-34)–(4-37) on the ground through the contacts.
         self.fit_ground(&stance, &feet.world);
         let desired = self.desired_motion(&feet.world, &gait.phases, &trunk);
-        // Virtual model (4-39) and the force-distribution QP (4-40)–(4-43).
-        let wrench = self.wrench(&desired, &trunk, t_rel, dt);
-        let (qp_forces, qp_tick) = self.distribute(stance, &feet.world, &trunk.com, &wrench);
+        // Virtual model (4-39) and the force-distribution QP (4-40)–(4-43), or the MPC.
+        let (wrench, qp_forces, qp_tick) = if self.mpc.is_some() {
+            self.mpc_forces(obs, &trunk, &feet.world, &gait, &desired, stance, dt)
+        } else {
+            let wrench = self.wrench(&desired, &trunk, t_rel, dt);
+            let (f, tick) = self.distribute(stance, &feet.world, &trunk.com, &wrench);
+            (wrench, f, tick)
+        };
         // Stance torques (4-44); footholds, swing ellipses and the joint PD (4-38).
         let legs = self.leg_commands(obs, &trunk, &feet.world, &gait, &desired, &qp_forces)?;
 

@@ -1,0 +1,380 @@
+//! The convex MPC of Di Carlo et al. 2018 (thesis ref. \[17\]): the single rigid body
+//! ([`argos_kin::Srbd`]) linearised about the reference trajectory, ground reaction forces the
+//! only controls, friction pyramids and normal-force bounds on the feet the gait schedule puts
+//! in stance, solved as a stage-structured QP by [`argos_to::ocp_qp::RiccatiQp`].
+//!
+//! The model at stage k, state x = [r, ṙ, θ, ω] ([`SrbdState`] order), yaw ψ_k of the reference:
+//!
+//! ```text
+//! ṙ = ṙ,  r̈ = Σ f_i / m + g,  θ̇ ≈ R_z(ψ_k)ᵀ ω,  ω̇ ≈ I_k⁻¹ Σ (p_i − r_ref,k) × f_i
+//! ```
+//!
+//! with I_k = R_z(ψ_k) I R_z(ψ_k)ᵀ the inertia turned with the heading. The approximations are
+//! Di Carlo's: small roll and pitch (the Euler-rate map reduces to the yaw rotation), ω × I ω
+//! dropped, lever arms taken about the reference CoM. The continuous matrix A_c is nilpotent
+//! (A_c² = 0), so the zero-order-hold discretisation is exact and cheap:
+//! A = I + A_c Δt, B = (I Δt + A_c Δt²/2) B_c, c = (I Δt + A_c Δt²/2) c_c.
+
+use argos_kin::{Mat12, NUM_LEGS, Srbd, SrbdState};
+use argos_to::ocp_qp::{OcpQp, QpError, QpOptions, QpSolution, RiccatiQp};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::CtrlError;
+
+/// Inequality rows per foot: four friction-pyramid faces, F_max, F_min.
+const ROWS_PER_FOOT: usize = 6;
+const NX: usize = 12;
+const NU: usize = 3 * NUM_LEGS;
+
+/// Parameters of the convex MPC.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ConvexMpcParams {
+    /// Horizon N \[steps\] (Cheetah-Software: 10).
+    pub horizon: usize,
+    /// Step of the horizon Δt \[s\] (Cheetah-Software: about 0.03).
+    pub dt: f64,
+    /// The QP is solved again every `update_period` \[s\]; between solves the torque loop
+    /// applies the plan's forces of the current step (100 Hz).
+    pub update_period: f64,
+    /// Weights of the state error in [`SrbdState`] order: CoM position (3), velocity (3),
+    /// roll/pitch/yaw (3), angular velocity (3). Cheetah-Software's, per unit of state, times
+    /// Argos's mass ratio to the Mini Cheetah where they weigh against forces.
+    pub state_weights: [f64; 12],
+    /// Weight α of every force component \[1/N²\].
+    pub force_weight: f64,
+    /// Friction coefficient μ of the pyramids (framework 2's 0.8 is the thesis's; the MPC
+    /// plans with a margin below the ground's).
+    pub mu: f64,
+    /// Normal-force bounds of a stance foot \[N\]: F_min and F_max (None: three times the
+    /// robot's weight, as framework 2's QP).
+    pub f_min: f64,
+    /// F_max \[N\].
+    pub f_max: Option<f64>,
+    /// Tolerance of the QP.
+    pub tol: f64,
+    /// Iteration limit of the QP.
+    pub max_iter: usize,
+}
+
+impl Default for ConvexMpcParams {
+    fn default() -> Self {
+        ConvexMpcParams {
+            horizon: 10,
+            dt: 0.03,
+            update_period: 0.01,
+            state_weights: [
+                2.0, 2.0, 50.0, 0.2, 0.2, 0.1, 0.25, 0.25, 10.0, 0.0, 0.0, 0.3,
+            ],
+            force_weight: 1.2e-6,
+            mu: 0.6,
+            f_min: 2.0,
+            f_max: None,
+            tol: 1e-6,
+            max_iter: 40,
+        }
+    }
+}
+
+impl ConvexMpcParams {
+    /// Checks the numbers.
+    pub fn validate(&self) -> Result<(), CtrlError> {
+        let bad = |m: String| Err(CtrlError::Parameter(m));
+        if self.horizon == 0 || self.horizon > 200 {
+            return bad(format!(
+                "MPC horizon must be 1 … 200 steps, got {}",
+                self.horizon
+            ));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return bad(format!("MPC step must be positive, got {}", self.dt));
+        }
+        if !(self.update_period.is_finite()
+            && self.update_period > 0.0
+            && self.update_period <= self.dt * self.horizon as f64)
+        {
+            return bad(format!(
+                "MPC update period must lie in (0, horizon × dt], got {}",
+                self.update_period
+            ));
+        }
+        if self
+            .state_weights
+            .iter()
+            .any(|w| !(w.is_finite() && *w >= 0.0))
+        {
+            return bad("MPC state weights must be finite and ≥ 0".into());
+        }
+        if !(self.force_weight.is_finite() && self.force_weight > 0.0) {
+            return bad(format!(
+                "MPC force weight must be positive, got {}",
+                self.force_weight
+            ));
+        }
+        if !(self.mu.is_finite() && self.mu > 0.0) {
+            return bad(format!(
+                "MPC friction coefficient must be positive, got {}",
+                self.mu
+            ));
+        }
+        let fmax_ok = self.f_max.is_none_or(|f| f.is_finite() && f > self.f_min);
+        if !(self.f_min.is_finite() && self.f_min >= 0.0 && fmax_ok) {
+            return bad("MPC normal-force bounds must satisfy 0 ≤ F_min < F_max".into());
+        }
+        if !(self.tol > 0.0 && self.max_iter > 0) {
+            return bad("MPC QP tolerance and iteration limit must be positive".into());
+        }
+        Ok(())
+    }
+}
+
+/// What the MPC is asked at one update: the measured state, the reference over the horizon,
+/// which feet stand at each step and where their contact points are.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MpcInput<'a> {
+    /// The state now (x_0).
+    pub x0: SrbdState,
+    /// Reference states x_ref,1 … x_ref,N.
+    pub reference: &'a [SrbdState],
+    /// Feet in stance at steps 0 … N−1.
+    pub stance: &'a [[bool; NUM_LEGS]],
+    /// Contact points (world) of the feet at steps 0 … N−1 \[m\].
+    pub feet: &'a [[Vector3<f64>; NUM_LEGS]],
+}
+
+/// The convex MPC: the QP of one shape, its solver and the model.
+pub struct ConvexMpc {
+    params: ConvexMpcParams,
+    srbd: Srbd,
+    f_max: f64,
+    /// The QP's controls are forces over this scale, the robot's weight m g \[N\] (forces of
+    /// order one: the interior point's slacks and multipliers start well scaled).
+    f_scale: f64,
+    qp: OcpQp,
+    solver: RiccatiQp,
+    /// True once a solve succeeded (the next one may start warm).
+    warm: bool,
+}
+
+impl ConvexMpc {
+    /// The MPC for a body `srbd` with `params`.
+    pub fn new(srbd: Srbd, params: ConvexMpcParams) -> Result<ConvexMpc, CtrlError> {
+        params.validate()?;
+        let n = params.horizon;
+        let mut dims = vec![(NX, NU, ROWS_PER_FOOT * NUM_LEGS); n];
+        dims.push((NX, 0, 0));
+        let mut qp = OcpQp::zeros(&dims).map_err(qp_error)?;
+        let f_scale = srbd.mass * srbd.gravity.norm();
+        let f_max = params.f_max.unwrap_or(3.0 * f_scale);
+        // The parts that do not change from tick to tick: the weights.
+        for k in 0..=n {
+            let st = &mut qp.stages[k];
+            for i in 0..NX {
+                st.q_xx[(i, i)] = params.state_weights[i];
+            }
+            if k < n {
+                for i in 0..NU {
+                    st.r_uu[(i, i)] = params.force_weight * f_scale * f_scale;
+                }
+            }
+        }
+        let options = QpOptions {
+            tol: params.tol,
+            max_iter: params.max_iter,
+            ..QpOptions::default()
+        };
+        let solver = RiccatiQp::new(&qp, options).map_err(qp_error)?;
+        Ok(ConvexMpc {
+            params,
+            srbd,
+            f_max,
+            f_scale,
+            qp,
+            solver,
+            warm: false,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ConvexMpcParams {
+        &self.params
+    }
+
+    /// The QP of the last [`ConvexMpc::solve`] (for replaying it in another solver).
+    pub fn qp(&self) -> &OcpQp {
+        &self.qp
+    }
+
+    /// Builds the QP of `input` and solves it (warm from the shifted previous solution once
+    /// one exists).
+    pub fn solve(&mut self, input: &MpcInput) -> Result<QpSolution, CtrlError> {
+        let n = self.params.horizon;
+        if input.reference.len() != n || input.stance.len() != n || input.feet.len() != n {
+            return Err(CtrlError::Parameter(format!(
+                "MPC input must cover the horizon of {n} steps"
+            )));
+        }
+        self.build(input);
+        if self.warm {
+            self.solver.shift();
+        } else {
+            self.solver.forget_multipliers();
+        }
+        self.start_forces(input);
+        let sol = self.solver.solve_warm(&self.qp, 1e-2).map_err(qp_error)?;
+        self.warm = sol.status == argos_to::ocp_qp::QpStatus::Solved;
+        Ok(sol)
+    }
+
+    /// Forgets the previous solution (the next solve starts cold).
+    pub fn forget(&mut self) {
+        self.warm = false;
+    }
+
+    /// The planned force on each foot at step `k` of the last solve \[N\].
+    pub fn forces(&self, k: usize) -> [Vector3<f64>; NUM_LEGS] {
+        let u = self.solver.u(k);
+        std::array::from_fn(|i| Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]) * self.f_scale)
+    }
+
+    /// The starting forces: the previous plan's (shifted) where they lie inside the friction
+    /// pyramid and the force bounds of the step, else the weight shared by the stance feet;
+    /// zero in the air.
+    fn start_forces(&mut self, input: &MpcInput) {
+        let (mu, lo, hi) = (
+            self.params.mu,
+            self.params.f_min / self.f_scale,
+            self.f_max / self.f_scale,
+        );
+        for k in 0..self.params.horizon {
+            let n_stance = input.stance[k].iter().filter(|s| **s).count().max(1) as f64;
+            let u = self.solver.u_mut(k);
+            for i in 0..NUM_LEGS {
+                let f = Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+                let inside = f.z > lo && f.z < hi && f.x.abs() < mu * f.z && f.y.abs() < mu * f.z;
+                let start = if !input.stance[k][i] {
+                    Vector3::zeros()
+                } else if inside {
+                    f
+                } else {
+                    Vector3::new(0.0, 0.0, 1.0 / n_stance)
+                };
+                u.fixed_rows_mut::<3>(3 * i).copy_from(&start);
+            }
+        }
+    }
+
+    /// The predicted state at step `k` (0 … N) of the last solve.
+    pub fn predicted(&self, k: usize) -> SrbdState {
+        SrbdState::from_iterator(self.solver.x(k).iter().copied())
+    }
+
+    /// Fills the QP's data for `input`.
+    fn build(&mut self, input: &MpcInput) {
+        let (n, dt) = (self.params.horizon, self.params.dt);
+        let (mu, f_min, f_max) = (self.params.mu, self.params.f_min, self.f_max);
+        self.qp.x0.copy_from_slice(input.x0.as_slice());
+        for k in 0..n {
+            // The lever arms and the heading of the step's reference (x_ref,0 = x_ref,1's
+            // predecessor: the state now, with the reference's height).
+            let r_ref = input.reference[k.saturating_sub(1)]
+                .fixed_rows::<3>(0)
+                .into_owned();
+            let r_ref = if k == 0 {
+                input.x0.fixed_rows::<3>(0).into_owned()
+            } else {
+                r_ref
+            };
+            let yaw = if k == 0 {
+                input.x0[8]
+            } else {
+                input.reference[k - 1][8]
+            };
+            let rz = *Rotation3::from_axis_angle(&Vector3::z_axis(), yaw).matrix();
+            let i_inv = rz * self.srbd.inertia_inv * rz.transpose();
+            let st = &mut self.qp.stages[k];
+            discretise(
+                &mut st.a,
+                &mut st.b,
+                &mut st.c,
+                &rz,
+                &i_inv,
+                &self.srbd,
+                dt,
+                |i| input.stance[k][i].then(|| input.feet[k][i] - r_ref),
+            );
+            st.b.scale_mut(self.f_scale);
+            // Friction pyramids and normal-force bounds; a swing foot's rows are 0 ≤ 1 (its
+            // force does not enter the dynamics, so its weight alone sets it to zero).
+            st.du.fill(0.0);
+            st.d.fill(1.0);
+            for i in 0..NUM_LEGS {
+                if !input.stance[k][i] {
+                    continue;
+                }
+                let (row, col) = (ROWS_PER_FOOT * i, 3 * i);
+                for (j, (ax, sign)) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    st.du[(row + j, col + ax)] = sign;
+                    st.du[(row + j, col + 2)] = -mu;
+                    st.d[row + j] = 0.0;
+                }
+                st.du[(row + 4, col + 2)] = 1.0;
+                st.d[row + 4] = f_max / self.f_scale;
+                st.du[(row + 5, col + 2)] = -1.0;
+                st.d[row + 5] = -f_min / self.f_scale;
+            }
+        }
+        // Tracking cost q = −Q x_ref at steps 1 … N.
+        for k in 1..=n {
+            let st = &mut self.qp.stages[k];
+            for i in 0..NX {
+                st.q[i] = -self.params.state_weights[i] * input.reference[k - 1][i];
+            }
+        }
+    }
+}
+
+/// The exact zero-order-hold discretisation of the linearised body at one step into `a`, `b`,
+/// `c`; `lever(i)` is foot i's lever arm about the CoM, None for a foot in the air. Fixed-size
+/// blocks: no allocation.
+#[allow(clippy::too_many_arguments)]
+fn discretise(
+    a: &mut DMatrix<f64>,
+    b: &mut DMatrix<f64>,
+    c: &mut DVector<f64>,
+    rz: &Matrix3<f64>,
+    i_inv: &Matrix3<f64>,
+    srbd: &Srbd,
+    dt: f64,
+    lever: impl Fn(usize) -> Option<Vector3<f64>>,
+) {
+    // A_c: ṙ ← ṙ (rows 0–2, cols 3–5), θ̇ ← R_zᵀ ω (rows 6–8, cols 9–11).
+    let mut ac = Mat12::zeros();
+    ac.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
+    ac.fixed_view_mut::<3, 3>(6, 9).copy_from(&rz.transpose());
+    // B_c: r̈ ← f / m (rows 3–5), ω̇ ← I⁻¹ [l]× f (rows 9–11).
+    let mut bc = Mat12::zeros();
+    for i in 0..NUM_LEGS {
+        if let Some(l) = lever(i) {
+            bc.fixed_view_mut::<3, 3>(3, 3 * i)
+                .copy_from(&(Matrix3::identity() / srbd.mass));
+            bc.fixed_view_mut::<3, 3>(9, 3 * i)
+                .copy_from(&(i_inv * l.cross_matrix()));
+        }
+    }
+    let mut cc = SrbdState::zeros();
+    cc.fixed_rows_mut::<3>(3).copy_from(&srbd.gravity);
+    // A = I + A_c Δt; M = I Δt + A_c Δt² / 2; B = M B_c; c = M c_c.
+    let m = Mat12::identity() * dt + ac * (0.5 * dt * dt);
+    a.copy_from(&(Mat12::identity() + ac * dt));
+    b.copy_from(&(m * bc));
+    c.copy_from(&(m * cc));
+}
+
+fn qp_error(e: QpError) -> CtrlError {
+    CtrlError::Parameter(format!("MPC QP: {e}"))
+}
