@@ -35,8 +35,98 @@ impl LegPhase {
     }
 }
 
+/// The gaits by name: which legs swing together and for how much of the stride.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Gait {
+    /// Diagonal pairs (FL+RR, FR+RL) alternate, half the stride in swing each.
+    Trot,
+    /// Lateral pairs (FL+RL, FR+RR) alternate, half the stride in swing each.
+    Pace,
+    /// Front and rear pairs alternate, half the stride in swing each.
+    Bound,
+    /// All four feet together: half the stride on the ground, half in flight.
+    Pronk,
+    /// The four-beat walk RL, FL, RR, FR, one foot in swing at a time (a quarter stride each):
+    /// three feet always on the ground.
+    Walk,
+    /// No foot lifts.
+    Stand,
+}
+
+impl Gait {
+    /// Every gait.
+    pub const ALL: [Gait; 6] = [
+        Gait::Trot,
+        Gait::Pace,
+        Gait::Bound,
+        Gait::Pronk,
+        Gait::Walk,
+        Gait::Stand,
+    ];
+
+    /// Its name (the serde and CLI name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Gait::Trot => "trot",
+            Gait::Pace => "pace",
+            Gait::Bound => "bound",
+            Gait::Pronk => "pronk",
+            Gait::Walk => "walk",
+            Gait::Stand => "stand",
+        }
+    }
+
+    /// The gait named `name`.
+    pub fn from_name(name: &str) -> Result<Gait, CtrlError> {
+        Gait::ALL
+            .into_iter()
+            .find(|g| g.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<_> = Gait::ALL.iter().map(|g| g.name()).collect();
+                CtrlError::Parameter(format!(
+                    "unknown gait `{name}` (expected one of {})",
+                    names.join(", ")
+                ))
+            })
+    }
+
+    /// Each leg's lift-off in the stride, fractions of the period (FL, FR, RL, RR).
+    pub fn offsets(self) -> [f64; NUM_LEGS] {
+        match self {
+            Gait::Trot => [0.0, 0.5, 0.5, 0.0],
+            Gait::Pace => [0.0, 0.5, 0.0, 0.5],
+            Gait::Bound => [0.0, 0.0, 0.5, 0.5],
+            Gait::Pronk | Gait::Stand => [0.0; NUM_LEGS],
+            Gait::Walk => [0.25, 0.75, 0.0, 0.5],
+        }
+    }
+
+    /// The fraction of the stride a foot is in the air.
+    pub fn swing_fraction(self) -> f64 {
+        match self {
+            Gait::Trot | Gait::Pace | Gait::Bound | Gait::Pronk => 0.5,
+            Gait::Walk => 0.25,
+            Gait::Stand => 0.0,
+        }
+    }
+
+    /// The schedule of this gait with stride period `period` \[s\].
+    pub fn schedule(self, period: f64) -> Result<GaitSchedule, CtrlError> {
+        let g = GaitSchedule {
+            period,
+            swing_duration: self.swing_fraction() * period,
+            offsets: self.offsets(),
+        };
+        g.validate()?;
+        Ok(g)
+    }
+}
+
 /// A periodic gait: every leg swings for `swing_duration` once per `period`, starting at
-/// `offset[leg] · period` into the cycle.
+/// `offset[leg] · period` into the cycle (a `swing_duration` of 0: no leg lifts, the stand).
+/// Every stride starts (phase 0) with no foot in mid-swing for the gaits of [`Gait`], so one
+/// can follow another at a stride boundary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaitSchedule {
@@ -69,9 +159,9 @@ impl GaitSchedule {
                 self.period
             )));
         }
-        if !(self.swing_duration > 0.0 && self.swing_duration < self.period) {
+        if !(self.swing_duration >= 0.0 && self.swing_duration < self.period) {
             return Err(CtrlError::Parameter(format!(
-                "swing duration {} must lie in (0, period = {})",
+                "swing duration {} must lie in [0, period = {})",
                 self.swing_duration, self.period
             )));
         }

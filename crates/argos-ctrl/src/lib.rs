@@ -49,9 +49,10 @@ pub use estimator::{
 pub use force_qp::{ForceDistribution, ForceQpParams, ForceSolution};
 pub use framework2::{ForceDistributionController, ForceDistributionParams, WalkCommand};
 pub use gait::{
-    GaitSchedule, LegPhase, stability_margin, support_margin, support_polygon, support_polygon_ccw,
+    Gait, GaitSchedule, LegPhase, stability_margin, support_margin, support_polygon,
+    support_polygon_ccw,
 };
-pub use mpc::{ConvexMpc, ConvexMpcParams, MpcController, MpcParams};
+pub use mpc::{ConvexMpc, ConvexMpcParams, GaitChange, MpcController, MpcParams};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};

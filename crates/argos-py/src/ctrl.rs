@@ -422,7 +422,7 @@ fn telemetry_dict<'py>(py: Python<'py>, t: &Telemetry) -> PyResult<Bound<'py, Py
 /// 4.3.10 and Tables 4-2 to 4-4, with the changes argos measured, documented in the Rust
 /// docs). ``model`` defaults to ``RobotModel.argos()``. Raises ControllerError for an unknown
 /// key, a value of the wrong type, NaN, infinity or a value outside its domain, and for a
-/// command that is not finite or beyond |vx|, |vy| <= 1.5 m/s, |yaw_rate| <= 1.5 rad/s.
+/// command that is not finite or beyond |vx|, |vy| <= 3 m/s, |yaw_rate| <= 3 rad/s.
 ///
 /// The controller keeps state (gait clock, leg modes, integral terms, fault counts), changed
 /// by ``update`` and by ``Sim.run``, which runs it in Rust without Python per step (its
@@ -489,7 +489,7 @@ impl PyForceDistributionController {
 
     /// Changes the command (takes effect at the next tick): forward ``vx`` and lateral ``vy``
     /// [m/s], ``yaw_rate`` [rad/s]. Raises ControllerError (keeping the old command) for a value
-    /// that is not finite or beyond 1.5.
+    /// that is not finite or beyond 3.
     #[pyo3(signature = (vx, vy = 0.0, yaw_rate = 0.0))]
     fn set_command(&mut self, vx: f64, vy: f64, yaw_rate: f64) -> PyResult<()> {
         self.inner

@@ -217,7 +217,7 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
 ///
 /// Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
 /// terrain or the pushes, a negative push time or a non-positive ``record_rate``;
-/// ControllerError for a bad command (not finite, |vx|, |vy| > 1.5 m/s, |yaw_rate| > 1.5
+/// ControllerError for a bad command (not finite, |vx|, |vy| > 3 m/s, |yaw_rate| > 3
 /// rad/s), a non-positive ``duration``, an unknown, mistyped or out-of-range parameter, or a
 /// controller that fails 50 times in a row; SimError for a rejected configuration or a diverged
 /// step; RecordError if the file cannot be written; KeyboardInterrupt on Ctrl-C. An exception

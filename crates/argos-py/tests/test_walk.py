@@ -214,7 +214,7 @@ def test_walk_errors(tmp_path: Path) -> None:
     with pytest.raises(argos.ControllerError, match=r"walk command must be finite.*vx: NaN"):
         argos.walk(vx=float("nan"), duration=1.0)
     with pytest.raises(argos.ControllerError, match="walk command"):
-        argos.walk(vx=2.0, duration=1.0)
+        argos.walk(vx=4.0, duration=1.0)
     with pytest.raises(argos.ControllerError, match="walk command"):
         argos.walk(controller="toe", yaw_rate=float("inf"), duration=1.0)
     with pytest.raises(

@@ -64,20 +64,21 @@ impl WalkCommand {
         }
     }
 
-    /// Rejects non-finite values and speeds beyond what the gait can step (|v| ≤ 1.5 m/s,
-    /// |ψ̇| ≤ 1.5 rad/s; the thesis recommends ≤ 0.9 m/s).
+    /// Rejects non-finite values and speeds beyond any walking robot's (|v| ≤ 3 m/s,
+    /// |ψ̇| ≤ 3 rad/s): a bound on typing errors, not on what a robot can walk, which is
+    /// measured (docs/controllers.md; the thesis recommends ≤ 0.9 m/s for framework 2).
     pub fn validate(&self) -> Result<(), CtrlError> {
         let ok = [self.vx, self.vy, self.yaw_rate]
             .iter()
             .all(|v| v.is_finite())
-            && self.vx.abs() <= 1.5
-            && self.vy.abs() <= 1.5
-            && self.yaw_rate.abs() <= 1.5;
+            && self.vx.abs() <= 3.0
+            && self.vy.abs() <= 3.0
+            && self.yaw_rate.abs() <= 3.0;
         if ok {
             Ok(())
         } else {
             Err(CtrlError::Parameter(format!(
-                "walk command must be finite with |v_x|, |v_y| ≤ 1.5 m/s and |ψ̇| ≤ 1.5 rad/s, got {self:?}"
+                "walk command must be finite with |v_x|, |v_y| ≤ 3 m/s and |ψ̇| ≤ 3 rad/s, got {self:?}"
             )))
         }
     }
@@ -378,6 +379,8 @@ struct LegState {
     recovery_t0: f64,
     no_force_ticks: u32,
     was_swing: bool,
+    /// Time into the swing at the last tick (a smaller one starts a new swing) \[s\].
+    swing_elapsed: f64,
     last_q: Vector3<f64>,
 }
 
@@ -407,6 +410,11 @@ pub struct ForceDistributionController {
     qp_failures: u64,
     /// The convex MPC in place of the virtual model and the force QP (an [`crate::MpcController`]).
     mpc: Option<Box<MpcForces>>,
+    /// The gait now (the parameters' until [`ForceDistributionController::set_gait`]), the
+    /// gait time its strides count from, and a gait to follow at a stride boundary.
+    gait: GaitSchedule,
+    gait_origin: f64,
+    pending_gait: Option<(f64, GaitSchedule)>,
 }
 
 /// A ground plane z = z0 + gx (x − x0) + gy (y − y0) (world frame).
@@ -457,6 +465,7 @@ impl ForceDistributionController {
         params.validate()?;
         command.validate()?;
         let qp = ForceDistribution::new(&model, params.qp)?;
+        let gait = params.gait.clone();
         let q0 = params.nominal_stance;
         let neutral = std::array::from_fn(|i| {
             let p = model.legs[i].foot_position(&leg_joints(&q0, LegId::ALL[i]));
@@ -479,6 +488,7 @@ impl ForceDistributionController {
             recovery_t0: 0.0,
             no_force_ticks: 0,
             was_swing: false,
+            swing_elapsed: 0.0,
             last_q: leg_joints(&q0, LegId::ALL[i]),
         });
         Ok(ForceDistributionController {
@@ -501,6 +511,9 @@ impl ForceDistributionController {
             qp_solves: 0,
             qp_failures: 0,
             mpc: None,
+            gait,
+            gait_origin: 0.0,
+            pending_gait: None,
         })
     }
 
@@ -513,9 +526,7 @@ impl ForceDistributionController {
         mpc: ConvexMpcParams,
         command: WalkCommand,
     ) -> Result<Self, CtrlError> {
-        let srbd = argos_kin::Srbd::from_robot(&model, &params.nominal_stance)
-            .map_err(|e| CtrlError::Parameter(e.to_string()))?;
-        let mpc = ConvexMpc::new(srbd, mpc)?;
+        let mpc = ConvexMpc::new(&model, &params.nominal_stance, mpc)?;
         let mut c = ForceDistributionController::new(model, params, command)?;
         c.mpc = Some(Box::new(MpcForces::new(mpc)));
         Ok(c)
@@ -536,6 +547,43 @@ impl ForceDistributionController {
         command.validate()?;
         self.command = command;
         Ok(())
+    }
+
+    /// The gait now.
+    pub fn gait(&self) -> &GaitSchedule {
+        &self.gait
+    }
+
+    /// Changes the gait while walking: `gait` takes over at the next stride boundary of the
+    /// gait now (where no foot of a [`crate::Gait`] is in mid-swing), at once before the
+    /// first tick. A later call replaces a change not yet made.
+    pub fn set_gait(&mut self, gait: GaitSchedule) -> Result<(), CtrlError> {
+        gait.validate()?;
+        let Some(t0) = self.t0 else {
+            self.gait = gait;
+            self.gait_origin = 0.0;
+            self.pending_gait = None;
+            return Ok(());
+        };
+        let tg = (self.last_t - t0 - self.params.settle_time).max(0.0);
+        let strides = ((tg - self.gait_origin) / self.gait.period - 1e-9)
+            .ceil()
+            .max(0.0);
+        let at = self.gait_origin + strides * self.gait.period;
+        self.pending_gait = Some((at, gait));
+        Ok(())
+    }
+
+    /// Makes a pending gait change due at gait time `t_rel` − settle time.
+    fn switch_gait(&mut self, t_rel: f64) {
+        let tg = t_rel - self.params.settle_time;
+        if let Some((at, _)) = &self.pending_gait
+            && tg >= *at
+        {
+            let (at, next) = self.pending_gait.take().expect("checked");
+            self.gait = next;
+            self.gait_origin = at;
+        }
     }
 
     /// The joint angles of the nominal stance (Table 4-3) for starting a run.
@@ -577,18 +625,20 @@ impl ForceDistributionController {
     fn leg_phase(&self, leg: usize, t_rel: f64) -> LegPhase {
         let tg = t_rel - self.params.settle_time;
         if tg < 0.0 {
-            LegPhase::Stance {
+            return LegPhase::Stance {
                 s: 0.0,
                 elapsed: t_rel,
-            }
-        } else {
-            self.params.gait.phase(leg, tg)
+            };
+        }
+        match &self.pending_gait {
+            Some((at, next)) if tg >= *at => next.phase(leg, tg - at),
+            _ => self.gait.phase(leg, tg - self.gait_origin),
         }
     }
 
     fn stride_phase(&self, leg: usize, t_rel: f64) -> f64 {
-        let tg = (t_rel - self.params.settle_time).max(0.0);
-        let g = &self.params.gait;
+        let tg = (t_rel - self.params.settle_time).max(0.0) - self.gait_origin;
+        let g = &self.gait;
         let ph = (tg / g.period - g.offsets[leg]).rem_euclid(1.0);
         // rem_euclid of a tiny negative number rounds to 1.0.
         if ph >= 1.0 { 0.0 } else { ph }
@@ -766,11 +816,17 @@ impl ForceDistributionController {
             let st = &mut self.legs[i];
             let force = obs.foot_forces[i].z;
             if let LegPhase::Swing { s, .. } = gait.phases[i] {
-                if !st.was_swing {
+                let elapsed = match gait.phases[i] {
+                    LegPhase::Swing { elapsed, .. } => elapsed,
+                    LegPhase::Stance { .. } => 0.0,
+                };
+                // A new lift-off (also straight after another swing, at a gait change).
+                if !st.was_swing || elapsed < st.swing_elapsed {
                     st.swing_start = feet_h[i];
                     st.mode = LegMode::Swing;
                 }
                 st.was_swing = true;
+                st.swing_elapsed = elapsed;
                 if st.mode == LegMode::Swing
                     && s >= p.early_touchdown
                     && force > p.contact_threshold
@@ -1000,7 +1056,7 @@ impl ForceDistributionController {
         let rf = foothold(
             &v_hip_des.xy(),
             &v_hip.xy(),
-            p.gait.stance_duration(),
+            self.gait.stance_duration(),
             h_hip,
             p.eta,
             GRAVITY,
@@ -1011,7 +1067,7 @@ impl ForceDistributionController {
         let swing = EllipseSwing::new(
             self.legs[leg].swing_start,
             target,
-            p.gait.swing_duration,
+            self.gait.swing_duration,
             p.swing_height,
         )?;
         let (p_h, v_h) = swing.sample(elapsed);
@@ -1050,11 +1106,15 @@ impl Controller for ForceDistributionController {
             self.contacts[i] = p - Vector3::new(0.0, 0.0, lm.foot_radius);
             self.legs[i].mode = LegMode::Stance;
             self.legs[i].was_swing = false;
+            self.legs[i].swing_elapsed = 0.0;
             self.legs[i].no_force_ticks = 0;
             self.legs[i].last_q = q;
         }
         self.ground = GroundPlane::fit(&self.contacts);
         self.integral = [0.0; 6];
+        self.gait = self.params.gait.clone();
+        self.gait_origin = 0.0;
+        self.pending_gait = None;
         if let Some(m) = &mut self.mpc {
             m.reset();
         }
@@ -1063,6 +1123,7 @@ impl Controller for ForceDistributionController {
 
     fn update(&mut self, t: f64, obs: &Observation) -> Result<JointCommand, CtrlError> {
         let (t_rel, dt) = self.begin_tick(t, obs)?;
+        self.switch_gait(t_rel);
         let trunk = Trunk::measure(&self.model, obs);
         self.yaw_des = wrap(self.yaw_des + self.command.yaw_rate * dt);
         // Gait phase and contact: who swings, who stands, who lost the ground (4.3.1, 4.3.4).

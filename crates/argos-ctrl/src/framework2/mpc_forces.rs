@@ -10,7 +10,7 @@
 //! lasts, then the force QP takes over; both are counted as QP failures.
 
 use argos_kin::{NUM_LEGS, SrbdState};
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use std::time::Instant;
 
 use super::{Desired, ForceDistributionController, GaitNow, Trunk, wrap};
@@ -23,6 +23,9 @@ pub(super) struct MpcForces {
     mpc: ConvexMpc,
     /// Controller time of the last successful solve \[s\].
     plan_t0: Option<f64>,
+    /// The commanded CoM position in the ground plane, integrated from the commanded velocity
+    /// and held within `max_position_error` of the CoM (Cheetah-Software's) \[m\].
+    xy_des: Option<Vector2<f64>>,
     reference: Vec<SrbdState>,
     stance: Vec<[bool; NUM_LEGS]>,
     feet: Vec<[Vector3<f64>; NUM_LEGS]>,
@@ -34,6 +37,7 @@ impl MpcForces {
         MpcForces {
             mpc,
             plan_t0: None,
+            xy_des: None,
             reference: vec![SrbdState::zeros(); n],
             stance: vec![[false; NUM_LEGS]; n],
             feet: vec![[Vector3::zeros(); NUM_LEGS]; n],
@@ -42,6 +46,7 @@ impl MpcForces {
 
     pub(super) fn reset(&mut self) {
         self.plan_t0 = None;
+        self.xy_des = None;
         self.mpc.forget();
     }
 
@@ -68,6 +73,10 @@ impl ForceDistributionController {
         let mut m = self.mpc.take().expect("called with an MPC");
         let (horizon, step) = (m.mpc.params().horizon, m.mpc.params().dt);
         let t_rel = gait.t_rel;
+        let max_err = m.mpc.params().max_position_error;
+        let xy = m.xy_des.map_or(trunk.com.xy(), |p| p + desired.v.xy() * dt);
+        let err = xy - trunk.com.xy();
+        m.xy_des = Some(trunk.com.xy() + err.map(|e| e.clamp(-max_err, max_err)));
         let due = m
             .plan_t0
             .is_none_or(|t0| t_rel - t0 >= m.mpc.params().update_period - 1e-9);
@@ -134,12 +143,13 @@ impl ForceDistributionController {
         let (horizon, step) = (m.mpc.params().horizon, m.mpc.params().dt);
         let yaw_rate = self.command.yaw_rate;
         let yaw0 = trunk.euler.z + wrap(desired.euler.z - trunk.euler.z);
+        let xy0 = m.xy_des.unwrap_or(trunk.com.xy());
         for k in 0..horizon {
             let t = (k + 1) as f64 * step;
             let x = &mut m.reference[k];
             x.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(
-                trunk.com.x + desired.v.x * t,
-                trunk.com.y + desired.v.y * t,
+                xy0.x + desired.v.x * t,
+                xy0.y + desired.v.y * t,
                 desired.com.z,
             ));
             x.fixed_rows_mut::<3>(3).copy_from(&desired.v);
@@ -161,7 +171,7 @@ impl ForceDistributionController {
                     .map(|f| hip_w + trunk.r_yaw * f.target - radius)
                     .unwrap_or(now)
             } else {
-                now + desired.v * self.params.gait.period
+                now + desired.v * self.gait.period
             };
             let mut swung = !stance[i];
             for k in 0..horizon {

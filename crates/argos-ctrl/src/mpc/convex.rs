@@ -1,5 +1,5 @@
 //! The convex MPC of Di Carlo et al. 2018 (thesis ref. \[17\]): the single rigid body
-//! ([`argos_kin::Srbd`]) linearised about the reference trajectory, ground reaction forces the
+//! (the model of [`argos_kin::Srbd`], with the inertia of [`MpcBody`]) linearised about the reference trajectory, ground reaction forces the
 //! only controls, friction pyramids and normal-force bounds on the feet the gait schedule puts
 //! in stance, solved as a stage-structured QP by [`argos_to::ocp_qp::RiccatiQp`].
 //!
@@ -9,13 +9,14 @@
 //! ṙ = ṙ,  r̈ = Σ f_i / m + g,  θ̇ ≈ R_z(ψ_k)ᵀ ω,  ω̇ ≈ I_k⁻¹ Σ (p_i − r_ref,k) × f_i
 //! ```
 //!
-//! with I_k = R_z(ψ_k) I R_z(ψ_k)ᵀ the inertia turned with the heading. The approximations are
+//! with I_k = R_z(ψ_k) I R_z(ψ_k)ᵀ the inertia turned with the heading (I of the step's
+//! stance feet, [`MpcBody::ByContact`]). The approximations are
 //! Di Carlo's: small roll and pitch (the Euler-rate map reduces to the yaw rotation), ω × I ω
 //! dropped, lever arms taken about the reference CoM. The continuous matrix A_c is nilpotent
 //! (A_c² = 0), so the zero-order-hold discretisation is exact and cheap:
 //! A = I + A_c Δt, B = (I Δt + A_c Δt²/2) B_c, c = (I Δt + A_c Δt²/2) c_c.
 
-use argos_kin::{Mat12, NUM_LEGS, Srbd, SrbdState};
+use argos_kin::{Inertial, Mat12, NUM_LEGS, SrbdState};
 use argos_to::ocp_qp::{OcpQp, QpError, QpOptions, QpSolution, RiccatiQp};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -27,10 +28,80 @@ const ROWS_PER_FOOT: usize = 6;
 const NX: usize = 12;
 const NU: usize = 3 * NUM_LEGS;
 
+/// The inertia the MPC plans with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MpcBody {
+    /// The composite inertia of the whole robot at the nominal stance, legs rigid (the SRBD of
+    /// the thesis, 2-27).
+    Composite,
+    /// The trunk's inertia with each leg's mass lumped at its hip: a planted foot does not let
+    /// its leg turn with the trunk.
+    PlantedLegs,
+    /// At each step of the horizon, the legs in swing rigid with the trunk (their PD holds
+    /// them) and those in stance lumped at their hips. On Argos, whose legs are 53 % of its
+    /// mass, the composite roll inertia (3.3 kg m²) is 2.4 times the planted one: planning
+    /// standing on four feet with it, the MPC under-predicts the roll response and rocks itself
+    /// over at 50 Hz; planning a trot with the planted one, it loses 5 % of the speed at 1 m/s
+    /// and falls at 2 m/s (docs/controllers.md).
+    ByContact,
+}
+
+/// The MPC body's inverse inertia (trunk-parallel axes) for each set of stance feet.
+#[derive(Debug, Clone)]
+struct BodyInertia {
+    /// Indexed by the stance feet as bits (leg i: bit i).
+    inverse: [Matrix3<f64>; 1 << NUM_LEGS],
+}
+
+impl BodyInertia {
+    fn new(
+        model: &argos_kin::RobotModel,
+        q: &[f64; argos_kin::NUM_JOINTS],
+        body: MpcBody,
+    ) -> Result<BodyInertia, CtrlError> {
+        let links = model.link_inertials_body(q);
+        let rigid: [Inertial; NUM_LEGS] = std::array::from_fn(|i| {
+            links[1 + 3 * i..4 + 3 * i]
+                .iter()
+                .fold(Inertial::zero(), |acc, l| acc.combined(l))
+        });
+        let planted: [Inertial; NUM_LEGS] = std::array::from_fn(|i| Inertial {
+            mass: rigid[i].mass,
+            com: model.legs[i].hip_position,
+            inertia: Matrix3::zeros(),
+        });
+        let mut inverse = [Matrix3::zeros(); 1 << NUM_LEGS];
+        for (mask, inv) in inverse.iter_mut().enumerate() {
+            let whole = (0..NUM_LEGS).fold(model.trunk, |acc, i| {
+                let stance = mask & (1 << i) != 0;
+                let lumped = match body {
+                    MpcBody::Composite => false,
+                    MpcBody::PlantedLegs => true,
+                    MpcBody::ByContact => stance,
+                };
+                acc.combined(if lumped { &planted[i] } else { &rigid[i] })
+            });
+            *inv = whole
+                .inertia
+                .try_inverse()
+                .ok_or_else(|| CtrlError::Parameter("the MPC body's inertia is singular".into()))?;
+        }
+        Ok(BodyInertia { inverse })
+    }
+
+    fn inverse(&self, stance: &[bool; NUM_LEGS]) -> &Matrix3<f64> {
+        let mask = (0..NUM_LEGS).fold(0, |m, i| m | (usize::from(stance[i]) << i));
+        &self.inverse[mask]
+    }
+}
+
 /// Parameters of the convex MPC.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ConvexMpcParams {
+    /// The body's inertia.
+    pub body: MpcBody,
     /// Horizon N \[steps\] (Cheetah-Software: 10).
     pub horizon: usize,
     /// Step of the horizon Δt \[s\] (Cheetah-Software: about 0.03).
@@ -38,6 +109,10 @@ pub struct ConvexMpcParams {
     /// The QP is solved again every `update_period` \[s\]; between solves the torque loop
     /// applies the plan's forces of the current step (100 Hz).
     pub update_period: f64,
+    /// The reference starts at the commanded CoM position, integrated from the commanded
+    /// velocity and held within this distance of the CoM (Cheetah-Software's 5 cm) \[m\]:
+    /// position feedback that removes a steady velocity error, bounded after a push.
+    pub max_position_error: f64,
     /// Weights of the state error in [`SrbdState`] order: CoM position (3), velocity (3),
     /// roll/pitch/yaw (3), angular velocity (3). Cheetah-Software's, per unit of state, times
     /// Argos's mass ratio to the Mini Cheetah where they weigh against forces.
@@ -61,9 +136,11 @@ pub struct ConvexMpcParams {
 impl Default for ConvexMpcParams {
     fn default() -> Self {
         ConvexMpcParams {
+            body: MpcBody::ByContact,
             horizon: 10,
             dt: 0.03,
             update_period: 0.01,
+            max_position_error: 0.05,
             state_weights: [
                 2.0, 2.0, 50.0, 0.2, 0.2, 0.1, 0.25, 0.25, 10.0, 0.0, 0.0, 0.3,
             ],
@@ -146,7 +223,10 @@ pub struct MpcInput<'a> {
 /// The convex MPC: the QP of one shape, its solver and the model.
 pub struct ConvexMpc {
     params: ConvexMpcParams,
-    srbd: Srbd,
+    /// Total mass \[kg\] and gravity \[m/s²\].
+    mass: f64,
+    gravity: Vector3<f64>,
+    inertia: BodyInertia,
     f_max: f64,
     /// The QP's controls are forces over this scale, the robot's weight m g \[N\] (forces of
     /// order one: the interior point's slacks and multipliers start well scaled).
@@ -158,14 +238,20 @@ pub struct ConvexMpc {
 }
 
 impl ConvexMpc {
-    /// The MPC for a body `srbd` with `params`.
-    pub fn new(srbd: Srbd, params: ConvexMpcParams) -> Result<ConvexMpc, CtrlError> {
+    /// The MPC for `model` about its joint angles `q_nominal`, with `params`.
+    pub fn new(
+        model: &argos_kin::RobotModel,
+        q_nominal: &[f64; argos_kin::NUM_JOINTS],
+        params: ConvexMpcParams,
+    ) -> Result<ConvexMpc, CtrlError> {
         params.validate()?;
+        let inertia = BodyInertia::new(model, q_nominal, params.body)?;
+        let (mass, gravity) = (model.total_mass(), argos_kin::gravity_world());
         let n = params.horizon;
         let mut dims = vec![(NX, NU, ROWS_PER_FOOT * NUM_LEGS); n];
         dims.push((NX, 0, 0));
         let mut qp = OcpQp::zeros(&dims).map_err(qp_error)?;
-        let f_scale = srbd.mass * srbd.gravity.norm();
+        let f_scale = mass * gravity.norm();
         let f_max = params.f_max.unwrap_or(3.0 * f_scale);
         // The parts that do not change from tick to tick: the weights.
         for k in 0..=n {
@@ -187,7 +273,9 @@ impl ConvexMpc {
         let solver = RiccatiQp::new(&qp, options).map_err(qp_error)?;
         Ok(ConvexMpc {
             params,
-            srbd,
+            mass,
+            gravity,
+            inertia,
             f_max,
             f_scale,
             qp,
@@ -276,15 +364,15 @@ impl ConvexMpc {
         let (mu, f_min, f_max) = (self.params.mu, self.params.f_min, self.f_max);
         self.qp.x0.copy_from_slice(input.x0.as_slice());
         for k in 0..n {
-            // The lever arms and the heading of the step's reference (x_ref,0 = x_ref,1's
-            // predecessor: the state now, with the reference's height).
-            let r_ref = input.reference[k.saturating_sub(1)]
-                .fixed_rows::<3>(0)
-                .into_owned();
+            // The lever arms about the CoM predicted at the step: the CoM now moved on at the
+            // reference velocity (the reference's position may lie up to
+            // `max_position_error` away, which as a lever arm would be a torque bias of
+            // m g times that); the heading of the step's reference.
             let r_ref = if k == 0 {
                 input.x0.fixed_rows::<3>(0).into_owned()
             } else {
-                r_ref
+                input.x0.fixed_rows::<3>(0)
+                    + input.reference[k - 1].fixed_rows::<3>(3) * (k as f64 * dt)
             };
             let yaw = if k == 0 {
                 input.x0[8]
@@ -292,7 +380,8 @@ impl ConvexMpc {
                 input.reference[k - 1][8]
             };
             let rz = *Rotation3::from_axis_angle(&Vector3::z_axis(), yaw).matrix();
-            let i_inv = rz * self.srbd.inertia_inv * rz.transpose();
+            let i_inv = rz * self.inertia.inverse(&input.stance[k]) * rz.transpose();
+            let (mass, gravity) = (self.mass, self.gravity);
             let st = &mut self.qp.stages[k];
             discretise(
                 &mut st.a,
@@ -300,11 +389,24 @@ impl ConvexMpc {
                 &mut st.c,
                 &rz,
                 &i_inv,
-                &self.srbd,
+                mass,
+                &gravity,
                 dt,
                 |i| input.stance[k][i].then(|| input.feet[k][i] - r_ref),
             );
             st.b.scale_mut(self.f_scale);
+            // The force cost is on the deviation from the weight shared by the stance feet:
+            // a cost on the forces themselves makes every plan sink (less force now, the
+            // height error paid later), so a standing robot sags unless α is tiny.
+            let n_stance = input.stance[k].iter().filter(|s| **s).count();
+            let r_uz =
+                -self.params.force_weight * self.f_scale * self.f_scale / n_stance.max(1) as f64;
+            st.r.fill(0.0);
+            for i in 0..NUM_LEGS {
+                if input.stance[k][i] {
+                    st.r[3 * i + 2] = r_uz;
+                }
+            }
             // Friction pyramids and normal-force bounds; a swing foot's rows are 0 ≤ 1 (its
             // force does not enter the dynamics, so its weight alone sets it to zero).
             st.du.fill(0.0);
@@ -348,7 +450,8 @@ fn discretise(
     c: &mut DVector<f64>,
     rz: &Matrix3<f64>,
     i_inv: &Matrix3<f64>,
-    srbd: &Srbd,
+    mass: f64,
+    gravity: &Vector3<f64>,
     dt: f64,
     lever: impl Fn(usize) -> Option<Vector3<f64>>,
 ) {
@@ -361,13 +464,13 @@ fn discretise(
     for i in 0..NUM_LEGS {
         if let Some(l) = lever(i) {
             bc.fixed_view_mut::<3, 3>(3, 3 * i)
-                .copy_from(&(Matrix3::identity() / srbd.mass));
+                .copy_from(&(Matrix3::identity() / mass));
             bc.fixed_view_mut::<3, 3>(9, 3 * i)
                 .copy_from(&(i_inv * l.cross_matrix()));
         }
     }
     let mut cc = SrbdState::zeros();
-    cc.fixed_rows_mut::<3>(3).copy_from(&srbd.gravity);
+    cc.fixed_rows_mut::<3>(3).copy_from(gravity);
     // A = I + A_c Δt; M = I Δt + A_c Δt² / 2; B = M B_c; c = M c_c.
     let m = Mat12::identity() * dt + ac * (0.5 * dt * dt);
     a.copy_from(&(Mat12::identity() + ac * dt));
