@@ -445,4 +445,66 @@ mod tests {
         assert!(matches!(g.phase(0, 0.375 + 1e-9), LegPhase::Stance { .. }));
         assert!(GaitSchedule::trot(-1.0).is_err());
     }
+
+    #[test]
+    fn named_gaits_swing_the_right_feet_together_and_no_foot_is_mid_swing_at_a_stride_start() {
+        let pairs = |g: Gait| -> Vec<[bool; NUM_LEGS]> {
+            let s = g.schedule(0.5).unwrap();
+            (0..200)
+                .map(|k| std::array::from_fn(|i| s.phase(i, k as f64 * 0.5 / 200.0).is_swing()))
+                .collect()
+        };
+        for sw in pairs(Gait::Trot) {
+            assert!(sw[0] == sw[3] && sw[1] == sw[2] && sw[0] != sw[1]);
+        }
+        for sw in pairs(Gait::Pace) {
+            assert!(sw[0] == sw[2] && sw[1] == sw[3] && sw[0] != sw[1]);
+        }
+        for sw in pairs(Gait::Bound) {
+            assert!(sw[0] == sw[1] && sw[2] == sw[3] && sw[0] != sw[2]);
+        }
+        for sw in pairs(Gait::Pronk) {
+            assert!(sw.iter().all(|s| *s == sw[0]));
+        }
+        for sw in pairs(Gait::Walk) {
+            assert_eq!(sw.iter().filter(|s| **s).count(), 1, "{sw:?}");
+        }
+        assert!(pairs(Gait::Stand).iter().all(|sw| sw.iter().all(|s| !s)));
+        // The walk's footfall order: RL, FL, RR, FR.
+        let walk = Gait::Walk.schedule(1.0).unwrap();
+        let lifts: Vec<usize> = [0.01, 0.26, 0.51, 0.76]
+            .iter()
+            .map(|t| {
+                (0..NUM_LEGS)
+                    .find(|&i| walk.phase(i, *t).is_swing())
+                    .unwrap()
+            })
+            .collect();
+        assert_eq!(lifts, [2, 0, 3, 1]);
+        // A stride boundary: every foot on the ground or lifting off, none mid-swing, so one
+        // gait can follow another there.
+        for g in Gait::ALL {
+            let s = g.schedule(0.5).unwrap();
+            for i in 0..NUM_LEGS {
+                let just_before = s.phase(i, 0.5 - 1e-9);
+                if let LegPhase::Swing { s: frac, .. } = just_before {
+                    assert!(frac > 0.999, "{} leg {i}", g.name());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn gait_names_round_trip_and_unknown_ones_are_errors() {
+        for g in Gait::ALL {
+            assert_eq!(Gait::from_name(g.name()).unwrap(), g);
+            let json = serde_json::to_string(&g).unwrap();
+            assert_eq!(json, format!("\"{}\"", g.name()));
+        }
+        let e = Gait::from_name("gallop").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown gait `gallop`") && e.contains("trot, pace"),
+            "{e}"
+        );
+    }
 }

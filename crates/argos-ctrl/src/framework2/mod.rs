@@ -1282,7 +1282,7 @@ mod tests {
 
     #[test]
     fn the_thesis_preset_file_is_the_thesis_preset() {
-        let text = include_str!("../../../assets/framework2-thesis.toml");
+        let text = include_str!("../../../../assets/framework2-thesis.toml");
         let p: ForceDistributionParams = toml::from_str(text).unwrap();
         assert_eq!(p, ForceDistributionParams::thesis());
         assert!(toml::from_str::<ForceDistributionParams>("no_such_gain = 1.0").is_err());

@@ -114,10 +114,15 @@ pub struct ConvexMpcParams {
     /// position feedback that removes a steady velocity error, bounded after a push.
     pub max_position_error: f64,
     /// Weights of the state error in [`SrbdState`] order: CoM position (3), velocity (3),
-    /// roll/pitch/yaw (3), angular velocity (3). Cheetah-Software's, per unit of state, times
-    /// Argos's mass ratio to the Mini Cheetah where they weigh against forces.
+    /// roll/pitch/yaw (3), angular velocity (3). Cheetah-Software's (x, y 2, z 50; v_x, v_y
+    /// 0.2, v_z 0.1; roll, pitch 0.25, yaw 10; ω 0, 0, 0.3) with x, y 5, v_x, v_y 0.5, roll
+    /// and pitch 1 and their rates 0.05: with Cheetah-Software's, Argos bounds pitching 15°
+    /// at 8.5 % below the commanded 1 m/s, with these at 4° and 4 % (docs/controllers.md).
     pub state_weights: [f64; 12],
-    /// Weight α of every force component \[1/N²\].
+    /// Weight α of every force component's deviation from the weight shared by the stance
+    /// feet \[1/N²\]: Cheetah-Software's 4e-5 for the 9 kg Mini Cheetah times the squared mass
+    /// ratio (9 / 53)², the same trade of force against state error per unit of weight
+    /// (with 4e-5 itself, Argos standing on four feet drifts backwards and falls within 6 s).
     pub force_weight: f64,
     /// Friction coefficient μ of the pyramids (framework 2's 0.8 is the thesis's; the MPC
     /// plans with a margin below the ground's).
@@ -142,7 +147,7 @@ impl Default for ConvexMpcParams {
             update_period: 0.01,
             max_position_error: 0.05,
             state_weights: [
-                2.0, 2.0, 50.0, 0.2, 0.2, 0.1, 0.25, 0.25, 10.0, 0.0, 0.0, 0.3,
+                5.0, 5.0, 50.0, 0.5, 0.5, 0.1, 1.0, 1.0, 10.0, 0.05, 0.05, 0.3,
             ],
             force_weight: 1.2e-6,
             mu: 0.6,
@@ -480,4 +485,209 @@ fn discretise(
 
 fn qp_error(e: QpError) -> CtrlError {
     CtrlError::Parameter(format!("MPC QP: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use argos_kin::{FootStack, RobotModel, Srbd};
+
+    fn feet_and_forces() -> ([Vector3<f64>; NUM_LEGS], [Vector3<f64>; NUM_LEGS]) {
+        let feet = [
+            Vector3::new(0.45, 0.3, -0.85),
+            Vector3::new(0.5, -0.28, -0.9),
+            Vector3::new(-0.42, 0.31, -0.88),
+            Vector3::new(-0.47, -0.29, -0.86),
+        ];
+        let forces = [
+            Vector3::new(12.0, -5.0, 140.0),
+            Vector3::new(-8.0, 3.0, 120.0),
+            Vector3::new(4.0, 9.0, 150.0),
+            Vector3::new(-3.0, -6.0, 110.0),
+        ];
+        (feet, forces)
+    }
+
+    #[test]
+    fn the_linear_model_is_the_srbd_where_di_carlo_s_approximations_are_exact() {
+        // Pitch 0 (the Euler-rate map is R_zᵀ exactly), ω = 0 (no ω × Iω), lever arms about
+        // the CoM now: the continuous model's derivative is argos_kin::Srbd's.
+        let model = RobotModel::argos().unwrap();
+        let q = model.walking_stance;
+        let srbd = Srbd::from_robot(&model, &q).unwrap();
+        let body = BodyInertia::new(&model, &q, MpcBody::Composite).unwrap();
+        let yaw = 0.7;
+        let rz = *Rotation3::from_axis_angle(&Vector3::z_axis(), yaw).matrix();
+        let i_inv = rz * body.inverse(&[true; NUM_LEGS]) * rz.transpose();
+        let srbd_turned = Srbd::new(srbd.mass, rz * srbd.inertia * rz.transpose()).unwrap();
+        let (feet, forces) = feet_and_forces();
+        let mut x = SrbdState::zeros();
+        x.fixed_rows_mut::<3>(0)
+            .copy_from(&Vector3::new(0.1, -0.2, 0.9));
+        x.fixed_rows_mut::<3>(3)
+            .copy_from(&Vector3::new(0.8, 0.1, -0.05));
+        x[6] = 0.2;
+        x[8] = yaw;
+        let r = x.fixed_rows::<3>(0).into_owned();
+        let (mut a, mut b, mut c) = (
+            DMatrix::zeros(NX, NX),
+            DMatrix::zeros(NX, NU),
+            DVector::zeros(NX),
+        );
+        // A step so small that (A − I)/dt, B/dt, c/dt are the continuous matrices to 1e-9.
+        let dt = 1e-9;
+        discretise(
+            &mut a,
+            &mut b,
+            &mut c,
+            &rz,
+            &i_inv,
+            srbd.mass,
+            &srbd.gravity,
+            dt,
+            |i| Some(feet[i] + r - r),
+        );
+        let u = FootStack::from_fn(|k, _| forces[k / 3][k % 3]);
+        let xv = DVector::from_column_slice(x.as_slice());
+        let uv = DVector::from_column_slice(u.as_slice());
+        let linear = ((&a - DMatrix::identity(NX, NX)) * &xv + &b * &uv + &c) / dt;
+        let p = FootStack::from_fn(|k, _| (feet[k / 3] + r)[k % 3]);
+        let exact = srbd_turned.rhs(&x, &p, &u).unwrap();
+        for k in 0..NX {
+            assert!(
+                (linear[k] - exact[k]).abs() < 1e-5 * (1.0 + exact[k].abs()),
+                "row {k}: {} vs {}",
+                linear[k],
+                exact[k]
+            );
+        }
+    }
+
+    #[test]
+    fn the_zero_order_hold_is_exact() {
+        // The discrete step against the continuous linear model integrated by RK4 in 1000
+        // substeps with the forces held: A_c is nilpotent, so they agree to round-off.
+        let model = RobotModel::argos().unwrap();
+        let body = BodyInertia::new(&model, &model.walking_stance, MpcBody::ByContact).unwrap();
+        let (feet, forces) = feet_and_forces();
+        let stance = [true, false, false, true];
+        let rz = *Rotation3::from_axis_angle(&Vector3::z_axis(), -0.4).matrix();
+        let i_inv = rz * body.inverse(&stance) * rz.transpose();
+        let (mass, g) = (model.total_mass(), argos_kin::gravity_world());
+        let lever = |i: usize| stance[i].then(|| feet[i]);
+        let dt = 0.03;
+        let (mut a, mut b, mut c) = (
+            DMatrix::zeros(NX, NX),
+            DMatrix::zeros(NX, NU),
+            DVector::zeros(NX),
+        );
+        discretise(&mut a, &mut b, &mut c, &rz, &i_inv, mass, &g, dt, lever);
+        let (mut ac, mut bc, mut cc) = (
+            DMatrix::zeros(NX, NX),
+            DMatrix::zeros(NX, NU),
+            DVector::zeros(NX),
+        );
+        discretise(
+            &mut ac, &mut bc, &mut cc, &rz, &i_inv, mass, &g, 1e-9, lever,
+        );
+        let (ac, bc, cc) = (
+            (ac - DMatrix::identity(NX, NX)) / 1e-9,
+            bc / 1e-9,
+            cc / 1e-9,
+        );
+        let u = DVector::from_fn(NU, |k, _| forces[k / 3][k % 3]);
+        let x0 = DVector::from_fn(NX, |k, _| 0.1 * (k as f64 + 1.0).sin());
+        let f = |x: &DVector<f64>| &ac * x + &bc * &u + &cc;
+        let (mut x, h) = (x0.clone(), dt / 1000.0);
+        for _ in 0..1000 {
+            let k1 = f(&x);
+            let k2 = f(&(&x + &k1 * (h / 2.0)));
+            let k3 = f(&(&x + &k2 * (h / 2.0)));
+            let k4 = f(&(&x + &k3 * h));
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        }
+        let step = &a * &x0 + &b * &u + &c;
+        assert!((step - x).amax() < 1e-6);
+    }
+
+    #[test]
+    fn the_inertia_by_contact_lies_between_planted_and_composite() {
+        let model = RobotModel::argos().unwrap();
+        let q = model.walking_stance;
+        let inertia = |body, stance: [bool; 4]| {
+            BodyInertia::new(&model, &q, body)
+                .unwrap()
+                .inverse(&stance)
+                .try_inverse()
+                .unwrap()
+        };
+        let composite = inertia(MpcBody::Composite, [true; 4]);
+        let reference = model.composite_inertial(&q).inertia;
+        assert!((composite - reference).norm() < 1e-9);
+        let planted = inertia(MpcBody::PlantedLegs, [false; 4]);
+        assert!((inertia(MpcBody::ByContact, [true; 4]) - planted).norm() < 1e-9);
+        assert!((inertia(MpcBody::ByContact, [false; 4]) - composite).norm() < 1e-9);
+        let trot = inertia(MpcBody::ByContact, [true, false, false, true]);
+        for k in 0..3 {
+            assert!(planted[(k, k)] < trot[(k, k)] && trot[(k, k)] < composite[(k, k)]);
+        }
+        // Argos's legs: the composite roll inertia is more than twice the planted one.
+        assert!(composite[(0, 0)] > 2.0 * planted[(0, 0)]);
+    }
+
+    #[test]
+    fn bad_parameters_and_inputs_are_typed_errors() {
+        let model = RobotModel::argos().unwrap();
+        let q = model.walking_stance;
+        for bad in [
+            ConvexMpcParams {
+                horizon: 0,
+                ..Default::default()
+            },
+            ConvexMpcParams {
+                dt: f64::NAN,
+                ..Default::default()
+            },
+            ConvexMpcParams {
+                update_period: 1.0,
+                ..Default::default()
+            },
+            ConvexMpcParams {
+                force_weight: 0.0,
+                ..Default::default()
+            },
+            ConvexMpcParams {
+                mu: -0.1,
+                ..Default::default()
+            },
+            ConvexMpcParams {
+                f_max: Some(1.0),
+                ..Default::default()
+            },
+        ] {
+            assert!(ConvexMpc::new(&model, &q, bad).is_err());
+        }
+        let mut mpc = ConvexMpc::new(&model, &q, ConvexMpcParams::default()).unwrap();
+        let short = vec![SrbdState::zeros(); 3];
+        let input = MpcInput {
+            x0: SrbdState::zeros(),
+            reference: &short,
+            stance: &[[true; 4]; 3],
+            feet: &[[Vector3::zeros(); 4]; 3],
+        };
+        assert!(mpc.solve(&input).is_err());
+        let n = mpc.params().horizon;
+        let reference = vec![SrbdState::zeros(); n];
+        let mut x0 = SrbdState::zeros();
+        x0[3] = f64::NAN;
+        let input = MpcInput {
+            x0,
+            reference: &reference,
+            stance: &vec![[true; 4]; n],
+            feet: &vec![[Vector3::zeros(); 4]; n],
+        };
+        assert!(
+            matches!(mpc.solve(&input), Err(CtrlError::Parameter(m)) if m.contains("not finite"))
+        );
+    }
 }
