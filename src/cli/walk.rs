@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use argos_ctrl::{CtrlError, EstimatorParams, WalkCommand};
+use argos_ctrl::{CtrlError, EstimatorParams, Gait, GaitChange, WalkCommand};
 use argos_kin::{RobotModel, check_finite};
 use clap::ValueEnum;
 use serde_json::json;
@@ -20,6 +20,9 @@ pub enum Framework {
     /// Thesis 4.3: virtual model, force-distribution QP (Clarabel) and (4-44) torques.
     #[value(alias = "force-distribution")]
     Vmc,
+    /// Thesis 5.2's future work: the convex MPC of Di Carlo et al. on argos's Riccati QP, with
+    /// framework 2's leg layer (every gait: --gait, --gaits).
+    Mpc,
 }
 
 /// Terrains of `argos walk`.
@@ -55,13 +58,20 @@ pub struct WalkArgs {
     /// Controller.
     #[arg(long, value_enum, default_value = "vmc")]
     pub controller: Framework,
-    /// Forward velocity command v_x [m/s] (vmc).
+    /// Gait of the MPC: trot, pace, bound, pronk, walk or stand (mpc).
+    #[arg(long, value_name = "GAIT")]
+    pub gait: Option<String>,
+    /// Gait changes while walking, GAIT:TIME pairs (`trot:0,bound:5`), each at the first
+    /// stride boundary after its time (mpc).
+    #[arg(long, value_name = "LIST")]
+    pub gaits: Option<String>,
+    /// Forward velocity command v_x [m/s] (vmc, mpc).
     #[arg(long, default_value_t = 0.4, allow_hyphen_values = true)]
     pub vx: f64,
-    /// Lateral velocity command v_y [m/s], positive left (vmc).
+    /// Lateral velocity command v_y [m/s], positive left (vmc, mpc).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub vy: f64,
-    /// Yaw-rate command [rad/s], positive counter-clockwise (vmc).
+    /// Yaw-rate command [rad/s], positive counter-clockwise (vmc, mpc).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub yaw_rate: f64,
     /// Simulated time [s].
@@ -79,10 +89,11 @@ pub struct WalkArgs {
     /// A push on the trunk: FX,FY,START,DURATION in N, N, s, s (world frame; repeatable).
     #[arg(long, value_parser = parse_push, allow_hyphen_values = true)]
     pub push: Vec<[f64; 4]>,
-    /// Run the commands of Table 4-5 (0.2 … 0.9 m/s) and print the table (vmc).
+    /// Run the commands of Table 4-5 (0.2 … 0.9 m/s) and print the table (vmc, mpc).
     #[arg(long)]
     pub sweep: bool,
-    /// Controller parameters (TOML of `ForceDistributionParams` or `ToeTrajectoryParams`).
+    /// Controller parameters (TOML of `ForceDistributionParams`, `ToeTrajectoryParams` or
+    /// `MpcParams`, over the robot's defaults).
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
     /// Simulator configuration (TOML; default: the ground of 2.5.2 for vmc, of 4.2.3 for
@@ -117,9 +128,10 @@ pub fn walk(model: &RobotModel, urdf: &str, a: &WalkArgs) -> Result<String, CliE
     positive_duration(a.duration)?;
     let setup = setup(model, a)?;
     if a.sweep {
-        if a.controller != Framework::Vmc {
+        if a.controller == Framework::Toe {
             return Err(CtrlError::Parameter(
-                "--sweep runs Table 4-5, a framework-2 (vmc) experiment".into(),
+                "--sweep runs the commands of Table 4-5 (vmc or mpc); toe walks at its fixed stride"
+                    .into(),
             )
             .into());
         }
@@ -173,7 +185,31 @@ fn setup(model: &RobotModel, a: &WalkArgs) -> Result<WalkSetup, CliError> {
             }
             s
         }
+        Framework::Mpc => {
+            let mut s = WalkSetup::mpc_for(model, command(a), a.duration)?;
+            if let WalkController::Mpc(base) = &mut s.controller {
+                if let Some(path) = &a.params {
+                    let over: serde_json::Value =
+                        toml::from_str(&params_text(path)?).map_err(|e| bad_toml(path, e))?;
+                    *base = crate::walk::overlay(&*base, over)
+                        .map_err(|e| CtrlError::Parameter(format!("{}: {e}", path.display())))?;
+                }
+                if let Some(name) = &a.gait {
+                    base.legs.gait = Gait::from_name(name)?.schedule(base.legs.gait.period)?;
+                }
+                if let Some(list) = &a.gaits {
+                    base.gait_changes = GaitChange::parse_list(list)?;
+                }
+            }
+            s
+        }
     };
+    if a.controller != Framework::Mpc && (a.gait.is_some() || a.gaits.is_some()) {
+        return Err(CtrlError::Parameter(
+            "--gait and --gaits choose the MPC's gaits (--controller mpc)".into(),
+        )
+        .into());
+    }
     setup.sim = sim_config(&a.config, setup.sim.clone())?;
     let angle = a.angle_deg.to_radians();
     check_finite("terrain", &[angle, a.step_height])?;
@@ -236,8 +272,12 @@ fn sweep(
             .collect();
         return to_json(&j);
     }
-    let mut s = String::from(
-        "Table 4-5, framework 2 (mean v_x over the last 3/4 of each run)\n\
+    let who = match a.controller {
+        Framework::Mpc => "the MPC",
+        _ => "framework 2",
+    };
+    let mut s = format!(
+        "Table 4-5, {who} (mean v_x over the last 3/4 of each run)\n\
          v_x^d [m/s]  thesis [m/s]  argos [m/s]  error   max |roll|  max |pitch|  fell  QP median/p99 [µs]\n",
     );
     for (v, th, r) in &rows {
@@ -261,6 +301,7 @@ fn walk_text(a: &WalkArgs, r: &WalkResult) -> Result<String, CliError> {
     let title = match a.controller {
         Framework::Toe => "walk (framework 1, toe trajectories)",
         Framework::Vmc => "walk (framework 2, optimal force distribution)",
+        Framework::Mpc => "walk (convex MPC on the Riccati QP)",
     };
     let sm = &r.summary;
     let mut s = run_summary(sm, false, title)?;
@@ -274,7 +315,7 @@ fn walk_text(a: &WalkArgs, r: &WalkResult) -> Result<String, CliError> {
         sm.min_base_height,
         if sm.fell { "yes" } else { "no" }
     ));
-    if a.controller == Framework::Vmc {
+    if a.controller != Framework::Toe {
         let c = command(a);
         s.push_str(&format!(
             "command: v_x {:.3} m/s, v_y {:.3} m/s, yaw rate {:.3} rad/s\n",
