@@ -1,16 +1,16 @@
 //! The native controllers (argos-ctrl): framework 1, `ToeTrajectoryController`; the stand
 //! `JointPdStand`; framework 2, `ForceDistributionController`, and its QP on its own,
-//! `ForceDistribution`. Their parameters are checked by argos-ctrl (ControllerError); a
-//! parameter dict goes to serde through JSON. [`NativeController`] hands any of the three
-//! controllers to a run in Rust (`Sim.run`).
+//! `ForceDistribution`; the convex MPC, `MpcController`. Their parameters are checked by
+//! argos-ctrl (ControllerError); a parameter dict goes to serde through JSON.
+//! [`NativeController`] hands any of them to a run in Rust (`Sim.run`).
 
 use argos_ctrl::{
     Controller, ForceDistribution, ForceDistributionController, ForceDistributionParams,
-    ForceQpParams, JointPdStand, Telemetry, ToeTrajectoryController, ToeTrajectoryParams,
-    WalkCommand,
+    ForceQpParams, Gait, JointPdStand, MpcController, MpcParams, Telemetry,
+    ToeTrajectoryController, ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{NUM_JOINTS, check_finite};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -28,6 +28,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyToeTrajectoryController>()?;
     m.add_class::<PyJointPdStand>()?;
     m.add_class::<PyForceDistributionController>()?;
+    m.add_class::<PyMpcController>()?;
     m.add_class::<PyForceDistribution>()?;
     Ok(())
 }
@@ -37,6 +38,7 @@ pub(crate) enum NativeController<'py> {
     Toe(PyRefMut<'py, PyToeTrajectoryController>),
     Stand(PyRefMut<'py, PyJointPdStand>),
     ForceDistribution(PyRefMut<'py, PyForceDistributionController>),
+    Mpc(PyRefMut<'py, PyMpcController>),
 }
 
 impl<'py> NativeController<'py> {
@@ -49,10 +51,12 @@ impl<'py> NativeController<'py> {
             Ok(NativeController::Stand(c.try_borrow_mut()?))
         } else if let Ok(c) = controller.cast::<PyForceDistributionController>() {
             Ok(NativeController::ForceDistribution(c.try_borrow_mut()?))
+        } else if let Ok(c) = controller.cast::<PyMpcController>() {
+            Ok(NativeController::Mpc(c.try_borrow_mut()?))
         } else {
             Err(PyTypeError::new_err(format!(
                 "Sim.run needs a native controller (ToeTrajectoryController, \
-                 ForceDistributionController or JointPdStand), got {}; step a Python \
+                 ForceDistributionController, MpcController or JointPdStand), got {}; step a Python \
                  controller with Sim.step",
                 controller.get_type().name()?
             )))
@@ -65,6 +69,7 @@ impl<'py> NativeController<'py> {
             NativeController::Toe(c) => &mut c.inner,
             NativeController::Stand(c) => &mut c.inner,
             NativeController::ForceDistribution(c) => &mut c.inner,
+            NativeController::Mpc(c) => &mut c.inner,
         }
     }
 }
@@ -561,6 +566,176 @@ impl PyForceDistributionController {
         let c = self.inner.command();
         format!(
             "ForceDistributionController(vx={} m/s, vy={} m/s, yaw_rate={} rad/s)",
+            c.vx, c.vy, c.yaw_rate
+        )
+    }
+}
+
+/// The MPC walking controller: the convex MPC of Di Carlo et al. (thesis 5.2's future work)
+/// on argos's Riccati QP, re-planned at 100 Hz, with framework 2's leg layer (footholds, swing,
+/// contact handling, stance torques at the control rate), commanded by ``vx``, ``vy`` [m/s]
+/// and ``yaw_rate`` [rad/s], walking ``gait``: "trot" (default), "pace", "bound", "pronk",
+/// "walk" or "stand". ``params``: a dict of ``MpcParams`` fields over the robot's defaults
+/// (``legs``: framework 2's parameters, ``mpc``: horizon, dt, update_period, weights, friction,
+/// ``gait_changes``); ``model``: the robot (default Argos). Raises ControllerError for a bad
+/// command, gait or parameter.
+///
+/// >>> ctrl = argos.MpcController(vx=1.0, gait="bound")
+/// >>> sim = argos.Sim()
+/// >>> sim.reset_standing(ctrl.initial_joint_angles())
+/// >>> summary = sim.run(ctrl, 5.0)
+/// >>> ctrl.plan["states"].shape  # (11, 12): the predicted CoM, velocity, angles, rates
+#[pyclass(module = "argos", name = "MpcController")]
+pub(crate) struct PyMpcController {
+    inner: MpcController,
+    params: MpcParams,
+}
+
+#[pymethods]
+impl PyMpcController {
+    #[new]
+    #[pyo3(signature = (vx = 0.4, vy = 0.0, yaw_rate = 0.0, gait = "trot", params = None, model = None))]
+    fn new(
+        vx: f64,
+        vy: f64,
+        yaw_rate: f64,
+        gait: &str,
+        params: Option<&Bound<'_, PyAny>>,
+        model: Option<PyRef<'_, PyRobotModel>>,
+    ) -> PyResult<Self> {
+        let model = model_or_argos(model)?;
+        let base = MpcParams::for_robot(&model).py()?;
+        let mut params = match params_json(params)? {
+            Some(v) => argos::walk::overlay(&base, v).map_err(bad_params)?,
+            None => base,
+        };
+        params.legs.gait = Gait::from_name(gait)
+            .and_then(|g| g.schedule(params.legs.gait.period))
+            .py()?;
+        let command = WalkCommand { vx, vy, yaw_rate };
+        Ok(PyMpcController {
+            inner: MpcController::new(model, params.clone(), command).py()?,
+            params,
+        })
+    }
+
+    /// The joint command for time ``t`` [s] given the observation ``obs``, as
+    /// ``ForceDistributionController.update``.
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        obs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let obs = observation_from_py(obs)?;
+        let cmd = self.inner.update(t, &obs).py()?;
+        command_dict(py, &cmd)
+    }
+
+    /// Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it): restarts
+    /// the gait and the gait changes, forgets the last plan.
+    fn reset(&mut self, obs: &Bound<'_, PyAny>) -> PyResult<()> {
+        let obs = observation_from_py(obs)?;
+        self.inner.reset(&obs).py()
+    }
+
+    /// Changes the command (takes effect at the next tick), as
+    /// ``ForceDistributionController.set_command``.
+    #[pyo3(signature = (vx, vy = 0.0, yaw_rate = 0.0))]
+    fn set_command(&mut self, vx: f64, vy: f64, yaw_rate: f64) -> PyResult<()> {
+        self.inner
+            .set_command(WalkCommand { vx, vy, yaw_rate })
+            .py()
+    }
+
+    /// Changes the gait while walking ("trot", "pace", "bound", "pronk", "walk", "stand"): it
+    /// takes over at the next stride boundary. Raises ControllerError for an unknown name.
+    fn set_gait(&mut self, gait: &str) -> PyResult<()> {
+        let g = Gait::from_name(gait).py()?;
+        self.inner.set_gait(g).py()
+    }
+
+    /// The current command as a dict: ``vx``, ``vy`` [m/s], ``yaw_rate`` [rad/s].
+    #[getter]
+    fn command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        command_to_py(py, &self.inner.command())
+    }
+
+    /// The gait schedule now as a dict: ``period``, ``swing_duration`` [s], ``offsets`` (4,).
+    #[getter]
+    fn gait<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, serde_json::to_value(self.inner.gait()))
+    }
+
+    /// The joint angles of the nominal stance [rad], shape (12,), for starting a run.
+    fn initial_joint_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, &self.inner.initial_joint_angles())
+    }
+
+    /// The parameters it was built with, as a dict of ``MpcParams`` fields.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, serde_json::to_value(&self.params))
+    }
+
+    /// The last plan: ``states`` (N + 1, 12) (CoM position [m], velocity [m/s], roll, pitch,
+    /// yaw [rad], angular velocity [rad/s], world frame) and ``forces`` (N, 4, 3) [N] on each
+    /// foot at each step of the horizon, ``dt`` [s] the step.
+    #[getter]
+    fn plan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mpc = self.inner.mpc();
+        let n = mpc.params().horizon;
+        let states: Vec<f64> = (0..=n)
+            .flat_map(|k| mpc.predicted(k).iter().copied().collect::<Vec<_>>())
+            .collect();
+        let forces: Vec<[[f64; 3]; 4]> = (0..n)
+            .map(|k| mpc.forces(k).map(|f| [f.x, f.y, f.z]))
+            .collect();
+        let d = PyDict::new(py);
+        d.set_item(
+            "states",
+            numpy::PyArray1::from_vec(py, states).reshape([n + 1, 12])?,
+        )?;
+        let flat: Vec<f64> = forces.iter().flatten().flatten().copied().collect();
+        let arr = numpy::PyArray1::from_vec(py, flat).reshape([n, 4, 3])?;
+        d.set_item("forces", arr)?;
+        d.set_item("dt", mpc.params().dt)?;
+        Ok(d)
+    }
+
+    /// The recoverable faults survived, as ``ForceDistributionController.faults``
+    /// (``qp_failures``: MPC solves that did not converge; the previous plan or the force QP
+    /// took over).
+    #[getter]
+    fn faults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let f = self.inner.faults();
+        let d = PyDict::new(py);
+        d.set_item("ik", f.ik)?;
+        d.set_item("contact_recoveries", f.contact_recoveries)?;
+        d.set_item("qp_failures", f.qp_failures)?;
+        Ok(d)
+    }
+
+    /// The internals of the last tick, as ``ForceDistributionController.telemetry``
+    /// (``qp_forces``: the MPC's forces now, ``wrench``: their sum and moment about the CoM).
+    #[getter]
+    fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = Controller::telemetry(&self.inner)
+            .copied()
+            .unwrap_or_default();
+        telemetry_dict(py, &t)
+    }
+
+    /// The controller's name in recordings and run summaries: "mpc".
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.inner.command();
+        format!(
+            "MpcController(vx={} m/s, vy={} m/s, yaw_rate={} rad/s)",
             c.vx, c.vy, c.yaw_rate
         )
     }

@@ -10,8 +10,8 @@ use argos::record::RunData;
 use argos::scenario::Flow;
 use argos::walk::{TerrainKind, WalkController, WalkResult, WalkSetup};
 use argos_ctrl::{
-    BaseEstimate, EstimatorParams, ForceDistributionParams, LegMode, Telemetry,
-    ToeTrajectoryParams, WalkCommand,
+    BaseEstimate, CtrlError, EstimatorParams, ForceDistributionParams, Gait, GaitChange, LegMode,
+    Telemetry, ToeTrajectoryParams, WalkCommand,
 };
 use argos_kin::{
     JointCommand, JointTarget, KinError, NUM_JOINTS, NUM_LEGS, Observation, RobotModel,
@@ -184,9 +184,12 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
 /// run as NumPy arrays, collected while it runs.
 ///
 /// ``controller``: "vmc" (alias "force_distribution"; framework 2 of 4.3, optimal force
-/// distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]) or "toe"
-/// (framework 1 of 4.2, toe trajectories at its fixed stride; the command is checked but not
-/// used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
+/// distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]), "mpc" (the
+/// convex MPC of Di Carlo et al. on argos's Riccati QP with framework 2's leg layer, the same
+/// command; ``gait``: "trot" (default), "pace", "bound", "pronk", "walk" or "stand";
+/// ``gaits``: changes while walking, "trot:0,bound:5" or ``[("bound", 5.0), …]``, each at the
+/// first stride boundary after its time) or "toe" (framework 1 of 4.2, toe trajectories at its
+/// fixed stride; the command is checked but not used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
 /// a 5 m ramp of ``angle_deg`` [deg], negative downhill); "hill" (up a 3 m ramp of
 /// ``angle_deg`` from x = 1 m, then down again); "step" (a step of ``step_height`` [m] at
 /// x = 1.5 m, negative down). ``pushes``: a sequence of ``(fx, fy, start, duration)`` [N, N, s,
@@ -245,12 +248,14 @@ fn run_dict<'py>(py: Python<'py>, run: &RunData) -> PyResult<Bound<'py, PyDict>>
         record = None,
         record_rate = 250.0,
         robot = None,
-        estimator = None
+        estimator = None,
+        gait = None,
+        gaits = None
     ),
     text_signature = "(controller=\"vmc\", vx=0.4, vy=0.0, yaw_rate=0.0, duration=10.0, \
                       terrain=\"flat\", angle_deg=10.0, step_height=-0.03, pushes=None, \
                       params=None, sim_config=None, record=None, record_rate=250.0, robot=None, \
-                      estimator=None)"
+                      estimator=None, gait=None, gaits=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn walk<'py>(
@@ -270,10 +275,13 @@ fn walk<'py>(
     record_rate: f64,
     robot: Option<&Bound<'py, PyAny>>,
     estimator: Option<&Bound<'py, PyAny>>,
+    gait: Option<&str>,
+    gaits: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = robot_arg(robot)?;
     let command = walk_command(vx, vy, yaw_rate)?;
     let mut setup = walk_setup(&model, controller, command, duration, params)?;
+    with_gaits(&mut setup, gait, gaits)?;
     if let Some(c) = sim_config {
         setup.sim = c.inner.clone();
     }
@@ -368,6 +376,13 @@ fn walk_setup(
             });
             s
         }
+        "mpc" => {
+            let mut s = WalkSetup::mpc_for(model, command, duration).map_err(cli_to_py_err)?;
+            if let (Some(v), WalkController::Mpc(base)) = (params, &mut s.controller) {
+                *base = argos::walk::overlay(&*base, v).map_err(bad_params)?;
+            }
+            s
+        }
         "toe" | "toe_trajectory" => {
             let mut s = WalkSetup::toe_trajectory(duration);
             if let Some(v) = params {
@@ -381,11 +396,53 @@ fn walk_setup(
             return Err(to_py_err(KinError::UnknownName {
                 kind: "controller",
                 name: other.to_string(),
-                expected: "vmc (alias force_distribution), toe",
+                expected: "vmc (alias force_distribution), mpc, toe",
             }));
         }
     };
     Ok(setup)
+}
+
+/// The MPC's gait (`gait`) and gait changes (`gaits`: "trot:0,bound:5" or a sequence of
+/// (name, time) pairs) on `setup`; an error for another controller.
+fn with_gaits(
+    setup: &mut WalkSetup,
+    gait: Option<&str>,
+    gaits: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    let gaits = gaits.filter(|g| !g.is_none());
+    if gait.is_none() && gaits.is_none() {
+        return Ok(());
+    }
+    let WalkController::Mpc(p) = &mut setup.controller else {
+        return Err(ctrl_to_py_err(CtrlError::Parameter(
+            "gait and gaits choose the MPC's gaits (controller=\"mpc\")".into(),
+        )));
+    };
+    if let Some(name) = gait {
+        p.legs.gait = Gait::from_name(name)
+            .and_then(|g| g.schedule(p.legs.gait.period))
+            .map_err(ctrl_to_py_err)?;
+    }
+    if let Some(g) = gaits {
+        let text = match g.extract::<String>() {
+            Ok(t) => t,
+            Err(_) => {
+                let pairs: Vec<(String, f64)> = g.extract().map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(
+                        "gaits must be \"gait:time,…\" or a sequence of (gait, time) pairs",
+                    )
+                })?;
+                pairs
+                    .iter()
+                    .map(|(n, t)| format!("{n}:{t}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            }
+        };
+        p.gait_changes = GaitChange::parse_list(&text).map_err(ctrl_to_py_err)?;
+    }
+    Ok(())
 }
 
 /// The terrain named `terrain` (None for "flat": the ground of the setup's configuration).

@@ -14,7 +14,8 @@ Every error is an :class:`ArgosError`; inputs of the wrong length or with NaN/in
 :class:`SimConfig`) raises :class:`SimError` for invalid configuration values and rejected
 joint commands (NaN included), keeping its state. The native controllers
 (:class:`ToeTrajectoryController`, framework 1 of the thesis, :class:`ForceDistributionController`,
-framework 2, and :class:`JointPdStand`) raise :class:`ControllerError` for invalid parameters and
+framework 2, :class:`MpcController`, the convex MPC of thesis 5.2's future work, every gait, and
+:class:`JointPdStand`) raise :class:`ControllerError` for invalid parameters and
 observations; ``Sim.run`` runs them in Rust, without Python per step. :func:`walk` runs a whole
 walking experiment (``argos walk``) and returns it as arrays; :class:`ForceDistribution` is
 framework 2's force-distribution QP on its own. :mod:`argos.nlp` is argos's own NLP solver (an
@@ -59,6 +60,7 @@ from ._argos import (
     JointPdStand,
     Leg,
     Lipm,
+    MpcController,
     NlpError,
     OptimizeError,
     RecordError,
@@ -100,6 +102,7 @@ __all__ = [
     "JointPdStand",
     "Leg",
     "Lipm",
+    "MpcController",
     "NlpError",
     "OptimizeError",
     "RecordError",

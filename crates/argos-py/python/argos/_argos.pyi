@@ -963,7 +963,7 @@ class ForceDistributionController:
     4.3.10 and Tables 4-2 to 4-4, with the changes argos measured, documented in the Rust
     docs). ``model`` defaults to ``RobotModel.argos()``. Raises ControllerError for an unknown
     key, a value of the wrong type, NaN, infinity or a value outside its domain, and for a
-    command that is not finite or beyond |vx|, |vy| <= 1.5 m/s, |yaw_rate| <= 1.5 rad/s.
+    command that is not finite or beyond |vx|, |vy| <= 3 m/s, |yaw_rate| <= 3 rad/s.
 
     The controller keeps state (gait clock, leg modes, integral terms, fault counts), changed
     by ``update`` and by ``Sim.run``, which runs it in Rust without Python per step (its
@@ -1001,7 +1001,7 @@ class ForceDistributionController:
     def set_command(self, vx: float, vy: float = 0.0, yaw_rate: float = 0.0) -> None:
         """Changes the command (takes effect at the next tick): forward ``vx`` and lateral ``vy``
         [m/s], ``yaw_rate`` [rad/s]. Raises ControllerError (keeping the old command) for a value
-        that is not finite or beyond 1.5.
+        that is not finite or beyond 3.
         """
     @property
     def command(self) -> _WalkCommand:
@@ -1037,6 +1037,81 @@ class ForceDistributionController:
     @property
     def name(self) -> str:
         """The controller's name in recordings and run summaries: "force_distribution"."""
+
+@final
+class MpcController:
+    """The MPC walking controller: the convex MPC of Di Carlo et al. (thesis 5.2's future work)
+    on argos's Riccati QP, re-planned at 100 Hz, with framework 2's leg layer (footholds, swing,
+    contact handling, stance torques at the control rate), commanded by ``vx``, ``vy`` [m/s]
+    and ``yaw_rate`` [rad/s], walking ``gait``: "trot" (default), "pace", "bound", "pronk",
+    "walk" or "stand". ``params``: a dict of ``MpcParams`` fields over the robot's defaults
+    (``legs``: framework 2's parameters, ``mpc``: horizon, dt, update_period, weights, friction,
+    ``gait_changes``); ``model``: the robot (default Argos). Raises ControllerError for a bad
+    command, gait or parameter.
+
+    >>> ctrl = argos.MpcController(vx=1.0, gait="bound")
+    >>> sim = argos.Sim()
+    >>> sim.reset_standing(ctrl.initial_joint_angles())
+    >>> summary = sim.run(ctrl, 5.0)
+    >>> ctrl.plan["states"].shape  # (11, 12): the predicted CoM, velocity, angles, rates
+    """
+
+    def __new__(
+        cls,
+        vx: float = 0.4,
+        vy: float = 0.0,
+        yaw_rate: float = 0.0,
+        gait: Literal["trot", "pace", "bound", "pronk", "walk", "stand"] = "trot",
+        params: Mapping[str, Any] | None = None,
+        model: RobotModel | None = None,
+    ) -> MpcController: ...
+    def update(self, t: float, obs: Mapping[str, Any]) -> _JointCommand:
+        """The joint command for time ``t`` [s] given the observation ``obs``, as
+        ``ForceDistributionController.update``.
+        """
+    def reset(self, obs: Mapping[str, Any]) -> None:
+        """Prepares for a run starting at the observation ``obs`` (``Sim.run`` calls it): restarts
+        the gait and the gait changes, forgets the last plan.
+        """
+    def set_command(self, vx: float, vy: float = 0.0, yaw_rate: float = 0.0) -> None:
+        """Changes the command (takes effect at the next tick), as
+        ``ForceDistributionController.set_command``.
+        """
+    def set_gait(self, gait: Literal["trot", "pace", "bound", "pronk", "walk", "stand"]) -> None:
+        """Changes the gait while walking ("trot", "pace", "bound", "pronk", "walk", "stand"): it
+        takes over at the next stride boundary. Raises ControllerError for an unknown name.
+        """
+    @property
+    def command(self) -> _WalkCommand:
+        """The current command as a dict: ``vx``, ``vy`` [m/s], ``yaw_rate`` [rad/s]."""
+    @property
+    def gait(self) -> dict[str, Any]:
+        """The gait schedule now as a dict: ``period``, ``swing_duration`` [s], ``offsets`` (4,)."""
+    def initial_joint_angles(self) -> _Array:
+        """The joint angles of the nominal stance [rad], shape (12,), for starting a run."""
+    @property
+    def params(self) -> dict[str, Any]:
+        """The parameters it was built with, as a dict of ``MpcParams`` fields."""
+    @property
+    def plan(self) -> dict[str, Any]:
+        """The last plan: ``states`` (N + 1, 12) (CoM position [m], velocity [m/s], roll, pitch,
+        yaw [rad], angular velocity [rad/s], world frame) and ``forces`` (N, 4, 3) [N] on each
+        foot at each step of the horizon, ``dt`` [s] the step.
+        """
+    @property
+    def faults(self) -> dict[str, int]:
+        """The recoverable faults survived, as ``ForceDistributionController.faults``
+        (``qp_failures``: MPC solves that did not converge; the previous plan or the force QP
+        took over).
+        """
+    @property
+    def telemetry(self) -> _Telemetry:
+        """The internals of the last tick, as ``ForceDistributionController.telemetry``
+        (``qp_forces``: the MPC's forces now, ``wrench``: their sum and moment about the CoM).
+        """
+    @property
+    def name(self) -> str:
+        """The controller's name in recordings and run summaries: "mpc"."""
 
 class _ForceQpParams(TypedDict):
     wrench_weights: list[float]
@@ -1146,7 +1221,7 @@ class _WalkFaults(TypedDict):
     qp_failures: int
 
 def walk(
-    controller: Literal["vmc", "force_distribution", "toe"] = "vmc",
+    controller: Literal["vmc", "force_distribution", "mpc", "toe"] = "vmc",
     vx: float = 0.4,
     vy: float = 0.0,
     yaw_rate: float = 0.0,
@@ -1161,15 +1236,20 @@ def walk(
     record_rate: float = 250.0,
     robot: str | RobotModel | None = None,
     estimator: bool | Mapping[str, Any] | None = None,
+    gait: Literal["trot", "pace", "bound", "pronk", "walk", "stand"] | None = None,
+    gaits: str | Sequence[tuple[str, float]] | None = None,
 ) -> dict[str, Any]:
     """Walks Argos in the simulator with a thesis framework, as the CLI's ``argos walk`` does
     (the steps of ``argos::walk::walk``, entirely in Rust with the GIL released), and returns the
     run as NumPy arrays, collected while it runs.
 
     ``controller``: "vmc" (alias "force_distribution"; framework 2 of 4.3, optimal force
-    distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]) or "toe"
-    (framework 1 of 4.2, toe trajectories at its fixed stride; the command is checked but not
-    used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
+    distribution, commanded by ``vx``, ``vy`` [m/s] and ``yaw_rate`` [rad/s]), "mpc" (the
+    convex MPC of Di Carlo et al. on argos's Riccati QP with framework 2's leg layer, the same
+    command; ``gait``: "trot" (default), "pace", "bound", "pronk", "walk" or "stand";
+    ``gaits``: changes while walking, "trot:0,bound:5" or ``[("bound", 5.0), …]``, each at the
+    first stride boundary after its time) or "toe" (framework 1 of 4.2, toe trajectories at its
+    fixed stride; the command is checked but not used). ``duration``: simulated time [s]. ``terrain``: "flat"; "ramp" (level to x = 1 m, then
     a 5 m ramp of ``angle_deg`` [deg], negative downhill); "hill" (up a 3 m ramp of
     ``angle_deg`` from x = 1 m, then down again); "step" (a step of ``step_height`` [m] at
     x = 1.5 m, negative down). ``pushes``: a sequence of ``(fx, fy, start, duration)`` [N, N, s,
@@ -1200,7 +1280,7 @@ def walk(
 
     Raises InvalidInputError for an unknown controller or terrain, NaN or infinity in the
     terrain or the pushes, a negative push time or a non-positive ``record_rate``;
-    ControllerError for a bad command (not finite, |vx|, |vy| > 1.5 m/s, |yaw_rate| > 1.5
+    ControllerError for a bad command (not finite, |vx|, |vy| > 3 m/s, |yaw_rate| > 3
     rad/s), a non-positive ``duration``, an unknown, mistyped or out-of-range parameter, or a
     controller that fails 50 times in a row; SimError for a rejected configuration or a diverged
     step; RecordError if the file cannot be written; KeyboardInterrupt on Ctrl-C. An exception
