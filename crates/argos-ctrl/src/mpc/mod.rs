@@ -9,8 +9,10 @@
 //! solve fails.
 
 pub mod convex;
+pub mod replay;
 
 pub use convex::{ConvexMpc, ConvexMpcParams, MpcBody, MpcInput};
+pub use replay::{ClarabelQp, ClarabelSolution};
 
 use argos_kin::{JointCommand, NUM_JOINTS, Observation, RobotModel, Similarity};
 use serde::{Deserialize, Serialize};

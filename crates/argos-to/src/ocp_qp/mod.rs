@@ -191,20 +191,21 @@ impl OcpQp {
                     "the terminal stage has no controls".into(),
                 ));
             }
-            let finite = st.q_xx.iter().chain(st.s_ux.iter()).chain(st.r_uu.iter());
-            let finite = finite
-                .chain(st.q.iter())
-                .chain(st.r.iter())
-                .chain(st.a.iter())
-                .chain(st.b.iter())
-                .chain(st.c.iter())
-                .chain(st.cx.iter())
-                .chain(st.du.iter());
-            if finite.into_iter().any(|v| !v.is_finite()) {
+            // NaN and ±∞ survive a sum (so does an overflow of values near f64::MAX, also
+            // refused): one pass the compiler vectorises instead of a test per entry.
+            let sum = [&st.q_xx, &st.s_ux, &st.r_uu, &st.a, &st.b, &st.cx, &st.du]
+                .iter()
+                .map(|m| m.as_slice().iter().sum::<f64>())
+                .sum::<f64>()
+                + [&st.q, &st.r, &st.c]
+                    .iter()
+                    .map(|v| v.as_slice().iter().sum::<f64>())
+                    .sum::<f64>();
+            if !sum.is_finite() {
                 return Err(QpError::NotFinite(format!("stage {k}")));
             }
             // A row without a bound is left out, not given d = ∞.
-            if st.d.iter().any(|v| !v.is_finite()) {
+            if !st.d.as_slice().iter().sum::<f64>().is_finite() {
                 return Err(QpError::NotFinite(format!("stage {k}: d")));
             }
         }
@@ -212,6 +213,127 @@ impl OcpQp {
             return Err(QpError::NotFinite("x0".into()));
         }
         Ok(())
+    }
+}
+
+/// An [`OcpQp`] as one QP in z = (x_1 … x_N, u_0 … u_{N−1}) (x_0 is data), for a general QP
+/// solver (a reference, or a replay of an MPC's problem): minimise ½ zᵀ P z + qᵀ z + constant
+/// subject to A z = b (the dynamics) and G z ≤ h. Matrices as (row, column, value) triplets,
+/// P's upper triangle only.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StackedQp {
+    /// Number of variables.
+    pub n: usize,
+    /// P, upper triangle.
+    pub p: Vec<(usize, usize, f64)>,
+    /// q.
+    pub q: Vec<f64>,
+    /// The terms of the objective in x_0 alone.
+    pub constant: f64,
+    /// A (dynamics, one row per state of x_1 … x_N).
+    pub a: Vec<(usize, usize, f64)>,
+    /// b.
+    pub b: Vec<f64>,
+    /// G (the inequalities of every stage).
+    pub g: Vec<(usize, usize, f64)>,
+    /// h.
+    pub h: Vec<f64>,
+}
+
+impl OcpQp {
+    /// The problem as one QP ([`StackedQp`]).
+    pub fn stacked(&self) -> StackedQp {
+        let n = self.horizon();
+        let nx: Vec<usize> = self.stages.iter().map(|s| s.nx()).collect();
+        let nu: Vec<usize> = self.stages.iter().map(|s| s.nu()).collect();
+        // Offsets: the states x_1 … x_N first, then the controls.
+        let mut xo = vec![0; n + 1];
+        let mut off = 0;
+        for k in 1..=n {
+            xo[k] = off;
+            off += nx[k];
+        }
+        let mut uo = vec![0; n];
+        for k in 0..n {
+            uo[k] = off;
+            off += nu[k];
+        }
+        let mut out = StackedQp {
+            n: off,
+            p: Vec::new(),
+            q: vec![0.0; off],
+            constant: 0.0,
+            a: Vec::new(),
+            b: Vec::new(),
+            g: Vec::new(),
+            h: Vec::new(),
+        };
+        let push = |t: &mut Vec<(usize, usize, f64)>,
+                    r0: usize,
+                    c0: usize,
+                    m: &DMatrix<f64>,
+                    s: f64,
+                    upper: bool| {
+            for c in 0..m.ncols() {
+                for r in 0..m.nrows() {
+                    let v = m[(r, c)];
+                    if v != 0.0 && (!upper || r0 + r <= c0 + c) {
+                        t.push((r0 + r, c0 + c, s * v));
+                    }
+                }
+            }
+        };
+        let x0 = &self.x0;
+        for k in 0..=n {
+            let st = &self.stages[k];
+            if k > 0 {
+                push(&mut out.p, xo[k], xo[k], &st.q_xx, 1.0, true);
+                out.q[xo[k]..xo[k] + nx[k]].copy_from_slice(st.q.as_slice());
+            } else {
+                out.constant = 0.5 * x0.dot(&(&st.q_xx * x0)) + st.q.dot(x0);
+            }
+            if k < n {
+                push(&mut out.p, uo[k], uo[k], &st.r_uu, 1.0, true);
+                let mut r = st.r.clone();
+                if k > 0 {
+                    push(&mut out.p, xo[k], uo[k], &st.s_ux.transpose(), 1.0, true);
+                } else {
+                    r += &st.s_ux * x0;
+                }
+                out.q[uo[k]..uo[k] + nu[k]].copy_from_slice(r.as_slice());
+                // x_{k+1} − A x_k − B u_k = c (+ A x_0 at k = 0).
+                let row = out.b.len();
+                let m = nx[k + 1];
+                push(
+                    &mut out.a,
+                    row,
+                    xo[k + 1],
+                    &DMatrix::identity(m, m),
+                    1.0,
+                    false,
+                );
+                push(&mut out.a, row, uo[k], &st.b, -1.0, false);
+                let mut rhs = st.c.clone();
+                if k > 0 {
+                    push(&mut out.a, row, xo[k], &st.a, -1.0, false);
+                } else {
+                    rhs += &st.a * x0;
+                }
+                out.b.extend(rhs.iter());
+            }
+            let row = out.h.len();
+            let mut h = st.d.clone();
+            if k > 0 {
+                push(&mut out.g, row, xo[k], &st.cx, 1.0, false);
+            } else {
+                h -= &st.cx * x0;
+            }
+            if k < n {
+                push(&mut out.g, row, uo[k], &st.du, 1.0, false);
+            }
+            out.h.extend(h.iter());
+        }
+        out
     }
 }
 

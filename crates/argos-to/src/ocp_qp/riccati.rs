@@ -15,7 +15,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::dense::cholesky_in_place;
+use super::dense::{SparseRows, cholesky_in_place};
 use super::{OcpQp, QpError};
 
 /// Options of [`RiccatiQp`].
@@ -104,14 +104,22 @@ struct StageWork {
     v: DVector<f64>,
     /// C Δx + D Δu.
     gdz: DVector<f64>,
-    /// W C, W D.
-    wc: DMatrix<f64>,
-    wd: DMatrix<f64>,
+    /// The non-zeros of C and D by rows.
+    c_rows: SparseRows,
+    d_rows: SparseRows,
+    /// Aᵀ and Bᵀ (products with a transpose are slow in nalgebra; these are copied once per
+    /// solve) and Yᵀ.
+    at: DMatrix<f64>,
+    bt: DMatrix<f64>,
+    yt: DMatrix<f64>,
     /// P_{k+1} A, P_{k+1} B.
     pa: DMatrix<f64>,
     pb: DMatrix<f64>,
-    /// Cholesky factor L of the reduced control Hessian.
+    /// Cholesky factor L of the reduced control Hessian, and the inverses of its diagonal
+    /// (the substitutions multiply: a division's latency chained through them was a fifth of
+    /// the solve).
     l: DMatrix<f64>,
+    l_inv_diag: DVector<f64>,
     /// Y = L⁻¹ H_ux.
     y: DMatrix<f64>,
     /// Cost-to-go P_k and p_k.
@@ -146,11 +154,15 @@ impl StageWork {
             pi: v(nx),
             v: v(nc),
             gdz: v(nc),
-            wc: m(nc, nx),
-            wd: m(nc, nu),
+            c_rows: SparseRows::with_capacity(nc, nx),
+            d_rows: SparseRows::with_capacity(nc, nu),
+            at: m(nx, nx_next),
+            bt: m(nu, nx_next),
+            yt: m(nx, nu),
             pa: m(nx_next, nx),
             pb: m(nx_next, nu),
             l: m(nu, nu),
+            l_inv_diag: v(nu),
             y: m(nu, nx),
             p_mat: m(nx, nx),
             p_vec: v(nx),
@@ -238,8 +250,8 @@ impl RiccatiQp {
         self.roll_out(qp);
         for (st, wk) in qp.stages.iter().zip(&mut self.work) {
             wk.s.copy_from(&st.d);
-            wk.s.gemv(-1.0, &st.cx, &wk.x, 1.0);
-            wk.s.gemv(-1.0, &st.du, &wk.u, 1.0);
+            wk.c_rows.mul_add(-1.0, &wk.x, &mut wk.s);
+            wk.d_rows.mul_add(-1.0, &wk.u, &mut wk.s);
             wk.s.apply(|v| *v = v.max(floor));
             wk.lam.apply(|v| *v = v.max(floor));
         }
@@ -275,7 +287,9 @@ impl RiccatiQp {
         }
     }
 
-    fn check_shape(&self, qp: &OcpQp) -> Result<(), QpError> {
+    /// Checks `qp` against the shape the solver was built for and reads the non-zeros of its
+    /// inequality matrices.
+    fn check_shape(&mut self, qp: &OcpQp) -> Result<(), QpError> {
         qp.validate()?;
         let same = qp.stages.len() == self.dims.len()
             && qp
@@ -283,13 +297,18 @@ impl RiccatiQp {
                 .iter()
                 .zip(&self.dims)
                 .all(|(s, d)| (s.nx(), s.nu(), s.nc()) == *d);
-        if same {
-            Ok(())
-        } else {
-            Err(QpError::Dimensions(
+        if !same {
+            return Err(QpError::Dimensions(
                 "the problem's shape is not the one the solver was built for".into(),
-            ))
+            ));
         }
+        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+            wk.c_rows.load(&st.cx);
+            wk.d_rows.load(&st.du);
+            st.a.transpose_to(&mut wk.at);
+            st.b.transpose_to(&mut wk.bt);
+        }
+        Ok(())
     }
 
     /// The interior-point loop.
@@ -351,8 +370,8 @@ impl RiccatiQp {
     fn init_slacks(&mut self, qp: &OcpQp, floor: f64) {
         for (st, wk) in qp.stages.iter().zip(&mut self.work) {
             wk.s.copy_from(&st.d);
-            wk.s.gemv(-1.0, &st.cx, &wk.x, 1.0);
-            wk.s.gemv(-1.0, &st.du, &wk.u, 1.0);
+            wk.c_rows.mul_add(-1.0, &wk.x, &mut wk.s);
+            wk.d_rows.mul_add(-1.0, &wk.u, &mut wk.s);
             for i in 0..wk.s.len() {
                 wk.s[i] = wk.s[i].max(floor);
                 wk.lam[i] = floor * floor / wk.s[i];
@@ -382,8 +401,8 @@ impl RiccatiQp {
             // Inequalities.
             wk.rp.copy_from(&wk.s);
             wk.rp -= &st.d;
-            wk.rp.gemv(1.0, &st.cx, &wk.x, 1.0);
-            wk.rp.gemv(1.0, &st.du, &wk.u, 1.0);
+            wk.c_rows.mul_add(1.0, &wk.x, &mut wk.rp);
+            wk.d_rows.mul_add(1.0, &wk.u, &mut wk.rp);
             primal = primal.max(wk.rp.amax());
             d_scale = d_scale.max(st.d.amax());
             comp += wk.s.dot(&wk.lam);
@@ -409,18 +428,17 @@ impl RiccatiQp {
         // Stationarity in u with the costates eliminated backwards:
         // π_N = ∇x_N + C_Nᵀλ_N, π_k = ∇x_k + C_kᵀλ_k + A_kᵀπ_{k+1}, r_u = ∇u + Dᵀλ + Bᵀπ_{k+1}.
         for k in (0..=n).rev() {
-            let st = &qp.stages[k];
             let (a, b) = self.work.split_at_mut(k + 1);
             let wk = &mut a[k];
             wk.pi.copy_from(&wk.gx);
-            wk.pi.gemv_tr(1.0, &st.cx, &wk.lam, 1.0);
+            wk.c_rows.tr_mul_add(&wk.lam, &mut wk.pi);
             if k < n {
                 let next = &b[0];
-                wk.pi.gemv_tr(1.0, &st.a, &next.pi, 1.0);
+                wk.pi.gemv(1.0, &wk.at, &next.pi, 1.0);
                 // r_u kept in hx's place would need a buffer of nu: use z (free until factorise).
                 wk.z.copy_from(&wk.gu);
-                wk.z.gemv_tr(1.0, &st.du, &wk.lam, 1.0);
-                wk.z.gemv_tr(1.0, &st.b, &next.pi, 1.0);
+                wk.d_rows.tr_mul_add(&wk.lam, &mut wk.z);
+                wk.z.gemv(1.0, &wk.bt, &next.pi, 1.0);
                 dual = dual.max(wk.z.amax());
             }
         }
@@ -443,37 +461,34 @@ impl RiccatiQp {
             for i in 0..wk.w.len() {
                 wk.w[i] = wk.lam[i] / wk.s[i];
             }
-            // W C and W D.
-            wk.wc.copy_from(&st.cx);
-            wk.wd.copy_from(&st.du);
-            for i in 0..wk.w.len() {
-                let wi = wk.w[i];
-                wk.wc.row_mut(i).scale_mut(wi);
-                wk.wd.row_mut(i).scale_mut(wi);
-            }
             // H_xx into p_mat (it becomes P_k below).
             wk.p_mat.copy_from(&st.q_xx);
-            wk.p_mat.gemm_tr(1.0, &st.cx, &wk.wc, 1.0);
+            wk.c_rows
+                .add_weighted_cross(&wk.w, &wk.c_rows, &mut wk.p_mat);
             if k == n {
                 continue;
             }
             let next = &b[0];
             wk.pa.gemm(1.0, &next.p_mat, &st.a, 0.0);
             wk.pb.gemm(1.0, &next.p_mat, &st.b, 0.0);
-            wk.p_mat.gemm_tr(1.0, &st.a, &wk.pa, 1.0);
+            wk.p_mat.gemm(1.0, &wk.at, &wk.pa, 1.0);
             // H_uu into l, H_ux into y.
             wk.l.copy_from(&st.r_uu);
-            wk.l.gemm_tr(1.0, &st.b, &wk.pb, 1.0);
-            wk.l.gemm_tr(1.0, &st.du, &wk.wd, 1.0);
+            wk.l.gemm(1.0, &wk.bt, &wk.pb, 1.0);
+            wk.d_rows.add_weighted_cross(&wk.w, &wk.d_rows, &mut wk.l);
             wk.y.copy_from(&st.s_ux);
-            wk.y.gemm_tr(1.0, &st.b, &wk.pa, 1.0);
-            wk.y.gemm_tr(1.0, &st.du, &wk.wc, 1.0);
+            wk.y.gemm(1.0, &wk.bt, &wk.pa, 1.0);
+            wk.d_rows.add_weighted_cross(&wk.w, &wk.c_rows, &mut wk.y);
             if !cholesky_in_place(&mut wk.l) {
                 return Err(QpError::NotConvex { stage: k });
             }
-            wk.l.solve_lower_triangular_mut(&mut wk.y);
+            for i in 0..wk.l.nrows() {
+                wk.l_inv_diag[i] = 1.0 / wk.l[(i, i)];
+            }
+            forward_substitute(&wk.l, &wk.l_inv_diag, &mut wk.y);
             // P_k = H_xx − Yᵀ Y, kept symmetric.
-            wk.p_mat.gemm_tr(-1.0, &wk.y, &wk.y, 1.0);
+            wk.y.transpose_to(&mut wk.yt);
+            wk.p_mat.gemm(-1.0, &wk.yt, &wk.y, 1.0);
             symmetrise(&mut wk.p_mat);
         }
         Ok(())
@@ -484,7 +499,7 @@ impl RiccatiQp {
     fn newton_direction(&mut self, qp: &OcpQp, centre: Option<f64>) {
         let n = qp.horizon();
         // Linear terms g = ∇f + Gᵀ v, v = λ + (λ ∘ r_p − r_c) / s.
-        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+        for wk in &mut self.work {
             for i in 0..wk.v.len() {
                 let rc = match centre {
                     None => wk.s[i] * wk.lam[i],
@@ -493,14 +508,13 @@ impl RiccatiQp {
                 wk.v[i] = wk.lam[i] + (wk.lam[i] * wk.rp[i] - rc) / wk.s[i];
             }
             wk.hx.copy_from(&wk.gx);
-            wk.hx.gemv_tr(1.0, &st.cx, &wk.v, 1.0);
+            wk.c_rows.tr_mul_add(&wk.v, &mut wk.hx);
             wk.z.copy_from(&wk.gu);
-            wk.z.gemv_tr(1.0, &st.du, &wk.v, 1.0);
+            wk.d_rows.tr_mul_add(&wk.v, &mut wk.z);
         }
         // Backward sweep of vectors: p_N = g_x,N; l = p_{k+1} + P_{k+1} e_k,
         // h_u = g_u + Bᵀ l, h_x = g_x + Aᵀ l, z = L⁻¹ h_u, p_k = h_x − Yᵀ z.
         for k in (0..=n).rev() {
-            let st = &qp.stages[k];
             let (a, b) = self.work.split_at_mut(k + 1);
             let wk = &mut a[k];
             if k == n {
@@ -510,11 +524,11 @@ impl RiccatiQp {
             let next = &b[0];
             wk.lvec.copy_from(&next.p_vec);
             wk.lvec.gemv(1.0, &next.p_mat, &wk.e, 1.0);
-            wk.z.gemv_tr(1.0, &st.b, &wk.lvec, 1.0);
-            wk.hx.gemv_tr(1.0, &st.a, &wk.lvec, 1.0);
-            wk.l.solve_lower_triangular_mut(&mut wk.z);
+            wk.z.gemv(1.0, &wk.bt, &wk.lvec, 1.0);
+            wk.hx.gemv(1.0, &wk.at, &wk.lvec, 1.0);
+            forward_substitute_slice(&wk.l, &wk.l_inv_diag, wk.z.as_mut_slice());
             wk.p_vec.copy_from(&wk.hx);
-            wk.p_vec.gemv_tr(-1.0, &wk.y, &wk.z, 1.0);
+            wk.p_vec.gemv(-1.0, &wk.yt, &wk.z, 1.0);
         }
         // Forward roll-out: Δx_0 = 0, Δu = −L⁻ᵀ (Y Δx + z), Δx' = A Δx + B Δu + e.
         self.work[0].dx.fill(0.0);
@@ -525,7 +539,7 @@ impl RiccatiQp {
             if k < n {
                 wk.du.copy_from(&wk.z);
                 wk.du.gemv(1.0, &wk.y, &wk.dx, 1.0);
-                wk.l.tr_solve_lower_triangular_mut(&mut wk.du);
+                back_substitute_vector(&wk.l, &wk.l_inv_diag, &mut wk.du);
                 wk.du.neg_mut();
                 let next = &mut b[0];
                 next.dx.copy_from(&wk.e);
@@ -534,8 +548,8 @@ impl RiccatiQp {
             }
             // Δs = −r_p − G Δz, Δλ = W G Δz + (v − λ).
             wk.gdz.fill(0.0);
-            wk.gdz.gemv(1.0, &st.cx, &wk.dx, 0.0);
-            wk.gdz.gemv(1.0, &st.du, &wk.du, 1.0);
+            wk.c_rows.mul_add(1.0, &wk.dx, &mut wk.gdz);
+            wk.d_rows.mul_add(1.0, &wk.du, &mut wk.gdz);
             for i in 0..wk.ds.len() {
                 wk.ds[i] = -wk.rp[i] - wk.gdz[i];
                 wk.dlam[i] = wk.w[i] * wk.gdz[i] + wk.v[i] - wk.lam[i];
@@ -587,6 +601,41 @@ struct Residuals {
     mu: f64,
     primal_scale: f64,
     dual_scale: f64,
+}
+
+/// Y ← L⁻¹ Y for the lower-triangular `l` (its diagonal's inverses `inv_diag`), column by
+/// column.
+fn forward_substitute(l: &DMatrix<f64>, inv_diag: &DVector<f64>, y: &mut DMatrix<f64>) {
+    for c in 0..y.ncols() {
+        let col = y.column_mut(c);
+        forward_substitute_slice(l, inv_diag, col.data.into_slice_mut());
+    }
+}
+
+/// x ← L⁻¹ x.
+fn forward_substitute_slice(l: &DMatrix<f64>, inv_diag: &DVector<f64>, x: &mut [f64]) {
+    let n = l.nrows();
+    for j in 0..n {
+        let xj = x[j] * inv_diag[j];
+        x[j] = xj;
+        let col = &l.as_slice()[j * n..(j + 1) * n];
+        for i in j + 1..n {
+            x[i] -= col[i] * xj;
+        }
+    }
+}
+
+/// z ← L⁻ᵀ z.
+fn back_substitute_vector(l: &DMatrix<f64>, inv_diag: &DVector<f64>, z: &mut DVector<f64>) {
+    let n = l.nrows();
+    for j in (0..n).rev() {
+        let col = &l.as_slice()[j * n..(j + 1) * n];
+        let mut v = z[j];
+        for i in j + 1..n {
+            v -= col[i] * z[i];
+        }
+        z[j] = v * inv_diag[j];
+    }
 }
 
 /// (M + Mᵀ) / 2 in place.

@@ -165,6 +165,28 @@ fn stack(solver: &RiccatiQp, qp: &OcpQp) -> (DVector<f64>, DVector<f64>) {
 }
 
 #[test]
+fn the_stacked_form_is_the_dense_one() {
+    let dims = [(6, 3, 4), (6, 3, 5), (5, 2, 3), (4, 0, 3)];
+    let qp = random_qp(&dims, 11);
+    let (st, d) = (qp.stacked(), dense(&qp));
+    let densify = |t: &[(usize, usize, f64)], r: usize, c: usize| {
+        let mut m = DMatrix::zeros(r, c);
+        for (i, j, v) in t {
+            m[(*i, *j)] += v;
+        }
+        m
+    };
+    let p = densify(&st.p, st.n, st.n);
+    let p_full = &p + p.transpose() - DMatrix::from_diagonal(&p.diagonal());
+    assert!((p_full - &d.h).amax() < 1e-14);
+    assert!((DVector::from_vec(st.q.clone()) - &d.g).amax() < 1e-14);
+    assert!((densify(&st.a, st.b.len(), st.n) - &d.e).amax() < 1e-14);
+    assert!((DVector::from_vec(st.b.clone()) - &d.b).amax() < 1e-14);
+    assert!((densify(&st.g, st.h.len(), st.n) - &d.gi).amax() < 1e-14);
+    assert!((DVector::from_vec(st.h.clone()) - &d.hi).amax() < 1e-14);
+}
+
+#[test]
 fn without_inequalities_one_newton_step_is_the_dense_kkt_solution() {
     let dims = [(4, 2, 0), (4, 2, 0), (3, 3, 0), (3, 1, 0), (5, 0, 0)];
     let qp = random_qp(&dims, 7);
