@@ -282,7 +282,8 @@ pub fn run_recorded<W: Write + Seek>(
             let res = r
                 .record(sim, obs, cmd)
                 .and_then(|_| ctrl.telemetry().map_or(Ok(()), |t| r.record_controller(t)))
-                .and_then(|_| ctrl.estimate().map_or(Ok(()), |e| r.record_estimate(e)));
+                .and_then(|_| ctrl.estimate().map_or(Ok(()), |e| r.record_estimate(e)))
+                .and_then(|_| ctrl.prediction().map_or(Ok(()), |p| r.record_prediction(p)));
             if let Err(e) = res {
                 record_error = Some(e);
                 return Flow::Stop("recording failed".into());

@@ -229,14 +229,15 @@ fn schema_leaf_ok(node: &Value, leaf: Leaf) -> bool {
     }
 }
 
-/// A framework 2 walk of `robot` recorded to MCAP, decoded: topic → its JSON messages.
+/// An MPC walk of `robot` (framework 2's leg layer: every framework-2 channel, and `/mpc`)
+/// recorded to MCAP, decoded: topic → its JSON messages.
 fn recorded_walk(robot: &str) -> BTreeMap<String, Vec<Value>> {
     let dir = std::env::temp_dir().join(format!("argos-foxglove-{robot}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path: PathBuf = dir.join("walk.mcap");
     let model = RobotModel::named(robot).unwrap();
     // On the state estimate, so that `/estimate` is recorded beside the truth.
-    let setup = WalkSetup::force_distribution_for(&model, WalkCommand::forward(0.4), 1.0)
+    let setup = WalkSetup::mpc_for(&model, WalkCommand::forward(0.4), 1.0)
         .unwrap()
         .estimated(argos::ctrl::EstimatorParams::default());
     let r = walk(&model, &setup, &model.urdf, Some(&path), 100.0, &mut |_| {

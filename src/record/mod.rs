@@ -15,6 +15,9 @@
 //! | `/controller_scene` | `foxglove.SceneUpdate` | footholds (yellow), desired CoM (red), QP forces (blue arrows, 1 m per 500 N) |
 //! | `/plan` | `argos.PlanState` | a plan beside the run ([`Recorder::set_plan`]): planned CoM, velocity, Euler angles, feet, forces, contacts |
 //! | `/plan_scene` | `foxglove.SceneUpdate` | the planned CoM and its path, footholds, planned forces (orange arrows) |
+//! | `/imu` | `argos.Imu` | the IMU sample of the tick (gyro, specific force), when the simulator has an IMU |
+//! | `/estimate` | `argos.BaseEstimate` | the state estimate the controller ran on, for a run on the estimate |
+//! | `/mpc` | `argos.MpcPlan` | an MPC's plan at each update: predicted CoM, velocity, angles, rates over the horizon, planned forces per step; `next` the first step's (plot it against `/base`) |
 //!
 //! Metadata records: `argos.config` (simulator TOML, controller, robot) at the start and
 //! `argos.summary` (the run summary as JSON, with why it stopped) at the end. A run that is

@@ -130,6 +130,7 @@ pub fn schemas() -> Vec<(&'static str, Value)> {
         ("argos.ControllerState", controller_schema()),
         ("argos.PlanState", plan_schema()),
         ("argos.BaseEstimate", estimate_schema()),
+        ("argos.MpcPlan", mpc_schema()),
         (
             "argos.Imu",
             json!({"title": "argos.Imu", "type": "object", "properties": {
@@ -152,6 +153,18 @@ fn estimate_schema() -> Value {
             "covariance_repairs": count, "slips": count, "update_failures": count}}
     }, "required": ["timestamp", "t", "position", "orientation", "euler", "linear_velocity", "angular_velocity",
         "position_sd", "velocity_sd", "foot_trust", "slipping", "faults"]})
+}
+
+fn mpc_schema() -> Value {
+    let states = json!({"type": "array", "items": {"type": "object", "properties": {
+        "com": vec3_schema(), "velocity": vec3_schema(), "euler": vec3_schema(), "angular_velocity": vec3_schema()},
+        "required": ["com", "velocity", "euler", "angular_velocity"]}});
+    let forces = json!({"type": "array", "items": per_leg_schema(vec3_schema())});
+    json!({"title": "argos.MpcPlan", "type": "object", "properties": {
+        "timestamp": time_schema(), "t": {"type": "number"}, "dt": {"type": "number"},
+        "states": states, "forces": forces, "next": {"type": "object", "properties": {
+            "com": vec3_schema(), "forces": per_leg_schema(vec3_schema())}}
+    }, "required": ["timestamp", "t", "dt", "states", "forces", "next"]})
 }
 
 fn plan_schema() -> Value {
@@ -190,7 +203,7 @@ fn controller_schema() -> Value {
 }
 
 /// Topic → schema name of every channel argos writes.
-pub const CHANNELS: [(&str, &str); 13] = [
+pub const CHANNELS: [(&str, &str); 14] = [
     ("/tf", "foxglove.FrameTransforms"),
     ("/robot", "foxglove.SceneUpdate"),
     ("/contact_forces", "foxglove.SceneUpdate"),
@@ -204,6 +217,7 @@ pub const CHANNELS: [(&str, &str); 13] = [
     ("/plan_scene", "foxglove.SceneUpdate"),
     ("/imu", "argos.Imu"),
     ("/estimate", "argos.BaseEstimate"),
+    ("/mpc", "argos.MpcPlan"),
 ];
 
 /// The `/plan` message (`argos.PlanState`) and the `/plan_scene` update of a plan at time `t`

@@ -7,7 +7,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
-use argos_ctrl::{BaseEstimate, Telemetry};
+use argos_ctrl::{BaseEstimate, Prediction, Telemetry};
 use argos_kin::{JointCommand, JointId, LegId, NUM_JOINTS, NUM_LEGS, Observation, RobotModel};
 use argos_sim::Sim;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -203,6 +203,8 @@ pub struct Recorder<W: Write + Seek> {
     urdf_sent: bool,
     urdf: String,
     plan: Option<(argos_to::trot::Plan, Vector3<f64>)>,
+    /// Time of the last MPC plan written (each plan once).
+    last_prediction: Option<f64>,
 }
 
 impl Recorder<BufWriter<File>> {
@@ -254,6 +256,7 @@ impl<W: Write + Seek> Recorder<W> {
             every,
             ticks: 0,
             last_written: false,
+            last_prediction: None,
             model: sim.model().clone(),
             urdf_sent: false,
             urdf: urdf.to_string(),
@@ -419,6 +422,26 @@ impl<W: Write + Seek> Recorder<W> {
             &scene(t, "controller", arrows, spheres),
         )?;
         Ok(())
+    }
+
+    /// Records a predictive controller's plan ([`Prediction`]) on `/mpc`, each plan once, at
+    /// the first recorded period after it was made.
+    pub fn record_prediction(&mut self, p: &Prediction) -> Result<(), RecordError> {
+        if !self.last_written || self.last_prediction == Some(p.t) {
+            return Ok(());
+        }
+        self.last_prediction = Some(p.t);
+        let state = |x: &argos_kin::SrbdState| {
+            json!({"com": {"x": x[0], "y": x[1], "z": x[2]}, "velocity": {"x": x[3], "y": x[4], "z": x[5]},
+                "euler": {"x": x[6], "y": x[7], "z": x[8]}, "angular_velocity": {"x": x[9], "y": x[10], "z": x[11]}})
+        };
+        let states: Vec<Value> = p.states.iter().map(state).collect();
+        let forces: Vec<Value> = p.forces.iter().map(legs_v3).collect();
+        let next = json!({"com": states.get(1).map_or(json!(null), |s| s["com"].clone()),
+            "forces": forces.first().cloned().unwrap_or(json!(null))});
+        let msg = json!({"timestamp": time(p.t), "t": p.t, "dt": p.dt, "states": states,
+            "forces": forces, "next": next});
+        self.put("/mpc", p.t, &msg)
     }
 
     /// Records the state estimate a controller ran on, for the control period just passed to

@@ -52,7 +52,7 @@ pub use gait::{
     Gait, GaitSchedule, LegPhase, stability_margin, support_margin, support_polygon,
     support_polygon_ccw,
 };
-pub use mpc::{ConvexMpc, ConvexMpcParams, GaitChange, MpcController, MpcParams};
+pub use mpc::{ConvexMpc, ConvexMpcParams, GaitChange, MpcController, MpcParams, Prediction};
 pub use stand::JointPdStand;
 pub use swing::Sextic;
 pub use telemetry::{FaultCounts, LegMode, QpTick, Telemetry};
@@ -110,6 +110,12 @@ pub trait Controller {
     /// The state estimate the controller ran on in its last tick, for controllers behind an
     /// estimator ([`EstimatedController`]).
     fn estimate(&self) -> Option<&BaseEstimate> {
+        None
+    }
+
+    /// The last plan of a predictive controller ([`MpcController`]): predicted states and
+    /// forces over its horizon.
+    fn prediction(&self) -> Option<&Prediction> {
         None
     }
 }

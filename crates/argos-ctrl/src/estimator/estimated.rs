@@ -63,4 +63,8 @@ impl Controller for EstimatedController {
     fn estimate(&self) -> Option<&BaseEstimate> {
         Some(self.estimator.estimate())
     }
+
+    fn prediction(&self) -> Option<&crate::Prediction> {
+        self.inner.prediction()
+    }
 }

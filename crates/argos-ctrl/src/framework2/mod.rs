@@ -616,6 +616,11 @@ impl ForceDistributionController {
         self.mpc.as_deref().map(|m| m.mpc())
     }
 
+    /// The MPC's last plan as a [`crate::Prediction`] (None before its first solve).
+    pub(crate) fn mpc_prediction(&self) -> Option<&crate::Prediction> {
+        self.mpc.as_deref().and_then(|m| m.prediction())
+    }
+
     /// QP solves that did not report solved (fallback forces used).
     pub fn qp_failures(&self) -> u64 {
         self.qp_failures

@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use super::{Desired, ForceDistributionController, GaitNow, Trunk, wrap};
 use crate::gait::LegPhase;
-use crate::mpc::{ConvexMpc, MpcInput};
+use crate::mpc::{ConvexMpc, MpcInput, Prediction};
 use crate::telemetry::QpTick;
 
 /// The MPC, its inputs' buffers and when its plan started.
@@ -29,23 +29,51 @@ pub(super) struct MpcForces {
     reference: Vec<SrbdState>,
     stance: Vec<[bool; NUM_LEGS]>,
     feet: Vec<[Vector3<f64>; NUM_LEGS]>,
+    /// The last plan (storage made once), valid once a solve succeeded.
+    prediction: Prediction,
+    planned: bool,
 }
 
 impl MpcForces {
     pub(super) fn new(mpc: ConvexMpc) -> MpcForces {
         let n = mpc.params().horizon;
         MpcForces {
-            mpc,
             plan_t0: None,
             xy_des: None,
             reference: vec![SrbdState::zeros(); n],
             stance: vec![[false; NUM_LEGS]; n],
             feet: vec![[Vector3::zeros(); NUM_LEGS]; n],
+            prediction: Prediction {
+                t: 0.0,
+                dt: mpc.params().dt,
+                states: vec![SrbdState::zeros(); n + 1],
+                forces: vec![[Vector3::zeros(); NUM_LEGS]; n],
+            },
+            planned: false,
+            mpc,
         }
+    }
+
+    /// The last plan, once there is one.
+    pub(super) fn prediction(&self) -> Option<&Prediction> {
+        self.planned.then_some(&self.prediction)
+    }
+
+    /// Copies the MPC's solution into the prediction, planned at time `t`.
+    fn keep_plan(&mut self, t: f64) {
+        self.prediction.t = t;
+        for (k, x) in self.prediction.states.iter_mut().enumerate() {
+            *x = self.mpc.predicted(k);
+        }
+        for (k, f) in self.prediction.forces.iter_mut().enumerate() {
+            *f = self.mpc.forces(k);
+        }
+        self.planned = true;
     }
 
     pub(super) fn reset(&mut self) {
         self.plan_t0 = None;
+        self.planned = false;
         self.xy_des = None;
         self.mpc.forget();
     }
@@ -100,6 +128,7 @@ impl ForceDistributionController {
             self.qp_solves += 1;
             if solved {
                 m.plan_t0 = Some(t_rel);
+                m.keep_plan(self.last_t);
             } else {
                 self.qp_failures += 1;
                 m.mpc.forget();

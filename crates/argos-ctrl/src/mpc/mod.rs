@@ -22,6 +22,21 @@ use crate::gait::{Gait, GaitSchedule};
 use crate::telemetry::{FaultCounts, Telemetry};
 use crate::{Controller, CtrlError};
 
+/// A predictive controller's last plan: from controller time `t`, `states` at steps 0 … N
+/// ([`argos_kin::SrbdState`]: CoM, velocity, roll/pitch/yaw, angular velocity, world frame) and
+/// `forces` on each foot at steps 0 … N−1 \[N\], `dt` apart.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Prediction {
+    /// Time of the plan's first step \[s\] (the observation's clock).
+    pub t: f64,
+    /// Step \[s\].
+    pub dt: f64,
+    /// Predicted states x_0 … x_N.
+    pub states: Vec<argos_kin::SrbdState>,
+    /// Planned foot forces u_0 … u_{N−1} \[N\].
+    pub forces: Vec<[nalgebra::Vector3<f64>; argos_kin::NUM_LEGS]>,
+}
+
 /// The stride period of the MPC's trot on Argos \[s\]: framework 2's 0.8 s stride (4.3)
 /// cannot reach far enough above 1.3 m/s (at 1.4 m/s it sags to 0.76 m and runs 7.5 % slow);
 /// at 0.5 s with half of it in swing the trot tracks 0.2 … 2.0 m/s within 1 %
@@ -223,5 +238,9 @@ impl Controller for MpcController {
 
     fn faults(&self) -> FaultCounts {
         self.inner.faults()
+    }
+
+    fn prediction(&self) -> Option<&Prediction> {
+        self.inner.mpc_prediction()
     }
 }
