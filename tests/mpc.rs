@@ -140,3 +140,24 @@ fn trot_bound_trot_while_moving() {
     let m = r.summary.steady_mean_base_velocity[0];
     assert!((m - 0.8).abs() < 0.06, "mean {m:.3} m/s over the changes");
 }
+
+#[test]
+fn other_robots_trot_at_froude_0_25() {
+    // Go1 and A1 from their URDFs, MpcParams::for_robot (Argos's by similarity), at
+    // v = √(0.25 g h), h the standing trunk height (docs/robots.md); framework 2 is tested at
+    // Froude 0.1.
+    for name in ["go1", "a1"] {
+        let model = RobotModel::named(name).unwrap();
+        let feet = model.foot_positions_body(&model.stance);
+        let h = (0..NUM_LEGS)
+            .map(|i| model.legs[i].foot_radius - feet[i].z)
+            .sum::<f64>()
+            / NUM_LEGS as f64;
+        let v = (0.25 * argos::kin::GRAVITY * h).sqrt();
+        let s = WalkSetup::mpc_for(&model, WalkCommand::forward(v), 8.0).unwrap();
+        let r = walk(&model, &s, &model.urdf, None, 50.0, &mut |_| Flow::Continue).unwrap();
+        assert_walked(&r, 8.0, &format!("{name} trot at Froude 0.25 ({v:.3} m/s)"));
+        let m = r.summary.steady_mean_base_velocity[0];
+        assert!((m - v).abs() < 0.05 * v, "{name}: {m:.4} m/s for {v:.4}");
+    }
+}
