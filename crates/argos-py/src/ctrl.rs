@@ -703,6 +703,19 @@ impl PyMpcController {
         Ok(d)
     }
 
+    /// The MPC's last QP as an ``OcpQp`` with the MPC's tolerance and iteration limit (solve it
+    /// again, or hand ``qp.stacked()`` to another QP solver).
+    #[getter]
+    fn qp(&self) -> PyResult<crate::ocp_qp::PyOcpQp> {
+        let mpc = self.inner.mpc();
+        let options = argos::to::ocp_qp::QpOptions {
+            tol: mpc.params().tol,
+            max_iter: mpc.params().max_iter,
+            ..Default::default()
+        };
+        crate::ocp_qp::PyOcpQp::of(mpc.qp().clone(), options)
+    }
+
     /// The recoverable faults survived, as ``ForceDistributionController.faults``
     /// (``qp_failures``: MPC solves that did not converge; the previous plan or the force QP
     /// took over).

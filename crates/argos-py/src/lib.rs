@@ -29,6 +29,7 @@ mod ctrl;
 mod errors;
 mod kin;
 mod nlp;
+mod ocp_qp;
 mod optimize;
 mod runs;
 mod sim;
@@ -50,6 +51,7 @@ fn _argos(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     ctrl::register(m)?;
     runs::register(m)?;
+    ocp_qp::register(m)?;
     m.add("OptimizeError", py.get_type::<optimize::OptimizeError>())?;
     m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_class::<optimize::PyTrotPlan>()?;

@@ -64,3 +64,37 @@ def test_mpc_inputs_are_checked():
         argos.MpcController(params={"mpc": {"horizon": 0}})
     with pytest.raises(TypeError, match="gaits must be"):
         argos.walk(controller="mpc", gaits=3, duration=0.1)
+
+
+def test_ocp_qp_is_the_dense_kkt_solution_and_replays_the_mpc():
+    # A double integrator over 8 steps with a force bound: argos's Riccati interior point
+    # against numpy's dense KKT solve of the same problem in its stacked form.
+    n, dt = 8, 0.1
+    a = np.array([[1.0, dt], [0.0, 1.0]])
+    b = np.array([[0.5 * dt * dt], [dt]])
+    stage = {"Q": np.diag([10.0, 1.0]), "R": np.array([[0.1]]), "A": a, "B": b,
+             "D": np.array([[1.0], [-1.0]]), "d": np.array([100.0, 100.0])}
+    qp = argos.OcpQp([stage] * n + [{"Q": np.diag([50.0, 5.0])}], np.array([1.0, 0.0]))
+    sol = qp.solve()
+    assert sol["status"] == "solved" and qp.horizon == n
+    s = qp.stacked()
+    k = np.block([[s["P"], s["A"].T], [s["A"], np.zeros((len(s["b"]),) * 2)]])
+    z = np.linalg.solve(k, np.concatenate([-s["q"], s["b"]]))[: len(s["q"])]
+    np.testing.assert_allclose(np.concatenate(sol["u"]), z[2 * n:], atol=1e-7)
+    np.testing.assert_allclose(np.concatenate(sol["x"][1:]), z[: 2 * n], atol=1e-7)
+    # With the bound active, the optimum moves onto it.
+    tight = dict(stage, d=np.array([2.0, 2.0]))
+    sol = argos.OcpQp([tight] * n + [{"Q": np.diag([50.0, 5.0])}], np.array([1.0, 0.0])).solve()
+    assert abs(np.concatenate(sol["u"])).max() == pytest.approx(2.0, abs=1e-6)
+    # The MPC's own problem, solved again from Python, gives the forces it planned.
+    ctrl = argos.MpcController(vx=0.5)
+    sim = argos.Sim()
+    sim.reset_standing(ctrl.initial_joint_angles())
+    sim.run(ctrl, 0.5)
+    weight = argos.RobotModel.argos().total_mass * argos.GRAVITY
+    again = ctrl.qp.solve()
+    np.testing.assert_allclose(again["u"][0].reshape(4, 3) * weight, ctrl.plan["forces"][0], atol=0.05)
+    with pytest.raises(argos.InvalidInputError, match="stage 0 needs `Q`"):
+        argos.OcpQp([{"R": np.eye(1)}, {"Q": np.eye(1)}], np.zeros(1))
+    with pytest.raises(argos.InvalidInputError, match="not finite"):
+        argos.OcpQp([dict(stage, A=np.full((2, 2), np.nan)), {"Q": np.eye(2)}], np.zeros(2))

@@ -1039,6 +1039,57 @@ class ForceDistributionController:
         """The controller's name in recordings and run summaries: "force_distribution"."""
 
 @final
+class OcpQp:
+    """A stage-structured QP of optimal control over N stages:
+
+        min  sum_k 1/2 x_k' Q_k x_k + u_k' S_k x_k + 1/2 u_k' R_k u_k + q_k' x_k + r_k' u_k
+        s.t. x_{k+1} = A_k x_k + B_k u_k + c_k,   C_k x_k + D_k u_k <= d_k,   x_0 given
+
+    ``stages``: N + 1 dicts (the last without controls or dynamics) of NumPy arrays ``Q`` (nx, nx)
+    (required: it gives the stage's state dimension), ``R`` (nu, nu) (gives nu; absent: no
+    controls), ``S`` (nu, nx), ``q``, ``r``, ``A`` (nx', nx), ``B`` (nx', nu), ``c`` (nx') and
+    ``C`` (nc, nx), ``D`` (nc, nu), ``d`` (nc) (``d`` gives nc); missing entries are zeros.
+    Dimensions may change from stage to stage. ``x0``: the initial state. ``tol``, ``max_iter``:
+    the interior point's tolerance on its scaled residuals and iteration limit.
+
+    ``solve()`` runs argos's interior point on a Riccati recursion (its cost is linear in N;
+    docs/mpc.md) in Rust. Raises InvalidInputError for shapes that do not fit, NaN or infinity, or
+    a stage that is not convex in its controls once the dynamics are eliminated.
+
+    >>> qp = argos.OcpQp([{"Q": np.eye(2), "R": np.eye(1), "A": A, "B": B}] * 10 + [{"Q": P}], x0)
+    >>> sol = qp.solve()  # {"status", "iterations", "objective", "x", "u", "multipliers", ...}
+    """
+
+    def __new__(
+        cls,
+        stages: Sequence[Mapping[str, Any]],
+        x0: ArrayLike,
+        tol: float = 1e-8,
+        max_iter: int = 50,
+    ) -> OcpQp: ...
+    def solve(self, warm: bool = False) -> dict[str, Any]:
+        """Solves (cold, or ``warm=True`` from this object's previous solution) and returns a dict:
+        ``status`` ("solved" or "max_iterations"), ``iterations``, ``objective``,
+        ``primal_residual``, ``dual_residual``, ``mu``, and the lists ``x`` (N + 1 states),
+        ``u`` (N controls), ``multipliers`` (N + 1 inequality multipliers), NumPy arrays.
+        """
+    @property
+    def horizon(self) -> int:
+        """The horizon N."""
+    @property
+    def stages(self) -> list[dict[str, _Array]]:
+        """The stages as dicts of NumPy arrays (the keys of the constructor, all present)."""
+    @property
+    def x0(self) -> _Array:
+        """The initial state x_0."""
+    def stacked(self) -> dict[str, Any]:
+        """The problem as one QP in z = (x_1 ... x_N, u_0 ... u_{N-1}), for a general solver: a dict
+        of dense NumPy arrays ``P`` (symmetric), ``q``, ``A``, ``b`` (the dynamics, A z = b),
+        ``G``, ``h`` (G z <= h) and the float ``constant`` (the objective's terms in x_0 alone):
+        minimise 1/2 z' P z + q' z + constant.
+        """
+
+@final
 class MpcController:
     """The MPC walking controller: the convex MPC of Di Carlo et al. (thesis 5.2's future work)
     on argos's Riccati QP, re-planned at 100 Hz, with framework 2's leg layer (footholds, swing,
@@ -1092,6 +1143,11 @@ class MpcController:
     @property
     def params(self) -> dict[str, Any]:
         """The parameters it was built with, as a dict of ``MpcParams`` fields."""
+    @property
+    def qp(self) -> OcpQp:
+        """The MPC's last QP as an ``OcpQp`` with the MPC's tolerance and iteration limit (solve it
+        again, or hand ``qp.stacked()`` to another QP solver).
+        """
     @property
     def plan(self) -> dict[str, Any]:
         """The last plan: ``states`` (N + 1, 12) (CoM position [m], velocity [m/s], roll, pitch,
