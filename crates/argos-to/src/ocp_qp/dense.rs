@@ -2,7 +2,7 @@
 //! factorisation, and products with the inequality matrices C_k, D_k by their non-zeros (MPC
 //! constraints are bounds and friction pyramids: two non-zeros in a row of 12).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix, StorageMut};
 
 /// The non-zeros of a matrix row by row, found once per solve in storage reserved for all of
 /// them (no allocation after [`SparseRows::with_capacity`]).
@@ -20,6 +20,22 @@ impl SparseRows {
         SparseRows {
             entries: Vec::with_capacity(rows * cols),
             starts: Vec::with_capacity(rows + 1),
+        }
+    }
+
+    /// Reads the non-zeros of the columns `cols` of `m`, renumbered 0, 1, … in that order.
+    pub(crate) fn load_columns(&mut self, m: &DMatrix<f64>, cols: &[usize]) {
+        self.entries.clear();
+        self.starts.clear();
+        self.starts.push(0);
+        for r in 0..m.nrows() {
+            for (c, &j) in cols.iter().enumerate() {
+                let v = m[(r, j)];
+                if v != 0.0 {
+                    self.entries.push((c, v));
+                }
+            }
+            self.starts.push(self.entries.len());
         }
     }
 
@@ -65,12 +81,34 @@ impl SparseRows {
         }
     }
 
+    /// out = X M for a dense X (X's columns combined by M's non-zeros).
+    pub(crate) fn right_mul(&self, x: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+        out.fill(0.0);
+        for r in 0..self.rows() {
+            for (c, v) in self.row(r) {
+                out.column_mut(*c).axpy(*v, &x.column(r), 1.0);
+            }
+        }
+    }
+
+    /// out += Mᵀ X for a dense X.
+    pub(crate) fn tr_left_mul_add(&self, x: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+        for col in 0..x.ncols() {
+            for r in 0..self.rows() {
+                let xr = x[(r, col)];
+                for (c, v) in self.row(r) {
+                    out[(*c, col)] += v * xr;
+                }
+            }
+        }
+    }
+
     /// out += Mᵀ diag(w) N for the matrix `n` of `other`'s non-zeros (same number of rows).
-    pub(crate) fn add_weighted_cross(
+    pub(crate) fn add_weighted_cross<S: StorageMut<f64, Dyn, Dyn>>(
         &self,
         w: &DVector<f64>,
         other: &SparseRows,
-        out: &mut DMatrix<f64>,
+        out: &mut Matrix<f64, Dyn, Dyn, S>,
     ) {
         for r in 0..self.rows() {
             let wr = w[r];
@@ -84,10 +122,10 @@ impl SparseRows {
     }
 }
 
-/// Overwrites the lower triangle of the symmetric `a` with its Cholesky factor L (a = L Lᵀ)
-/// and zeroes the strict upper triangle. False if `a` is not positive definite.
-pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
-    let n = a.nrows();
+/// Overwrites the lower triangle of the symmetric leading n × n block of `a` with its Cholesky
+/// factor L (a = L Lᵀ) and zeroes the block's strict upper triangle. False if the block is not
+/// positive definite.
+pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, n: usize) -> bool {
     for j in 0..n {
         let mut djj = a[(j, j)];
         for k in 0..j {
@@ -139,6 +177,14 @@ mod tests {
         let mut out = DVector::zeros(4);
         sm.tr_mul_add(&y, &mut out);
         assert!((out - m.transpose() * &y).amax() < 1e-14);
+        let xd = DMatrix::from_fn(5, 3, |i, j| (i as f64 - j as f64) * 0.7 + 0.1);
+        let mut out = DMatrix::zeros(5, 4);
+        sm.right_mul(&xd, &mut out);
+        assert!((&out - &xd * &m).amax() < 1e-14);
+        let x3 = DMatrix::from_fn(3, 2, |i, j| i as f64 + 2.0 * j as f64 - 1.0);
+        let mut out = DMatrix::from_element(4, 2, 1.0);
+        sm.tr_left_mul_add(&x3, &mut out);
+        assert!((&out - (DMatrix::from_element(4, 2, 1.0) + m.transpose() * &x3)).amax() < 1e-14);
         let mut out = DMatrix::from_element(4, 2, 1.0);
         sm.add_weighted_cross(&w, &sn, &mut out);
         let want =
@@ -150,10 +196,16 @@ mod tests {
     fn cholesky_reproduces_the_matrix_and_refuses_an_indefinite_one() {
         let m = DMatrix::from_row_slice(3, 3, &[4.0, 2.0, -1.0, 2.0, 5.0, 0.5, -1.0, 0.5, 3.0]);
         let mut l = m.clone();
-        assert!(cholesky_in_place(&mut l));
+        assert!(cholesky_in_place(&mut l, 3));
         assert!((&l * l.transpose() - &m).norm() < 1e-12);
         assert!(l[(0, 1)] == 0.0 && l[(0, 2)] == 0.0 && l[(1, 2)] == 0.0);
         let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        assert!(!cholesky_in_place(&mut bad));
+        assert!(!cholesky_in_place(&mut bad, 2));
+        // The leading block alone.
+        let mut big = DMatrix::from_element(4, 4, 7.0);
+        big.view_mut((0, 0), (3, 3)).copy_from(&m);
+        assert!(cholesky_in_place(&mut big, 3));
+        let l3 = big.view((0, 0), (3, 3)).into_owned();
+        assert!((&l3 * l3.transpose() - &m).norm() < 1e-12 && big[(3, 3)] == 7.0);
     }
 }

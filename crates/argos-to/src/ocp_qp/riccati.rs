@@ -16,7 +16,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::dense::{SparseRows, cholesky_in_place};
-use super::{OcpQp, QpError};
+use super::{OcpQp, QpError, QpStage};
 
 /// Options of [`RiccatiQp`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,9 +104,23 @@ struct StageWork {
     v: DVector<f64>,
     /// C Δx + D Δu.
     gdz: DVector<f64>,
-    /// The non-zeros of C and D by rows.
+    /// The non-zeros of A, C and D by rows, and of D's coupled columns (renumbered): A is the
+    /// identity plus a few entries in an MPC's model.
+    a_rows: SparseRows,
     c_rows: SparseRows,
     d_rows: SparseRows,
+    da_rows: SparseRows,
+    /// The coupled controls (those that enter the dynamics, the constraints, S or R's off
+    /// diagonal) and the decoupled rest, whose Newton step is −h_u,j / R_jj: an MPC's swing
+    /// feet, half of its controls, stay out of the Riccati blocks (which are then na × na, the
+    /// leading blocks of `l`, `y`, `pb`, `bt`, `yt`).
+    active: Vec<usize>,
+    free: Vec<usize>,
+    /// B's coupled columns, R's and S's coupled rows, h_u (the full linear term).
+    ba: DMatrix<f64>,
+    ra: DMatrix<f64>,
+    sa: DMatrix<f64>,
+    hu: DVector<f64>,
     /// Aᵀ and Bᵀ (products with a transpose are slow in nalgebra; these are copied once per
     /// solve) and Yᵀ.
     at: DMatrix<f64>,
@@ -157,6 +171,14 @@ impl StageWork {
             c_rows: SparseRows::with_capacity(nc, nx),
             d_rows: SparseRows::with_capacity(nc, nu),
             at: m(nx, nx_next),
+            da_rows: SparseRows::with_capacity(nc, nu),
+            a_rows: SparseRows::with_capacity(nx_next, nx),
+            active: Vec::with_capacity(nu),
+            free: Vec::with_capacity(nu),
+            ba: m(nx_next, nu),
+            ra: m(nu, nu),
+            sa: m(nu, nx),
+            hu: v(nu),
             bt: m(nu, nx_next),
             yt: m(nx, nu),
             pa: m(nx_next, nx),
@@ -303,10 +325,12 @@ impl RiccatiQp {
             ));
         }
         for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+            wk.a_rows.load(&st.a);
             wk.c_rows.load(&st.cx);
             wk.d_rows.load(&st.du);
+            split_controls(st, wk);
             st.a.transpose_to(&mut wk.at);
-            st.b.transpose_to(&mut wk.bt);
+            gather(st, wk);
         }
         Ok(())
     }
@@ -438,7 +462,13 @@ impl RiccatiQp {
                 // r_u kept in hx's place would need a buffer of nu: use z (free until factorise).
                 wk.z.copy_from(&wk.gu);
                 wk.d_rows.tr_mul_add(&wk.lam, &mut wk.z);
-                wk.z.gemv(1.0, &wk.bt, &next.pi, 1.0);
+                // Bᵀπ over the coupled controls (a decoupled one's column of B is zero).
+                let na = wk.active.len();
+                let mut bp = wk.hu.rows_mut(0, na);
+                bp.gemv(1.0, &wk.bt.rows(0, na), &next.pi, 0.0);
+                for (i, &j) in wk.active.iter().enumerate() {
+                    wk.z[j] += wk.hu[i];
+                }
                 dual = dual.max(wk.z.amax());
             }
         }
@@ -469,26 +499,42 @@ impl RiccatiQp {
                 continue;
             }
             let next = &b[0];
-            wk.pa.gemm(1.0, &next.p_mat, &st.a, 0.0);
-            wk.pb.gemm(1.0, &next.p_mat, &st.b, 0.0);
-            wk.p_mat.gemm(1.0, &wk.at, &wk.pa, 1.0);
-            // H_uu into l, H_ux into y.
-            wk.l.copy_from(&st.r_uu);
-            wk.l.gemm(1.0, &wk.bt, &wk.pb, 1.0);
-            wk.d_rows.add_weighted_cross(&wk.w, &wk.d_rows, &mut wk.l);
-            wk.y.copy_from(&st.s_ux);
-            wk.y.gemm(1.0, &wk.bt, &wk.pa, 1.0);
-            wk.d_rows.add_weighted_cross(&wk.w, &wk.c_rows, &mut wk.y);
-            if !cholesky_in_place(&mut wk.l) {
+            let (na, nx) = (wk.active.len(), wk.p_mat.nrows());
+            wk.a_rows.right_mul(&next.p_mat, &mut wk.pa);
+            wk.a_rows.tr_left_mul_add(&wk.pa, &mut wk.p_mat);
+            if let Some(&j) = wk.free.iter().find(|&&j| st.r_uu[(j, j)] <= 0.0) {
+                let _ = j;
                 return Err(QpError::NotConvex { stage: k });
             }
-            for i in 0..wk.l.nrows() {
-                wk.l_inv_diag[i] = 1.0 / wk.l[(i, i)];
+            if na > 0 {
+                // The coupled controls: H_uu into l, H_ux into y (leading na rows).
+                let mut pb = wk.pb.columns_mut(0, na);
+                pb.gemm(1.0, &next.p_mat, &wk.ba.columns(0, na), 0.0);
+                let bt = wk.bt.rows(0, na);
+                let mut l = wk.l.view_mut((0, 0), (na, na));
+                l.copy_from(&wk.ra.view((0, 0), (na, na)));
+                l.gemm(1.0, &bt, &wk.pb.columns(0, na), 1.0);
+                wk.da_rows.add_weighted_cross(&wk.w, &wk.da_rows, &mut l);
+                let mut y = wk.y.rows_mut(0, na);
+                y.copy_from(&wk.sa.rows(0, na));
+                y.gemm(1.0, &bt, &wk.pa, 1.0);
+                wk.da_rows.add_weighted_cross(&wk.w, &wk.c_rows, &mut y);
+                if !cholesky_in_place(&mut wk.l, na) {
+                    return Err(QpError::NotConvex { stage: k });
+                }
+                for i in 0..na {
+                    wk.l_inv_diag[i] = 1.0 / wk.l[(i, i)];
+                }
+                forward_substitute(&wk.l, &wk.l_inv_diag, &mut wk.y, na);
+                // P_k = H_xx − Yᵀ Y, kept symmetric.
+                for i in 0..na {
+                    for c in 0..nx {
+                        wk.yt[(c, i)] = wk.y[(i, c)];
+                    }
+                }
+                wk.p_mat
+                    .gemm(-1.0, &wk.yt.columns(0, na), &wk.y.rows(0, na), 1.0);
             }
-            forward_substitute(&wk.l, &wk.l_inv_diag, &mut wk.y);
-            // P_k = H_xx − Yᵀ Y, kept symmetric.
-            wk.y.transpose_to(&mut wk.yt);
-            wk.p_mat.gemm(-1.0, &wk.yt, &wk.y, 1.0);
             symmetrise(&mut wk.p_mat);
         }
         Ok(())
@@ -509,8 +555,8 @@ impl RiccatiQp {
             }
             wk.hx.copy_from(&wk.gx);
             wk.c_rows.tr_mul_add(&wk.v, &mut wk.hx);
-            wk.z.copy_from(&wk.gu);
-            wk.d_rows.tr_mul_add(&wk.v, &mut wk.z);
+            wk.hu.copy_from(&wk.gu);
+            wk.d_rows.tr_mul_add(&wk.v, &mut wk.hu);
         }
         // Backward sweep of vectors: p_N = g_x,N; l = p_{k+1} + P_{k+1} e_k,
         // h_u = g_u + Bᵀ l, h_x = g_x + Aᵀ l, z = L⁻¹ h_u, p_k = h_x − Yᵀ z.
@@ -522,13 +568,22 @@ impl RiccatiQp {
                 continue;
             }
             let next = &b[0];
+            let na = wk.active.len();
             wk.lvec.copy_from(&next.p_vec);
             wk.lvec.gemv(1.0, &next.p_mat, &wk.e, 1.0);
-            wk.z.gemv(1.0, &wk.bt, &wk.lvec, 1.0);
             wk.hx.gemv(1.0, &wk.at, &wk.lvec, 1.0);
-            forward_substitute_slice(&wk.l, &wk.l_inv_diag, wk.z.as_mut_slice());
             wk.p_vec.copy_from(&wk.hx);
-            wk.p_vec.gemv(-1.0, &wk.yt, &wk.z, 1.0);
+            if na > 0 {
+                // z = L⁻¹ h_u over the coupled controls.
+                for (i, &j) in wk.active.iter().enumerate() {
+                    wk.z[i] = wk.hu[j];
+                }
+                let mut z = wk.z.rows_mut(0, na);
+                z.gemv(1.0, &wk.bt.rows(0, na), &wk.lvec, 1.0);
+                forward_substitute_slice(&wk.l, &wk.l_inv_diag, &mut wk.z.as_mut_slice()[..na]);
+                wk.p_vec
+                    .gemv(-1.0, &wk.yt.columns(0, na), &wk.z.rows(0, na), 1.0);
+            }
         }
         // Forward roll-out: Δx_0 = 0, Δu = −L⁻ᵀ (Y Δx + z), Δx' = A Δx + B Δu + e.
         self.work[0].dx.fill(0.0);
@@ -537,10 +592,17 @@ impl RiccatiQp {
             let (a, b) = self.work.split_at_mut(k + 1);
             let wk = &mut a[k];
             if k < n {
-                wk.du.copy_from(&wk.z);
-                wk.du.gemv(1.0, &wk.y, &wk.dx, 1.0);
-                back_substitute_vector(&wk.l, &wk.l_inv_diag, &mut wk.du);
-                wk.du.neg_mut();
+                let na = wk.active.len();
+                // Coupled: Δu_a = −L⁻ᵀ (Y Δx + z); decoupled: Δu_j = −h_u,j / R_jj.
+                let mut za = wk.z.rows_mut(0, na);
+                za.gemv(1.0, &wk.y.rows(0, na), &wk.dx, 1.0);
+                back_substitute_slice(&wk.l, &wk.l_inv_diag, &mut wk.z.as_mut_slice()[..na]);
+                for (i, &j) in wk.active.iter().enumerate() {
+                    wk.du[j] = -wk.z[i];
+                }
+                for &j in &wk.free {
+                    wk.du[j] = -wk.hu[j] / st.r_uu[(j, j)];
+                }
                 let next = &mut b[0];
                 next.dx.copy_from(&wk.e);
                 next.dx.gemv(1.0, &st.a, &wk.dx, 1.0);
@@ -603,39 +665,72 @@ struct Residuals {
     dual_scale: f64,
 }
 
-/// Y ← L⁻¹ Y for the lower-triangular `l` (its diagonal's inverses `inv_diag`), column by
-/// column.
-fn forward_substitute(l: &DMatrix<f64>, inv_diag: &DVector<f64>, y: &mut DMatrix<f64>) {
+/// Y ← L⁻¹ Y for the leading na × na block of the lower-triangular `l` (its diagonal's inverses
+/// `inv_diag`) and the leading na rows of `y`, column by column.
+fn forward_substitute(l: &DMatrix<f64>, inv_diag: &DVector<f64>, y: &mut DMatrix<f64>, na: usize) {
+    let ld = y.nrows();
     for c in 0..y.ncols() {
-        let col = y.column_mut(c);
-        forward_substitute_slice(l, inv_diag, col.data.into_slice_mut());
+        forward_substitute_slice(l, inv_diag, &mut y.as_mut_slice()[c * ld..c * ld + na]);
     }
 }
 
-/// x ← L⁻¹ x.
+/// x ← L⁻¹ x over the leading x.len() × x.len() block of `l`.
 fn forward_substitute_slice(l: &DMatrix<f64>, inv_diag: &DVector<f64>, x: &mut [f64]) {
-    let n = l.nrows();
+    let (n, ld) = (x.len(), l.nrows());
     for j in 0..n {
         let xj = x[j] * inv_diag[j];
         x[j] = xj;
-        let col = &l.as_slice()[j * n..(j + 1) * n];
+        let col = &l.as_slice()[j * ld..j * ld + n];
         for i in j + 1..n {
             x[i] -= col[i] * xj;
         }
     }
 }
 
-/// z ← L⁻ᵀ z.
-fn back_substitute_vector(l: &DMatrix<f64>, inv_diag: &DVector<f64>, z: &mut DVector<f64>) {
-    let n = l.nrows();
+/// x ← L⁻ᵀ x over the leading x.len() × x.len() block of `l`.
+fn back_substitute_slice(l: &DMatrix<f64>, inv_diag: &DVector<f64>, x: &mut [f64]) {
+    let (n, ld) = (x.len(), l.nrows());
     for j in (0..n).rev() {
-        let col = &l.as_slice()[j * n..(j + 1) * n];
-        let mut v = z[j];
+        let col = &l.as_slice()[j * ld..j * ld + n];
+        let mut v = x[j];
         for i in j + 1..n {
-            v -= col[i] * z[i];
+            v -= col[i] * x[i];
         }
-        z[j] = v * inv_diag[j];
+        x[j] = v * inv_diag[j];
     }
+}
+
+/// Sorts a stage's controls into coupled (`active`) and decoupled (`free`: a zero column of B
+/// and of D, a zero row of S, nothing off R's diagonal).
+fn split_controls(st: &QpStage, wk: &mut StageWork) {
+    wk.active.clear();
+    wk.free.clear();
+    for j in 0..st.nu() {
+        let decoupled = st.b.column(j).iter().all(|v| *v == 0.0)
+            && st.du.column(j).iter().all(|v| *v == 0.0)
+            && st.s_ux.row(j).iter().all(|v| *v == 0.0)
+            && (0..st.nu()).all(|i| i == j || (st.r_uu[(i, j)] == 0.0 && st.r_uu[(j, i)] == 0.0));
+        if decoupled {
+            wk.free.push(j);
+        } else {
+            wk.active.push(j);
+        }
+    }
+}
+
+/// Copies the coupled controls' parts of B (and Bᵀ), R, S and D into the leading blocks, and
+/// Aᵀ (products with a transpose are slow in nalgebra; these are copied once per solve).
+fn gather(st: &QpStage, wk: &mut StageWork) {
+    st.a.transpose_to(&mut wk.at);
+    for (c, &j) in wk.active.iter().enumerate() {
+        wk.ba.column_mut(c).copy_from(&st.b.column(j));
+        wk.bt.row_mut(c).copy_from(&st.b.column(j).transpose());
+        wk.sa.row_mut(c).copy_from(&st.s_ux.row(j));
+        for (r, &i) in wk.active.iter().enumerate() {
+            wk.ra[(r, c)] = st.r_uu[(i, j)];
+        }
+    }
+    wk.da_rows.load_columns(&st.du, &wk.active);
 }
 
 /// (M + Mᵀ) / 2 in place.

@@ -222,8 +222,24 @@ fn with_inequalities_the_solution_has_a_dense_kkt_certificate() {
         (5, 2, 2),
         (4, 0, 3),
     ];
-    for seed in 1..6 {
-        let qp = random_qp(&dims, seed);
+    for seed in 1..10 {
+        let mut qp = random_qp(&dims, seed);
+        if seed > 5 {
+            // Controls that enter neither the dynamics nor the constraints (an MPC's feet in
+            // the air): the solver keeps them out of its Riccati blocks. (From the origin, which
+            // the inequalities keep strictly feasible, the fewer controls can still reach.)
+            qp.x0.fill(0.0);
+            for st in qp.stages.iter_mut().filter(|st| st.nu() > 1) {
+                let j = seed as usize % st.nu();
+                st.b.column_mut(j).fill(0.0);
+                st.du.column_mut(j).fill(0.0);
+                st.s_ux.row_mut(j).fill(0.0);
+                let rjj = st.r_uu[(j, j)];
+                st.r_uu.row_mut(j).fill(0.0);
+                st.r_uu.column_mut(j).fill(0.0);
+                st.r_uu[(j, j)] = rjj;
+            }
+        }
         let mut s = RiccatiQp::new(&qp, QpOptions::default()).unwrap();
         let sol = s.solve(&qp).unwrap();
         assert_eq!(sol.status, QpStatus::Solved, "seed {seed}: {sol:?}");
