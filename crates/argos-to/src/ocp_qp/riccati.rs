@@ -259,7 +259,7 @@ impl RiccatiQp {
 
     /// Solves `qp` starting from the controls and multipliers already in the solver (the
     /// previous solution, shifted by the caller with [`RiccatiQp::shift`] for the next MPC
-    /// tick, or controls set with [`RiccatiQp::set_u`]): the states rolled out from the
+    /// tick, or controls set with [`RiccatiQp::u_mut`]): the states rolled out from the
     /// controls, the slacks the constraint margins, slacks and multipliers at least `floor`
     /// (away from the boundary, where an interior point cannot move).
     pub fn solve_warm(&mut self, qp: &OcpQp, floor: f64) -> Result<QpSolution, QpError> {
