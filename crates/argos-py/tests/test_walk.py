@@ -222,8 +222,8 @@ def test_walk_errors(tmp_path: Path) -> None:
         match=r"unknown terrain `moon` \(expected one of flat, ramp, hill, step\)",
     ):
         argos.walk(terrain="moon", duration=1.0)  # type: ignore[arg-type]
-    with pytest.raises(argos.InvalidInputError, match="unknown controller `mpc`"):
-        argos.walk(controller="mpc", duration=1.0)  # type: ignore[arg-type]
+    with pytest.raises(argos.InvalidInputError, match="unknown controller `pid`"):
+        argos.walk(controller="pid", duration=1.0)  # type: ignore[arg-type]
     with pytest.raises(argos.ControllerError, match=r"params: unknown field `foo`, expected"):
         argos.walk(params={"foo": 1.0}, duration=1.0)
     with pytest.raises(argos.ControllerError, match="unknown field `nu`"):
@@ -343,7 +343,7 @@ def test_controller_parameters_and_errors() -> None:
     with pytest.raises(argos.ControllerError, match="walk command"):
         ctrl.set_command(float("nan"))
     with pytest.raises(argos.ControllerError, match="walk command"):
-        ctrl.set_command(0.0, 2.0)
+        ctrl.set_command(0.0, 4.0)
     assert ctrl.command == {"vx": 0.2, "vy": -0.1, "yaw_rate": 0.3}
     with pytest.raises(argos.ControllerError, match="walk command"):
         argos.ForceDistributionController(vx=float("nan"))
