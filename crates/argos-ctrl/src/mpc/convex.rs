@@ -40,10 +40,11 @@ pub enum MpcBody {
     PlantedLegs,
     /// At each step of the horizon, the legs in swing rigid with the trunk (their PD holds
     /// them) and those in stance lumped at their hips. On Argos, whose legs are 53 % of its
-    /// mass, the composite roll inertia (3.3 kg m²) is 2.4 times the planted one: planning
-    /// standing on four feet with it, the MPC under-predicts the roll response and rocks itself
-    /// over at 50 Hz; planning a trot with the planted one, it loses 5 % of the speed at 1 m/s
-    /// and falls at 2 m/s (docs/controllers.md).
+    /// mass, the composite roll inertia (3.3 kg m²) is 12.7 times the planted one (0.26 kg m²,
+    /// the trunk's: its hips lie on the centre line): planning standing on four feet with it,
+    /// the MPC under-predicts the roll response and rocks itself over at 50 Hz; planning a trot
+    /// with the planted one, it loses 5 % of the speed at 1 m/s and falls at 2 m/s
+    /// (docs/mpc.md).
     ByContact,
 }
 
