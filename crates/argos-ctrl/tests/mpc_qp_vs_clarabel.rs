@@ -96,7 +96,7 @@ fn the_riccati_interior_point_and_clarabel_agree_on_the_mpc_qp() {
     let z = &reference.z;
     let n = mpc.params().horizon;
     // The controls are forces over m g: compare the forces in newtons.
-    let f_scale = model.total_mass() * 9.81;
+    let f_scale = model.total_mass() * argos_kin::GRAVITY;
     let mut worst: f64 = 0.0;
     for k in 0..n {
         let f = mpc.forces(k);

@@ -324,12 +324,15 @@ impl RiccatiQp {
                 "the problem's shape is not the one the solver was built for".into(),
             ));
         }
-        for (st, wk) in qp.stages.iter().zip(&mut self.work) {
+        for (k, (st, wk)) in qp.stages.iter().zip(&mut self.work).enumerate() {
             wk.a_rows.load(&st.a);
             wk.c_rows.load(&st.cx);
             wk.d_rows.load(&st.du);
             split_controls(st, wk);
-            st.a.transpose_to(&mut wk.at);
+            // A decoupled control's Hessian is its R_jj alone: checked here, once per solve.
+            if wk.free.iter().any(|&j| !(st.r_uu[(j, j)] > 0.0)) {
+                return Err(QpError::NotConvex { stage: k });
+            }
             gather(st, wk);
         }
         Ok(())
@@ -502,10 +505,6 @@ impl RiccatiQp {
             let (na, nx) = (wk.active.len(), wk.p_mat.nrows());
             wk.a_rows.right_mul(&next.p_mat, &mut wk.pa);
             wk.a_rows.tr_left_mul_add(&wk.pa, &mut wk.p_mat);
-            if let Some(&j) = wk.free.iter().find(|&&j| st.r_uu[(j, j)] <= 0.0) {
-                let _ = j;
-                return Err(QpError::NotConvex { stage: k });
-            }
             if na > 0 {
                 // The coupled controls: H_uu into l, H_ux into y (leading na rows).
                 let mut pb = wk.pb.columns_mut(0, na);
