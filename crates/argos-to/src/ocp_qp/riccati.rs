@@ -330,7 +330,7 @@ impl RiccatiQp {
             wk.d_rows.load(&st.du);
             split_controls(st, wk);
             // A decoupled control's Hessian is its R_jj alone: checked here, once per solve.
-            if wk.free.iter().any(|&j| !(st.r_uu[(j, j)] > 0.0)) {
+            if wk.free.iter().any(|&j| st.r_uu[(j, j)] <= 0.0) {
                 return Err(QpError::NotConvex { stage: k });
             }
             gather(st, wk);
